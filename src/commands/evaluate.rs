@@ -1,0 +1,99 @@
+//! `sheepdog evaluate`: the fitness and descriptors of one swarm on a scene.
+
+use anyhow::Result;
+use sheepdog::evo::{evaluate, trial_seed};
+use sheepdog::experiment::genome_file::load_genome;
+use sheepdog::experiment::load_scene;
+use sheepdog::sim::network::{GENES, Weights};
+use sheepdog::sim::rng::{Rng, derive_seed};
+use sheepdog::sim::{Simulator, Team};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+#[command(group = clap::ArgGroup::new("controller").required(true).args(["genome", "random"]))]
+pub struct Args {
+    /// Scene file (RON), e.g. scenes/easy.ron.
+    #[arg(long)]
+    scene: PathBuf,
+    /// Genome file: a RON list of 110 weights in [-1, 1] (or 110 × dogs, one controller per dog).
+    #[arg(long)]
+    genome: Option<PathBuf>,
+    /// Use random weights, uniform in [-1, 1], drawn from the seed.
+    #[arg(long)]
+    random: bool,
+    /// Trials to average over [default: the scene's `trials`].
+    #[arg(long)]
+    trials: Option<u32>,
+    /// Master seed: the trials' seeds (and random weights) derive from it.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The stream random genomes are drawn from, apart from the trials' streams.
+const RANDOM_GENOME_STREAM: u64 = 0x6765_6e6f_6d65; // "genome"
+
+pub fn run(args: Args) -> Result<()> {
+    let scene = load_scene(&args.scene)?;
+    let dogs = scene.dogs.count as usize;
+    let controllers: Vec<Weights> = match &args.genome {
+        Some(path) => load_genome(path, dogs)?,
+        None => {
+            let mut rng = Rng::new(derive_seed(args.seed, &[RANDOM_GENOME_STREAM]));
+            let mut w = [0.0; GENES];
+            w.iter_mut().for_each(|g| *g = rng.uniform(-1.0, 1.0));
+            vec![w]
+        }
+    };
+    let team = match controllers.as_slice() {
+        [one] => Team::Homogeneous(one),
+        many => Team::Heterogeneous(many),
+    };
+    let trials = args.trials.unwrap_or(scene.trials);
+    anyhow::ensure!(trials > 0, "--trials must be at least 1");
+    let seeds: Vec<u64> = (0..trials as u64)
+        .map(|k| trial_seed(args.seed, 0, 0, k))
+        .collect();
+    let sim = Simulator::new(&scene);
+    let e = evaluate(&sim, team, &seeds);
+    let captured: Vec<u32> = e.trials.iter().map(|t| t.captured).collect();
+    if args.json {
+        let out = serde_json::json!({
+            "scene": scene.name,
+            "seed": args.seed,
+            "fitness": e.fitness,
+            "captured": captured,
+            "sheep": scene.sheep.count,
+            "trial_seeds": seeds,
+            "descriptors": e.descriptors,
+        });
+        println!("{out}");
+    } else {
+        let source = match &args.genome {
+            Some(p) => format!("genome {}", p.display()),
+            None => format!("random genome from seed {}", args.seed),
+        };
+        println!(
+            "scene {} ({} dogs, {} sheep), {source}",
+            scene.name, dogs, scene.sheep.count
+        );
+        println!(
+            "fitness {:.4}  (mean captured fraction over {trials} trials)",
+            e.fitness
+        );
+        for (k, t) in e.trials.iter().enumerate() {
+            println!(
+                "  trial {k}: captured {}/{}  seed {}",
+                t.captured, scene.sheep.count, t.seed
+            );
+        }
+        let d = e.descriptors;
+        println!(
+            "descriptors  D dog-dog {:.4}  S dog-sheep {:.4}  P dog-pen {:.4}",
+            d.dog_dog, d.dog_sheep, d.dog_pen
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,80 @@
+//! Evaluation of swarms (MODEL.md §7–8): the mean of a swarm's trial scores, each trial
+//! run from a seed derived from the master seed, all trials of all swarms in parallel.
+//!
+//! Each trial is a pure function of its seed and results are gathered in a fixed order, so
+//! the numbers are bit-identical whatever the number of threads.
+
+use crate::sim::rng::derive_seed;
+use crate::sim::{Descriptors, Simulator, Team, TrialOutcome};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Distinguishes trial seeds from the other streams derived from a master seed.
+const TRIAL_STREAM: u64 = 0x7472_6961_6c73; // "trials"
+
+/// The seed of trial `trial` of individual `individual` in generation `generation`.
+pub fn trial_seed(master: u64, generation: u64, individual: u64, trial: u64) -> u64 {
+    derive_seed(master, &[TRIAL_STREAM, generation, individual, trial])
+}
+
+/// What one evaluation of a swarm gave.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Evaluation {
+    /// Mean trial score, in [0, 1].
+    pub fitness: f64,
+    /// Mean over trials, clipped to [0, 1].
+    pub descriptors: Descriptors,
+    pub trials: Vec<TrialOutcome>,
+}
+
+impl Evaluation {
+    /// Combines trials in their given order (so that sums round the same way every time).
+    pub fn from_trials(trials: Vec<TrialOutcome>) -> Self {
+        let n = trials.len().max(1) as f64;
+        let fitness = trials.iter().map(|t| t.score).sum::<f64>() / n;
+        let mean =
+            |f: fn(&Descriptors) -> f64| trials.iter().map(|t| f(&t.descriptors)).sum::<f64>() / n;
+        let descriptors = Descriptors {
+            dog_dog: mean(|d| d.dog_dog),
+            dog_sheep: mean(|d| d.dog_sheep),
+            dog_pen: mean(|d| d.dog_pen),
+        }
+        .clipped();
+        Evaluation {
+            fitness,
+            descriptors,
+            trials,
+        }
+    }
+
+    pub fn seeds(&self) -> Vec<u64> {
+        self.trials.iter().map(|t| t.seed).collect()
+    }
+}
+
+/// Evaluates one swarm on the given trial seeds, the trials in parallel.
+pub fn evaluate(sim: &Simulator, team: Team, seeds: &[u64]) -> Evaluation {
+    let trials = seeds.par_iter().map(|&s| sim.run_trial(team, s)).collect();
+    Evaluation::from_trials(trials)
+}
+
+/// Evaluates many swarms, swarm `i` on the seeds `seeds(i)`, with every trial of every swarm
+/// one parallel task (a generation's 300 trials keep all cores busy, where 3 would not).
+pub fn evaluate_all(
+    sim: &Simulator,
+    teams: &[Team],
+    seeds: impl Fn(usize) -> Vec<u64> + Sync,
+) -> Vec<Evaluation> {
+    let jobs: Vec<(usize, u64)> = (0..teams.len())
+        .flat_map(|i| seeds(i).into_iter().map(move |s| (i, s)))
+        .collect();
+    let outcomes: Vec<(usize, TrialOutcome)> = jobs
+        .par_iter()
+        .map(|&(i, s)| (i, sim.run_trial(teams[i], s)))
+        .collect();
+    let mut per_team: Vec<Vec<TrialOutcome>> = vec![Vec::new(); teams.len()];
+    for (i, t) in outcomes {
+        per_team[i].push(t);
+    }
+    per_team.into_iter().map(Evaluation::from_trials).collect()
+}

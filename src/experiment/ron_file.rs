@@ -1,0 +1,197 @@
+//! Reading RON files with errors a person can act on: the file, the line and column, the
+//! dotted path of the field, and what is wrong with it.
+
+use serde::de::DeserializeOwned;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// One thing wrong in a file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Problem {
+    /// 1-based; 0 when the problem has no place in the file (it cannot be read at all).
+    pub line: usize,
+    pub column: usize,
+    /// The dotted path of the field, when there is one.
+    pub field: Option<String>,
+    pub message: String,
+}
+
+/// A file that cannot be used, with everything wrong with it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FileError {
+    pub path: PathBuf,
+    pub problems: Vec<Problem>,
+}
+
+impl fmt::Display for FileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (k, p) in self.problems.iter().enumerate() {
+            if k > 0 {
+                writeln!(f)?;
+            }
+            write!(f, "{}", self.path.display())?;
+            if p.line > 0 {
+                write!(f, ":{}:{}", p.line, p.column)?;
+            }
+            match &p.field {
+                Some(field) => write!(f, ": field `{field}`: {}", p.message)?,
+                None => write!(f, ": {}", p.message)?,
+            }
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for FileError {}
+
+impl FileError {
+    pub fn single(path: &Path, problem: Problem) -> Self {
+        FileError {
+            path: path.to_path_buf(),
+            problems: vec![problem],
+        }
+    }
+
+    /// A problem with the file as a whole (it cannot be read, say).
+    pub fn whole(path: &Path, message: impl Into<String>) -> Self {
+        Self::single(
+            path,
+            Problem {
+                line: 0,
+                column: 0,
+                field: None,
+                message: message.into(),
+            },
+        )
+    }
+}
+
+/// Reads `path` as RON. Returns the value and the text (to place later problems in it).
+pub fn read_ron<T: DeserializeOwned>(path: &Path) -> Result<(T, String), FileError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| FileError::whole(path, format!("cannot read the file: {e}")))?;
+    let value = parse_ron(&text).map_err(|p| FileError::single(path, p))?;
+    Ok((value, text))
+}
+
+/// Parses RON text, naming the field where it fails.
+pub fn parse_ron<T: DeserializeOwned>(text: &str) -> Result<T, Problem> {
+    let spanned = |e: ron::error::SpannedError, field: Option<String>| Problem {
+        line: e.span.start.line,
+        column: e.span.start.col,
+        field,
+        message: e.code.to_string(),
+    };
+    let mut de = ron::Deserializer::from_str(text).map_err(|e| spanned(e, None))?;
+    let value = match serde_path_to_error::deserialize(&mut de) {
+        Ok(v) => v,
+        Err(e) => {
+            let path = e.path().to_string();
+            let field = (path != ".").then_some(path);
+            return Err(spanned(de.span_error(e.into_inner()), field));
+        }
+    };
+    de.end().map_err(|e| spanned(de.span_error(e), None))?;
+    Ok(value)
+}
+
+/// Where the field at the dotted `path` (`dogs.radar.range`) is written in RON `text`:
+/// each segment is looked for as `name:` after the previous one, outside comments.
+/// Returns 1-based (line, column), or None when the path is not written out.
+pub fn locate_field(text: &str, path: &str) -> Option<(usize, usize)> {
+    let code = blank_comments(text);
+    let bytes = code.as_bytes();
+    let mut from = 0;
+    let mut at = None;
+    for segment in path.split('.') {
+        let mut found = None;
+        let mut search = from;
+        while let Some(k) = code[search..].find(segment) {
+            let start = search + k;
+            let end = start + segment.len();
+            let word_start = start == 0 || !is_ident(bytes[start - 1]);
+            let rest = code[end..].trim_start();
+            if word_start && rest.starts_with(':') && !rest.starts_with("::") {
+                found = Some(start);
+                break;
+            }
+            search = end;
+        }
+        let start = found?;
+        at = Some(start);
+        from = start + segment.len();
+    }
+    let start = at?;
+    let line = text[..start].matches('\n').count() + 1;
+    let column = start - text[..start].rfind('\n').map_or(0, |n| n + 1) + 1;
+    Some((line, column))
+}
+
+fn is_ident(b: u8) -> bool {
+    b.is_ascii_alphanumeric() || b == b'_'
+}
+
+/// The text with `// …` and `/* … */` comments replaced by spaces, byte for byte, so that
+/// offsets stay those of the original. Markers inside strings are left alone.
+fn blank_comments(text: &str) -> String {
+    #[derive(PartialEq)]
+    enum In {
+        Code,
+        Str,
+        Line,
+        Block,
+    }
+    let b = text.as_bytes();
+    let mut out = b.to_vec();
+    let mut state = In::Code;
+    let mut k = 0;
+    while k < b.len() {
+        let next = b.get(k + 1).copied();
+        match state {
+            In::Code if b[k] == b'"' => state = In::Str,
+            In::Code if b[k] == b'/' && next == Some(b'/') => state = In::Line,
+            In::Code if b[k] == b'/' && next == Some(b'*') => state = In::Block,
+            In::Str if b[k] == b'\\' => k += 1,
+            In::Str if b[k] == b'"' => state = In::Code,
+            In::Line if b[k] == b'\n' => state = In::Code,
+            In::Block if b[k] == b'*' && next == Some(b'/') => {
+                out[k] = b' ';
+                out[k + 1] = b' ';
+                k += 2;
+                state = In::Code;
+                continue;
+            }
+            _ => {}
+        }
+        if matches!(state, In::Line | In::Block) && b[k] != b'\n' {
+            out[k] = b' ';
+        }
+        k += 1;
+    }
+    String::from_utf8(out).expect("only whole comments, ASCII-delimited, were blanked")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn locates_nested_fields_and_skips_comments() {
+        let text = "// range: not this one\nS(\n  a: 1,\n  dogs: (\n    // range: nor this\n    range: 3,\n  ),\n)\n";
+        assert_eq!(locate_field(text, "dogs.range"), Some((6, 5)));
+        assert_eq!(locate_field(text, "a"), Some((3, 3)));
+        assert_eq!(locate_field(text, "missing"), None);
+    }
+
+    #[test]
+    fn a_field_name_inside_another_name_is_not_a_match() {
+        let text = "S(\n  max_speed: 1,\n  speed: 2,\n)";
+        assert_eq!(locate_field(text, "speed"), Some((3, 3)));
+    }
+
+    #[test]
+    fn comments_with_multibyte_characters_keep_positions() {
+        let text = "S(\n  // 30° — é\n  speed: 2,\n)";
+        assert_eq!(locate_field(text, "speed"), Some((3, 3)));
+    }
+}

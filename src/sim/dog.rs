@@ -1,0 +1,119 @@
+//! What a dog senses and does (MODEL.md §5): its radar and pen sensor become the nine
+//! network inputs, and the two outputs become a speed and a turn.
+
+use super::geometry::bearing;
+use super::network::{INPUTS, Network};
+use super::radar::{Hit, Reading};
+use super::simulator::Simulator;
+use super::world::World;
+use std::f64::consts::PI;
+
+/// What a dog does in one step: a signed speed (px/step) and a turn (radians, clockwise).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DogAction {
+    pub speed: f64,
+    pub turn: f64,
+}
+
+impl Simulator {
+    /// The nearest wall, other dog and sheep on dog `i`'s radar.
+    pub fn dog_reading(&self, world: &World, i: usize) -> Reading {
+        let dogs = &world.dogs;
+        let view = dogs.viewpoint(i);
+        let radar = &self.dog_radar;
+        let (range, r) = (radar.range(), self.scene.body_radius);
+        let arena = &self.scene.arena;
+        let near = &world.neighbours;
+        Reading {
+            wall: radar.nearest_wall(view, arena.width, arena.height, range),
+            dog: radar.nearest_disc(view, &near.dogs_near_dog[i], r, range),
+            sheep: radar.nearest_disc(view, &near.sheep_near_dog[i], r, range),
+        }
+    }
+
+    /// The network's inputs for dog `i`, in the order of MODEL.md §5.
+    pub fn dog_inputs(&self, world: &World, i: usize) -> [f64; INPUTS] {
+        let reading = self.dog_reading(world, i);
+        let range = self.dog_radar.range();
+        let encode = |hit: Option<Hit>| match hit {
+            Some(h) => (1.0 - h.distance / range, h.angle / PI),
+            None => (0.0, 0.0),
+        };
+        let (wall_d, wall_a) = encode(reading.wall);
+        let (dog_d, dog_a) = encode(reading.dog);
+        let (sheep_d, sheep_a) = encode(reading.sheep);
+        let p = world.dogs.position[i];
+        let to_pen = self.pen_centre - p;
+        let pen_d = 1.0 - self.pen_edge_distance(p) / self.scene.dogs.pen_distance_scale;
+        let pen_a = bearing(world.dogs.direction[i], to_pen) / PI;
+        [
+            1.0, wall_d, wall_a, dog_d, dog_a, sheep_d, sheep_a, pen_d, pen_a,
+        ]
+    }
+
+    /// What dog `i`, driven by `network`, does this step.
+    pub fn dog_action(&self, world: &World, i: usize, network: &Network) -> DogAction {
+        let out = network.forward(&self.dog_inputs(world, i));
+        DogAction {
+            speed: out.speed * self.scene.dogs.max_speed,
+            turn: out.turn * self.dog_max_turn,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::geometry::Vec2;
+    use crate::sim::network::{GENES, HIDDEN, Network};
+    use crate::sim::test_support::{easy_scene, world_with};
+
+    #[test]
+    fn inputs_of_a_dog_facing_a_sheep_with_the_pen_behind() {
+        let sim = Simulator::new(&easy_scene());
+        // Dog at (100, 300) heading east, a sheep 50 px ahead; the pen centre is straight
+        // ahead too, 200 px away (100 px to its edge).
+        let world = world_with(
+            &sim,
+            &[(Vec2::new(100.0, 300.0), 0.0)],
+            &[(Vec2::new(150.0, 300.0), 0.0)],
+        );
+        let x = sim.dog_inputs(&world, 0);
+        assert_eq!(x[0], 1.0);
+        assert_eq!(
+            (x[1], x[2]),
+            (0.0, 0.0),
+            "the only near wall is behind the dog"
+        );
+        assert_eq!((x[3], x[4]), (0.0, 0.0), "no other dog");
+        assert!((x[5] - (1.0 - 47.5 / 100.0)).abs() < 1e-12);
+        assert_eq!(x[6], 0.0);
+        assert!((x[7] - (1.0 - 100.0 / 324.26)).abs() < 1e-12);
+        assert_eq!(x[8], 0.0);
+    }
+
+    #[test]
+    fn pen_input_is_one_inside_and_its_angle_is_the_bearing_of_the_centre() {
+        let sim = Simulator::new(&easy_scene());
+        // Inside the pen, heading north, centre to the right.
+        let world = world_with(&sim, &[(Vec2::new(250.0, 300.0), -PI / 2.0)], &[]);
+        let x = sim.dog_inputs(&world, 0);
+        assert_eq!(x[7], 1.0);
+        assert!((x[8] - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_action_scales_outputs_by_max_speed_and_max_turn() {
+        let sim = Simulator::new(&easy_scene());
+        let world = world_with(&sim, &[(Vec2::new(300.0, 300.0), 0.0)], &[]);
+        // Bias → hidden 0 with weight 1; hidden 0 → speed 1, → turn −1.
+        let mut w = [0.0; GENES];
+        w[0] = 1.0;
+        w[90] = 1.0;
+        w[90 + HIDDEN] = -1.0;
+        let a = sim.dog_action(&world, 0, &Network::new(&w));
+        let out = crate::sim::network::tanh(crate::sim::network::tanh(1.0));
+        assert!((a.speed - 2.0 * out).abs() < 1e-12);
+        assert!((a.turn + 30f64.to_radians() * out).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,146 @@
+//! Who is near whom: every pair of agents measured once per step, after the moves, and
+//! kept for the sensors of the next step and for the descriptors of this one.
+//!
+//! Every sensor of the model only reacts to agents within a short reach, so each agent
+//! keeps the list of those within the largest reach any of its sensors has, in index order.
+
+use super::geometry::Vec2;
+
+/// Another agent near this one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Neighbour {
+    /// Its index among the dogs or the remaining sheep.
+    pub index: u32,
+    /// From this agent's centre to the other's.
+    pub offset: Vec2,
+    pub distance_squared: f64,
+}
+
+/// The largest centre distances at which each kind of agent can react to each other kind.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reach {
+    /// A dog's radar, for dogs and sheep alike.
+    pub dog: f64,
+    /// A sheep's reaction to dogs.
+    pub sheep_to_dog: f64,
+    /// A sheep's reaction to other sheep (avoidance or flocking).
+    pub sheep_to_sheep: f64,
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Neighbours {
+    pub dogs_near_dog: Vec<Vec<Neighbour>>,
+    pub sheep_near_dog: Vec<Vec<Neighbour>>,
+    pub dogs_near_sheep: Vec<Vec<Neighbour>>,
+    pub sheep_near_sheep: Vec<Vec<Neighbour>>,
+    /// For each dog, the squared distance to the nearest other dog (∞ when alone).
+    pub nearest_dog: Vec<f64>,
+    /// For each dog, the squared distance to the nearest sheep (∞ when none is left).
+    pub nearest_sheep: Vec<f64>,
+}
+
+impl Neighbours {
+    pub fn update(&mut self, dogs: &[Vec2], sheep: &[Vec2], reach: &Reach) {
+        let dog2 = reach.dog * reach.dog;
+        let sheep_dog2 = reach.sheep_to_dog * reach.sheep_to_dog;
+        let sheep2 = reach.sheep_to_sheep * reach.sheep_to_sheep;
+        reset(&mut self.dogs_near_dog, dogs.len());
+        reset(&mut self.sheep_near_dog, dogs.len());
+        reset(&mut self.dogs_near_sheep, sheep.len());
+        reset(&mut self.sheep_near_sheep, sheep.len());
+        self.nearest_dog.clear();
+        self.nearest_dog.resize(dogs.len(), f64::INFINITY);
+        self.nearest_sheep.clear();
+        self.nearest_sheep.resize(dogs.len(), f64::INFINITY);
+
+        for (i, &p) in dogs.iter().enumerate() {
+            for (k, &q) in dogs.iter().enumerate().skip(i + 1) {
+                let offset = q - p;
+                let d2 = offset.length_squared();
+                self.nearest_dog[i] = self.nearest_dog[i].min(d2);
+                self.nearest_dog[k] = self.nearest_dog[k].min(d2);
+                if d2 <= dog2 {
+                    self.dogs_near_dog[i].push(neighbour(k, offset, d2));
+                    self.dogs_near_dog[k].push(neighbour(i, offset * -1.0, d2));
+                }
+            }
+            for (j, &q) in sheep.iter().enumerate() {
+                let offset = q - p;
+                let d2 = offset.length_squared();
+                self.nearest_sheep[i] = self.nearest_sheep[i].min(d2);
+                if d2 <= dog2 {
+                    self.sheep_near_dog[i].push(neighbour(j, offset, d2));
+                }
+                if d2 <= sheep_dog2 {
+                    self.dogs_near_sheep[j].push(neighbour(i, offset * -1.0, d2));
+                }
+            }
+        }
+        for (j, &p) in sheep.iter().enumerate() {
+            for (k, &q) in sheep.iter().enumerate().skip(j + 1) {
+                let offset = q - p;
+                let d2 = offset.length_squared();
+                if d2 <= sheep2 {
+                    self.sheep_near_sheep[j].push(neighbour(k, offset, d2));
+                    self.sheep_near_sheep[k].push(neighbour(j, offset * -1.0, d2));
+                }
+            }
+        }
+        // Lists of later agents received their earlier neighbours first, so every list is
+        // already in index order.
+    }
+}
+
+fn neighbour(index: usize, offset: Vec2, distance_squared: f64) -> Neighbour {
+    Neighbour {
+        index: index as u32,
+        offset,
+        distance_squared,
+    }
+}
+
+fn reset(lists: &mut Vec<Vec<Neighbour>>, n: usize) {
+    lists.resize_with(n, Vec::new);
+    lists.iter_mut().for_each(Vec::clear);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists_hold_exactly_the_agents_within_reach_in_index_order() {
+        let dogs = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(10.0, 0.0),
+            Vec2::new(200.0, 0.0),
+            Vec2::new(5.0, 5.0),
+        ];
+        let sheep = [
+            Vec2::new(0.0, 40.0),
+            Vec2::new(0.0, 60.0),
+            Vec2::new(0.0, 65.0),
+        ];
+        let reach = Reach {
+            dog: 50.0,
+            sheep_to_dog: 45.0,
+            sheep_to_sheep: 10.0,
+        };
+        let mut n = Neighbours::default();
+        n.update(&dogs, &sheep, &reach);
+        let idx = |l: &Vec<Neighbour>| l.iter().map(|n| n.index).collect::<Vec<_>>();
+        assert_eq!(idx(&n.dogs_near_dog[0]), vec![1, 3]);
+        assert_eq!(idx(&n.dogs_near_dog[3]), vec![0, 1]);
+        assert!(n.dogs_near_dog[2].is_empty());
+        assert_eq!(idx(&n.sheep_near_dog[0]), vec![0]);
+        assert_eq!(
+            idx(&n.dogs_near_sheep[0]),
+            vec![0, 1, 3],
+            "41.2 px from dog 1: within 45"
+        );
+        assert_eq!(idx(&n.sheep_near_sheep[1]), vec![2]);
+        assert_eq!(n.dogs_near_dog[1][0].offset, Vec2::new(-10.0, 0.0));
+        assert_eq!(n.nearest_dog[2], 190.0 * 190.0);
+        assert_eq!(n.nearest_sheep[2], 200.0 * 200.0 + 40.0 * 40.0);
+    }
+}

@@ -1,0 +1,155 @@
+//! The dog's evolved controller (MODEL.md §5): a fully connected 9 → 10 → 2 network with
+//! tanh on both layers and no bias but input 0.
+
+pub const INPUTS: usize = 9;
+pub const HIDDEN: usize = 10;
+pub const OUTPUTS: usize = 2;
+/// Genes of one dog's controller: `W1` (hidden-major) then `W2` (output-major).
+pub const GENES: usize = HIDDEN * INPUTS + OUTPUTS * HIDDEN;
+
+/// The 110 weights of one dog's network, each in [−1, 1].
+pub type Weights = [f64; GENES];
+
+/// The network's two outputs, each in [−1, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outputs {
+    /// Fraction of the max speed, forward when positive.
+    pub speed: f64,
+    /// Fraction of the max turn, clockwise when positive.
+    pub turn: f64,
+}
+
+/// A controller ready to run: the weights of MODEL.md's layout (genes 9h..9h+8 feed
+/// hidden node h; genes 90+10o..90+10o+9 feed output o), stored input-major so that each
+/// input adds to all hidden sums in one contiguous sweep. Each sum still adds its terms in
+/// input order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Network {
+    to_hidden: [[f64; HIDDEN]; INPUTS],
+    to_output: [[f64; OUTPUTS]; HIDDEN],
+}
+
+impl Network {
+    pub fn new(weights: &Weights) -> Self {
+        let mut to_hidden = [[0.0; HIDDEN]; INPUTS];
+        let mut to_output = [[0.0; OUTPUTS]; HIDDEN];
+        for h in 0..HIDDEN {
+            for i in 0..INPUTS {
+                to_hidden[i][h] = weights[INPUTS * h + i];
+            }
+            for o in 0..OUTPUTS {
+                to_output[h][o] = weights[HIDDEN * INPUTS + HIDDEN * o + h];
+            }
+        }
+        Network {
+            to_hidden,
+            to_output,
+        }
+    }
+
+    pub fn forward(&self, inputs: &[f64; INPUTS]) -> Outputs {
+        let mut hidden = [0.0; HIDDEN];
+        for (row, &x) in self.to_hidden.iter().zip(inputs) {
+            for (sum, &w) in hidden.iter_mut().zip(row) {
+                *sum += w * x;
+            }
+        }
+        hidden.iter_mut().for_each(|h| *h = tanh(*h));
+        let mut out = [0.0; OUTPUTS];
+        for (row, &y) in self.to_output.iter().zip(&hidden) {
+            for (sum, &w) in out.iter_mut().zip(row) {
+                *sum += w * y;
+            }
+        }
+        Outputs {
+            speed: tanh(out[0]),
+            turn: tanh(out[1]),
+        }
+    }
+}
+
+/// tanh through one `exp`, which is several times cheaper than libm's `tanh` (that goes
+/// through `expm1`): 12 of these per dog per step are most of the network's cost. Within
+/// 3e-16 of the libm function everywhere (an absolute bound: near 0 the relative error
+/// grows, to 1e-13 at |x| = 1e-3, far below anything a controller can act on).
+pub fn tanh(x: f64) -> f64 {
+    let e = (-2.0 * x.abs()).exp();
+    ((1.0 - e) / (1.0 + e)).copysign(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Inputs that tell every position apart.
+    const X: [f64; INPUTS] = [1.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8];
+
+    fn forward(weights: &Weights, inputs: &[f64; INPUTS]) -> Outputs {
+        Network::new(weights).forward(inputs)
+    }
+
+    #[test]
+    fn tanh_matches_the_library_function() {
+        let mut worst: f64 = 0.0;
+        for k in -40_000..=40_000 {
+            let x = k as f64 * 5e-4;
+            worst = worst.max((tanh(x) - x.tanh()).abs());
+        }
+        assert!(worst <= 3e-16, "worst absolute error {worst}");
+        assert_eq!(tanh(0.0), 0.0);
+        assert_eq!(tanh(800.0), 1.0);
+        assert_eq!(tanh(-800.0), -1.0);
+    }
+
+    #[test]
+    fn zero_weights_give_zero_outputs() {
+        let out = forward(&[0.0; GENES], &X);
+        assert_eq!(
+            out,
+            Outputs {
+                speed: 0.0,
+                turn: 0.0
+            }
+        );
+    }
+
+    #[test]
+    fn each_input_reaches_its_hidden_node_and_each_hidden_node_its_output() {
+        for h in 0..HIDDEN {
+            for i in 0..INPUTS {
+                for o in 0..OUTPUTS {
+                    let mut w = [0.0; GENES];
+                    w[INPUTS * h + i] = 0.5;
+                    w[HIDDEN * INPUTS + HIDDEN * o + h] = -0.75;
+                    let out = forward(&w, &X);
+                    let expected = tanh(-0.75 * tanh(0.5 * X[i]));
+                    let (hit, other) = if o == 0 {
+                        (out.speed, out.turn)
+                    } else {
+                        (out.turn, out.speed)
+                    };
+                    assert!((hit - expected).abs() < 1e-15, "h{h} i{i} o{o}");
+                    assert_eq!(other, 0.0, "h{h} i{i} o{o}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_hand_computed_two_node_case() {
+        // Hidden 0 sums bias and input 5 (nearest-sheep distance); output 1 reads hidden 0
+        // and hidden 3 (which reads input 8, the pen angle).
+        let mut w = [0.0; GENES];
+        w[0] = 0.2;
+        w[5] = -0.4;
+        w[3 * INPUTS + 8] = 1.0;
+        w[90 + 10] = 0.6;
+        w[90 + 13] = -0.3;
+        let h0 = tanh(0.2 * 1.0 - 0.4 * 0.5); // 0
+        let h3 = tanh(0.8);
+        let out = forward(&w, &X);
+        assert_eq!(out.speed, 0.0);
+        assert!((out.turn - tanh(0.6 * h0 - 0.3 * h3)).abs() < 1e-15);
+        assert!((out.turn - (-0.3 * 0.8f64.tanh()).tanh()).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,679 @@
+//! The radar sensor shared by dogs and sheep (MODEL.md §4).
+//!
+//! Rays leave the agent's centre at fixed angles to its heading. For each kind of object the
+//! radar reports the nearest hit over all rays: its distance along the ray and the ray's
+//! angle. Equal distances go to the ray with the smallest absolute angle, then the negative
+//! one: rays are kept in that order, so "first strictly nearer wins" implements the rule.
+//!
+//! A disc is tested only against the few rays that can touch it (those within its angular
+//! half-width of its bearing); which rays those are is found from the bearing, and each is
+//! then tested exactly, so the culling never changes a result.
+
+use super::geometry::{Vec2, wrap_angle};
+use super::neighbours::Neighbour;
+use super::scene::RadarSpec;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+/// A radar hit: distance from the sensing agent's centre, and the angle of the ray that
+/// made it relative to the heading, radians in (−π, π], positive clockwise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    pub distance: f64,
+    pub angle: f64,
+}
+
+/// The nearest hit of each kind of object.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Reading {
+    pub wall: Option<Hit>,
+    pub dog: Option<Hit>,
+    pub sheep: Option<Hit>,
+}
+
+#[derive(Clone, Debug)]
+struct Ray {
+    angle: f64,
+    cos: f64,
+    sin: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct Radar {
+    range: f64,
+    /// Angle of the first ray in angular order, and the spacing, radians.
+    first: f64,
+    spacing: f64,
+    full_circle: bool,
+    /// Every ray points forward or sideways (a field of view of at most 180°): discs behind
+    /// the agent can be skipped without computing their bearing, and no window can wrap.
+    forward_only: bool,
+    /// Rays in angular order (index k is at `first + k * spacing`).
+    rays: Vec<Ray>,
+    /// Tie-break rank of each ray in angular order: 0 is the preferred ray.
+    rank: Vec<u32>,
+    /// Indices into `rays`, in tie-break order.
+    by_rank: Vec<usize>,
+}
+
+/// An agent's viewpoint: where it is, its heading and that heading's unit vector.
+#[derive(Clone, Copy, Debug)]
+pub struct Viewpoint {
+    pub origin: Vec2,
+    /// Radians in (−π, π].
+    pub heading: f64,
+    pub direction: Vec2,
+}
+
+impl Radar {
+    pub fn new(spec: &RadarSpec) -> Self {
+        let spacing = spec.ray_spacing_deg.to_radians();
+        let full_circle = spec.fov_deg >= 360.0;
+        let (first, count) = if full_circle {
+            (
+                0.0,
+                ((360.0 / spec.ray_spacing_deg) + 1e-9).floor() as usize,
+            )
+        } else {
+            let half = spec.fov_deg / 2.0;
+            (
+                -half.to_radians(),
+                ((spec.fov_deg / spec.ray_spacing_deg) + 1e-9).floor() as usize + 1,
+            )
+        };
+        let rays: Vec<Ray> = (0..count)
+            .map(|k| {
+                let angle = wrap_angle(first + k as f64 * spacing);
+                Ray {
+                    angle,
+                    cos: angle.cos(),
+                    sin: angle.sin(),
+                }
+            })
+            .collect();
+        let mut by_rank: Vec<usize> = (0..count).collect();
+        by_rank.sort_by(|&a, &b| {
+            let (a, b) = (rays[a].angle, rays[b].angle);
+            a.abs().total_cmp(&b.abs()).then((a > 0.0).cmp(&(b > 0.0)))
+        });
+        let mut rank = vec![0; count];
+        for (r, &k) in by_rank.iter().enumerate() {
+            rank[k] = r as u32;
+        }
+        Radar {
+            range: spec.range,
+            first,
+            spacing,
+            full_circle,
+            forward_only: spec.fov_deg <= 180.0,
+            rays,
+            rank,
+            by_rank,
+        }
+    }
+
+    pub fn range(&self) -> f64 {
+        self.range
+    }
+
+    /// The rays' angles relative to the heading, radians, in angular order.
+    pub fn ray_angles(&self) -> impl Iterator<Item = f64> + '_ {
+        self.rays.iter().map(|r| r.angle)
+    }
+
+    /// The nearest hit on the arena's border ([0, width] × [0, height]) within `reach`
+    /// (at most the radar's range).
+    ///
+    /// Over all rays, the nearest border hit is made by a ray closest in angle to the normal
+    /// of one of the walls: only the rays either side of each near wall's normal are tested.
+    pub fn nearest_wall(
+        &self,
+        view: Viewpoint,
+        width: f64,
+        height: f64,
+        reach: f64,
+    ) -> Option<Hit> {
+        let reach = reach.min(self.range);
+        let o = view.origin;
+        // The walls within reach: (distance, outward normal as a unit axis, its angle).
+        let mut near = [(0.0, Vec2::ZERO, 0.0); 4];
+        let mut count = 0;
+        for wall in [
+            (width - o.x, Vec2::new(1.0, 0.0), 0.0),
+            (o.x, Vec2::new(-1.0, 0.0), PI),
+            (height - o.y, Vec2::new(0.0, 1.0), FRAC_PI_2),
+            (o.y, Vec2::new(0.0, -1.0), -FRAC_PI_2),
+        ] {
+            if wall.0 <= reach {
+                near[count] = wall;
+                count += 1;
+            }
+        }
+        let near = &near[..count];
+        let mut best = None;
+        for &(_, _, normal_angle) in near {
+            let relative = wrap_angle(normal_angle - view.heading);
+            self.for_candidate_rays(relative, ANGLE_SLACK, Window::Around, |k| {
+                let ray = &self.rays[k];
+                let u = view.direction.rotated(ray.cos, ray.sin);
+                // Where the ray leaves the arena; walls out of reach cannot be nearer.
+                let t = near
+                    .iter()
+                    .map(|&(gap, n, _)| {
+                        let towards = u.dot(n);
+                        if towards > 0.0 {
+                            gap / towards
+                        } else {
+                            f64::INFINITY
+                        }
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                if t <= reach {
+                    self.offer(&mut best, t, k);
+                }
+            });
+        }
+        self.hit(best)
+    }
+
+    /// The nearest hit on any of the discs of radius `radius` whose centres lie at the
+    /// neighbours' offsets, within `reach` (at most the radar's range). A ray that starts
+    /// inside a disc hits it at distance 0.
+    pub fn nearest_disc(
+        &self,
+        view: Viewpoint,
+        neighbours: &[Neighbour],
+        radius: f64,
+        reach: f64,
+    ) -> Option<Hit> {
+        let reach = reach.min(self.range);
+        let cull = (reach + radius) * (reach + radius);
+        let r2 = radius * radius;
+        let h = view.direction;
+        let mut best = None;
+        for n in neighbours {
+            let (w, l2) = (n.offset, n.distance_squared);
+            if l2 > cull {
+                continue;
+            }
+            if l2 <= r2 {
+                self.offer(&mut best, 0.0, self.by_rank[0]);
+                continue;
+            }
+            let (ahead, right) = (h.dot(w), h.cross(w));
+            if self.forward_only && ahead < -radius {
+                continue;
+            }
+            // The disc spans ±asin(r / l) around its centre's bearing; r / √(l² − r²) bounds
+            // that from above (tan ≥ its angle), and the slack covers the approximate bearing.
+            let centre_angle = approx_atan2(right, ahead);
+            let half_width = radius / (l2 - r2).sqrt() + ANGLE_SLACK;
+            self.for_candidate_rays(centre_angle, half_width, Window::Inside, |k| {
+                let ray = &self.rays[k];
+                let u = h.rotated(ray.cos, ray.sin);
+                let along = w.dot(u);
+                let off = u.cross(w);
+                let inside = r2 - off * off;
+                if along > 0.0 && inside >= 0.0 {
+                    let t = along - inside.sqrt();
+                    if t <= reach {
+                        self.offer(&mut best, t, k);
+                    }
+                }
+            });
+        }
+        self.hit(best)
+    }
+
+    /// Keeps the hit at distance `t` on ray `k` if it beats `best` (nearer, or as near on a
+    /// ray of better rank).
+    fn offer(&self, best: &mut Option<(f64, u32, usize)>, t: f64, k: usize) {
+        let rank = self.rank[k];
+        if best.is_none_or(|(d, r, _)| t < d || (t == d && rank < r)) {
+            *best = Some((t, rank, k));
+        }
+    }
+
+    fn hit(&self, best: Option<(f64, u32, usize)>) -> Option<Hit> {
+        best.map(|(distance, _, k)| Hit {
+            distance,
+            angle: self.rays[k].angle,
+        })
+    }
+
+    /// Calls `f` with every ray whose angle is within `half_width` of `angle` and, for
+    /// `Window::Around`, the rays either side of that window too (the edge ray nearest it
+    /// where it misses a partial field of view). Callers test each ray exactly: a superset
+    /// is harmless.
+    fn for_candidate_rays(
+        &self,
+        angle: f64,
+        half_width: f64,
+        window: Window,
+        mut f: impl FnMut(usize),
+    ) {
+        let n = self.rays.len() as i64;
+        let index = |a: f64| (a - self.first) / self.spacing;
+        let range = |a: f64| match window {
+            Window::Inside => (ceil(index(a - half_width)), floor(index(a + half_width))),
+            Window::Around => (floor(index(a - half_width)), ceil(index(a + half_width))),
+        };
+        if self.full_circle {
+            let (lo, hi) = range(angle);
+            for k in lo..=hi.min(lo + n - 1) {
+                f(k.rem_euclid(n) as usize);
+            }
+            return;
+        }
+        // A wide partial field of view can still straddle ±π: the window's images one turn
+        // away are tried too, where they overlap it.
+        let last = self.first + (n - 1) as f64 * self.spacing;
+        let shifts: &[f64] = if self.forward_only {
+            &[0.0]
+        } else {
+            &[0.0, -TAU, TAU]
+        };
+        for &shift in shifts {
+            let a = angle + shift;
+            if shift != 0.0 && (a + half_width < self.first || a - half_width > last) {
+                continue;
+            }
+            let (lo, hi) = range(a);
+            let (lo, hi) = match window {
+                Window::Inside => (lo.max(0), hi.min(n - 1)),
+                Window::Around => (lo.clamp(0, n - 1), hi.clamp(0, n - 1)),
+            };
+            for k in lo..=hi {
+                f(k as usize);
+            }
+        }
+    }
+}
+
+/// Which rays `for_candidate_rays` offers.
+#[derive(Clone, Copy)]
+enum Window {
+    /// Those within the window.
+    Inside,
+    /// Those within it and the nearest outside it on either side.
+    Around,
+}
+
+/// How far `approx_atan2` may be off, with a wide margin: rays are chosen with this slack,
+/// then tested exactly.
+const ANGLE_SLACK: f64 = 1e-3;
+
+/// atan2 to within 1e-5 rad (a minimax polynomial on [0, 1] and octant folding): only used
+/// to choose which rays to test, several times cheaper than the exact function.
+fn approx_atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (num, den) = if ax >= ay { (ay, ax) } else { (ax, ay) };
+    if den == 0.0 {
+        return 0.0;
+    }
+    let z = num / den;
+    let z2 = z * z;
+    let mut a = z
+        * (0.999_977_26
+            + z2 * (-0.332_623_47
+                + z2 * (0.193_543_46
+                    + z2 * (-0.116_432_87 + z2 * (0.052_653_32 - 0.011_721_20 * z2)))));
+    if ay > ax {
+        a = FRAC_PI_2 - a;
+    }
+    if x < 0.0 {
+        a = PI - a;
+    }
+    if y < 0.0 { -a } else { a }
+}
+
+fn floor(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x { t - 1 } else { t }
+}
+
+fn ceil(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) < x { t + 1 } else { t }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dog_radar() -> Radar {
+        Radar::new(&RadarSpec {
+            range: 100.0,
+            fov_deg: 180.0,
+            ray_spacing_deg: 15.0,
+        })
+    }
+
+    fn sheep_radar() -> Radar {
+        Radar::new(&RadarSpec {
+            range: 50.0,
+            fov_deg: 360.0,
+            ray_spacing_deg: 15.0,
+        })
+    }
+
+    /// The neighbours list of an agent at `origin` among discs at `centres`, `skip` being
+    /// the agent itself.
+    fn around(origin: Vec2, centres: &[Vec2], skip: Option<usize>) -> Vec<Neighbour> {
+        centres
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| Some(i) != skip)
+            .map(|(i, &c)| Neighbour {
+                index: i as u32,
+                offset: c - origin,
+                distance_squared: (c - origin).length_squared(),
+            })
+            .collect()
+    }
+
+    fn see(
+        radar: &Radar,
+        v: Viewpoint,
+        centres: &[Vec2],
+        skip: Option<usize>,
+        reach: f64,
+    ) -> Option<Hit> {
+        radar.nearest_disc(v, &around(v.origin, centres, skip), 2.5, reach)
+    }
+
+    fn deg(a: f64) -> f64 {
+        a.to_radians()
+    }
+
+    fn view(x: f64, y: f64, heading_deg: f64) -> Viewpoint {
+        let heading = wrap_angle(deg(heading_deg));
+        Viewpoint {
+            origin: Vec2::new(x, y),
+            heading,
+            direction: Vec2::from_angle(heading),
+        }
+    }
+
+    #[test]
+    fn dog_radar_has_13_rays_from_minus_90_to_90_and_sheep_radar_24_all_round() {
+        let dog: Vec<f64> = dog_radar().ray_angles().map(f64::to_degrees).collect();
+        assert_eq!(dog.len(), 13);
+        assert!((dog[0] + 90.0).abs() < 1e-9 && (dog[12] - 90.0).abs() < 1e-9);
+        let sheep: Vec<f64> = sheep_radar().ray_angles().map(f64::to_degrees).collect();
+        assert_eq!(sheep.len(), 24);
+        assert!(sheep.iter().any(|a| (a - 180.0).abs() < 1e-9));
+        assert!(sheep.iter().all(|a| *a > -180.0 && *a <= 180.0 + 1e-9));
+    }
+
+    #[test]
+    fn dog_sees_sheep_straight_ahead_on_ray_0_at_the_disc_edge() {
+        let hit = see(
+            &dog_radar(),
+            view(100.0, 300.0, 0.0),
+            &[Vec2::new(150.0, 300.0)],
+            None,
+            100.0,
+        )
+        .expect("sheep ahead is seen");
+        assert!((hit.distance - 47.5).abs() < 1e-9, "{hit:?}");
+        assert_eq!(hit.angle, 0.0);
+    }
+
+    #[test]
+    fn dog_sees_sheep_60_degrees_right_on_the_plus_60_ray() {
+        let at = Vec2::new(100.0, 300.0) + Vec2::from_angle(deg(60.0)) * 40.0;
+        let hit = see(&dog_radar(), view(100.0, 300.0, 0.0), &[at], None, 100.0)
+            .expect("sheep to the right is seen");
+        assert!((hit.angle - deg(60.0)).abs() < 1e-9);
+        assert!((hit.distance - 37.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn dog_does_not_see_behind_it_nor_beyond_range() {
+        let radar = dog_radar();
+        let v = view(300.0, 300.0, 0.0);
+        assert_eq!(
+            see(&radar, v, &[Vec2::new(250.0, 300.0)], None, 100.0),
+            None
+        );
+        assert_eq!(
+            see(&radar, v, &[Vec2::new(403.0, 300.0)], None, 100.0),
+            None
+        );
+        // At 102.5 the disc edge is exactly at range.
+        assert!(see(&radar, v, &[Vec2::new(402.5, 300.0)], None, 100.0).is_some());
+    }
+
+    #[test]
+    fn a_disc_between_rays_is_missed() {
+        // At 7.5° and 80 px, a 2.5 px disc spans only ±1.8°: no ray at 0° or 15° touches it.
+        let at = Vec2::new(300.0, 300.0) + Vec2::from_angle(deg(7.5)) * 80.0;
+        assert_eq!(
+            see(&dog_radar(), view(300.0, 300.0, 0.0), &[at], None, 100.0),
+            None
+        );
+    }
+
+    #[test]
+    fn a_close_disc_is_hit_by_the_ray_nearest_its_centre() {
+        // 10 px away at 5°: rays 0° and 15° both cross it; 0° is nearer the centre.
+        let at = Vec2::new(300.0, 300.0) + Vec2::from_angle(deg(5.0)) * 10.0;
+        let hit = see(&dog_radar(), view(300.0, 300.0, 0.0), &[at], None, 100.0).unwrap();
+        assert_eq!(hit.angle, 0.0);
+        let expected =
+            10.0 * deg(5.0).cos() - (2.5f64.powi(2) - (10.0 * deg(5.0).sin()).powi(2)).sqrt();
+        assert!((hit.distance - expected).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_nearest_of_several_discs_wins_and_self_is_ignored() {
+        let centres = [
+            Vec2::new(300.0, 300.0),
+            Vec2::new(360.0, 300.0),
+            Vec2::new(300.0, 330.0),
+        ];
+        let hit = see(
+            &dog_radar(),
+            view(300.0, 300.0, 0.0),
+            &centres,
+            Some(0),
+            100.0,
+        )
+        .unwrap();
+        assert!((hit.distance - 27.5).abs() < 1e-9);
+        assert!((hit.angle - deg(90.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn equal_distances_go_to_the_smallest_angle_then_the_left() {
+        let radar = dog_radar();
+        let v = view(300.0, 300.0, 0.0);
+        let left = Vec2::new(300.0, 260.0); // −90°
+        let right = Vec2::new(300.0, 340.0); // +90°
+        let hit = see(&radar, v, &[right, left], None, 100.0).unwrap();
+        assert!((hit.angle + deg(90.0)).abs() < 1e-9);
+        let ahead = Vec2::new(340.0, 300.0);
+        let hit = see(&radar, v, &[right, left, ahead], None, 100.0).unwrap();
+        assert_eq!(hit.angle, 0.0);
+    }
+
+    #[test]
+    fn sheep_sees_a_dog_behind_it() {
+        let hit = see(
+            &sheep_radar(),
+            view(300.0, 300.0, 0.0),
+            &[Vec2::new(270.0, 300.0)],
+            None,
+            50.0,
+        )
+        .expect("a sheep sees all round");
+        assert!((hit.distance - 27.5).abs() < 1e-9);
+        assert!((hit.angle - PI).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_ray_starting_inside_a_disc_hits_at_zero() {
+        let hit = see(
+            &sheep_radar(),
+            view(300.0, 300.0, 0.0),
+            &[Vec2::new(301.0, 301.0)],
+            None,
+            50.0,
+        )
+        .unwrap();
+        assert_eq!(hit.distance, 0.0);
+        assert_eq!(hit.angle, 0.0);
+    }
+
+    #[test]
+    fn wall_ahead_is_seen_within_range_only() {
+        let radar = dog_radar();
+        let hit = radar
+            .nearest_wall(view(540.0, 300.0, 0.0), 600.0, 600.0, 100.0)
+            .unwrap();
+        assert!((hit.distance - 60.0).abs() < 1e-9);
+        assert_eq!(hit.angle, 0.0);
+        assert_eq!(
+            radar.nearest_wall(view(300.0, 300.0, 0.0), 600.0, 600.0, 100.0),
+            None
+        );
+        // The only near wall is behind: outside a 180° field of view, and the ±90° rays run
+        // parallel to it.
+        assert_eq!(
+            radar.nearest_wall(view(50.0, 300.0, 0.0), 600.0, 600.0, 100.0),
+            None
+        );
+    }
+
+    #[test]
+    fn wall_seen_at_an_angle_is_reported_on_the_ray_that_reaches_it_first() {
+        // 40 px from the top wall, heading east: the −90° ray meets it at 40 px.
+        let hit = dog_radar()
+            .nearest_wall(view(300.0, 40.0, 0.0), 600.0, 600.0, 100.0)
+            .unwrap();
+        assert!((hit.distance - 40.0).abs() < 1e-9);
+        assert!((hit.angle + deg(90.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn approx_atan2_is_within_its_slack_everywhere() {
+        let mut worst: f64 = 0.0;
+        for k in 0..20_000 {
+            let a = -PI + TAU * (k as f64 + 0.5) / 20_000.0;
+            for r in [0.01, 1.0, 300.0] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                worst = worst.max(wrap_angle(approx_atan2(y, x) - y.atan2(x)).abs());
+            }
+        }
+        assert!(worst < 2e-5, "worst error {worst}");
+        assert!(worst < ANGLE_SLACK / 10.0);
+    }
+
+    #[test]
+    fn culling_never_changes_what_is_seen() {
+        // Against a brute-force scan of every ray, for many random layouts.
+        let mut rng = crate::sim::rng::Rng::new(5);
+        for radar in [dog_radar(), sheep_radar()] {
+            for _ in 0..3000 {
+                let v = view(
+                    rng.uniform(0.0, 600.0),
+                    rng.uniform(0.0, 600.0),
+                    rng.uniform(-180.0, 180.0),
+                );
+                let centres: Vec<Vec2> = (0..6)
+                    .map(|_| {
+                        v.origin + Vec2::from_angle(rng.uniform(-PI, PI)) * rng.uniform(0.0, 110.0)
+                    })
+                    .collect();
+                let fast = see(&radar, v, &centres, None, 100.0);
+                assert_eq!(
+                    fast,
+                    brute_force_disc(&radar, v, &centres, 2.5),
+                    "{v:?} {centres:?}"
+                );
+                let fast = radar.nearest_wall(v, 600.0, 600.0, 100.0);
+                let slow = brute_force_wall(&radar, v, 600.0, 600.0);
+                match (fast, slow) {
+                    (Some(f), Some(s)) => {
+                        assert!(
+                            (f.distance - s.distance).abs() < 1e-9 && f.angle == s.angle,
+                            "{v:?} {f:?} {s:?}"
+                        )
+                    }
+                    (f, s) => assert_eq!(f, s, "{v:?}"),
+                }
+            }
+        }
+    }
+
+    fn ray_dirs(radar: &Radar, v: Viewpoint) -> Vec<(f64, Vec2)> {
+        radar
+            .by_rank
+            .iter()
+            .map(|&k| {
+                (
+                    radar.rays[k].angle,
+                    Vec2::from_angle(radar.rays[k].angle).rotated(v.direction.x, v.direction.y),
+                )
+            })
+            .collect()
+    }
+
+    fn brute_force_disc(radar: &Radar, v: Viewpoint, centres: &[Vec2], r: f64) -> Option<Hit> {
+        let mut best: Option<Hit> = None;
+        for (angle, u) in ray_dirs(radar, v) {
+            for &c in centres {
+                let w = c - v.origin;
+                let t = if w.length() <= r {
+                    0.0
+                } else {
+                    let (along, off) = (w.dot(u), u.cross(w));
+                    if along <= 0.0 || off.abs() > r {
+                        continue;
+                    }
+                    along - (r * r - off * off).sqrt()
+                };
+                if t <= radar.range && best.is_none_or(|b| t < b.distance) {
+                    best = Some(Hit { distance: t, angle });
+                }
+            }
+        }
+        best
+    }
+
+    fn brute_force_wall(radar: &Radar, v: Viewpoint, w: f64, h: f64) -> Option<Hit> {
+        let mut best: Option<Hit> = None;
+        for (angle, u) in ray_dirs(radar, v) {
+            let mut t = f64::INFINITY;
+            for (d, n) in [
+                (w - v.origin.x, u.x),
+                (-v.origin.x, u.x),
+                (h - v.origin.y, u.y),
+                (-v.origin.y, u.y),
+            ] {
+                if d / n > 0.0 || (d == 0.0 && n != 0.0 && d.signum() == n.signum()) {
+                    t = t.min(d / n);
+                }
+            }
+            if t <= radar.range && best.is_none_or(|b| t < b.distance - 1e-12) {
+                best = Some(Hit { distance: t, angle });
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn rotated_heading_rotates_what_is_seen() {
+        // Heading south (90°), a sheep below is straight ahead.
+        let hit = see(
+            &dog_radar(),
+            view(300.0, 300.0, 90.0),
+            &[Vec2::new(300.0, 350.0)],
+            None,
+            100.0,
+        )
+        .unwrap();
+        assert!(hit.angle.abs() < 1e-9);
+        assert!((hit.distance - 47.5).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,230 @@
+//! A scene made ready to simulate, and one synchronous step of the world (MODEL.md §1):
+//! every agent senses the state at the start of the step and decides, then all move, then
+//! sheep in the pen are captured.
+
+use super::dog::DogAction;
+use super::geometry::Vec2;
+use super::neighbours::Reach;
+use super::network::{Network, Weights};
+use super::radar::Radar;
+use super::scene::Scene;
+use super::world::{Bounds, World};
+
+/// The scene with what every step needs precomputed: radars, radians, bounds.
+#[derive(Clone, Debug)]
+pub struct Simulator {
+    pub scene: Scene,
+    pub dog_radar: Radar,
+    pub sheep_radar: Radar,
+    pub pen_centre: Vec2,
+    pub bounds: Bounds,
+    pub dog_max_turn: f64,
+    pub sheep_max_turn: f64,
+    pub reach: Reach,
+}
+
+/// The controllers of a swarm: one network for every dog, or one per dog.
+#[derive(Clone, Copy, Debug)]
+pub enum Team<'a> {
+    Homogeneous(&'a Weights),
+    Heterogeneous(&'a [Weights]),
+}
+
+impl Team<'_> {
+    pub fn controller(&self, dog: usize) -> &Weights {
+        match self {
+            Team::Homogeneous(w) => w,
+            Team::Heterogeneous(ws) => &ws[dog],
+        }
+    }
+}
+
+/// A team's networks, built once per trial.
+#[derive(Clone, Debug)]
+pub struct Controllers {
+    networks: Vec<Network>,
+}
+
+impl Controllers {
+    pub fn new(team: Team) -> Self {
+        let networks = match team {
+            Team::Homogeneous(w) => vec![Network::new(w)],
+            Team::Heterogeneous(ws) => ws.iter().map(Network::new).collect(),
+        };
+        Controllers { networks }
+    }
+
+    pub fn network(&self, dog: usize) -> &Network {
+        if self.networks.len() == 1 {
+            &self.networks[0]
+        } else {
+            &self.networks[dog]
+        }
+    }
+}
+
+/// Per-step decisions, kept between steps so that stepping does not allocate.
+#[derive(Clone, Debug, Default)]
+pub struct StepBuffers {
+    dog_actions: Vec<DogAction>,
+    sheep_turns: Vec<f64>,
+}
+
+impl Simulator {
+    /// `scene` must be valid (`Scene::problems` empty): scene files are checked on loading.
+    pub fn new(scene: &Scene) -> Self {
+        let r = scene.body_radius;
+        let sheep = &scene.sheep;
+        let sheep_range = sheep.radar.range;
+        let reach = Reach {
+            dog: scene.dogs.radar.range + r,
+            sheep_to_dog: sheep_range.min(sheep.dog_avoidance.radius) + r,
+            sheep_to_sheep: (sheep_range.min(sheep.sheep_avoidance.radius) + r)
+                .max(sheep.flocking.radius),
+        };
+        Simulator {
+            scene: scene.clone(),
+            dog_radar: Radar::new(&scene.dogs.radar),
+            sheep_radar: Radar::new(&scene.sheep.radar),
+            pen_centre: Vec2::new(scene.pen.x, scene.pen.y),
+            bounds: Bounds {
+                min: Vec2::new(r, r),
+                max: Vec2::new(scene.arena.width - r, scene.arena.height - r),
+            },
+            dog_max_turn: scene.dogs.max_turn_deg.to_radians(),
+            sheep_max_turn: scene.sheep.max_turn_deg.to_radians(),
+            reach,
+        }
+    }
+
+    pub fn new_world(&self, seed: u64) -> World {
+        let mut world = World::new(&self.scene, seed);
+        self.update_neighbours(&mut world);
+        world
+    }
+
+    /// Measures who is near whom; needed after anything moves agents or removes sheep.
+    pub fn update_neighbours(&self, world: &mut World) {
+        world
+            .neighbours
+            .update(&world.dogs.position, &world.sheep.position, &self.reach);
+    }
+
+    /// One step of the whole world. Its neighbours must be up to date (they are, for a
+    /// world made by `new_world` and stepped only here).
+    pub fn step(&self, world: &mut World, controllers: &Controllers, buffers: &mut StepBuffers) {
+        assert_eq!(
+            world.dogs.len(),
+            self.scene.dogs.count as usize,
+            "the world must have the scene's dogs"
+        );
+        buffers.dog_actions.clear();
+        buffers.dog_actions.extend(
+            (0..world.dogs.len()).map(|i| self.dog_action(world, i, controllers.network(i))),
+        );
+        buffers.sheep_turns.clear();
+        buffers
+            .sheep_turns
+            .extend((0..world.sheep.len()).map(|j| self.sheep_turn(world, j)));
+        for (i, action) in buffers.dog_actions.iter().enumerate() {
+            self.move_dog(world, i, *action);
+        }
+        for (j, &turn) in buffers.sheep_turns.iter().enumerate() {
+            self.move_sheep(world, j, turn);
+        }
+        self.capture(world);
+        self.update_neighbours(world);
+        world.step += 1;
+    }
+
+    /// A dog turns first, then translates along its new heading.
+    pub fn move_dog(&self, world: &mut World, i: usize, action: DogAction) {
+        world
+            .dogs
+            .turn_and_move(i, action.turn, action.speed, &self.bounds);
+    }
+
+    /// A sheep turns by `turn` (a fraction of its max turn), then walks at its speed.
+    pub fn move_sheep(&self, world: &mut World, j: usize, turn: f64) {
+        let (turn, speed) = (turn * self.sheep_max_turn, self.scene.sheep.speed);
+        world.sheep.turn_and_move(j, turn, speed, &self.bounds);
+    }
+
+    /// Removes the sheep whose centre is within the pen.
+    pub fn capture(&self, world: &mut World) {
+        let (centre, r2) = (self.pen_centre, self.scene.pen.radius.powi(2));
+        world.remove_sheep(|p| (p - centre).length_squared() <= r2);
+    }
+
+    /// Distance from `p` to the pen's edge; 0 inside the pen.
+    pub fn pen_edge_distance(&self, p: Vec2) -> f64 {
+        ((p - self.pen_centre).length() - self.scene.pen.radius).max(0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::network::GENES;
+    use crate::sim::test_support::{easy_scene, world_with};
+
+    #[test]
+    fn a_sheep_walking_into_the_pen_is_captured_once_and_removed() {
+        let sim = Simulator::new(&easy_scene());
+        // Heading straight for the centre, 0.5 px outside the capture radius.
+        let mut dogs = vec![(Vec2::new(590.0, 590.0), 0.0); sim.scene.dogs.count as usize];
+        dogs[0].0 = Vec2::new(550.0, 550.0);
+        let mut world = world_with(
+            &sim,
+            &dogs,
+            &[
+                (Vec2::new(199.5, 300.0), 0.0),
+                (Vec2::new(100.0, 500.0), 0.0),
+            ],
+        );
+        let idle = Controllers::new(Team::Homogeneous(&[0.0; GENES]));
+        let mut buffers = StepBuffers::default();
+        sim.step(&mut world, &idle, &mut buffers);
+        assert_eq!(world.captured, 1);
+        assert_eq!(world.sheep.len(), 1);
+        assert_eq!(world.sheep_ids, vec![1]);
+        sim.step(&mut world, &idle, &mut buffers);
+        assert_eq!(world.captured, 1, "a captured sheep is not counted again");
+    }
+
+    #[test]
+    fn walls_clamp_the_disc_inside_the_arena() {
+        let sim = Simulator::new(&easy_scene());
+        let mut world = world_with(&sim, &[(Vec2::new(3.0, 300.0), std::f64::consts::PI)], &[]);
+        sim.move_dog(
+            &mut world,
+            0,
+            DogAction {
+                speed: 2.0,
+                turn: 0.0,
+            },
+        );
+        assert_eq!(world.dogs.position[0], Vec2::new(2.5, 300.0));
+    }
+
+    #[test]
+    fn a_dog_turns_before_it_moves() {
+        let sim = Simulator::new(&easy_scene());
+        let mut world = world_with(&sim, &[(Vec2::new(100.0, 100.0), 0.0)], &[]);
+        let quarter = std::f64::consts::FRAC_PI_2;
+        sim.move_dog(
+            &mut world,
+            0,
+            DogAction {
+                speed: -2.0,
+                turn: quarter,
+            },
+        );
+        let p = world.dogs.position[0];
+        assert!(
+            (p.x - 100.0).abs() < 1e-12 && (p.y - 98.0).abs() < 1e-12,
+            "{p:?}"
+        );
+        assert!((world.dogs.heading[0] - quarter).abs() < 1e-12);
+    }
+}

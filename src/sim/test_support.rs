@@ -1,0 +1,31 @@
+//! Small worlds built by hand for the model's unit tests.
+
+use super::geometry::Vec2;
+use super::scene::Scene;
+use super::simulator::Simulator;
+use super::world::{Agents, World};
+
+pub fn easy_scene() -> Scene {
+    ron::from_str(include_str!("../../scenes/easy.ron")).expect("scenes/easy.ron parses")
+}
+
+/// A world with the given (position, heading in radians) dogs and sheep.
+pub fn world_with(sim: &Simulator, dogs: &[(Vec2, f64)], sheep: &[(Vec2, f64)]) -> World {
+    let team = |list: &[(Vec2, f64)]| {
+        let mut a = Agents::default();
+        for &(p, h) in list {
+            a.push(p, h);
+        }
+        a
+    };
+    let mut world = World {
+        dogs: team(dogs),
+        sheep: team(sheep),
+        sheep_ids: (0..sheep.len() as u32).collect(),
+        captured: 0,
+        step: 0,
+        neighbours: Default::default(),
+    };
+    sim.update_neighbours(&mut world);
+    world
+}
