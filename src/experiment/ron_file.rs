@@ -86,9 +86,23 @@ pub fn parse_ron<T: DeserializeOwned>(text: &str) -> Result<T, Problem> {
     let value = match serde_path_to_error::deserialize(&mut de) {
         Ok(v) => v,
         Err(e) => {
+            // Segments serde could not name are shown as `?`: leave them out.
             let path = e.path().to_string();
-            let field = (path != ".").then_some(path);
-            return Err(spanned(de.span_error(e.into_inner()), field));
+            let mut segments: Vec<String> = path
+                .split('.')
+                .filter(|s| !s.is_empty() && *s != "?")
+                .map(str::to_string)
+                .collect();
+            let code = e.into_inner();
+            let code = match code {
+                ron::Error::MissingStructField { field, .. } => {
+                    segments.push(field.to_string());
+                    ron::Error::Message("this field is missing (every field must be given)".into())
+                }
+                other => other,
+            };
+            let field = (!segments.is_empty()).then(|| segments.join("."));
+            return Err(spanned(de.span_error(code), field));
         }
     };
     de.end().map_err(|e| spanned(de.span_error(e), None))?;

@@ -1,0 +1,172 @@
+//! The command line, run as a user runs it.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn sheepdog(args: &[&str], threads: Option<&str>) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_sheepdog"));
+    cmd.current_dir(env!("CARGO_MANIFEST_DIR")).args(args);
+    if let Some(t) = threads {
+        cmd.env("RAYON_NUM_THREADS", t);
+    }
+    cmd.output().unwrap()
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+#[test]
+fn evaluate_json_has_the_documented_keys_and_is_thread_independent() {
+    let args = [
+        "evaluate",
+        "--scene",
+        "scenes/easy.ron",
+        "--random",
+        "--seed",
+        "4",
+        "--json",
+    ];
+    let one = json(&sheepdog(&args, Some("1")));
+    let two = json(&sheepdog(&args, Some("2")));
+    assert_eq!(one, two);
+    assert_eq!(one["seed"], 4);
+    let captured = one["captured"].as_array().unwrap();
+    assert_eq!(captured.len(), 3);
+    let mean = captured
+        .iter()
+        .map(|c| c.as_f64().unwrap() / 10.0)
+        .sum::<f64>()
+        / 3.0;
+    assert!((one["fitness"].as_f64().unwrap() - mean).abs() < 1e-12);
+    for key in ["dog_dog", "dog_sheep", "dog_pen"] {
+        let d = one["descriptors"][key].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&d), "{key} = {d}");
+    }
+}
+
+#[test]
+fn evaluate_reads_homogeneous_and_per_dog_genome_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let weights: Vec<String> = (0..110)
+        .map(|k| format!("{:.3}", ((k * 37) % 200) as f64 / 100.0 - 1.0))
+        .collect();
+    let one = dir.path().join("one.ron");
+    std::fs::write(&one, format!("[{}]", weights.join(", "))).unwrap();
+    // The same controller written out once per dog (20 dogs × 110 weights).
+    let per_dog = dir.path().join("per_dog.ron");
+    std::fs::write(
+        &per_dog,
+        format!("[{}]", vec![weights.join(", "); 20].join(",\n")),
+    )
+    .unwrap();
+    let run = |g: &Path| {
+        json(&sheepdog(
+            &[
+                "evaluate",
+                "--scene",
+                "scenes/easy.ron",
+                "--genome",
+                g.to_str().unwrap(),
+                "--trials",
+                "2",
+                "--json",
+            ],
+            None,
+        ))
+    };
+    let (a, b) = (run(&one), run(&per_dog));
+    assert_eq!(a["captured"].as_array().unwrap().len(), 2);
+    assert_eq!(a, b);
+}
+
+#[test]
+fn bad_genomes_and_scenes_get_clear_errors_and_a_non_zero_exit() {
+    let dir = tempfile::tempdir().unwrap();
+    let short = dir.path().join("short.ron");
+    std::fs::write(&short, "[0.1, 0.2]").unwrap();
+    let out = sheepdog(
+        &[
+            "evaluate",
+            "--scene",
+            "scenes/easy.ron",
+            "--genome",
+            short.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("short.ron") && err.contains("110") && err.contains("has 2"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+
+    let wide = dir.path().join("wide.ron");
+    std::fs::write(&wide, format!("[{}, 1.5]", vec!["0.0"; 109].join(", "))).unwrap();
+    let out = sheepdog(
+        &[
+            "evaluate",
+            "--scene",
+            "scenes/easy.ron",
+            "--genome",
+            wide.to_str().unwrap(),
+        ],
+        None,
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("weight 109 is 1.5"),
+        "{err}"
+    );
+
+    let scene = dir.path().join("scene.ron");
+    let text =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron"))
+            .unwrap();
+    std::fs::write(&scene, text.replace("count: 20,", "count: -3,")).unwrap();
+    let out = sheepdog(
+        &["evaluate", "--scene", scene.to_str().unwrap(), "--random"],
+        None,
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("scene.ron:12:") && err.contains("dogs.count"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn bench_json_reports_throughput() {
+    let out = json(&sheepdog(
+        &[
+            "bench",
+            "--scene",
+            "scenes/difficult.ron",
+            "--seconds",
+            "0.2",
+            "--threads",
+            "2",
+            "--json",
+        ],
+        None,
+    ));
+    assert_eq!(out["scene"], "difficult");
+    assert_eq!(out["threads"], 2);
+    assert!(out["trials_per_second"].as_f64().unwrap() > 0.0);
+    let runs = out["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0]["threads"], 1);
+    // agent-steps = trials × (10 dogs + 20 sheep) × 800 steps.
+    let r = &runs[1];
+    let ratio =
+        r["agent_steps_per_second"].as_f64().unwrap() / r["trials_per_second"].as_f64().unwrap();
+    assert!((ratio - 30.0 * 800.0).abs() < 1e-6);
+}
