@@ -18,6 +18,12 @@ enum Command {
     Evaluate(commands::evaluate::Args),
     /// Measure simulation throughput: trials and agent-steps per second.
     Bench(commands::bench::Args),
+    /// Evolve one run headless, with a checkpoint after every generation.
+    Evolve(commands::evolve::Args),
+    /// Merge the final archives of finished runs into a reference archive for allocation.
+    Reference(commands::reference::Args),
+    /// Run a whole study: every experiment's runs, resumable.
+    Batch(commands::batch::Args),
 }
 
 fn main() -> ExitCode {
@@ -25,6 +31,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Evaluate(args) => commands::evaluate::run(args),
         Command::Bench(args) => commands::bench::run(args),
+        Command::Evolve(args) => commands::evolve::run(args),
+        Command::Reference(args) => commands::reference::run(args),
+        Command::Batch(args) => commands::batch::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,21 @@
-//! Evolution over the simulation: evaluation of swarms in parallel, and how fast it runs.
+//! Evolution over the simulation (MODEL.md §8–10): genomes and their operators, the grid
+//! archive, parallel evaluation, the SSGA and MAP-Elites loops, per-generation metrics.
+//! The archive only stores, the operators only vary, the loop only asks and tells.
 
+pub mod algorithm;
+pub mod archive;
 pub mod evaluation;
+pub mod evolution;
+pub mod genome;
+pub mod metrics;
+pub mod operators;
+pub mod settings;
 pub mod throughput;
 
+pub use algorithm::Algorithm;
+pub use archive::{Archive, Elite, Individual};
 pub use evaluation::{Evaluation, evaluate, evaluate_all, trial_seed};
+pub use evolution::{Evolution, Setup};
+pub use genome::Genome;
+pub use metrics::GenerationMetrics;
+pub use settings::Settings;

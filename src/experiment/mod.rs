@@ -1,10 +1,16 @@
-//! The files a study is made of: scenes and genomes now; experiments, runs and results as
-//! they come. Every file is checked on reading and refused with a message naming the file,
-//! the line and the field.
+//! The files a study is made of: scenes, genomes, experiments and studies, run directories
+//! with their checkpoints and results, and batches of runs. Every file is checked on
+//! reading and refused with a message naming the file, the line and the field.
 
+pub mod atomic;
+pub mod batch;
+pub mod experiment_file;
 pub mod genome_file;
 pub mod ron_file;
+pub mod run_dir;
 pub mod scene_file;
 
+pub use experiment_file::{Experiment, Study, load_experiment, load_study};
 pub use ron_file::FileError;
+pub use run_dir::{RunDir, RunOptions, RunOutcome, RunStatus};
 pub use scene_file::load_scene;

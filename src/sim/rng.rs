@@ -18,8 +18,9 @@ pub fn derive_seed(parent: u64, path: &[u64]) -> u64 {
     path.iter().fold(mix(parent), |h, &n| mix(h ^ mix(n)))
 }
 
-/// xoshiro256++ (Blackman & Vigna), seeded through SplitMix64.
-#[derive(Clone, Debug)]
+/// xoshiro256++ (Blackman & Vigna), seeded through SplitMix64. Its state is plain data,
+/// saved in checkpoints so that a resumed run draws what it would have drawn.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Rng {
     s: [u64; 4],
 }

@@ -1,0 +1,100 @@
+//! `sheepdog batch`: the whole study, run after run, resumable.
+
+use super::progress::RunBar;
+use anyhow::Result;
+use sheepdog::evo::Evolution;
+use sheepdog::experiment::batch::{BatchObserver, BatchOptions, PlannedRun, plan, run_batch};
+use sheepdog::experiment::run_dir::MetricsRow;
+use sheepdog::experiment::{RunStatus, load_study};
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Study file (RON), e.g. scenes/study.ron.
+    #[arg(long)]
+    study: PathBuf,
+    /// Where the runs go: OUT/<experiment>/run-<k>/.
+    #[arg(long)]
+    out: PathBuf,
+    /// Runs per experiment [default: the study's].
+    #[arg(long)]
+    runs: Option<u32>,
+    #[arg(long)]
+    generations: Option<u32>,
+    #[arg(long)]
+    population: Option<u32>,
+    /// Only these experiments, by name (comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    only: Option<Vec<String>>,
+    /// No progress output.
+    #[arg(long)]
+    quiet: bool,
+}
+
+struct Progress {
+    quiet: bool,
+    bar: Option<RunBar>,
+    start: Instant,
+}
+
+impl BatchObserver for Progress {
+    fn run_started(&mut self, index: usize, total: usize, run: &PlannedRun, status: &RunStatus) {
+        let state = match status {
+            RunStatus::Finished => "finished, skipped".to_string(),
+            RunStatus::InProgress { generation, .. } => {
+                format!("resuming after generation {generation}")
+            }
+            RunStatus::Empty => "starting".to_string(),
+        };
+        if !self.quiet {
+            eprintln!(
+                "[{}/{total}] {} run {}: {state}",
+                index + 1,
+                run.experiment.name,
+                run.run
+            );
+        }
+        let label = format!("{} run {}", run.experiment.name, run.run);
+        self.bar = Some(RunBar::new(
+            self.quiet,
+            run.experiment.settings.generations,
+            &label,
+        ));
+    }
+
+    fn generation(&mut self, row: &MetricsRow, _: &Evolution, _: &PlannedRun) {
+        if let Some(bar) = &mut self.bar {
+            bar.update(row);
+        }
+    }
+
+    fn run_ended(&mut self, index: usize, total: usize, _: &PlannedRun, _skipped: bool) {
+        if let Some(bar) = self.bar.take() {
+            bar.finish();
+        }
+        if !self.quiet && index + 1 == total {
+            eprintln!(
+                "batch done: {total} runs, {:.0} s",
+                self.start.elapsed().as_secs_f64()
+            );
+        }
+    }
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let study = load_study(&args.study)?;
+    let options = BatchOptions {
+        runs: args.runs,
+        generations: args.generations,
+        population: args.population,
+        only: args.only,
+    };
+    let planned = plan(&study, &args.out, &options)?;
+    let mut progress = Progress {
+        quiet: args.quiet,
+        bar: None,
+        start: Instant::now(),
+    };
+    run_batch(&planned, &mut progress)
+}

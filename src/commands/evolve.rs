@@ -1,0 +1,155 @@
+//! `sheepdog evolve`: one run, headless, checkpointed after every generation.
+
+use super::progress::RunBar;
+use anyhow::{Result, bail};
+use sheepdog::evo::Algorithm;
+use sheepdog::evo::algorithm::GenomeKind;
+use sheepdog::experiment::experiment_file::default_settings;
+use sheepdog::experiment::run_dir::{RunDir, load_archive};
+use sheepdog::experiment::{Experiment, RunOptions, RunOutcome, load_experiment, load_scene};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Experiment file (RON): algorithm, scene, settings and seed.
+    #[arg(long, conflicts_with_all = ["scene", "algorithm"])]
+    experiment: Option<PathBuf>,
+    /// Scene file, with --algorithm, for the study's default settings.
+    #[arg(long, requires = "algorithm")]
+    scene: Option<PathBuf>,
+    /// shom, shet, mhom, mhet, ashet or amhet.
+    #[arg(long, requires = "scene")]
+    algorithm: Option<Algorithm>,
+    #[arg(long)]
+    population: Option<u32>,
+    #[arg(long)]
+    generations: Option<u32>,
+    /// Master seed [default: the experiment's, or 1].
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Reference archive for ashet/amhet (made by `sheepdog reference`).
+    #[arg(long)]
+    reference: Option<PathBuf>,
+    /// The run's directory.
+    #[arg(long)]
+    out: PathBuf,
+    /// Continue the run in --out from its last checkpoint.
+    #[arg(long)]
+    resume: bool,
+    /// Replace a run that --out already holds.
+    #[arg(long, conflicts_with = "resume")]
+    force: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Stop after this many generations, leaving a run that --resume continues.
+    #[arg(long, hide = true)]
+    stop_after: Option<u32>,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let experiment = experiment(&args)?;
+    let dir = RunDir::new(&args.out);
+    let reference = match &args.reference {
+        Some(path) => Some(load_archive(path)?),
+        None => None,
+    };
+    if let Some(e) = &experiment {
+        let allocation = e.algorithm.genome_kind() == GenomeKind::Allocation;
+        let resuming = args.resume && dir.file(sheepdog::experiment::run_dir::CHECKPOINT).exists();
+        if allocation && reference.is_none() && !resuming {
+            bail!(
+                "{} allocates archived controllers: give --reference ARCHIVE (see `sheepdog reference`)",
+                e.algorithm
+            );
+        }
+        if !allocation && reference.is_some() {
+            bail!(
+                "--reference is only for ashet and amhet; {} evolves its own controllers",
+                e.algorithm
+            );
+        }
+    }
+    let generations = match &experiment {
+        Some(e) => e.settings.generations,
+        None => dir.experiment()?.settings.generations,
+    };
+    let label = args.out.display().to_string();
+    let mut bar = RunBar::new(args.quiet, generations, &label);
+    let options = RunOptions {
+        resume: args.resume,
+        force: args.force,
+        stop_after: args.stop_after,
+    };
+    let mut last = None;
+    let outcome = dir.run(
+        experiment.as_ref(),
+        reference.as_ref(),
+        &options,
+        |row, _| {
+            bar.update(row);
+            last = Some(row.clone());
+        },
+    );
+    bar.finish();
+    let outcome = outcome?;
+    let summary = match &last {
+        Some(r) => format!(
+            "generation {}: max fitness {:.3}, archive {} cells, QD score {:.2}, {:.1} s",
+            r.metrics.generation,
+            r.metrics.max_fitness,
+            r.metrics.archive_size,
+            r.metrics.qd_score,
+            r.elapsed_s
+        ),
+        None => "nothing left to do".to_string(),
+    };
+    if !args.quiet {
+        match outcome {
+            RunOutcome::Finished => eprintln!("finished {label}: {summary}"),
+            RunOutcome::Stopped { generation } => {
+                eprintln!("stopped {label} after generation {generation}: {summary}")
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The experiment the arguments describe, or None to take the one stored in --out.
+fn experiment(args: &Args) -> Result<Option<Experiment>> {
+    let mut e = match (&args.experiment, &args.scene, args.algorithm) {
+        (Some(path), _, _) => load_experiment(path)?,
+        (None, Some(scene), Some(algorithm)) => {
+            let scene = load_scene(scene)?;
+            Experiment {
+                name: format!("{}-{}", algorithm.name(), scene.name),
+                algorithm,
+                seed: 1,
+                settings: default_settings(),
+                scene,
+            }
+        }
+        _ if args.resume => {
+            if args.population.is_some() || args.generations.is_some() || args.seed.is_some() {
+                bail!(
+                    "--population, --generations and --seed change an experiment: give it with --experiment or --scene and --algorithm"
+                );
+            }
+            return Ok(None);
+        }
+        _ => bail!("give --experiment FILE, or --scene FILE and --algorithm NAME"),
+    };
+    if let Some(p) = args.population {
+        e.settings.population = p;
+    }
+    if let Some(g) = args.generations {
+        e.settings.generations = g;
+    }
+    if let Some(s) = args.seed {
+        e.seed = s;
+    }
+    if let Some((field, message)) = e.settings.problems().first() {
+        bail!("--{}: {message}", field.replace('_', "-"));
+    }
+    Ok(Some(e))
+}

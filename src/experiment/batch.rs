@@ -1,0 +1,171 @@
+//! A study as a batch: every experiment's runs in `OUT/<experiment>/run-<k>/`, the
+//! allocation experiments of a scene after the runs their reference archive is merged from.
+//! A batch started again skips finished runs and resumes unfinished ones.
+
+use super::atomic::write_atomic;
+use super::experiment_file::{Experiment, Study, StudyExperiment};
+use super::run_dir::{
+    MetricsRow, REFERENCE, RunDir, RunOptions, RunOutcome, RunStatus, merge_runs,
+};
+use crate::evo::Evolution;
+use crate::evo::algorithm::GenomeKind;
+use anyhow::{Context, Result, bail};
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Debug, Default)]
+pub struct BatchOptions {
+    pub runs: Option<u32>,
+    pub generations: Option<u32>,
+    pub population: Option<u32>,
+    /// Only these experiments (by name).
+    pub only: Option<Vec<String>>,
+}
+
+/// One run of the batch, in the order they are done.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedRun {
+    pub experiment: Experiment,
+    pub dir: PathBuf,
+    pub run: u32,
+    /// For allocation runs: the finished runs whose archives make the reference.
+    pub reference_runs: Vec<PathBuf>,
+}
+
+/// Applies the overrides and orders the runs: per phase (evolved controllers, then
+/// allocations), in the study's order of experiments, run 0 first.
+pub fn plan(study: &Study, out: &Path, options: &BatchOptions) -> Result<Vec<PlannedRun>> {
+    let mut study = study.clone();
+    if let Some(r) = options.runs {
+        study.runs = r;
+    }
+    if let Some(g) = options.generations {
+        study.settings.generations = g;
+    }
+    if let Some(p) = options.population {
+        study.settings.population = p;
+    }
+    if let Some(problem) = study.settings.problems().first() {
+        bail!("settings.{}: {}", problem.0, problem.1);
+    }
+    if study.runs == 0 {
+        bail!("--runs must be at least 1");
+    }
+    let selected: Vec<&StudyExperiment> = match &options.only {
+        None => study.experiments.iter().collect(),
+        Some(names) => {
+            for n in names {
+                if !study.experiments.iter().any(|e| &e.name == n) {
+                    let known: Vec<&str> =
+                        study.experiments.iter().map(|e| e.name.as_str()).collect();
+                    bail!(
+                        "--only: the study has no experiment `{n}` (it has {})",
+                        known.join(", ")
+                    );
+                }
+            }
+            study
+                .experiments
+                .iter()
+                .filter(|e| names.contains(&e.name))
+                .collect()
+        }
+    };
+    let runs_of = |e: &StudyExperiment| -> Vec<PathBuf> {
+        (0..study.runs)
+            .map(|k| out.join(&e.name).join(format!("run-{k}")))
+            .collect()
+    };
+    let mut planned = Vec::new();
+    for allocation_phase in [false, true] {
+        for e in selected
+            .iter()
+            .filter(|e| (e.algorithm.genome_kind() == GenomeKind::Allocation) == allocation_phase)
+        {
+            let reference_runs = match e.algorithm.reference_source() {
+                None => Vec::new(),
+                Some(source) => {
+                    let s = study
+                        .experiments
+                        .iter()
+                        .find(|o| o.algorithm == source && o.scene == e.scene)
+                        .with_context(|| format!("{} allocates {source} controllers, but the study has no {source} experiment on its scene", e.name))?;
+                    runs_of(s)
+                }
+            };
+            for (k, dir) in runs_of(e).into_iter().enumerate() {
+                planned.push(PlannedRun {
+                    experiment: study.run_experiment(e, k as u32),
+                    dir,
+                    run: k as u32,
+                    reference_runs: reference_runs.clone(),
+                });
+            }
+        }
+    }
+    Ok(planned)
+}
+
+/// What the batch tells whoever watches it.
+pub trait BatchObserver {
+    fn run_started(&mut self, index: usize, total: usize, run: &PlannedRun, status: &RunStatus);
+    fn generation(&mut self, row: &MetricsRow, evolution: &Evolution, run: &PlannedRun);
+    fn run_ended(&mut self, index: usize, total: usize, run: &PlannedRun, skipped: bool);
+}
+
+/// Runs the plan; finished runs of the same experiment are skipped, others resumed.
+pub fn run_batch(plan: &[PlannedRun], observer: &mut dyn BatchObserver) -> Result<()> {
+    let total = plan.len();
+    for (index, p) in plan.iter().enumerate() {
+        let dir = RunDir::new(&p.dir);
+        let status = dir.status()?;
+        if status != RunStatus::Empty {
+            let stored = dir.experiment()?;
+            if stored != p.experiment {
+                bail!(
+                    "{} holds a run of a different experiment than this batch asks for (other settings, seed or scene): use another --out, or remove it",
+                    p.dir.display()
+                );
+            }
+        }
+        observer.run_started(index, total, p, &status);
+        if status == RunStatus::Finished {
+            observer.run_ended(index, total, p, true);
+            continue;
+        }
+        let reference = if p.reference_runs.is_empty() {
+            None
+        } else {
+            let merged = merge_runs(&p.reference_runs).with_context(|| {
+                format!(
+                    "{} needs the finished runs its reference archive is merged from",
+                    p.experiment.name
+                )
+            })?;
+            let experiment_dir = p.dir.parent().unwrap_or(Path::new("."));
+            std::fs::create_dir_all(experiment_dir)
+                .with_context(|| format!("cannot create {}", experiment_dir.display()))?;
+            let shared = experiment_dir.join(REFERENCE);
+            let text = ron::ser::to_string_pretty(
+                &merged,
+                ron::ser::PrettyConfig::default().compact_arrays(true),
+            )?;
+            write_atomic(&shared, text.as_bytes())
+                .with_context(|| format!("cannot write {}", shared.display()))?;
+            Some(merged)
+        };
+        let options = RunOptions {
+            resume: true,
+            force: false,
+            stop_after: None,
+        };
+        let outcome = dir.run(
+            Some(&p.experiment),
+            reference.as_ref(),
+            &options,
+            |row, evo| observer.generation(row, evo, p),
+        )?;
+        debug_assert_eq!(outcome, RunOutcome::Finished);
+        observer.run_ended(index, total, p, false);
+    }
+    Ok(())
+}

@@ -1,0 +1,198 @@
+//! Experiment and study files (RON): what to evolve, on which scene, with which settings.
+//! Scene paths are relative to the file that names them.
+
+use super::ron_file::{FileError, Problem, locate_field, read_ron};
+use super::scene_file::load_scene;
+use crate::evo::{Algorithm, Settings};
+use crate::sim::Scene;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// One experiment as written in a file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Experiment")]
+pub struct ExperimentFile {
+    pub name: String,
+    pub algorithm: Algorithm,
+    pub scene: PathBuf,
+    pub seed: u64,
+    pub settings: Settings,
+}
+
+/// An experiment with its scene read in: everything a run is a pure function of (with the
+/// reference archive, for allocations). Stored in each run directory.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Experiment {
+    pub name: String,
+    pub algorithm: Algorithm,
+    pub seed: u64,
+    pub settings: Settings,
+    pub scene: Scene,
+}
+
+/// The study: experiments, each run `runs` times (run k with seed `seed + k`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Study")]
+pub struct StudyFile {
+    pub runs: u32,
+    pub seed: u64,
+    pub settings: Settings,
+    pub experiments: Vec<StudyEntry>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyEntry {
+    pub name: String,
+    pub algorithm: Algorithm,
+    pub scene: PathBuf,
+}
+
+/// A study with its scenes read in.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Study {
+    pub runs: u32,
+    pub seed: u64,
+    pub settings: Settings,
+    pub experiments: Vec<StudyExperiment>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct StudyExperiment {
+    pub name: String,
+    pub algorithm: Algorithm,
+    pub scene: Scene,
+    pub scene_path: PathBuf,
+}
+
+/// The evolution settings of MODEL.md §9, shipped as `scenes/evolution.ron`.
+pub fn default_settings() -> Settings {
+    const TEXT: &str = include_str!("../../scenes/evolution.ron");
+    super::ron_file::parse_ron(TEXT).expect("scenes/evolution.ron is valid")
+}
+
+fn settings_problems(settings: &Settings, prefix: &str, text: &str) -> Vec<Problem> {
+    settings
+        .problems()
+        .into_iter()
+        .map(|(field, message)| {
+            let field = format!("{prefix}{field}");
+            let (line, column) = locate_field(text, &field).unwrap_or((0, 0));
+            Problem {
+                line,
+                column,
+                field: Some(field),
+                message,
+            }
+        })
+        .collect()
+}
+
+fn check_name(name: &str, field: &str, text: &str) -> Option<Problem> {
+    let ok = !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+    (!ok).then(|| {
+        let (line, column) = locate_field(text, field).unwrap_or((0, 0));
+        Problem {
+            line,
+            column,
+            field: Some(field.to_string()),
+            message: format!("`{name}` names a directory: use letters, digits, - and _"),
+        }
+    })
+}
+
+fn resolve(base: &Path, scene: &Path) -> PathBuf {
+    if scene.is_absolute() {
+        scene.to_path_buf()
+    } else {
+        base.parent().unwrap_or(Path::new(".")).join(scene)
+    }
+}
+
+pub fn load_experiment(path: &Path) -> Result<Experiment, FileError> {
+    let (file, text): (ExperimentFile, String) = read_ron(path)?;
+    let mut problems = settings_problems(&file.settings, "settings.", &text);
+    problems.extend(check_name(&file.name, "name", &text));
+    if !problems.is_empty() {
+        return Err(FileError {
+            path: path.to_path_buf(),
+            problems,
+        });
+    }
+    let scene = load_scene(&resolve(path, &file.scene))?;
+    Ok(Experiment {
+        name: file.name,
+        algorithm: file.algorithm,
+        seed: file.seed,
+        settings: file.settings,
+        scene,
+    })
+}
+
+pub fn load_study(path: &Path) -> Result<Study, FileError> {
+    let (file, text): (StudyFile, String) = read_ron(path)?;
+    let mut problems = settings_problems(&file.settings, "settings.", &text);
+    if file.runs == 0 {
+        let (line, column) = locate_field(&text, "runs").unwrap_or((0, 0));
+        problems.push(Problem {
+            line,
+            column,
+            field: Some("runs".into()),
+            message: "must be at least 1".into(),
+        });
+    }
+    for (k, e) in file.experiments.iter().enumerate() {
+        problems.extend(check_name(&e.name, "name", &text).map(|mut p| {
+            p.field = Some(format!("experiments[{k}].name"));
+            p
+        }));
+        if file.experiments[..k].iter().any(|o| o.name == e.name) {
+            problems.push(Problem {
+                line: 0,
+                column: 0,
+                field: Some(format!("experiments[{k}].name")),
+                message: format!("`{}` names two experiments", e.name),
+            });
+        }
+    }
+    if !problems.is_empty() {
+        return Err(FileError {
+            path: path.to_path_buf(),
+            problems,
+        });
+    }
+    let mut experiments = Vec::new();
+    for e in file.experiments {
+        let scene_path = resolve(path, &e.scene);
+        let scene = load_scene(&scene_path)?;
+        experiments.push(StudyExperiment {
+            name: e.name,
+            algorithm: e.algorithm,
+            scene,
+            scene_path,
+        });
+    }
+    Ok(Study {
+        runs: file.runs,
+        seed: file.seed,
+        settings: file.settings,
+        experiments,
+    })
+}
+
+impl Study {
+    /// The experiment of run `k` of the study's experiment `e`.
+    pub fn run_experiment(&self, e: &StudyExperiment, k: u32) -> Experiment {
+        Experiment {
+            name: e.name.clone(),
+            algorithm: e.algorithm,
+            seed: self.seed + k as u64,
+            settings: self.settings.clone(),
+            scene: e.scene.clone(),
+        }
+    }
+}

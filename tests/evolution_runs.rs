@@ -1,0 +1,456 @@
+//! Runs of the six algorithms: reproducible on any number of threads, resumable to the same
+//! result, refusing to lose finished work, and actually evolving.
+
+use sheepdog::evo::{Algorithm, Genome, Individual, evaluate, genome::team};
+use sheepdog::experiment::experiment_file::default_settings;
+use sheepdog::experiment::run_dir::{ARCHIVE, METRICS, merge_runs, reference_controllers};
+use sheepdog::experiment::{
+    Experiment, RunDir, RunOptions, RunOutcome, RunStatus, load_experiment, load_scene,
+};
+use sheepdog::sim::Simulator;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn scene_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{name}.ron"))
+}
+
+fn experiment(algorithm: Algorithm, population: u32, generations: u32, seed: u64) -> Experiment {
+    let mut settings = default_settings();
+    settings.population = population;
+    settings.generations = generations;
+    Experiment {
+        name: format!("{}-easy", algorithm.name()),
+        algorithm,
+        seed,
+        settings,
+        scene: load_scene(&scene_path("easy")).unwrap(),
+    }
+}
+
+fn run(
+    dir: &Path,
+    e: &Experiment,
+    reference: Option<&sheepdog::evo::Archive>,
+    options: RunOptions,
+) -> RunOutcome {
+    RunDir::new(dir)
+        .run(Some(e), reference, &options, |_, _| {})
+        .unwrap()
+}
+
+/// metrics.csv without its last column (wall time, which no two runs share).
+fn metrics_without_time(dir: &Path) -> String {
+    let text = std::fs::read_to_string(dir.join(METRICS)).unwrap();
+    text.lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn read(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap()
+}
+
+fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+#[test]
+fn the_same_run_on_one_and_two_threads_gives_the_same_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    for algorithm in [Algorithm::Mhom, Algorithm::Shet] {
+        let e = experiment(algorithm, 8, 3, 5);
+        let (a, b) = (
+            tmp.path().join(format!("{algorithm}-1")),
+            tmp.path().join(format!("{algorithm}-2")),
+        );
+        in_pool(1, || run(&a, &e, None, RunOptions::default()));
+        in_pool(2, || run(&b, &e, None, RunOptions::default()));
+        assert_eq!(metrics_without_time(&a), metrics_without_time(&b));
+        assert_eq!(read(&a, ARCHIVE), read(&b, ARCHIVE));
+        assert_eq!(
+            metrics_without_time(&a).lines().count(),
+            4,
+            "a header and three generations"
+        );
+    }
+}
+
+#[test]
+fn a_stopped_and_resumed_run_ends_as_an_uninterrupted_one() {
+    let tmp = tempfile::tempdir().unwrap();
+    let e = experiment(Algorithm::Shom, 10, 5, 2);
+    let whole = tmp.path().join("whole");
+    assert_eq!(
+        run(&whole, &e, None, RunOptions::default()),
+        RunOutcome::Finished
+    );
+    let split = tmp.path().join("split");
+    let stop = RunOptions {
+        stop_after: Some(2),
+        ..Default::default()
+    };
+    assert_eq!(
+        run(&split, &e, None, stop),
+        RunOutcome::Stopped { generation: 2 }
+    );
+    assert_eq!(
+        RunDir::new(&split).status().unwrap(),
+        RunStatus::InProgress {
+            generation: 2,
+            generations: 5
+        }
+    );
+    assert!(!split.join(ARCHIVE).exists());
+    let resume = RunOptions {
+        resume: true,
+        ..Default::default()
+    };
+    assert_eq!(run(&split, &e, None, resume), RunOutcome::Finished);
+    assert_eq!(metrics_without_time(&whole), metrics_without_time(&split));
+    assert_eq!(read(&whole, ARCHIVE), read(&split, ARCHIVE));
+    assert_eq!(
+        read(&whole, "population.ron"),
+        read(&split, "population.ron")
+    );
+}
+
+fn sheepdog(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_sheepdog"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn a_killed_run_resumes_to_the_same_result() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (killed, whole) = (tmp.path().join("killed"), tmp.path().join("whole"));
+    let args = |out: &Path| -> Vec<String> {
+        [
+            "evolve",
+            "--scene",
+            "scenes/easy.ron",
+            "--algorithm",
+            "mhom",
+            "--population",
+            "10",
+            "--generations",
+            "6",
+            "--seed",
+            "3",
+            "--quiet",
+            "--out",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .chain([out.display().to_string()])
+        .collect()
+    };
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args(&killed))
+        .spawn()
+        .unwrap();
+    // Kill it (SIGKILL) once its first checkpoint is on disk, wherever it is then.
+    while !killed.join("checkpoint.ron").exists() {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(150));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let out = sheepdog(&[
+        "evolve",
+        "--out",
+        killed.to_str().unwrap(),
+        "--resume",
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let arg_strings = args(&whole);
+    let out = sheepdog(&arg_strings.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(out.status.success());
+    assert_eq!(metrics_without_time(&killed), metrics_without_time(&whole));
+    assert_eq!(read(&killed, ARCHIVE), read(&whole, ARCHIVE));
+    let leftovers: Vec<_> = std::fs::read_dir(&killed)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(
+        leftovers.is_empty() || leftovers.len() == 1,
+        "at most the temporary file the kill interrupted"
+    );
+}
+
+#[test]
+fn a_finished_run_is_not_overwritten_without_force() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    let d = dir.to_str().unwrap();
+    let base = [
+        "evolve",
+        "--scene",
+        "scenes/easy.ron",
+        "--algorithm",
+        "shom",
+        "--population",
+        "4",
+        "--generations",
+        "2",
+        "--quiet",
+        "--out",
+        d,
+    ];
+    assert!(sheepdog(&base).status.success());
+    let before = read(&dir, ARCHIVE);
+    let again = sheepdog(&base);
+    assert_eq!(again.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert!(
+        err.contains("already holds a finished run") && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(read(&dir, ARCHIVE), before, "nothing was touched");
+    // Resuming a finished run has nothing to do; a different experiment is refused.
+    assert!(
+        sheepdog(&[&base[..], &["--resume"]].concat())
+            .status
+            .success()
+    );
+    let other = sheepdog(&[
+        "evolve",
+        "--scene",
+        "scenes/easy.ron",
+        "--algorithm",
+        "shom",
+        "--population",
+        "4",
+        "--generations",
+        "2",
+        "--seed",
+        "9",
+        "--quiet",
+        "--resume",
+        "--out",
+        d,
+    ]);
+    let err = String::from_utf8_lossy(&other.stderr);
+    assert!(!other.status.success() && err.contains("seed"), "{err}");
+    let forced = sheepdog(&[&base[..], &["--seed", "9", "--force"]].concat());
+    assert!(forced.status.success());
+    assert_ne!(read(&dir, ARCHIVE), before);
+}
+
+#[test]
+fn map_elites_improves_on_its_first_generation() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("mhom");
+    let mut rows = Vec::new();
+    let e = experiment(Algorithm::Mhom, 20, 10, 1);
+    RunDir::new(&dir)
+        .run(Some(&e), None, &RunOptions::default(), |row, _| {
+            rows.push(row.metrics.clone())
+        })
+        .unwrap();
+    let (first, last) = (&rows[0], &rows[9]);
+    assert!(
+        last.max_fitness > first.max_fitness,
+        "{} → {}",
+        first.max_fitness,
+        last.max_fitness
+    );
+    assert!(last.archive_size > first.archive_size);
+    assert!(last.qd_score > first.qd_score);
+    assert_eq!(last.evaluations, 200);
+    for w in rows.windows(2) {
+        assert!(
+            w[1].max_fitness >= w[0].max_fitness,
+            "an archive never loses its best"
+        );
+        assert!(w[1].archive_size >= w[0].archive_size);
+    }
+    let archive = RunDir::new(&dir).archive().unwrap();
+    assert_eq!(archive.size(), last.archive_size);
+    assert!((archive.qd_score() - last.qd_score).abs() < 1e-9);
+}
+
+#[test]
+fn an_allocation_run_evaluates_swarms_of_the_reference_archives_controllers() {
+    let tmp = tempfile::tempdir().unwrap();
+    let source = tmp.path().join("mhom");
+    run(
+        &source,
+        &experiment(Algorithm::Mhom, 10, 2, 4),
+        None,
+        RunOptions::default(),
+    );
+    let reference = merge_runs(std::slice::from_ref(&source)).unwrap();
+    let controllers = reference_controllers(&reference).unwrap();
+    let alloc = tmp.path().join("amhet");
+    let e = experiment(Algorithm::Amhet, 6, 2, 4);
+    run(&alloc, &e, Some(&reference), RunOptions::default());
+    let population: Vec<Individual> = RunDir::new(&alloc).population().unwrap();
+    let sim = Simulator::new(&e.scene);
+    for ind in &population {
+        let Genome::Allocation(indices) = &ind.genome else {
+            panic!("allocation genomes")
+        };
+        assert_eq!(indices.len(), 20);
+        assert!(indices.iter().all(|&k| (k as usize) < controllers.len()));
+        let swarm: Vec<_> = indices.iter().map(|&k| controllers[k as usize]).collect();
+        let again = evaluate(&sim, team(&swarm), &ind.seeds);
+        assert_eq!(again.fitness, ind.fitness);
+        assert_eq!(again.descriptors, ind.descriptors);
+    }
+    let metrics = read(&alloc, METRICS);
+    let unique: f64 = metrics
+        .lines()
+        .nth(2)
+        .unwrap()
+        .split(',')
+        .nth(6)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((1.0..=20.0).contains(&unique));
+    assert_eq!(
+        RunDir::new(&alloc).reference().unwrap(),
+        reference,
+        "the run keeps its reference"
+    );
+    // An allocation run without a reference is refused.
+    let err = RunDir::new(&tmp.path().join("none"))
+        .run(Some(&e), None, &RunOptions::default(), |_, _| {})
+        .unwrap_err();
+    assert!(err.to_string().contains("reference archive"), "{err}");
+}
+
+#[test]
+fn a_batch_runs_the_study_in_order_and_skips_finished_runs_when_restarted() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = scene_path("easy");
+    let study = tmp.path().join("study.ron");
+    let experiments = ["Shom", "Ashet", "Mhom"]
+        .map(|a| {
+            format!(
+                "(name: \"{}-easy\", algorithm: {a}, scene: \"{}\")",
+                a.to_lowercase(),
+                scene.display()
+            )
+        })
+        .join(",\n");
+    let settings =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/evolution.ron"))
+            .unwrap();
+    std::fs::write(
+        &study,
+        format!("Study(runs: 2, seed: 7, settings: {settings}, experiments: [{experiments}])"),
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let (s, o) = (study.to_str().unwrap(), out.to_str().unwrap());
+    let batch = [
+        "batch",
+        "--study",
+        s,
+        "--out",
+        o,
+        "--generations",
+        "2",
+        "--population",
+        "4",
+    ];
+
+    let only_alloc = sheepdog(&[&batch[..], &["--only", "ashet-easy", "--quiet"]].concat());
+    let err = String::from_utf8_lossy(&only_alloc.stderr);
+    assert!(
+        !only_alloc.status.success() && err.contains("shom-easy"),
+        "{err}"
+    );
+
+    let first = sheepdog(&batch);
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let log = String::from_utf8_lossy(&first.stderr);
+    let order: Vec<&str> = log
+        .lines()
+        .filter(|l| l.starts_with('['))
+        .map(|l| l.split(' ').nth(1).unwrap())
+        .collect();
+    assert_eq!(
+        order,
+        [
+            "shom-easy",
+            "shom-easy",
+            "mhom-easy",
+            "mhom-easy",
+            "ashet-easy",
+            "ashet-easy"
+        ]
+    );
+    for name in ["shom-easy", "mhom-easy", "ashet-easy"] {
+        for k in 0..2 {
+            let run = RunDir::new(&out.join(name).join(format!("run-{k}")));
+            assert_eq!(run.status().unwrap(), RunStatus::Finished, "{name} run {k}");
+            assert_eq!(run.experiment().unwrap().seed, 7 + k);
+        }
+    }
+    let reference = RunDir::new(&out.join("ashet-easy/run-0"))
+        .reference()
+        .unwrap();
+    let merged = merge_runs(&[out.join("shom-easy/run-0"), out.join("shom-easy/run-1")]).unwrap();
+    assert_eq!(reference, merged, "the reference merges all of SHOM's runs");
+
+    let stamp = std::fs::metadata(out.join("mhom-easy/run-1").join(ARCHIVE))
+        .unwrap()
+        .modified()
+        .unwrap();
+    let second = sheepdog(&batch);
+    assert!(second.status.success());
+    let log = String::from_utf8_lossy(&second.stderr);
+    assert_eq!(log.matches("finished, skipped").count(), 6, "{log}");
+    assert_eq!(
+        std::fs::metadata(out.join("mhom-easy/run-1").join(ARCHIVE))
+            .unwrap()
+            .modified()
+            .unwrap(),
+        stamp
+    );
+}
+
+#[test]
+fn a_bad_experiment_file_names_the_field() {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("e.ron");
+    let settings =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/evolution.ron"))
+            .unwrap();
+    let settings = settings.replace("crossover_probability: 0.5", "crossover_probability: 1.5");
+    let scene = scene_path("easy");
+    std::fs::write(&path, format!("Experiment(\n  name: \"x\",\n  algorithm: Mhom,\n  scene: \"{}\",\n  seed: 1,\n  settings: {settings})", scene.display())).unwrap();
+    let err = load_experiment(&path).unwrap_err().to_string();
+    assert!(
+        err.contains("settings.crossover_probability") && err.contains("e.ron:"),
+        "{err}"
+    );
+    std::fs::write(&path, "Experiment(name: \"x\", algorithm: Mhomm)").unwrap();
+    let err = load_experiment(&path).unwrap_err().to_string();
+    assert!(
+        err.contains("algorithm") && err.contains("e.ron:1:"),
+        "{err}"
+    );
+}
