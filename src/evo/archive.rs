@@ -199,7 +199,7 @@ mod tests {
         let mut a = Archive::new(9);
         assert!(a.insert(&ind(0.5, [0.1, 0.1, 0.1])));
         assert!(
-            !a.insert(&ind(0.5, [0.12, 0.12, 0.12])),
+            !a.insert(&ind(0.5, [0.105, 0.1, 0.1])),
             "equal fitness does not replace"
         );
         assert!(!a.insert(&ind(0.4, [0.1, 0.1, 0.1])));
