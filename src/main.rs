@@ -24,6 +24,8 @@ enum Command {
     Reference(commands::reference::Args),
     /// Run a whole study: every experiment's runs, resumable.
     Batch(commands::batch::Args),
+    /// Figures and tables of the study from batch results, in one REPORT.md.
+    Report(commands::report::Args),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +36,7 @@ fn main() -> ExitCode {
         Command::Evolve(args) => commands::evolve::run(args),
         Command::Reference(args) => commands::reference::run(args),
         Command::Batch(args) => commands::batch::run(args),
+        Command::Report(args) => commands::report::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,3 +6,4 @@ pub mod evaluate;
 pub mod evolve;
 pub mod progress;
 pub mod reference;
+pub mod report;

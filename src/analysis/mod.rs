@@ -1,0 +1,10 @@
+//! The study's analysis (MODEL.md §11): results read back from run directories, the
+//! statistics, the thesis' tables as Markdown and its figures as PNG, and the report.
+
+pub mod plots;
+pub mod report;
+pub mod results;
+pub mod stats;
+pub mod tables;
+
+pub use report::write_report;

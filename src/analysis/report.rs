@@ -1,0 +1,173 @@
+//! `sheepdog report`: the thesis' chapter 5 for a batch of results, as PNG figures and one
+//! REPORT.md holding every table and linking every figure.
+
+use super::plots::{archive_figure, trend_figure};
+use super::results::{BatchResults, Metric, read_batch};
+use super::tables::{
+    comparison_markdown, comparison_tables, ranking_markdown, table_rows,
+    thesis_comparison_markdown,
+};
+use crate::evo::Algorithm;
+use crate::evo::algorithm::GenomeKind;
+use crate::experiment::atomic::write_atomic;
+use anyhow::{Context, Result, bail};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// What a report wrote.
+#[derive(Debug)]
+pub struct Report {
+    pub markdown: PathBuf,
+    pub figures: Vec<PathBuf>,
+    pub missing: Vec<String>,
+}
+
+pub fn write_report(results_dir: &Path, out: &Path) -> Result<Report> {
+    let results = read_batch(results_dir)?;
+    if results.experiments.is_empty() {
+        bail!(
+            "no runs under {}: expected <experiment>/run-<k>/ directories written by `sheepdog evolve` or `sheepdog batch`",
+            results_dir.display()
+        );
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let mut md = String::from("# Behavioural diversity in swarm evolution: results\n\n");
+    let _ = writeln!(md, "Results read from `{}`.\n", results_dir.display());
+    let missing = coverage(&results, &mut md);
+
+    let mut figures = Vec::new();
+    md.push_str("## Metric trends\n\n");
+    let allocation: Vec<Algorithm> = Algorithm::ALL
+        .into_iter()
+        .filter(|a| a.genome_kind() == GenomeKind::Allocation)
+        .collect();
+    for metric in Metric::ALL {
+        let algorithms: Vec<Algorithm> = if metric == Metric::UniqueBehaviours {
+            allocation.clone()
+        } else {
+            Algorithm::ALL.to_vec()
+        };
+        if !algorithms
+            .iter()
+            .any(|&a| results.experiments.iter().any(|e| e.algorithm == a))
+        {
+            continue;
+        }
+        let file = format!("trend-{}.png", metric.key().replace('_', "-"));
+        let path = out.join(&file);
+        trend_figure(&path, &results, metric, &algorithms)?;
+        let _ = writeln!(md, "![{}]({file})\n", metric.title());
+        figures.push(path);
+    }
+
+    md.push_str("## Solution archives\n\nEach experiment's final archives (SSGA: final populations projected), merged cell by cell keeping the best, flattened onto three planes taking the best along the hidden axis.\n\n");
+    for e in &results.experiments {
+        let Some(archive) = e.merged_archive() else {
+            let _ = writeln!(md, "- {}: no finished run, no archive yet.", e.name);
+            continue;
+        };
+        let file = format!("archive-{}.png", e.name);
+        let path = out.join(&file);
+        let title = format!(
+            "{} ({}, {}): {} runs merged, {} cells filled, QD score {:.2}",
+            e.name,
+            e.algorithm,
+            e.difficulty,
+            e.runs.iter().filter(|r| r.archive.is_some()).count(),
+            archive.size(),
+            archive.qd_score()
+        );
+        archive_figure(&path, &title, &archive)?;
+        let _ = writeln!(md, "![{}]({file})\n", e.name);
+        figures.push(path);
+    }
+
+    md.push_str("## Statistical tests at the final generation\n\n");
+    let difficulties = results.difficulties();
+    for spec in comparison_tables() {
+        let rows = table_rows(&spec, &results);
+        md.push_str(&comparison_markdown(&spec, &rows, &difficulties));
+        md.push('\n');
+    }
+    md.push_str("## Ranking\n\n");
+    md.push_str(&ranking_markdown(&results));
+    md.push('\n');
+    md.push_str(&thesis_comparison_markdown(&results));
+
+    let markdown = out.join("REPORT.md");
+    write_atomic(&markdown, md.as_bytes())
+        .with_context(|| format!("cannot write {}", markdown.display()))?;
+    Ok(Report {
+        markdown,
+        figures,
+        missing,
+    })
+}
+
+/// Writes what the report is made of, and returns the study's experiments it lacks.
+fn coverage(results: &BatchResults, md: &mut String) -> Vec<String> {
+    md.push_str("## Runs\n\n| Experiment | Algorithm | Difficulty | Runs | Finished | Generations (last row of each run) |\n|---|---|---|---|---|---|\n");
+    for e in &results.experiments {
+        let reached: Vec<u32> = e.runs.iter().map(|r| r.last().generation).collect();
+        let (lo, hi) = (
+            reached.iter().min().copied().unwrap_or(0),
+            reached.iter().max().copied().unwrap_or(0),
+        );
+        let span = if lo == hi {
+            format!("{hi} of {}", e.generations)
+        } else {
+            format!("{lo}–{hi} of {}", e.generations)
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {span} |",
+            e.name,
+            e.algorithm,
+            e.difficulty,
+            e.runs.len(),
+            e.finished_runs()
+        );
+    }
+    md.push('\n');
+    let mut notes = Vec::new();
+    for e in &results.experiments {
+        for r in &e.runs {
+            let g = r.last().generation;
+            if g < e.generations {
+                notes.push(format!(
+                    "{} has {g} of {} generations: its last row stands in for the final generation",
+                    r.dir.display(),
+                    e.generations
+                ));
+            }
+        }
+    }
+    for dir in &results.empty_runs {
+        notes.push(format!(
+            "{} holds no metrics yet and is left out",
+            dir.display()
+        ));
+    }
+    let mut missing = Vec::new();
+    for d in ["easy", "medium", "difficult"] {
+        for a in Algorithm::ALL {
+            if results.get(a, d).is_none() {
+                missing.push(format!("{a} on {d}"));
+            }
+        }
+    }
+    if !missing.is_empty() {
+        notes.push(format!(
+            "Missing from the study's 18 experiments: {}. Tables show \"no runs\" there.",
+            missing.join(", ")
+        ));
+    }
+    if !notes.is_empty() {
+        md.push_str("**Incomplete results.**\n\n");
+        for n in &notes {
+            let _ = writeln!(md, "- {n}");
+        }
+        md.push('\n');
+    }
+    missing
+}

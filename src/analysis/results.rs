@@ -1,0 +1,315 @@
+//! Reading what `sheepdog batch` wrote: every experiment and run under a directory,
+//! whatever subset exists, with what is missing said rather than guessed.
+
+use crate::evo::{Algorithm, Archive};
+use crate::experiment::run_dir::{ARCHIVE, EXPERIMENT, METRICS, METRICS_HEADER, RunDir};
+use anyhow::{Context, Result, bail};
+use std::path::{Path, PathBuf};
+
+/// One row of a run's metrics.csv.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetricsRecord {
+    pub generation: u32,
+    pub evaluations: u64,
+    pub max_fitness: f64,
+    pub mean_fitness: f64,
+    pub archive_size: f64,
+    pub qd_score: f64,
+    pub unique_behaviours: Option<f64>,
+    pub elapsed_s: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct RunResults {
+    pub dir: PathBuf,
+    pub metrics: Vec<MetricsRecord>,
+    /// The final archive, for finished runs.
+    pub archive: Option<Archive>,
+}
+
+impl RunResults {
+    pub fn last(&self) -> &MetricsRecord {
+        self.metrics
+            .last()
+            .expect("runs are read with at least one generation")
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct ExperimentResults {
+    pub name: String,
+    pub algorithm: Algorithm,
+    pub difficulty: String,
+    /// Generations the experiment asks for.
+    pub generations: u32,
+    pub runs: Vec<RunResults>,
+}
+
+impl ExperimentResults {
+    pub fn finished_runs(&self) -> usize {
+        self.runs
+            .iter()
+            .filter(|r| r.last().generation >= self.generations && r.archive.is_some())
+            .count()
+    }
+
+    /// Each run's value of a metric at its last generation.
+    pub fn finals(&self, metric: Metric) -> Vec<f64> {
+        self.runs
+            .iter()
+            .filter_map(|r| metric.of(r.last()))
+            .collect()
+    }
+
+    /// The runs' final archives merged cell by cell, the best kept.
+    pub fn merged_archive(&self) -> Option<Archive> {
+        let mut archives = self.runs.iter().filter_map(|r| r.archive.as_ref());
+        let mut merged = archives.next()?.clone();
+        for a in archives {
+            merged.merge(a).ok()?;
+        }
+        Some(merged)
+    }
+}
+
+/// The metrics the study compares.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Metric {
+    ArchiveSize,
+    MaxFitness,
+    QdScore,
+    UniqueBehaviours,
+}
+
+impl Metric {
+    pub const ALL: [Metric; 4] = [
+        Metric::ArchiveSize,
+        Metric::MaxFitness,
+        Metric::QdScore,
+        Metric::UniqueBehaviours,
+    ];
+
+    pub fn of(self, r: &MetricsRecord) -> Option<f64> {
+        match self {
+            Metric::ArchiveSize => Some(r.archive_size),
+            Metric::MaxFitness => Some(r.max_fitness),
+            Metric::QdScore => Some(r.qd_score),
+            Metric::UniqueBehaviours => r.unique_behaviours,
+        }
+    }
+
+    pub fn title(self) -> &'static str {
+        match self {
+            Metric::ArchiveSize => "Archive size",
+            Metric::MaxFitness => "Max fitness",
+            Metric::QdScore => "QD score",
+            Metric::UniqueBehaviours => "Unique behaviours",
+        }
+    }
+
+    /// The axis label, with its unit.
+    pub fn axis(self) -> &'static str {
+        match self {
+            Metric::ArchiveSize => "archive size (filled cells)",
+            Metric::MaxFitness => "max fitness (fraction of sheep penned)",
+            Metric::QdScore => "QD score (sum of elite fitness)",
+            Metric::UniqueBehaviours => "unique behaviours (controllers per swarm)",
+        }
+    }
+
+    pub fn key(self) -> &'static str {
+        match self {
+            Metric::ArchiveSize => "archive_size",
+            Metric::MaxFitness => "max_fitness",
+            Metric::QdScore => "qd_score",
+            Metric::UniqueBehaviours => "unique_behaviours",
+        }
+    }
+}
+
+/// The difficulties in the study's order, then any others by name.
+pub fn difficulty_rank(name: &str) -> (usize, String) {
+    let known = ["easy", "medium", "difficult"];
+    (
+        known.iter().position(|k| *k == name).unwrap_or(known.len()),
+        name.to_string(),
+    )
+}
+
+#[derive(Clone, Debug)]
+pub struct BatchResults {
+    pub experiments: Vec<ExperimentResults>,
+    /// Directories that looked like runs but held nothing readable yet.
+    pub empty_runs: Vec<PathBuf>,
+}
+
+impl BatchResults {
+    pub fn get(&self, algorithm: Algorithm, difficulty: &str) -> Option<&ExperimentResults> {
+        self.experiments
+            .iter()
+            .find(|e| e.algorithm == algorithm && e.difficulty == difficulty)
+    }
+
+    pub fn difficulties(&self) -> Vec<String> {
+        let mut d: Vec<String> = self
+            .experiments
+            .iter()
+            .map(|e| e.difficulty.clone())
+            .collect();
+        d.sort_by_key(|n| difficulty_rank(n));
+        d.dedup();
+        d
+    }
+}
+
+/// Reads every `<experiment>/run-<k>/` under `dir`.
+pub fn read_batch(dir: &Path) -> Result<BatchResults> {
+    let entries = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read the results directory {}", dir.display()))?;
+    let mut experiment_dirs: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.is_dir())
+        .collect();
+    experiment_dirs.sort();
+    let mut experiments = Vec::new();
+    let mut empty_runs = Vec::new();
+    for edir in experiment_dirs {
+        let mut run_dirs: Vec<(u32, PathBuf)> = std::fs::read_dir(&edir)
+            .with_context(|| format!("cannot read {}", edir.display()))?
+            .filter_map(|e| e.ok())
+            .filter_map(|e| {
+                let name = e.file_name().to_string_lossy().to_string();
+                let k = name.strip_prefix("run-")?.parse().ok()?;
+                e.path().is_dir().then(|| (k, e.path()))
+            })
+            .collect();
+        run_dirs.sort();
+        let mut found: Option<ExperimentResults> = None;
+        for (_, rdir) in run_dirs {
+            if !rdir.join(EXPERIMENT).exists() || !rdir.join(METRICS).exists() {
+                empty_runs.push(rdir);
+                continue;
+            }
+            let run = RunDir::new(&rdir);
+            let e = run.experiment()?;
+            let metrics = read_metrics(&rdir.join(METRICS))?;
+            if metrics.is_empty() {
+                empty_runs.push(rdir);
+                continue;
+            }
+            let archive = if rdir.join(ARCHIVE).exists() {
+                Some(run.archive()?)
+            } else {
+                None
+            };
+            let results = found.get_or_insert_with(|| ExperimentResults {
+                name: e.name.clone(),
+                algorithm: e.algorithm,
+                difficulty: e.scene.name.clone(),
+                generations: e.settings.generations,
+                runs: Vec::new(),
+            });
+            if results.algorithm != e.algorithm || results.difficulty != e.scene.name {
+                bail!(
+                    "{} mixes runs of {} on {} and {} on {}",
+                    edir.display(),
+                    results.algorithm,
+                    results.difficulty,
+                    e.algorithm,
+                    e.scene.name
+                );
+            }
+            results.runs.push(RunResults {
+                dir: rdir,
+                metrics,
+                archive,
+            });
+        }
+        experiments.extend(found);
+    }
+    experiments.sort_by_key(|e| {
+        (
+            difficulty_rank(&e.difficulty),
+            Algorithm::ALL.iter().position(|a| *a == e.algorithm),
+        )
+    });
+    Ok(BatchResults {
+        experiments,
+        empty_runs,
+    })
+}
+
+/// Reads a metrics.csv, refusing anything malformed with the file, line and column.
+pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRecord>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default();
+    if header.trim() != METRICS_HEADER {
+        bail!(
+            "{}:1: not a sheepdog metrics file: the header must be `{METRICS_HEADER}`",
+            path.display()
+        );
+    }
+    let columns: Vec<&str> = METRICS_HEADER.split(',').collect();
+    let mut records = Vec::new();
+    for (k, line) in lines.enumerate() {
+        let line_no = k + 2;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let cells: Vec<&str> = line.split(',').collect();
+        if cells.len() != columns.len() {
+            bail!(
+                "{}:{line_no}: {} values where the header has {}",
+                path.display(),
+                cells.len(),
+                columns.len()
+            );
+        }
+        let number = |i: usize| -> Result<f64> {
+            let v: f64 = cells[i].trim().parse().map_err(|_| {
+                anyhow::anyhow!(
+                    "{}:{line_no}: column `{}`: `{}` is not a number",
+                    path.display(),
+                    columns[i],
+                    cells[i]
+                )
+            })?;
+            if !v.is_finite() {
+                bail!(
+                    "{}:{line_no}: column `{}`: {v} is not finite",
+                    path.display(),
+                    columns[i]
+                );
+            }
+            Ok(v)
+        };
+        let record = MetricsRecord {
+            generation: number(0)? as u32,
+            evaluations: number(1)? as u64,
+            max_fitness: number(2)?,
+            mean_fitness: number(3)?,
+            archive_size: number(4)?,
+            qd_score: number(5)?,
+            unique_behaviours: if cells[6].trim().is_empty() {
+                None
+            } else {
+                Some(number(6)?)
+            },
+            elapsed_s: number(7)?,
+        };
+        if let Some(prev) = records.last().map(|r: &MetricsRecord| r.generation)
+            && record.generation != prev + 1
+        {
+            bail!(
+                "{}:{line_no}: generation {} follows generation {prev}",
+                path.display(),
+                record.generation
+            );
+        }
+        records.push(record);
+    }
+    Ok(records)
+}
