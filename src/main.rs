@@ -26,6 +26,8 @@ enum Command {
     Batch(commands::batch::Args),
     /// Figures and tables of the study from batch results, in one REPORT.md.
     Report(commands::report::Args),
+    /// Replay an archived elite exactly as it was evaluated.
+    Replay(commands::replay::Args),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +39,7 @@ fn main() -> ExitCode {
         Command::Reference(args) => commands::reference::run(args),
         Command::Batch(args) => commands::batch::run(args),
         Command::Report(args) => commands::report::run(args),
+        Command::Replay(args) => commands::replay::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

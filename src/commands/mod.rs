@@ -6,4 +6,5 @@ pub mod evaluate;
 pub mod evolve;
 pub mod progress;
 pub mod reference;
+pub mod replay;
 pub mod report;

@@ -1,0 +1,94 @@
+//! `sheepdog replay`: an archived elite's trials again, exactly as they were evaluated.
+
+use anyhow::{Result, bail};
+use sheepdog::experiment::replay::{Pick, ReplaySource};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+#[command(group = clap::ArgGroup::new("which").required(true).args(["cell", "best"]))]
+pub struct Args {
+    /// An archive file (archive.ron of a run, or a reference archive).
+    #[arg(long)]
+    archive: PathBuf,
+    /// The elite of this cell: bin indices D,S,P, e.g. 3,4,1.
+    #[arg(long)]
+    cell: Option<Pick>,
+    /// The fittest elite.
+    #[arg(long)]
+    best: bool,
+    /// Replay one trial from this seed instead of the elite's recorded trial seeds.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// The scene, where the archive has no experiment.ron beside it.
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// Print the result instead of opening the workbench.
+    #[arg(long)]
+    headless: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    if !args.headless {
+        bail!("this build has no workbench yet: use --headless to replay in the terminal");
+    }
+    let source = ReplaySource::open(&args.archive, args.scene.as_deref())?;
+    let elite = source.pick(args.cell.unwrap_or(Pick::Best))?;
+    let seeds = match args.seed {
+        Some(s) => vec![s],
+        None => elite.seeds.clone(),
+    };
+    let e = source.replay(elite, &seeds);
+    let recorded = args.seed.is_none();
+    let matches = e.fitness == elite.fitness && e.descriptors == elite.descriptors;
+    if args.json {
+        let out = serde_json::json!({
+            "cell": elite.cell,
+            "fitness": e.fitness,
+            "captured": e.trials.iter().map(|t| t.captured).collect::<Vec<_>>(),
+            "descriptors": e.descriptors,
+            "seeds": seeds,
+            "recorded_fitness": elite.fitness,
+            "recorded_descriptors": elite.descriptors,
+            "matches_record": recorded.then_some(matches),
+        });
+        println!("{out}");
+        return Ok(());
+    }
+    println!(
+        "elite in cell {},{},{} of {} (scene {})",
+        elite.cell[0],
+        elite.cell[1],
+        elite.cell[2],
+        args.archive.display(),
+        source.scene.name
+    );
+    for t in &e.trials {
+        println!(
+            "  trial seed {}: captured {}/{}",
+            t.seed, t.captured, source.scene.sheep.count
+        );
+    }
+    let d = e.descriptors;
+    println!(
+        "fitness {:.4}  descriptors D {:.4}  S {:.4}  P {:.4}",
+        e.fitness, d.dog_dog, d.dog_sheep, d.dog_pen
+    );
+    if recorded {
+        if matches {
+            println!(
+                "matches the archive's record (fitness {:.4}, same descriptors)",
+                elite.fitness
+            );
+        } else {
+            bail!(
+                "does not match the archive's record: fitness {} recorded, {} replayed",
+                elite.fitness,
+                e.fitness
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,155 @@
+//! Picking an archived elite to replay: the archive, the scene it was evaluated on, and
+//! for allocations the reference archive its genome indexes — found beside the archive in
+//! its run directory, or given.
+
+use super::experiment_file::Experiment;
+use super::ron_file::read_ron;
+use super::run_dir::{EXPERIMENT, REFERENCE, load_archive, reference_controllers};
+use super::scene_file::load_scene;
+use crate::evo::algorithm::GenomeKind;
+use crate::evo::genome::{Decoder, team};
+use crate::evo::{Archive, Elite, Evaluation, Genome, evaluate};
+use crate::sim::network::{GENES, Weights};
+use crate::sim::{Scene, Simulator};
+use anyhow::{Context, Result, bail};
+use std::path::{Path, PathBuf};
+
+/// Which elite of an archive.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Pick {
+    Best,
+    Cell([u32; 3]),
+}
+
+impl std::str::FromStr for Pick {
+    type Err = String;
+    /// "D,S,P" bin indices, e.g. "3,4,1".
+    fn from_str(s: &str) -> Result<Self, String> {
+        let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+        let bins: Result<Vec<u32>, _> = parts.iter().map(|p| p.parse::<u32>()).collect();
+        match bins.as_deref() {
+            Ok([d, s, p]) => Ok(Pick::Cell([*d, *s, *p])),
+            _ => Err(format!(
+                "`{s}` is not a cell: give three bin indices D,S,P such as 3,4,1"
+            )),
+        }
+    }
+}
+
+/// An archive with what it takes to run its elites.
+pub struct ReplaySource {
+    pub archive_path: PathBuf,
+    pub archive: Archive,
+    pub scene: Scene,
+    /// The reference controllers, for an archive of allocations.
+    pub reference: Vec<Weights>,
+}
+
+impl ReplaySource {
+    /// `scene` overrides the scene of the run directory the archive is in.
+    pub fn open(archive_path: &Path, scene: Option<&Path>) -> Result<Self> {
+        let archive = load_archive(archive_path)?;
+        let dir = archive_path.parent().unwrap_or(Path::new("."));
+        let scene = match scene {
+            Some(p) => load_scene(p)?,
+            None => {
+                let experiment = dir.join(EXPERIMENT);
+                if !experiment.exists() {
+                    bail!(
+                        "{} has no {EXPERIMENT} beside it to say which scene its elites were evaluated on: give --scene",
+                        archive_path.display()
+                    );
+                }
+                let (e, _): (Experiment, String) = read_ron(&experiment)?;
+                e.scene
+            }
+        };
+        let allocations = archive
+            .elites()
+            .iter()
+            .any(|e| matches!(e.genome, Genome::Allocation(_)));
+        let reference = if allocations {
+            let path = dir.join(REFERENCE);
+            let r = load_archive(&path).with_context(|| {
+                format!(
+                    "{} holds allocations: the reference archive they index must be beside it",
+                    archive_path.display()
+                )
+            })?;
+            reference_controllers(&r)?
+        } else {
+            Vec::new()
+        };
+        let source = ReplaySource {
+            archive_path: archive_path.to_path_buf(),
+            archive,
+            scene,
+            reference,
+        };
+        for e in source.archive.elites() {
+            source.check(e)?;
+        }
+        Ok(source)
+    }
+
+    /// The genome must fit the scene: one controller, one per dog, or one index per dog.
+    fn check(&self, e: &Elite) -> Result<()> {
+        let dogs = self.scene.dogs.count as usize;
+        let ok = match &e.genome {
+            Genome::Weights(w) => w.len() == GENES || w.len() == GENES * dogs,
+            Genome::Allocation(a) => {
+                a.len() == dogs && a.iter().all(|&k| (k as usize) < self.reference.len())
+            }
+        };
+        if !ok {
+            bail!(
+                "the elite in cell {:?} of {} does not fit the scene `{}` ({} dogs)",
+                e.cell,
+                self.archive_path.display(),
+                self.scene.name,
+                dogs
+            );
+        }
+        Ok(())
+    }
+
+    pub fn pick(&self, pick: Pick) -> Result<&Elite> {
+        match pick {
+            Pick::Best => self
+                .archive
+                .best()
+                .with_context(|| format!("{} is empty", self.archive_path.display())),
+            Pick::Cell(cell) => self.archive.get(cell).with_context(|| {
+                format!(
+                    "cell {},{},{} of {} is empty ({} cells are filled)",
+                    cell[0],
+                    cell[1],
+                    cell[2],
+                    self.archive_path.display(),
+                    self.archive.size()
+                )
+            }),
+        }
+    }
+
+    /// The controllers of an elite's swarm: one, or one per dog.
+    pub fn controllers(&self, elite: &Elite) -> Vec<Weights> {
+        let kind = match &elite.genome {
+            Genome::Allocation(_) => GenomeKind::Allocation,
+            Genome::Weights(w) if w.len() == GENES => GenomeKind::Homogeneous,
+            Genome::Weights(_) => GenomeKind::Heterogeneous,
+        };
+        Decoder {
+            kind,
+            dogs: self.scene.dogs.count as usize,
+            reference: &self.reference,
+        }
+        .controllers(&elite.genome)
+    }
+
+    /// The elite's trials again, on the given seeds.
+    pub fn replay(&self, elite: &Elite, seeds: &[u64]) -> Evaluation {
+        let controllers = self.controllers(elite);
+        evaluate(&Simulator::new(&self.scene), team(&controllers), seeds)
+    }
+}
