@@ -30,6 +30,12 @@ fn network(c: &mut Criterion) {
     c.bench_function("network/forward", |b| {
         b.iter(|| black_box(&net).forward(black_box(&inputs)))
     });
+    // Two dogs' networks at once, as `Simulator::step` runs them: compare with twice the
+    // single pass.
+    let other = [1.0, -0.6, 0.4, 0.2, -0.1, 0.0, 0.0, 0.9, 0.3];
+    c.bench_function("network/forward_pair", |b| {
+        b.iter(|| Network::forward_pair([black_box(&net); 2], [black_box(&inputs), &other]))
+    });
 }
 
 criterion_group!(benches, trials, network);

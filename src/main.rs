@@ -6,10 +6,17 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "sheepdog", version, about = "Evolve and study herding swarms")]
+#[command(
+    name = "sheepdog",
+    version,
+    about = "Evolve and study herding swarms. With no subcommand, opens the workbench.",
+    args_conflicts_with_subcommands = true
+)]
 struct Cli {
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
+    #[command(flatten)]
+    workbench: commands::workbench::Args,
 }
 
 #[derive(Subcommand)]
@@ -28,11 +35,14 @@ enum Command {
     Report(commands::report::Args),
     /// Replay an archived elite exactly as it was evaluated.
     Replay(commands::replay::Args),
+    #[command(skip)]
+    Workbench,
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
+    let result = match cli.command.unwrap_or(Command::Workbench) {
+        Command::Workbench => commands::workbench::run(cli.workbench),
         Command::Evaluate(args) => commands::evaluate::run(args),
         Command::Bench(args) => commands::bench::run(args),
         Command::Evolve(args) => commands::evolve::run(args),

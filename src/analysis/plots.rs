@@ -187,19 +187,18 @@ pub fn trend_figure(
 /// y bin, the best fitness along the hidden axis (None where no cell is filled).
 pub type Plane = (&'static str, [usize; 2], Vec<Vec<Option<f64>>>);
 
+/// The thesis' three planes: D × S, P × S and P × D.
+pub const PLANES: [(&str, [usize; 2]); 3] =
+    [("D × S", [0, 1]), ("P × S", [2, 1]), ("P × D", [2, 0])];
+
 /// The three flattened planes of an archive.
 pub fn flatten(archive: &Archive) -> [Plane; 3] {
-    let b = archive.bins as usize;
-    // (name, x axis, y axis) with axes 0 = D, 1 = S, 2 = P.
-    [("D × S", [0, 1]), ("P × S", [2, 1]), ("P × D", [2, 0])].map(|(name, axes)| {
-        let mut grid = vec![vec![None; b]; b];
-        for e in archive.elites() {
-            let (x, y) = (e.cell[axes[0]] as usize, e.cell[axes[1]] as usize);
-            let best: &mut Option<f64> = &mut grid[x][y];
-            if best.is_none_or(|f| e.fitness > f) {
-                *best = Some(e.fitness);
-            }
-        }
+    PLANES.map(|(name, axes)| {
+        let grid = archive
+            .plane(axes[0], axes[1])
+            .into_iter()
+            .map(|col| col.into_iter().map(|e| e.map(|e| e.fitness)).collect())
+            .collect();
         (name, axes, grid)
     })
 }

@@ -80,6 +80,7 @@ pub fn run(args: Args) -> Result<()> {
         resume: args.resume,
         force: args.force,
         stop_after: args.stop_after,
+        control: None,
     };
     let mut last = None;
     let outcome = dir.run(

@@ -8,3 +8,4 @@ pub mod progress;
 pub mod reference;
 pub mod replay;
 pub mod report;
+pub mod workbench;

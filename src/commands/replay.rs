@@ -31,11 +31,11 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    if !args.headless {
-        bail!("this build has no workbench yet: use --headless to replay in the terminal");
-    }
     let source = ReplaySource::open(&args.archive, args.scene.as_deref())?;
     let elite = source.pick(args.cell.unwrap_or(Pick::Best))?;
+    if !args.headless {
+        return workbench(&source, elite, args.seed);
+    }
     let seeds = match args.seed {
         Some(s) => vec![s],
         None => elite.seeds.clone(),
@@ -91,4 +91,33 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(feature = "gui")]
+fn workbench(source: &ReplaySource, elite: &sheepdog::evo::Elite, seed: Option<u64>) -> Result<()> {
+    use sheepdog::app::{Start, WorkbenchOptions};
+    let mut elite = elite.clone();
+    if let Some(s) = seed {
+        elite.seeds = vec![s];
+    }
+    let source = ReplaySource {
+        archive_path: source.archive_path.clone(),
+        archive: source.archive.clone(),
+        scene: source.scene.clone(),
+        reference: source.reference.clone(),
+    };
+    let start = Start::Replay {
+        source: Box::new(source),
+        elite: Box::new(elite),
+    };
+    sheepdog::app::run(WorkbenchOptions {
+        start,
+        screenshot: None,
+        exit_after_frames: None,
+    })
+}
+
+#[cfg(not(feature = "gui"))]
+fn workbench(_: &ReplaySource, _: &sheepdog::evo::Elite, _: Option<u64>) -> Result<()> {
+    bail!("this sheepdog was built without the `gui` feature: use --headless")
 }

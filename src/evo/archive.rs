@@ -139,6 +139,21 @@ impl Archive {
             })
     }
 
+    /// The archive flattened onto the plane of two descriptor axes (0 = D, 1 = S, 2 = P):
+    /// for each bin of `x` then of `y`, the fittest elite along the hidden axis (the first
+    /// in cell order among equals), None where no cell is filled.
+    pub fn plane(&self, x: usize, y: usize) -> Vec<Vec<Option<&Elite>>> {
+        let b = self.bins as usize;
+        let mut grid: Vec<Vec<Option<&Elite>>> = vec![vec![None; b]; b];
+        for e in &self.elites {
+            let slot = &mut grid[e.cell[x] as usize][e.cell[y] as usize];
+            if slot.is_none_or(|best| e.fitness > best.fitness) {
+                *slot = Some(e);
+            }
+        }
+        grid
+    }
+
     /// Checks what deserialisation cannot: cells in range, sorted and unique, each elite in
     /// the cell its descriptors fall in.
     pub fn problems(&self) -> Vec<String> {
@@ -257,6 +272,30 @@ mod tests {
         second.seeds = vec![9];
         let a = Archive::projection(9, [&first, &second]);
         assert_eq!(a.elites()[0].seeds, vec![1, 2, 3]);
+    }
+
+    #[test]
+    fn a_plane_keeps_the_best_along_the_hidden_axis() {
+        let a = Archive::projection(
+            3,
+            &[
+                ind(0.2, [0.1, 0.1, 0.1]),
+                ind(0.7, [0.1, 0.1, 0.9]),
+                ind(0.4, [0.9, 0.5, 0.1]),
+            ],
+        );
+        let ds = a.plane(0, 1);
+        assert_eq!(
+            ds[0][0].unwrap().fitness,
+            0.7,
+            "P is hidden: the better of the two"
+        );
+        assert_eq!(ds[2][1].unwrap().fitness, 0.4);
+        assert!(ds[1][1].is_none());
+        let pd = a.plane(2, 0);
+        assert_eq!(pd[0][0].unwrap().fitness, 0.2);
+        assert_eq!(pd[2][0].unwrap().fitness, 0.7);
+        assert_eq!(pd[0][2].unwrap().fitness, 0.4);
     }
 
     #[test]

@@ -155,8 +155,7 @@ pub fn run_batch(plan: &[PlannedRun], observer: &mut dyn BatchObserver) -> Resul
         };
         let options = RunOptions {
             resume: true,
-            force: false,
-            stop_after: None,
+            ..Default::default()
         };
         let outcome = dir.run(
             Some(&p.experiment),

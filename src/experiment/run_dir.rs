@@ -22,6 +22,8 @@ use crate::sim::network::{GENES, Weights};
 use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 pub const EXPERIMENT: &str = "experiment.ron";
@@ -44,6 +46,13 @@ pub struct Checkpoint {
     pub history: Vec<MetricsRow>,
 }
 
+/// Pausing and stopping a run from another thread (the workbench's buttons).
+#[derive(Debug, Default)]
+pub struct RunControl {
+    pub paused: AtomicBool,
+    pub stopped: AtomicBool,
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {
     /// Continue from the directory's checkpoint.
@@ -53,6 +62,9 @@ pub struct RunOptions {
     /// Stop (as if killed) once this many generations are done: for tests and for
     /// splitting a run across jobs.
     pub stop_after: Option<u32>,
+    /// Checked between generations: while paused the run waits; once stopped it returns
+    /// as if killed after its last checkpoint.
+    pub control: Option<Arc<RunControl>>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -226,10 +238,10 @@ impl RunDir {
             (evolution, history, 0.0)
         };
         while !evolution.finished(&setup) {
-            if options
+            let stop_here = options
                 .stop_after
-                .is_some_and(|k| evolution.generation >= k)
-            {
+                .is_some_and(|k| evolution.generation >= k);
+            if stop_here || wait_while_paused(options) {
                 return Ok(RunOutcome::Stopped {
                     generation: evolution.generation,
                 });
@@ -258,6 +270,17 @@ impl RunDir {
         self.write_ron(CHECKPOINT, &checkpoint)?;
         self.write_metrics(history)
     }
+}
+
+/// Waits while the run is paused; true once it is stopped.
+fn wait_while_paused(options: &RunOptions) -> bool {
+    let Some(control) = &options.control else {
+        return false;
+    };
+    while control.paused.load(Ordering::Relaxed) && !control.stopped.load(Ordering::Relaxed) {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    control.stopped.load(Ordering::Relaxed)
 }
 
 /// Which parts of two experiments differ, if any.

@@ -2,9 +2,9 @@
 //! network inputs, and the two outputs become a speed and a turn.
 
 use super::geometry::bearing;
-use super::network::{INPUTS, Network};
+use super::network::{INPUTS, Network, Outputs};
 use super::radar::{Hit, Reading};
-use super::simulator::Simulator;
+use super::simulator::{Controllers, Simulator};
 use super::world::World;
 use std::f64::consts::PI;
 
@@ -53,7 +53,33 @@ impl Simulator {
 
     /// What dog `i`, driven by `network`, does this step.
     pub fn dog_action(&self, world: &World, i: usize, network: &Network) -> DogAction {
-        let out = network.forward(&self.dog_inputs(world, i));
+        self.action_of(network.forward(&self.dog_inputs(world, i)))
+    }
+
+    /// What every dog does this step, into `actions`: exactly `dog_action` of each, with
+    /// the networks run two by two (`Network::forward_pair`).
+    pub fn dog_actions(
+        &self,
+        world: &World,
+        controllers: &Controllers,
+        actions: &mut Vec<DogAction>,
+    ) {
+        actions.clear();
+        let n = world.dogs.len();
+        for i in (0..n).step_by(2) {
+            if i + 1 < n {
+                let inputs = [self.dog_inputs(world, i), self.dog_inputs(world, i + 1)];
+                let networks = [controllers.network(i), controllers.network(i + 1)];
+                let outs = Network::forward_pair(networks, [&inputs[0], &inputs[1]]);
+                actions.extend(outs.map(|out| self.action_of(out)));
+            } else {
+                actions.push(self.dog_action(world, i, controllers.network(i)));
+            }
+        }
+    }
+
+    /// The network's outputs as a speed and a turn.
+    fn action_of(&self, out: Outputs) -> DogAction {
         DogAction {
             speed: out.speed * self.scene.dogs.max_speed,
             turn: out.turn * self.dog_max_turn,
@@ -66,6 +92,7 @@ mod tests {
     use super::*;
     use crate::sim::geometry::Vec2;
     use crate::sim::network::{GENES, HIDDEN, Network};
+    use crate::sim::simulator::Team;
     use crate::sim::test_support::{easy_scene, world_with};
 
     #[test]
@@ -100,6 +127,35 @@ mod tests {
         let x = sim.dog_inputs(&world, 0);
         assert_eq!(x[7], 1.0);
         assert!((x[8] - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn all_dogs_acting_at_once_is_each_dog_acting_alone() {
+        let sim = Simulator::new(&easy_scene());
+        let mut rng = crate::sim::rng::Rng::new(4);
+        let team: Vec<[f64; GENES]> = (0..5)
+            .map(|_| {
+                let mut w = [0.0; GENES];
+                w.iter_mut().for_each(|g| *g = rng.uniform(-1.0, 1.0));
+                w
+            })
+            .collect();
+        // An odd number of dogs (the last runs alone), close enough to see each other.
+        let dogs: Vec<(Vec2, f64)> = (0..5)
+            .map(|i| (Vec2::new(200.0 + 30.0 * i as f64, 150.0), 0.4 * i as f64))
+            .collect();
+        let world = world_with(&sim, &dogs, &[(Vec2::new(260.0, 180.0), 0.0)]);
+        for controllers in [
+            Controllers::new(Team::Heterogeneous(&team)),
+            Controllers::new(Team::Homogeneous(&team[0])),
+        ] {
+            let mut actions = Vec::new();
+            sim.dog_actions(&world, &controllers, &mut actions);
+            let alone: Vec<DogAction> = (0..5)
+                .map(|i| sim.dog_action(&world, i, controllers.network(i)))
+                .collect();
+            assert_eq!(actions, alone);
+        }
     }
 
     #[test]

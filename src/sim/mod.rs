@@ -11,6 +11,7 @@ pub mod rng;
 pub mod scene;
 pub mod sheep;
 pub mod simulator;
+mod tanh_table;
 pub mod trial;
 pub mod world;
 

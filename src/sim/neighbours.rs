@@ -40,55 +40,83 @@ pub struct Neighbours {
 }
 
 impl Neighbours {
+    /// Measures every pair once. The pair loops are the hot path of the step, so they are
+    /// written as slice iterators (no bounds checks) with a NaN-free `min`; most pairs are
+    /// far apart, so the branch that files the near ones is well predicted.
     pub fn update(&mut self, dogs: &[Vec2], sheep: &[Vec2], reach: &Reach) {
         let dog2 = reach.dog * reach.dog;
         let sheep_dog2 = reach.sheep_to_dog * reach.sheep_to_dog;
+        let either2 = dog2.max(sheep_dog2);
         let sheep2 = reach.sheep_to_sheep * reach.sheep_to_sheep;
-        reset(&mut self.dogs_near_dog, dogs.len());
-        reset(&mut self.sheep_near_dog, dogs.len());
-        reset(&mut self.dogs_near_sheep, sheep.len());
-        reset(&mut self.sheep_near_sheep, sheep.len());
-        self.nearest_dog.clear();
-        self.nearest_dog.resize(dogs.len(), f64::INFINITY);
-        self.nearest_sheep.clear();
-        self.nearest_sheep.resize(dogs.len(), f64::INFINITY);
+        let Neighbours {
+            dogs_near_dog,
+            sheep_near_dog,
+            dogs_near_sheep,
+            sheep_near_sheep,
+            nearest_dog,
+            nearest_sheep,
+        } = self;
+        reset(dogs_near_dog, dogs.len());
+        reset(sheep_near_dog, dogs.len());
+        reset(dogs_near_sheep, sheep.len());
+        reset(sheep_near_sheep, sheep.len());
+        nearest_dog.clear();
+        nearest_dog.resize(dogs.len(), f64::INFINITY);
+        nearest_sheep.clear();
+        nearest_sheep.resize(dogs.len(), f64::INFINITY);
 
         for (i, &p) in dogs.iter().enumerate() {
-            for (k, &q) in dogs.iter().enumerate().skip(i + 1) {
+            // The dogs after this one: each pair once, for both ends.
+            let (mine, theirs) = nearest_dog[i..].split_first_mut().expect("dog i exists");
+            let mut nearest = *mine;
+            for (n, (&q, theirs)) in dogs[i + 1..].iter().zip(theirs).enumerate() {
+                let k = i + 1 + n;
                 let offset = q - p;
                 let d2 = offset.length_squared();
-                self.nearest_dog[i] = self.nearest_dog[i].min(d2);
-                self.nearest_dog[k] = self.nearest_dog[k].min(d2);
+                nearest = min(nearest, d2);
+                *theirs = min(*theirs, d2);
                 if d2 <= dog2 {
-                    self.dogs_near_dog[i].push(neighbour(k, offset, d2));
-                    self.dogs_near_dog[k].push(neighbour(i, offset * -1.0, d2));
+                    dogs_near_dog[i].push(neighbour(k, offset, d2));
+                    dogs_near_dog[k].push(neighbour(i, offset * -1.0, d2));
                 }
             }
+            *mine = nearest;
+            let mut nearest = f64::INFINITY;
             for (j, &q) in sheep.iter().enumerate() {
                 let offset = q - p;
                 let d2 = offset.length_squared();
-                self.nearest_sheep[i] = self.nearest_sheep[i].min(d2);
-                if d2 <= dog2 {
-                    self.sheep_near_dog[i].push(neighbour(j, offset, d2));
-                }
-                if d2 <= sheep_dog2 {
-                    self.dogs_near_sheep[j].push(neighbour(i, offset * -1.0, d2));
+                nearest = min(nearest, d2);
+                if d2 <= either2 {
+                    if d2 <= dog2 {
+                        sheep_near_dog[i].push(neighbour(j, offset, d2));
+                    }
+                    if d2 <= sheep_dog2 {
+                        dogs_near_sheep[j].push(neighbour(i, offset * -1.0, d2));
+                    }
                 }
             }
+            nearest_sheep[i] = nearest;
         }
         for (j, &p) in sheep.iter().enumerate() {
-            for (k, &q) in sheep.iter().enumerate().skip(j + 1) {
+            for (n, &q) in sheep[j + 1..].iter().enumerate() {
+                let k = j + 1 + n;
                 let offset = q - p;
                 let d2 = offset.length_squared();
                 if d2 <= sheep2 {
-                    self.sheep_near_sheep[j].push(neighbour(k, offset, d2));
-                    self.sheep_near_sheep[k].push(neighbour(j, offset * -1.0, d2));
+                    sheep_near_sheep[j].push(neighbour(k, offset, d2));
+                    sheep_near_sheep[k].push(neighbour(j, offset * -1.0, d2));
                 }
             }
         }
         // Lists of later agents received their earlier neighbours first, so every list is
         // already in index order.
     }
+}
+
+/// The smaller of two distances (neither is NaN), in one instruction where `f64::min`
+/// needs several to handle NaN.
+fn min(a: f64, b: f64) -> f64 {
+    if b < a { b } else { a }
 }
 
 fn neighbour(index: usize, offset: Vec2, distance_squared: f64) -> Neighbour {

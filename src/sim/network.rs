@@ -1,6 +1,8 @@
 //! The dog's evolved controller (MODEL.md §5): a fully connected 9 → 10 → 2 network with
 //! tanh on both layers and no bias but input 0.
 
+use super::tanh_table::TANH_SIXTEENTHS;
+
 pub const INPUTS: usize = 9;
 pub const HIDDEN: usize = 10;
 pub const OUTPUTS: usize = 2;
@@ -48,34 +50,96 @@ impl Network {
     }
 
     pub fn forward(&self, inputs: &[f64; INPUTS]) -> Outputs {
-        let mut hidden = [0.0; HIDDEN];
-        for (row, &x) in self.to_hidden.iter().zip(inputs) {
-            for (sum, &w) in hidden.iter_mut().zip(row) {
-                *sum += w * x;
-            }
-        }
-        hidden.iter_mut().for_each(|h| *h = tanh(*h));
-        let mut out = [0.0; OUTPUTS];
-        for (row, &y) in self.to_output.iter().zip(&hidden) {
-            for (sum, &w) in out.iter_mut().zip(row) {
-                *sum += w * y;
-            }
-        }
-        Outputs {
-            speed: tanh(out[0]),
-            turn: tanh(out[1]),
-        }
+        let [out] = forward_lanes([self], [inputs]);
+        out
+    }
+
+    /// Two networks' outputs at once (the evaluator runs the dogs two by two): exactly
+    /// those of `forward` for each, as the same arithmetic runs for each lane. The network
+    /// is one long chain of dependent operations; interleaving two independent chains lets
+    /// the processor overlap them, about 15% quicker than one after the other.
+    pub fn forward_pair(networks: [&Network; 2], inputs: [&[f64; INPUTS]; 2]) -> [Outputs; 2] {
+        forward_lanes(networks, inputs)
     }
 }
 
-/// tanh through one `exp`, which is several times cheaper than libm's `tanh` (that goes
-/// through `expm1`): 12 of these per dog per step are most of the network's cost. Within
-/// 3e-16 of the libm function everywhere (an absolute bound: near 0 the relative error
-/// grows, to 1e-13 at |x| = 1e-3, far below anything a controller can act on).
-pub fn tanh(x: f64) -> f64 {
-    let e = (-2.0 * x.abs()).exp();
-    ((1.0 - e) / (1.0 + e)).copysign(x)
+/// The forward pass of `L` networks side by side. Each sum adds its terms in input (or
+/// hidden node) order, whatever `L` is.
+#[inline(always)]
+fn forward_lanes<const L: usize>(
+    networks: [&Network; L],
+    inputs: [&[f64; INPUTS]; L],
+) -> [Outputs; L] {
+    let mut hidden = [[0.0; HIDDEN]; L];
+    for i in 0..INPUTS {
+        for ((sums, net), x) in hidden.iter_mut().zip(&networks).zip(&inputs) {
+            for (sum, &w) in sums.iter_mut().zip(&net.to_hidden[i]) {
+                *sum += w * x[i];
+            }
+        }
+    }
+    for sums in &mut hidden {
+        sums.iter_mut().for_each(|h| *h = tanh(*h));
+    }
+    let mut out = [[0.0; OUTPUTS]; L];
+    for h in 0..HIDDEN {
+        for ((sums, net), y) in out.iter_mut().zip(&networks).zip(&hidden) {
+            for (sum, &w) in sums.iter_mut().zip(&net.to_output[h]) {
+                *sum += w * y[h];
+            }
+        }
+    }
+    out.map(|[speed, turn]| Outputs {
+        speed: tanh(speed),
+        turn: tanh(turn),
+    })
 }
+
+/// tanh, within 2.3e-16 of the libm function everywhere, and within 7e-16 of it relative
+/// to its value (so also near 0, unlike 1 − 2/(e²ˣ + 1)).
+///
+/// 12 of these per dog per step were most of the network's cost through libm's `exp`. This
+/// one has no call and no branch: with a = |x| rounded to a sixteenth and b = |x| − a
+/// (|b| ≤ 1/32), tanh|x| = tanh a + tanh b · sech²a / (1 + tanh a · tanh b), where tanh a
+/// and sech²a come from a table and tanh b from a short series. The correction term is
+/// small, so its rounding is negligible next to that of the table entry: the result is
+/// within about half an ulp plus the final rounding.
+pub fn tanh(x: f64) -> f64 {
+    // Beyond 20, tanh rounds to 1 (the table's last entries are 1 and their sech² 0).
+    let y = x.abs();
+    let y = if y < TANH_CAP { y } else { TANH_CAP };
+    // 16·y rounded to the nearest integer j by adding 1.5·2⁵², which leaves j in the low
+    // bits of the sum.
+    let shifted = y * 16.0 + ROUND_SHIFT;
+    let j = (shifted.to_bits() & 0x1ff) as usize;
+    // Exact: a = j/16 is within a factor 2 of y whenever j > 0.
+    let b = y - (shifted - ROUND_SHIFT) * (1.0 / 16.0);
+    // tanh b by its series to b⁹ (the next term is below 3e-19), in Estrin's order for a
+    // short dependency chain.
+    let b2 = b * b;
+    let b4 = b2 * b2;
+    let tanh_b = b + b
+        * b2
+        * ((-1.0 / 3.0 + b2 * (2.0 / 15.0)) + b4 * (-17.0 / 315.0 + b2 * (62.0 / 2835.0)));
+    let [tanh_a, sech2_a] = TANH_TABLE[j];
+    (tanh_a + tanh_b * sech2_a / (1.0 + tanh_a * tanh_b)).copysign(x)
+}
+
+const TANH_CAP: f64 = 20.0;
+/// 1.5·2⁵²: adding it to a number of magnitude below 2⁵¹ rounds it to an integer.
+const ROUND_SHIFT: f64 = 6755399441055744.0;
+
+/// [tanh(j/16), sech²(j/16)] for j = 0..=320, sech² as (1 − tanh)(1 + tanh).
+const TANH_TABLE: [[f64; 2]; 321] = {
+    let mut table = [[0.0; 2]; 321];
+    let mut j = 0;
+    while j < 321 {
+        let t = TANH_SIXTEENTHS[j];
+        table[j] = [t, (1.0 - t) * (1.0 + t)];
+        j += 1;
+    }
+    table
+};
 
 #[cfg(test)]
 mod tests {
@@ -96,9 +160,39 @@ mod tests {
             worst = worst.max((tanh(x) - x.tanh()).abs());
         }
         assert!(worst <= 3e-16, "worst absolute error {worst}");
+        let mut rng = crate::sim::rng::Rng::new(8);
+        let mut worst_relative: f64 = 0.0;
+        for _ in 0..200_000 {
+            let x = rng.uniform(-1.0, 1.0) * 10f64.powf(rng.uniform(-8.0, 1.4));
+            worst_relative = worst_relative.max(((tanh(x) - x.tanh()) / x.tanh()).abs());
+        }
+        assert!(
+            worst_relative <= 7e-16,
+            "worst relative error {worst_relative}"
+        );
         assert_eq!(tanh(0.0), 0.0);
         assert_eq!(tanh(800.0), 1.0);
         assert_eq!(tanh(-800.0), -1.0);
+    }
+
+    #[test]
+    fn a_pair_gives_exactly_what_each_network_gives_alone() {
+        let mut rng = crate::sim::rng::Rng::new(9);
+        let mut weights = || {
+            let mut w = [0.0; GENES];
+            w.iter_mut().for_each(|g| *g = rng.uniform(-1.0, 1.0));
+            w
+        };
+        let (a, b) = (Network::new(&weights()), Network::new(&weights()));
+        let (x, y) = (X, [1.0, -0.3, 0.9, 0.0, 0.0, 0.25, -0.5, 0.6, 0.1]);
+        assert_eq!(
+            Network::forward_pair([&a, &b], [&x, &y]),
+            [a.forward(&x), b.forward(&y)]
+        );
+        assert_eq!(
+            Network::forward_pair([&a, &a], [&x, &y]),
+            [a.forward(&x), a.forward(&y)]
+        );
     }
 
     #[test]

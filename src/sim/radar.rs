@@ -3,11 +3,16 @@
 //! Rays leave the agent's centre at fixed angles to its heading. For each kind of object the
 //! radar reports the nearest hit over all rays: its distance along the ray and the ray's
 //! angle. Equal distances go to the ray with the smallest absolute angle, then the negative
-//! one: rays are kept in that order, so "first strictly nearer wins" implements the rule.
+//! one: each ray carries its rank in that order, and a hit replaces the best so far when it
+//! is nearer, or as near on a ray of better rank.
 //!
-//! A disc is tested only against the few rays that can touch it (those within its angular
-//! half-width of its bearing); which rays those are is found from the bearing, and each is
-//! then tested exactly, so the culling never changes a result.
+//! A disc or wall is tested only against the few rays that can touch it first (for a disc,
+//! those within its angular half-width of its bearing; for a wall, those either side of its
+//! normal); which rays those are is found from the bearing, and each is then tested
+//! exactly, so the culling never changes a result.
+//!
+//! Whether a given ray hits is data no branch predictor can learn, so a ray's test and the
+//! comparison with the best hit so far are written as selects rather than branches.
 
 use super::geometry::{Vec2, wrap_angle};
 use super::neighbours::Neighbour;
@@ -35,24 +40,39 @@ struct Ray {
     angle: f64,
     cos: f64,
     sin: f64,
+    /// Tie-break rank: 0 is the preferred ray.
+    rank: u32,
+}
+
+/// How the rays are laid out, which decides how candidate rays are found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Layout {
+    /// A field of view of at most 180°: no window can wrap, and discs behind the agent can
+    /// be skipped without computing their bearing.
+    Forward,
+    /// All round, evenly spaced over the whole turn: windows wrap from the last ray to the
+    /// first.
+    Circle,
+    /// Anything else (a wider partial field of view, or spacing that does not divide the
+    /// turn): every ray is tested. No shipped scene has one.
+    Other,
 }
 
 #[derive(Clone, Debug)]
 pub struct Radar {
     range: f64,
-    /// Angle of the first ray in angular order, and the spacing, radians.
+    /// Angle of the first ray in angular order, radians, and rays per radian.
     first: f64,
-    spacing: f64,
-    full_circle: bool,
-    /// Every ray points forward or sideways (a field of view of at most 180°): discs behind
-    /// the agent can be skipped without computing their bearing, and no window can wrap.
-    forward_only: bool,
+    per_radian: f64,
+    layout: Layout,
     /// Rays in angular order (index k is at `first + k * spacing`).
     rays: Vec<Ray>,
-    /// Tie-break rank of each ray in angular order: 0 is the preferred ray.
-    rank: Vec<u32>,
     /// Indices into `rays`, in tie-break order.
     by_rank: Vec<usize>,
+    /// A disc whose centre is farther than its radius times √`one_ray` can only be touched
+    /// by the ray nearest its bearing: it spans less than half a spacing either side, less
+    /// the slack of the approximate bearing. 1 / sin²(spacing / 2 − slack), or ∞.
+    one_ray: f64,
 }
 
 /// An agent's viewpoint: where it is, its heading and that heading's unit vector.
@@ -62,6 +82,36 @@ pub struct Viewpoint {
     /// Radians in (−π, π].
     pub heading: f64,
     pub direction: Vec2,
+}
+
+/// The best hit so far: its distance (∞ for none), its ray's rank and its ray's index.
+#[derive(Clone, Copy)]
+struct Best {
+    distance: f64,
+    rank: u32,
+    ray: usize,
+}
+
+impl Best {
+    const NONE: Best = Best {
+        distance: f64::INFINITY,
+        rank: u32::MAX,
+        ray: 0,
+    };
+
+    /// Keeps a hit at `distance` (∞ for a miss) on ray `ray` of rank `rank` if it beats the
+    /// best so far: nearer, or as near on a ray of better rank.
+    #[inline]
+    fn offer(&mut self, distance: f64, rank: u32, ray: usize) {
+        let better =
+            (distance < self.distance) | ((distance == self.distance) & (rank < self.rank));
+        let candidate = Best {
+            distance,
+            rank,
+            ray,
+        };
+        *self = if better { candidate } else { *self };
+    }
 }
 
 impl Radar {
@@ -80,34 +130,49 @@ impl Radar {
                 ((spec.fov_deg / spec.ray_spacing_deg) + 1e-9).floor() as usize + 1,
             )
         };
-        let rays: Vec<Ray> = (0..count)
-            .map(|k| {
-                let angle = wrap_angle(first + k as f64 * spacing);
-                Ray {
-                    angle,
-                    cos: angle.cos(),
-                    sin: angle.sin(),
-                }
-            })
+        let angles: Vec<f64> = (0..count)
+            .map(|k| wrap_angle(first + k as f64 * spacing))
             .collect();
         let mut by_rank: Vec<usize> = (0..count).collect();
         by_rank.sort_by(|&a, &b| {
-            let (a, b) = (rays[a].angle, rays[b].angle);
+            let (a, b) = (angles[a], angles[b]);
             a.abs().total_cmp(&b.abs()).then((a > 0.0).cmp(&(b > 0.0)))
         });
-        let mut rank = vec![0; count];
+        let mut rays: Vec<Ray> = angles
+            .iter()
+            .map(|&angle| {
+                let u = Vec2::from_angle(angle);
+                Ray {
+                    angle,
+                    cos: u.x,
+                    sin: u.y,
+                    rank: 0,
+                }
+            })
+            .collect();
         for (r, &k) in by_rank.iter().enumerate() {
-            rank[k] = r as u32;
+            rays[k].rank = r as u32;
         }
+        let layout = if spec.fov_deg <= 180.0 {
+            Layout::Forward
+        } else if full_circle && (count as f64 * spacing - TAU).abs() < 1e-9 {
+            Layout::Circle
+        } else {
+            Layout::Other
+        };
+        let margin = spacing / 2.0 - ANGLE_SLACK;
         Radar {
             range: spec.range,
             first,
-            spacing,
-            full_circle,
-            forward_only: spec.fov_deg <= 180.0,
+            per_radian: 1.0 / spacing,
+            layout,
             rays,
-            rank,
             by_rank,
+            one_ray: if margin > 0.0 {
+                1.0 / margin.sin().powi(2)
+            } else {
+                f64::INFINITY
+            },
         }
     }
 
@@ -123,8 +188,11 @@ impl Radar {
     /// The nearest hit on the arena's border ([0, width] × [0, height]) within `reach`
     /// (at most the radar's range).
     ///
-    /// Over all rays, the nearest border hit is made by a ray closest in angle to the normal
-    /// of one of the walls: only the rays either side of each near wall's normal are tested.
+    /// A ray's hit is the nearest of its crossings with the walls, so the nearest hit over
+    /// all rays is the nearest, over the walls within reach, of each wall's nearest crossing
+    /// by any ray; and a wall is crossed nearest by the rays closest in angle to its normal.
+    /// Only those (either side of each near wall's normal) are tested, each against its
+    /// own wall.
     pub fn nearest_wall(
         &self,
         view: Viewpoint,
@@ -133,44 +201,39 @@ impl Radar {
         reach: f64,
     ) -> Option<Hit> {
         let reach = reach.min(self.range);
-        let o = view.origin;
-        // The walls within reach: (distance, outward normal as a unit axis, its angle).
-        let mut near = [(0.0, Vec2::ZERO, 0.0); 4];
-        let mut count = 0;
-        for wall in [
+        let (o, h) = (view.origin, view.direction);
+        let mut best = Best::NONE;
+        // Each wall: its distance, outward normal as a unit axis, and that normal's angle.
+        for (gap, normal, normal_angle) in [
             (width - o.x, Vec2::new(1.0, 0.0), 0.0),
             (o.x, Vec2::new(-1.0, 0.0), PI),
             (height - o.y, Vec2::new(0.0, 1.0), FRAC_PI_2),
             (o.y, Vec2::new(0.0, -1.0), -FRAC_PI_2),
         ] {
-            if wall.0 <= reach {
-                near[count] = wall;
-                count += 1;
+            if gap > reach {
+                continue;
             }
-        }
-        let near = &near[..count];
-        let mut best = None;
-        for &(_, _, normal_angle) in near {
-            let relative = wrap_angle(normal_angle - view.heading);
-            self.for_candidate_rays(relative, ANGLE_SLACK, Window::Around, |k| {
+            let test = |k: usize, best: &mut Best| {
                 let ray = &self.rays[k];
-                let u = view.direction.rotated(ray.cos, ray.sin);
-                // Where the ray leaves the arena; walls out of reach cannot be nearer.
-                let t = near
-                    .iter()
-                    .map(|&(gap, n, _)| {
-                        let towards = u.dot(n);
-                        if towards > 0.0 {
-                            gap / towards
-                        } else {
-                            f64::INFINITY
-                        }
-                    })
-                    .fold(f64::INFINITY, f64::min);
-                if t <= reach {
-                    self.offer(&mut best, t, k);
-                }
-            });
+                let towards = h.rotated(ray.cos, ray.sin).dot(normal);
+                let t = gap / towards;
+                let t = if (towards > 0.0) & (t <= reach) {
+                    t
+                } else {
+                    f64::INFINITY
+                };
+                best.offer(t, ray.rank, k);
+            };
+            if self.layout == Layout::Other {
+                (0..self.rays.len()).for_each(|k| test(k, &mut best));
+                continue;
+            }
+            // The rays either side of the normal (the nearest edge ray when it is outside a
+            // partial field of view); both when it lies on a ray, as a tie may need them.
+            let index = self.index(wrap_angle(normal_angle - view.heading));
+            let slack = ANGLE_SLACK * self.per_radian;
+            let (lo, hi) = (floor(index - slack), ceil(index + slack));
+            self.for_window(lo, hi, |k| test(k, &mut best));
         }
         self.hit(best)
     }
@@ -188,114 +251,120 @@ impl Radar {
         let reach = reach.min(self.range);
         let cull = (reach + radius) * (reach + radius);
         let r2 = radius * radius;
+        let one_ray = r2 * self.one_ray;
         let h = view.direction;
-        let mut best = None;
+        let mut best = Best::NONE;
         for n in neighbours {
             let (w, l2) = (n.offset, n.distance_squared);
             if l2 > cull {
                 continue;
             }
             if l2 <= r2 {
-                self.offer(&mut best, 0.0, self.by_rank[0]);
+                let k = self.by_rank[0];
+                best.offer(0.0, self.rays[k].rank, k);
                 continue;
             }
             let (ahead, right) = (h.dot(w), h.cross(w));
-            if self.forward_only && ahead < -radius {
+            if self.layout == Layout::Forward && ahead < -radius {
                 continue;
             }
-            // The disc spans ±asin(r / l) around its centre's bearing; r / √(l² − r²) bounds
-            // that from above (tan ≥ its angle), and the slack covers the approximate bearing.
-            let centre_angle = approx_atan2(right, ahead);
-            let half_width = radius / (l2 - r2).sqrt() + ANGLE_SLACK;
-            self.for_candidate_rays(centre_angle, half_width, Window::Inside, |k| {
+            let test = |k: usize, best: &mut Best| {
                 let ray = &self.rays[k];
                 let u = h.rotated(ray.cos, ray.sin);
                 let along = w.dot(u);
                 let off = u.cross(w);
-                let inside = r2 - off * off;
-                if along > 0.0 && inside >= 0.0 {
-                    let t = along - inside.sqrt();
-                    if t <= reach {
-                        self.offer(&mut best, t, k);
-                    }
-                }
-            });
+                // NaN when the ray passes beside the disc, which fails the comparison.
+                let t = along - (r2 - off * off).sqrt();
+                let t = if (along > 0.0) & (t <= reach) {
+                    t
+                } else {
+                    f64::INFINITY
+                };
+                best.offer(t, ray.rank, k);
+            };
+            if self.layout == Layout::Other {
+                (0..self.rays.len()).for_each(|k| test(k, &mut best));
+                continue;
+            }
+            let index = self.index(approx_atan2(right, ahead));
+            if l2 > one_ray {
+                // Most discs: small enough, seen from here, for one ray at most.
+                test(self.nearest_ray(index), &mut best);
+            } else {
+                // The disc spans ±asin(r / l) around its centre's bearing; r / √(l² − r²)
+                // bounds that from above (tan ≥ its angle), and the slack covers the
+                // approximate bearing. Capped at a whole turn, which wider windows repeat.
+                let half_width = ((radius / (l2 - r2).sqrt() + ANGLE_SLACK) * self.per_radian)
+                    .min(self.rays.len() as f64);
+                let (lo, hi) = (ceil(index - half_width), floor(index + half_width));
+                self.for_window(lo, hi, |k| test(k, &mut best));
+            }
         }
         self.hit(best)
     }
 
-    /// Keeps the hit at distance `t` on ray `k` if it beats `best` (nearer, or as near on a
-    /// ray of better rank).
-    fn offer(&self, best: &mut Option<(f64, u32, usize)>, t: f64, k: usize) {
-        let rank = self.rank[k];
-        if best.is_none_or(|(d, r, _)| t < d || (t == d && rank < r)) {
-            *best = Some((t, rank, k));
+    /// The fractional ray index of a relative angle (a ray at each integer).
+    fn index(&self, angle: f64) -> f64 {
+        (angle - self.first) * self.per_radian
+    }
+
+    /// The ray nearest a fractional index (the nearest edge ray beyond a forward field of
+    /// view). Not for `Layout::Other`.
+    #[inline]
+    fn nearest_ray(&self, index: f64) -> usize {
+        let n = self.rays.len() as i64;
+        let k = round(index);
+        let k = match self.layout {
+            Layout::Forward => k.clamp(0, n - 1),
+            // |index| ≤ n/2: bearings are within ±π of the first ray at 0.
+            _ => {
+                if k < 0 {
+                    k + n
+                } else if k >= n {
+                    k - n
+                } else {
+                    k
+                }
+            }
+        };
+        k as usize
+    }
+
+    /// Calls `f` with each ray of indices `lo..=hi`: clipped to the rays of a forward field
+    /// of view, taken round the turn (each ray at most once) all round.
+    fn for_window(&self, lo: i64, hi: i64, mut f: impl FnMut(usize)) {
+        let n = self.rays.len() as i64;
+        match self.layout {
+            Layout::Forward => {
+                // A window wholly outside the field of view keeps its nearest edge ray: a
+                // wall's normal behind the agent is still met first by that ray.
+                let (lo, hi) = (lo.clamp(0, n - 1), hi.clamp(0, n - 1));
+                (lo..=hi).for_each(|k| f(k as usize));
+            }
+            Layout::Circle => {
+                for k in lo..=hi.min(lo + n - 1) {
+                    // Windows reach at most a turn below 0 (and a turn above n), so one
+                    // correction is enough in the common case; rem_euclid covers the rest.
+                    let k = if (0..n).contains(&k) {
+                        k
+                    } else if (-n..0).contains(&k) {
+                        k + n
+                    } else {
+                        k.rem_euclid(n)
+                    };
+                    f(k as usize);
+                }
+            }
+            Layout::Other => (0..n).for_each(|k| f(k as usize)),
         }
     }
 
-    fn hit(&self, best: Option<(f64, u32, usize)>) -> Option<Hit> {
-        best.map(|(distance, _, k)| Hit {
-            distance,
-            angle: self.rays[k].angle,
+    fn hit(&self, best: Best) -> Option<Hit> {
+        (best.distance < f64::INFINITY).then(|| Hit {
+            distance: best.distance,
+            angle: self.rays[best.ray].angle,
         })
     }
-
-    /// Calls `f` with every ray whose angle is within `half_width` of `angle` and, for
-    /// `Window::Around`, the rays either side of that window too (the edge ray nearest it
-    /// where it misses a partial field of view). Callers test each ray exactly: a superset
-    /// is harmless.
-    fn for_candidate_rays(
-        &self,
-        angle: f64,
-        half_width: f64,
-        window: Window,
-        mut f: impl FnMut(usize),
-    ) {
-        let n = self.rays.len() as i64;
-        let index = |a: f64| (a - self.first) / self.spacing;
-        let range = |a: f64| match window {
-            Window::Inside => (ceil(index(a - half_width)), floor(index(a + half_width))),
-            Window::Around => (floor(index(a - half_width)), ceil(index(a + half_width))),
-        };
-        if self.full_circle {
-            let (lo, hi) = range(angle);
-            for k in lo..=hi.min(lo + n - 1) {
-                f(k.rem_euclid(n) as usize);
-            }
-            return;
-        }
-        // A wide partial field of view can still straddle ±π: the window's images one turn
-        // away are tried too, where they overlap it.
-        let last = self.first + (n - 1) as f64 * self.spacing;
-        let shifts: &[f64] = if self.forward_only {
-            &[0.0]
-        } else {
-            &[0.0, -TAU, TAU]
-        };
-        for &shift in shifts {
-            let a = angle + shift;
-            if shift != 0.0 && (a + half_width < self.first || a - half_width > last) {
-                continue;
-            }
-            let (lo, hi) = range(a);
-            let (lo, hi) = match window {
-                Window::Inside => (lo.max(0), hi.min(n - 1)),
-                Window::Around => (lo.clamp(0, n - 1), hi.clamp(0, n - 1)),
-            };
-            for k in lo..=hi {
-                f(k as usize);
-            }
-        }
-    }
-}
-
-/// Which rays `for_candidate_rays` offers.
-#[derive(Clone, Copy)]
-enum Window {
-    /// Those within the window.
-    Inside,
-    /// Those within it and the nearest outside it on either side.
-    Around,
 }
 
 /// How far `approx_atan2` may be off, with a wide margin: rays are chosen with this slack,
@@ -311,12 +380,10 @@ fn approx_atan2(y: f64, x: f64) -> f64 {
         return 0.0;
     }
     let z = num / den;
-    let z2 = z * z;
-    let mut a = z
-        * (0.999_977_26
-            + z2 * (-0.332_623_47
-                + z2 * (0.193_543_46
-                    + z2 * (-0.116_432_87 + z2 * (0.052_653_32 - 0.011_721_20 * z2)))));
+    let (z2, c) = (z * z, &ATAN_COEFFICIENTS);
+    // Estrin's order: a shorter chain of dependent operations than Horner's.
+    let z4 = z2 * z2;
+    let mut a = z * ((c[0] + c[1] * z2) + z4 * ((c[2] + c[3] * z2) + z4 * (c[4] + c[5] * z2)));
     if ay > ax {
         a = FRAC_PI_2 - a;
     }
@@ -324,6 +391,22 @@ fn approx_atan2(y: f64, x: f64) -> f64 {
         a = PI - a;
     }
     if y < 0.0 { -a } else { a }
+}
+
+/// The minimax polynomial of `approx_atan2`: atan z ≈ z·Σ cₙ z²ⁿ on [0, 1].
+const ATAN_COEFFICIENTS: [f64; 6] = [
+    0.999_977_26,
+    -0.332_623_47,
+    0.193_543_46,
+    -0.116_432_87,
+    0.052_653_32,
+    -0.011_721_20,
+];
+
+/// `x` rounded to the nearest integer (ties to even), for |x| < 2³¹: adding 1.5·2⁵² leaves
+/// it in the low bits of the sum, which is quicker than converting twice as `floor` does.
+fn round(x: f64) -> i64 {
+    ((x + 6_755_399_441_055_744.0).to_bits() as u32 as i32).into()
 }
 
 fn floor(x: f64) -> i64 {
@@ -573,7 +656,23 @@ mod tests {
     fn culling_never_changes_what_is_seen() {
         // Against a brute-force scan of every ray, for many random layouts.
         let mut rng = crate::sim::rng::Rng::new(5);
-        for radar in [dog_radar(), sheep_radar()] {
+        let other = |range, fov_deg, ray_spacing_deg| {
+            Radar::new(&RadarSpec {
+                range,
+                fov_deg,
+                ray_spacing_deg,
+            })
+        };
+        // The shipped radars, and layouts that exercise the other ways of choosing rays:
+        // fine spacing, a wide partial field of view, spacing that does not divide 360°.
+        for radar in [
+            dog_radar(),
+            sheep_radar(),
+            other(100.0, 120.0, 7.0),
+            other(50.0, 360.0, 10.0),
+            other(100.0, 270.0, 15.0),
+            other(50.0, 360.0, 25.0),
+        ] {
             for _ in 0..3000 {
                 let v = view(
                     rng.uniform(0.0, 600.0),

@@ -8,7 +8,7 @@ use super::neighbours::Reach;
 use super::network::{Network, Weights};
 use super::radar::Radar;
 use super::scene::Scene;
-use super::world::{Bounds, World};
+use super::world::{Bounds, Pose, World};
 
 /// The scene with what every step needs precomputed: radars, radians, bounds.
 #[derive(Clone, Debug)]
@@ -118,10 +118,7 @@ impl Simulator {
             self.scene.dogs.count as usize,
             "the world must have the scene's dogs"
         );
-        buffers.dog_actions.clear();
-        buffers.dog_actions.extend(
-            (0..world.dogs.len()).map(|i| self.dog_action(world, i, controllers.network(i))),
-        );
+        self.dog_actions(world, controllers, &mut buffers.dog_actions);
         buffers.sheep_turns.clear();
         buffers
             .sheep_turns
@@ -138,22 +135,37 @@ impl Simulator {
     }
 
     /// A dog turns first, then translates along its new heading.
-    pub fn move_dog(&self, world: &mut World, i: usize, action: DogAction) {
-        world
-            .dogs
-            .turn_and_move(i, action.turn, action.speed, &self.bounds);
+    pub fn moved_dog(&self, pose: Pose, action: DogAction) -> Pose {
+        pose.turned_and_moved(action.turn, action.speed, &self.bounds)
     }
 
     /// A sheep turns by `turn` (a fraction of its max turn), then walks at its speed.
+    pub fn moved_sheep(&self, pose: Pose, turn: f64) -> Pose {
+        pose.turned_and_moved(
+            turn * self.sheep_max_turn,
+            self.scene.sheep.speed,
+            &self.bounds,
+        )
+    }
+
+    pub fn move_dog(&self, world: &mut World, i: usize, action: DogAction) {
+        let pose = self.moved_dog(world.dogs.pose(i), action);
+        world.dogs.set_pose(i, pose);
+    }
+
     pub fn move_sheep(&self, world: &mut World, j: usize, turn: f64) {
-        let (turn, speed) = (turn * self.sheep_max_turn, self.scene.sheep.speed);
-        world.sheep.turn_and_move(j, turn, speed, &self.bounds);
+        let pose = self.moved_sheep(world.sheep.pose(j), turn);
+        world.sheep.set_pose(j, pose);
+    }
+
+    /// Whether a sheep whose centre is at `p` is in the pen.
+    pub fn is_captured(&self, p: Vec2) -> bool {
+        (p - self.pen_centre).length_squared() <= self.scene.pen.radius.powi(2)
     }
 
     /// Removes the sheep whose centre is within the pen.
     pub fn capture(&self, world: &mut World) {
-        let (centre, r2) = (self.pen_centre, self.scene.pen.radius.powi(2));
-        world.remove_sheep(|p| (p - centre).length_squared() <= r2);
+        world.remove_sheep(|p| self.is_captured(p));
     }
 
     /// Distance from `p` to the pen's edge; 0 inside the pen.

@@ -7,6 +7,31 @@ use super::rng::Rng;
 use super::scene::Scene;
 use std::f64::consts::TAU;
 
+/// One agent's place and heading.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Pose {
+    pub position: Vec2,
+    /// Radians in (−π, π], 0 = +x, positive clockwise on screen.
+    pub heading: f64,
+    /// Unit vector of `heading`.
+    pub direction: Vec2,
+}
+
+impl Pose {
+    /// Turned by `turn` radians, then moved `distance` along the new heading (backwards when
+    /// negative), the disc kept inside the walls. The one motion rule of the model, for the
+    /// evaluator and the workbench alike.
+    pub fn turned_and_moved(self, turn: f64, distance: f64, bounds: &Bounds) -> Pose {
+        let heading = wrap_angle(self.heading + turn);
+        let direction = Vec2::from_angle(heading);
+        Pose {
+            position: bounds.clamp(self.position + direction * distance),
+            heading,
+            direction,
+        }
+    }
+}
+
 /// A team of agents, one entry per agent in each column.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Agents {
@@ -41,14 +66,31 @@ impl Agents {
         self.direction.push(Vec2::from_angle(heading));
     }
 
-    /// Turns agent `i` by `turn` radians, then moves it `distance` along its new heading
-    /// (backwards when negative), keeping its disc inside the walls.
+    pub fn pose(&self, i: usize) -> Pose {
+        Pose {
+            position: self.position[i],
+            heading: self.heading[i],
+            direction: self.direction[i],
+        }
+    }
+
+    pub fn set_pose(&mut self, i: usize, pose: Pose) {
+        self.position[i] = pose.position;
+        self.heading[i] = pose.heading;
+        self.direction[i] = pose.direction;
+    }
+
+    /// Appends an agent exactly as given (its direction is not recomputed).
+    pub fn push_pose(&mut self, pose: Pose) {
+        self.position.push(pose.position);
+        self.heading.push(pose.heading);
+        self.direction.push(pose.direction);
+    }
+
+    /// Turns agent `i` by `turn` radians, then moves it `distance` along its new heading.
     pub fn turn_and_move(&mut self, i: usize, turn: f64, distance: f64, bounds: &Bounds) {
-        let heading = wrap_angle(self.heading[i] + turn);
-        let direction = Vec2::from_angle(heading);
-        self.heading[i] = heading;
-        self.direction[i] = direction;
-        self.position[i] = bounds.clamp(self.position[i] + direction * distance);
+        let pose = self.pose(i).turned_and_moved(turn, distance, bounds);
+        self.set_pose(i, pose);
     }
 }
 
@@ -68,7 +110,7 @@ impl Bounds {
     }
 }
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct World {
     pub dogs: Agents,
     /// The sheep not yet captured; captured sheep no longer exist.

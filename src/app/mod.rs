@@ -1,0 +1,129 @@
+//! The workbench (Bevy + egui): the arena replaying the running evolution's best swarm or
+//! a picked elite, evolution in a background thread, live curves and archive heatmaps.
+//! `SimulationPlugin` also runs headless (MinimalPlugins) for tests and replays.
+
+pub mod arena;
+pub mod evolution;
+pub mod panels;
+pub mod screenshot;
+pub mod showing;
+pub mod simulation;
+
+use crate::evo::{Algorithm, Elite};
+use crate::experiment::Experiment;
+use crate::experiment::replay::ReplaySource;
+use arena::{ArenaRect, ArenaStyle, BACKGROUND};
+use bevy::prelude::*;
+use bevy::window::WindowResolution;
+use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
+use evolution::{EvolutionView, poll_evolution};
+use panels::Controls;
+use screenshot::ScreenshotPlan;
+use showing::{ShowMode, Showing};
+use simulation::SimulationPlugin;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// What the workbench opens on.
+pub enum Start {
+    /// Start evolving this experiment at once (with its reference archive, for allocations).
+    Evolve {
+        experiment: Box<Experiment>,
+        reference: Option<crate::evo::Archive>,
+    },
+    /// Show a run directory written by `evolve` or `batch`, following it while it runs.
+    Open(PathBuf),
+    /// Replay an archived elite, with its archive in the heatmaps.
+    Replay {
+        source: Box<ReplaySource>,
+        elite: Box<Elite>,
+    },
+}
+
+pub struct WorkbenchOptions {
+    pub start: Start,
+    pub screenshot: Option<PathBuf>,
+    pub exit_after_frames: Option<u32>,
+}
+
+pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
+    let mut view = EvolutionView::default();
+    let (experiment, link, mode) = match options.start {
+        Start::Evolve {
+            experiment,
+            reference,
+        } => {
+            let dir = PathBuf::from("runs").join(format!(
+                "{}-seed{}-{}",
+                experiment.name,
+                experiment.seed,
+                std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map_or(0, |d| d.as_secs())
+            ));
+            let e = (*experiment).clone();
+            (
+                e,
+                Some(evolution::start_run(*experiment, reference, dir)),
+                ShowMode::FollowBest,
+            )
+        }
+        Start::Open(dir) => {
+            let e = crate::experiment::RunDir::new(&dir).experiment()?;
+            (e, Some(evolution::watch_run(dir)), ShowMode::FollowBest)
+        }
+        Start::Replay { source, elite } => {
+            view.status = format!("archive {}", source.archive_path.display());
+            view.reference = Arc::new(source.reference.clone());
+            view.archive = Some(Arc::new(source.archive.clone()));
+            let e = Experiment {
+                name: "replay".into(),
+                algorithm: Algorithm::Mhom,
+                seed: 1,
+                settings: crate::experiment::experiment_file::default_settings(),
+                scene: source.scene.clone(),
+            };
+            (e, None, ShowMode::Elite(elite))
+        }
+    };
+    let controls = Controls::new(&experiment);
+    let scene = experiment.scene.clone();
+    let mut app = App::new();
+    app.insert_resource(ClearColor(BACKGROUND))
+        .add_plugins(DefaultPlugins.set(WindowPlugin {
+            primary_window: Some(Window {
+                title: "sheepdog: evolving herding swarms".into(),
+                resolution: WindowResolution::new(1280, 800),
+                ..default()
+            }),
+            ..default()
+        }))
+        // Software renderers (lavapipe) lack texture binding arrays: don't ask for them.
+        .add_plugins(EguiPlugin {
+            bindless_mode_array_size: None,
+        })
+        .add_plugins(SimulationPlugin)
+        .insert_resource(view)
+        .init_resource::<ArenaRect>()
+        .init_resource::<ArenaStyle>()
+        .insert_resource(controls)
+        .insert_resource(Showing::new(scene, mode))
+        .add_systems(Startup, arena::setup_cameras)
+        .add_systems(Update, (poll_evolution, showing::keep_showing).chain())
+        .add_systems(Update, (arena::place_arena, arena::draw_arena))
+        .add_systems(EguiPrimaryContextPass, panels::panels);
+    if let Some(link) = link {
+        app.insert_resource(link);
+    }
+    if options.screenshot.is_some() || options.exit_after_frames.is_some() {
+        app.insert_resource(ScreenshotPlan {
+            path: options.screenshot,
+            frames: options.exit_after_frames.unwrap_or(120).max(1),
+        })
+        .add_systems(Update, screenshot::screenshot_after_frames);
+    }
+    match app.run() {
+        AppExit::Success => Ok(()),
+        AppExit::Error(code) => anyhow::bail!("the workbench exited with error code {code}"),
+    }
+}

@@ -1,0 +1,582 @@
+//! The workbench's panels (egui): controls on the left, curves and the archive's heatmaps
+//! on the right, a status line at the bottom; the arena takes the space left in the middle.
+
+use super::arena::{ArenaRect, ArenaStyle};
+use super::evolution::{EvolutionLink, EvolutionView, start_run, watch_run};
+use super::showing::{ShowMode, Showing};
+use super::simulation::{Playback, Trial};
+use crate::evo::{Algorithm, Archive};
+use crate::experiment::experiment_file::default_settings;
+use crate::experiment::run_dir::load_archive;
+use crate::experiment::{Experiment, load_scene};
+use bevy::prelude::*;
+use bevy_egui::{EguiContexts, egui};
+use egui_plot::{Legend, Line, Plot};
+use std::path::PathBuf;
+
+/// What the controls hold between frames.
+#[derive(Resource)]
+pub struct Controls {
+    /// One of the shipped scenes…
+    pub scene: String,
+    /// …or a scene file, which wins when given.
+    pub scene_file: String,
+    pub algorithm: Algorithm,
+    pub population: u32,
+    pub generations: u32,
+    pub seed: u64,
+    pub reference: String,
+    pub open: String,
+    pub message: Option<String>,
+    /// The heatmap cell picked (plane, x bin, y bin).
+    pub picked: Option<(usize, usize, usize)>,
+}
+
+impl Controls {
+    /// Controls showing the experiment the workbench opened on.
+    pub fn new(e: &Experiment) -> Self {
+        let shipped = ["easy", "medium", "difficult"].contains(&e.scene.name.as_str());
+        Controls {
+            scene: if shipped {
+                e.scene.name.clone()
+            } else {
+                "easy".into()
+            },
+            scene_file: String::new(),
+            algorithm: e.algorithm,
+            population: e.settings.population,
+            generations: e.settings.generations,
+            seed: e.seed,
+            reference: String::new(),
+            open: String::new(),
+            message: None,
+            picked: None,
+        }
+    }
+
+    /// The experiment the controls describe.
+    pub fn experiment(&self) -> anyhow::Result<Experiment> {
+        let file = self.scene_file.trim();
+        let scene = load_scene(&scene_path(if file.is_empty() {
+            &self.scene
+        } else {
+            file
+        }))?;
+        let mut settings = default_settings();
+        settings.population = self.population;
+        settings.generations = self.generations;
+        if let Some((field, message)) = settings.problems().first() {
+            anyhow::bail!("{field}: {message}");
+        }
+        Ok(Experiment {
+            name: format!("{}-{}", self.algorithm.name(), scene.name),
+            algorithm: self.algorithm,
+            seed: self.seed,
+            settings,
+            scene,
+        })
+    }
+}
+
+/// "easy", "medium", "difficult" name the shipped scenes; anything else is a path.
+pub fn scene_path(choice: &str) -> PathBuf {
+    match choice {
+        "easy" | "medium" | "difficult" => PathBuf::from(format!("scenes/{choice}.ron")),
+        other => PathBuf::from(other),
+    }
+}
+
+/// Where the workbench's own runs go.
+fn new_run_dir(e: &Experiment) -> PathBuf {
+    let stamp = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    PathBuf::from("runs").join(format!("{}-seed{}-{stamp}", e.name, e.seed))
+}
+
+/// Starts a run from the controls, replacing whatever the workbench was running.
+pub fn start_from_controls(
+    commands: &mut Commands,
+    controls: &mut Controls,
+    showing: &mut Showing,
+) {
+    let result = (|| -> anyhow::Result<()> {
+        let e = controls.experiment()?;
+        let reference = match e.algorithm.reference_source() {
+            Some(_) if controls.reference.trim().is_empty() => anyhow::bail!(
+                "{} needs a reference archive (made by `sheepdog reference`)",
+                e.algorithm
+            ),
+            Some(_) => Some(load_archive(std::path::Path::new(
+                controls.reference.trim(),
+            ))?),
+            None => None,
+        };
+        let dir = new_run_dir(&e);
+        commands.insert_resource(start_run(e, reference, dir));
+        Ok(())
+    })();
+    controls.message = result.err().map(|e| format!("{e:#}"));
+    if controls.message.is_none() {
+        showing.mode = ShowMode::FollowBest;
+        showing.restart = true;
+        controls.picked = None;
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn panels(
+    mut contexts: EguiContexts,
+    mut commands: Commands,
+    mut controls: ResMut<Controls>,
+    mut view: ResMut<EvolutionView>,
+    link: Option<Res<EvolutionLink>>,
+    mut showing: ResMut<Showing>,
+    mut playback: ResMut<Playback>,
+    mut style: ResMut<ArenaStyle>,
+    mut arena: ResMut<ArenaRect>,
+    trial: Option<Res<Trial>>,
+) -> Result {
+    let ctx = contexts.ctx_mut()?;
+    let mut root = egui::Ui::new(
+        ctx.clone(),
+        "workbench".into(),
+        egui::UiBuilder::new()
+            .layer_id(egui::LayerId::background())
+            .max_rect(ctx.viewport_rect()),
+    );
+    egui::Panel::bottom("status")
+        .exact_size(26.0)
+        .show(&mut root, |ui| status_line(ui, &view));
+    egui::Panel::left("controls")
+        .exact_size(290.0)
+        .show(&mut root, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                evolution_controls(
+                    ui,
+                    &mut commands,
+                    &mut controls,
+                    &mut view,
+                    link.as_deref(),
+                    &mut showing,
+                );
+                ui.separator();
+                arena_controls(
+                    ui,
+                    &mut playback,
+                    &mut style,
+                    &mut showing,
+                    trial.as_deref(),
+                );
+            });
+        });
+    egui::Panel::right("results")
+        .exact_size(400.0)
+        .show(&mut root, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                curves(ui, &view);
+                ui.separator();
+                heatmaps(ui, &view, &mut controls, &mut showing);
+            });
+        });
+    let free = root.available_rect_before_wrap();
+    arena.0 = Some(Rect::new(free.min.x, free.min.y, free.max.x, free.max.y));
+    Ok(())
+}
+
+fn evolution_controls(
+    ui: &mut egui::Ui,
+    commands: &mut Commands,
+    controls: &mut Controls,
+    view: &mut EvolutionView,
+    link: Option<&EvolutionLink>,
+    showing: &mut Showing,
+) {
+    ui.heading("Evolution");
+    egui::Grid::new("evolution-settings")
+        .num_columns(2)
+        .show(ui, |ui| {
+            ui.label("Scene");
+            egui::ComboBox::from_id_salt("scene")
+                .selected_text(controls.scene.clone())
+                .show_ui(ui, |ui| {
+                    for s in ["easy", "medium", "difficult"] {
+                        ui.selectable_value(&mut controls.scene, s.to_string(), s);
+                    }
+                });
+            ui.end_row();
+            ui.label("or scene file");
+            ui.add(
+                egui::TextEdit::singleline(&mut controls.scene_file)
+                    .desired_width(150.0)
+                    .hint_text("path/to/scene.ron"),
+            );
+            ui.end_row();
+            ui.label("Algorithm");
+            egui::ComboBox::from_id_salt("algorithm")
+                .selected_text(controls.algorithm.to_string())
+                .show_ui(ui, |ui| {
+                    for a in Algorithm::ALL {
+                        ui.selectable_value(&mut controls.algorithm, a, a.to_string());
+                    }
+                });
+            ui.end_row();
+            ui.label("Population");
+            ui.add(egui::DragValue::new(&mut controls.population).range(2..=10_000));
+            ui.end_row();
+            ui.label("Generations");
+            ui.add(egui::DragValue::new(&mut controls.generations).range(1..=100_000));
+            ui.end_row();
+            ui.label("Seed");
+            ui.add(egui::DragValue::new(&mut controls.seed));
+            ui.end_row();
+            if controls.algorithm.reference_source().is_some() {
+                ui.label("Reference");
+                ui.add(
+                    egui::TextEdit::singleline(&mut controls.reference)
+                        .desired_width(150.0)
+                        .hint_text("reference.ron"),
+                );
+                ui.end_row();
+            }
+        });
+    ui.horizontal(|ui| {
+        if ui
+            .button("▶ Start")
+            .on_hover_text("Start a new run with these settings")
+            .clicked()
+        {
+            start_from_controls(commands, controls, showing);
+        }
+        let running = view.running && link.is_some_and(|l| !l.watching);
+        if let Some(link) = link.filter(|_| running) {
+            if view.paused {
+                if ui.button("Resume").clicked() {
+                    link.pause(false);
+                    view.paused = false;
+                }
+            } else if ui.button("Pause").clicked() {
+                link.pause(true);
+                view.paused = true;
+            }
+            if ui.button("■ Stop").clicked() {
+                link.stop();
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::TextEdit::singleline(&mut controls.open)
+                .desired_width(170.0)
+                .hint_text("run directory"),
+        );
+        if ui
+            .button("Open")
+            .on_hover_text("Show a run written by `sheepdog evolve` or `batch`")
+            .clicked()
+        {
+            let dir = PathBuf::from(controls.open.trim());
+            if dir.join("experiment.ron").exists() {
+                commands.insert_resource(watch_run(dir));
+                showing.mode = ShowMode::FollowBest;
+                showing.restart = true;
+                controls.message = None;
+                controls.picked = None;
+            } else {
+                controls.message = Some(format!(
+                    "{} holds no run (no experiment.ron)",
+                    dir.display()
+                ));
+            }
+        }
+    });
+    if let Some(m) = &controls.message {
+        ui.colored_label(egui::Color32::from_rgb(240, 120, 100), m);
+    }
+}
+
+fn arena_controls(
+    ui: &mut egui::Ui,
+    playback: &mut Playback,
+    style: &mut ArenaStyle,
+    showing: &mut Showing,
+    trial: Option<&Trial>,
+) {
+    ui.heading("Arena");
+    ui.horizontal(|ui| {
+        let label = if playback.playing {
+            "⏸ Pause"
+        } else {
+            "▶ Play"
+        };
+        if ui.button(label).clicked() {
+            playback.playing = !playback.playing;
+        }
+        if ui
+            .button("Step")
+            .on_hover_text("One simulation step")
+            .clicked()
+        {
+            playback.pending += 1;
+        }
+        if ui
+            .button("⟲ Restart")
+            .on_hover_text("Start the next trial now")
+            .clicked()
+        {
+            showing.restart = true;
+        }
+    });
+    ui.add(
+        egui::Slider::new(&mut playback.steps_per_frame, 1..=64)
+            .logarithmic(true)
+            .text("steps per frame"),
+    );
+    ui.checkbox(&mut style.show_rays, "Show the dogs' radar rays");
+    if matches!(showing.mode, ShowMode::Elite(_)) && ui.button("Follow the best swarm").clicked() {
+        showing.mode = ShowMode::FollowBest;
+        showing.restart = true;
+    }
+    if let Some(t) = trial {
+        ui.label(egui::RichText::new(&t.label).small());
+        let scene = &t.sim.scene;
+        ui.label(format!("step {} / {}", t.step, scene.steps_per_trial));
+        ui.label(format!(
+            "captured {} / {} sheep (score {:.2})",
+            t.captured,
+            scene.sheep.count,
+            t.score()
+        ));
+        let d = t.descriptors();
+        ui.label(format!(
+            "so far: D {:.3}  S {:.3}  P {:.3}",
+            d.dog_dog, d.dog_sheep, d.dog_pen
+        ));
+    }
+}
+
+fn status_line(ui: &mut egui::Ui, view: &EvolutionView) {
+    ui.horizontal_centered(|ui| {
+        ui.label(&view.status);
+        if let Some(last) = view.history.last() {
+            let m = &last.metrics;
+            let rate = match view.history.len() {
+                n if n >= 2 => {
+                    let prev = &view.history[n - 2];
+                    let dt = last.elapsed_s - prev.elapsed_s;
+                    if dt > 0.0 {
+                        (m.evaluations - prev.metrics.evaluations) as f64 / dt
+                    } else {
+                        0.0
+                    }
+                }
+                _ => 0.0,
+            };
+            ui.separator();
+            ui.label(format!("{rate:.0} evaluations/s"));
+            ui.separator();
+            ui.label(format!("elapsed {:.0} s", last.elapsed_s));
+            ui.separator();
+            ui.label(format!(
+                "best {:.3}, archive {} cells, QD {:.2}",
+                m.max_fitness, m.archive_size, m.qd_score
+            ));
+        }
+        if view.paused {
+            ui.separator();
+            ui.label("paused");
+        }
+        if let Some(d) = &view.dir {
+            ui.separator();
+            ui.label(egui::RichText::new(d.display().to_string()).weak());
+        }
+    });
+}
+
+fn curves(ui: &mut egui::Ui, view: &EvolutionView) {
+    ui.heading("Curves");
+    let series = |f: fn(&crate::evo::GenerationMetrics) -> Option<f64>| -> Vec<[f64; 2]> {
+        view.history
+            .iter()
+            .filter_map(|r| Some([r.metrics.generation as f64, f(&r.metrics)?]))
+            .collect()
+    };
+    let plot = |id: &str, y: &str| {
+        Plot::new(id.to_string())
+            .height(110.0)
+            .x_axis_label("generation")
+            .y_axis_label(y.to_string())
+            .legend(Legend::default())
+            .allow_scroll(false)
+    };
+    plot("fitness", "fitness")
+        .include_y(0.0)
+        .include_y(1.0)
+        .show(ui, |p| {
+            p.line(Line::new("max", series(|m| Some(m.max_fitness))));
+            p.line(Line::new("mean", series(|m| Some(m.mean_fitness))));
+        });
+    plot("archive-size", "cells").include_y(0.0).show(ui, |p| {
+        p.line(Line::new(
+            "archive size",
+            series(|m| Some(m.archive_size as f64)),
+        ));
+    });
+    plot("qd-score", "Σ fitness").include_y(0.0).show(ui, |p| {
+        p.line(Line::new("QD score", series(|m| Some(m.qd_score))));
+    });
+    if view.is_allocation() {
+        plot("unique", "controllers").include_y(0.0).show(ui, |p| {
+            p.line(Line::new(
+                "unique behaviours per swarm",
+                series(|m| m.unique_behaviours),
+            ));
+        });
+    }
+}
+
+/// Viridis, sampled at nine stops: the colour scale of the report's heatmaps too.
+fn viridis(v: f64) -> egui::Color32 {
+    const STOPS: [[u8; 3]; 9] = [
+        [68, 1, 84],
+        [71, 44, 122],
+        [59, 81, 139],
+        [44, 113, 142],
+        [33, 144, 141],
+        [39, 173, 129],
+        [92, 200, 99],
+        [170, 220, 50],
+        [253, 231, 37],
+    ];
+    let x = v.clamp(0.0, 1.0) * 8.0;
+    let (k, t) = ((x.floor() as usize).min(7), x - x.floor().min(7.0));
+    let c =
+        |i: usize| (STOPS[k][i] as f64 + t * (STOPS[k + 1][i] as f64 - STOPS[k][i] as f64)) as u8;
+    egui::Color32::from_rgb(c(0), c(1), c(2))
+}
+
+const PLANES: [(&str, [usize; 2]); 3] = [("D × S", [0, 1]), ("P × S", [2, 1]), ("P × D", [2, 0])];
+const AXES: [&str; 3] = ["D", "S", "P"];
+
+fn heatmaps(
+    ui: &mut egui::Ui,
+    view: &EvolutionView,
+    controls: &mut Controls,
+    showing: &mut Showing,
+) {
+    ui.heading("Archive");
+    let Some(archive) = view.archive.as_deref() else {
+        ui.label("No archive yet.");
+        return;
+    };
+    ui.label(format!(
+        "{} of {} cells filled. Best along the hidden axis; click a cell to replay its elite.",
+        archive.size(),
+        archive.bins.pow(3)
+    ));
+    ui.horizontal(|ui| {
+        for (k, (name, axes)) in PLANES.iter().enumerate() {
+            ui.vertical(|ui| {
+                ui.label(format!(
+                    "{name}  (x {}, y {})",
+                    AXES[axes[0]], AXES[axes[1]]
+                ));
+                heatmap(ui, archive, k, *axes, controls, showing);
+            });
+        }
+    });
+    // The colour scale.
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(360.0, 12.0), egui::Sense::hover());
+    let painter = ui.painter_at(rect);
+    for i in 0..60 {
+        let x0 = rect.min.x + rect.width() * i as f32 / 60.0;
+        let r = egui::Rect::from_min_max(
+            egui::pos2(x0, rect.min.y),
+            egui::pos2(x0 + rect.width() / 60.0 + 0.5, rect.max.y),
+        );
+        painter.rect_filled(r, 0.0, viridis(i as f64 / 59.0));
+    }
+    ui.horizontal(|ui| {
+        ui.label("fitness 0");
+        ui.add_space(280.0);
+        ui.label("1");
+    });
+}
+
+fn heatmap(
+    ui: &mut egui::Ui,
+    archive: &Archive,
+    plane: usize,
+    axes: [usize; 2],
+    controls: &mut Controls,
+    showing: &mut Showing,
+) {
+    let bins = archive.bins as usize;
+    let size = 120.0;
+    let cell = size / bins as f32;
+    let (response, painter) = ui.allocate_painter(egui::vec2(size, size), egui::Sense::click());
+    let grid = archive.plane(axes[0], axes[1]);
+    let origin = response.rect.min;
+    // y grows upwards, as on the report's axes.
+    let cell_rect = |x: usize, y: usize| {
+        egui::Rect::from_min_size(
+            origin + egui::vec2(x as f32 * cell, (bins - 1 - y) as f32 * cell),
+            egui::vec2(cell - 1.0, cell - 1.0),
+        )
+    };
+    for (x, column) in grid.iter().enumerate() {
+        for (y, elite) in column.iter().enumerate() {
+            let colour = elite.map_or(egui::Color32::from_gray(55), |e| viridis(e.fitness));
+            painter.rect_filled(cell_rect(x, y), 0.0, colour);
+        }
+    }
+    if let Some((p, x, y)) = controls.picked
+        && p == plane
+    {
+        painter.rect_stroke(
+            cell_rect(x, y),
+            0.0,
+            egui::Stroke::new(2.0, egui::Color32::WHITE),
+            egui::StrokeKind::Inside,
+        );
+    }
+    let at = |pos: egui::Pos2| {
+        let d = (pos - origin) / cell;
+        (
+            (d.x.max(0.0) as usize).min(bins - 1),
+            bins - 1 - (d.y.max(0.0) as usize).min(bins - 1),
+        )
+    };
+    if let Some(pos) = response.hover_pos() {
+        let (x, y) = at(pos);
+        let text = match grid[x][y] {
+            Some(e) => format!(
+                "{} bin {x}, {} bin {y}\nbest: cell ({}, {}, {}), fitness {:.3}\nD {:.3}  S {:.3}  P {:.3}",
+                AXES[axes[0]],
+                AXES[axes[1]],
+                e.cell[0],
+                e.cell[1],
+                e.cell[2],
+                e.fitness,
+                e.descriptors.dog_dog,
+                e.descriptors.dog_sheep,
+                e.descriptors.dog_pen
+            ),
+            None => format!(
+                "{} bin {x}, {} bin {y}: empty",
+                AXES[axes[0]], AXES[axes[1]]
+            ),
+        };
+        response.clone().on_hover_text_at_pointer(text);
+    }
+    if response.clicked()
+        && let Some(pos) = response.interact_pointer_pos()
+    {
+        let (x, y) = at(pos);
+        if let Some(e) = grid[x][y] {
+            showing.mode = ShowMode::Elite(Box::new(e.clone()));
+            showing.restart = true;
+            controls.picked = Some((plane, x, y));
+        }
+    }
+}

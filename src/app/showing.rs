@@ -1,0 +1,156 @@
+//! What the arena replays: the running evolution's current best swarm (a new trial seed
+//! each time), or an elite the user picked, on its recorded trial seeds, exactly as it was
+//! evaluated.
+
+use super::evolution::EvolutionView;
+use super::simulation::{Dog, Sheep, Trial, spawn_trial};
+use crate::evo::{Elite, Genome};
+use crate::sim::network::{GENES, Weights};
+use crate::sim::rng::{Rng, derive_seed};
+use crate::sim::{Scene, Simulator};
+use bevy::prelude::*;
+
+#[derive(Clone, Debug)]
+pub enum ShowMode {
+    /// The fittest elite of the run, replayed on fresh seeds.
+    FollowBest,
+    /// This elite, on its recorded seeds in turn.
+    Elite(Box<Elite>),
+}
+
+#[derive(Resource)]
+pub struct Showing {
+    pub mode: ShowMode,
+    /// Start the next trial now.
+    pub restart: bool,
+    /// Trials shown so far (numbers the fresh seeds).
+    pub replays: u64,
+    /// The scene shown before any run says otherwise.
+    pub scene: Scene,
+    /// Frames a finished trial stays on screen before the next starts.
+    pub hold: u32,
+}
+
+impl Showing {
+    pub fn new(scene: Scene, mode: ShowMode) -> Self {
+        Showing {
+            mode,
+            restart: true,
+            replays: 0,
+            scene,
+            hold: 0,
+        }
+    }
+}
+
+/// The swarm of a genome (one controller, one per dog, or allocated ones) and which
+/// controller each dog runs.
+pub fn swarm(
+    genome: &Genome,
+    dogs: usize,
+    reference: &[Weights],
+) -> Option<(Vec<Weights>, Vec<usize>)> {
+    match genome {
+        Genome::Weights(w) if w.len() == GENES => {
+            Some((vec![w.as_chunks::<GENES>().0[0]], vec![0; dogs]))
+        }
+        Genome::Weights(w) if w.len() == GENES * dogs => {
+            Some((w.as_chunks::<GENES>().0.to_vec(), (0..dogs).collect()))
+        }
+        Genome::Allocation(a)
+            if a.len() == dogs && a.iter().all(|&k| (k as usize) < reference.len()) =>
+        {
+            Some((
+                a.iter().map(|&k| reference[k as usize]).collect(),
+                a.iter().map(|&k| k as usize).collect(),
+            ))
+        }
+        _ => None,
+    }
+}
+
+/// Controllers drawn at random, shown until the first generation arrives.
+fn random_swarm(seed: u64) -> Weights {
+    let mut rng = Rng::new(seed);
+    let mut w = [0.0; GENES];
+    w.iter_mut().for_each(|g| *g = rng.uniform(-1.0, 1.0));
+    w
+}
+
+/// Dogs and sheep alike.
+type AgentFilter = Or<(With<Dog>, With<Sheep>)>;
+
+const FRESH_SEEDS: u64 = 0x7368_6f77; // "show"
+
+pub fn keep_showing(
+    mut commands: Commands,
+    mut showing: ResMut<Showing>,
+    view: Res<EvolutionView>,
+    trial: Option<Res<Trial>>,
+    agents: Query<Entity, AgentFilter>,
+) {
+    let due = match &trial {
+        None => true,
+        Some(t) if t.finished() => {
+            showing.hold += 1;
+            showing.hold > 45
+        }
+        Some(_) => false,
+    };
+    if !(due || showing.restart) {
+        return;
+    }
+    showing.restart = false;
+    showing.hold = 0;
+    let scene = view
+        .experiment
+        .as_ref()
+        .map_or(&showing.scene, |e| &e.scene)
+        .clone();
+    let dogs = scene.dogs.count as usize;
+    let n = showing.replays;
+    showing.replays += 1;
+    let fresh = derive_seed(FRESH_SEEDS, &[n]);
+    let picked = match &showing.mode {
+        ShowMode::Elite(e) => Some((e.as_ref().clone(), true)),
+        ShowMode::FollowBest => view.best().map(|e| (e.clone(), false)),
+    };
+    let next = match picked {
+        Some((elite, recorded)) => {
+            swarm(&elite.genome, dogs, &view.reference).map(|(controllers, of_dog)| {
+                let (seed, what) = if recorded && !elite.seeds.is_empty() {
+                    let k = (n as usize) % elite.seeds.len();
+                    (
+                        elite.seeds[k],
+                        format!("trial {} of {} as evaluated", k + 1, elite.seeds.len()),
+                    )
+                } else {
+                    (fresh, "a new trial".to_string())
+                };
+                let who = if recorded {
+                    "elite of cell"
+                } else {
+                    "the best elite, cell"
+                };
+                let label = format!(
+                    "{who} ({}, {}, {}), fitness {:.3}: {what}, seed {seed}",
+                    elite.cell[0], elite.cell[1], elite.cell[2], elite.fitness
+                );
+                Trial::new(Simulator::new(&scene), &controllers, of_dog, seed, label)
+            })
+        }
+        None => None,
+    };
+    let trial = next.unwrap_or_else(|| {
+        let w = random_swarm(fresh);
+        Trial::new(
+            Simulator::new(&scene),
+            &[w],
+            vec![0; dogs],
+            fresh,
+            "random controllers (no archive yet)".into(),
+        )
+    });
+    spawn_trial(&mut commands, &trial, agents.iter());
+    commands.insert_resource(trial);
+}

@@ -1,0 +1,318 @@
+//! The simulation as a Bevy plugin: dogs and sheep are entities, and the sensor,
+//! controller, motion and capture systems call the functions of `sim` on their components,
+//! so what the arena shows is exactly what the evaluator computed. It runs windowed or in
+//! a headless app (MinimalPlugins) alike.
+
+use crate::sim::descriptors::DescriptorMeans;
+use crate::sim::dog::DogAction;
+use crate::sim::network::Weights;
+use crate::sim::radar::Reading;
+use crate::sim::simulator::Controllers;
+use crate::sim::world::{Agents, Pose};
+use crate::sim::{Descriptors, Simulator, Team, World};
+use bevy::ecs::schedule::ScheduleLabel;
+use bevy::prelude::*;
+
+/// One synchronous step of the model: gather, sense and decide, move, capture, sample.
+#[derive(ScheduleLabel, Clone, Debug, PartialEq, Eq, Hash)]
+pub struct SimStep;
+
+#[derive(Component, Clone, Copy, Debug)]
+pub struct Dog {
+    pub index: usize,
+}
+
+#[derive(Component, Clone, Copy, Debug)]
+pub struct Sheep {
+    /// Its index at the start of the trial.
+    pub id: u32,
+}
+
+/// Where an agent is and where it heads, in the model's frame.
+#[derive(Component, Clone, Copy, Debug, PartialEq)]
+pub struct Body(pub Pose);
+
+/// A dog's radar this step (shown as rays).
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct RadarView(pub Reading);
+
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct DogIntent(pub DogAction);
+
+/// A sheep's chosen turn, as a fraction of its max turn.
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct SheepIntent(pub f64);
+
+/// The trial being shown: the scene, the swarm, the seed, and how far it has come.
+#[derive(Resource)]
+pub struct Trial {
+    pub sim: Simulator,
+    pub controllers: Controllers,
+    /// For each dog, the controller it runs (its colour in the arena).
+    pub controller_of_dog: Vec<usize>,
+    pub seed: u64,
+    pub step: u32,
+    pub captured: u32,
+    pub means: DescriptorMeans,
+    /// What is being shown, in words.
+    pub label: String,
+}
+
+impl Trial {
+    pub fn new(
+        sim: Simulator,
+        swarm: &[Weights],
+        controller_of_dog: Vec<usize>,
+        seed: u64,
+        label: String,
+    ) -> Self {
+        let team = match swarm {
+            [one] => Team::Homogeneous(one),
+            many => Team::Heterogeneous(many),
+        };
+        Trial {
+            controllers: Controllers::new(team),
+            sim,
+            controller_of_dog,
+            seed,
+            step: 0,
+            captured: 0,
+            means: DescriptorMeans::default(),
+            label,
+        }
+    }
+
+    /// Whether the dogs run different controllers (and so are drawn in their colours).
+    pub fn controllers_distinct(&self) -> bool {
+        self.controller_of_dog
+            .iter()
+            .any(|&k| k != self.controller_of_dog[0])
+    }
+
+    pub fn finished(&self) -> bool {
+        self.step >= self.sim.scene.steps_per_trial
+    }
+
+    pub fn score(&self) -> f64 {
+        self.captured as f64 / self.sim.scene.sheep.count as f64
+    }
+
+    /// Descriptors of the steps so far (normalised, clipped).
+    pub fn descriptors(&self) -> Descriptors {
+        self.means.normalised(&self.sim).clipped()
+    }
+}
+
+/// The world assembled from the components, in index order, with its neighbours measured.
+#[derive(Resource, Default)]
+pub struct Snapshot(pub World);
+
+/// How the trial advances: steps per frame, paused or not.
+#[derive(Resource, Clone, Debug)]
+pub struct Playback {
+    pub playing: bool,
+    pub steps_per_frame: u32,
+    /// Steps to take even while paused (the "step" button).
+    pub pending: u32,
+}
+
+impl Default for Playback {
+    fn default() -> Self {
+        Playback {
+            playing: true,
+            steps_per_frame: 1,
+            pending: 0,
+        }
+    }
+}
+
+pub struct SimulationPlugin;
+
+impl Plugin for SimulationPlugin {
+    fn build(&self, app: &mut App) {
+        app.init_resource::<Snapshot>()
+            .init_resource::<Playback>()
+            .init_schedule(SimStep)
+            .add_systems(
+                SimStep,
+                (
+                    gather,
+                    (sense_dogs, decide_sheep),
+                    move_agents,
+                    capture_sheep,
+                    gather,
+                    sample,
+                )
+                    .chain(),
+            )
+            .add_systems(PostUpdate, advance);
+    }
+}
+
+/// Spawns the trial's start (MODEL.md §3) as entities, replacing any agents there were.
+pub fn spawn_trial(
+    commands: &mut Commands,
+    trial: &Trial,
+    existing: impl IntoIterator<Item = Entity>,
+) {
+    for e in existing {
+        commands.entity(e).despawn();
+    }
+    let world = trial.sim.new_world(trial.seed);
+    for i in 0..world.dogs.len() {
+        commands.spawn((
+            Dog { index: i },
+            Body(world.dogs.pose(i)),
+            RadarView::default(),
+            DogIntent::default(),
+        ));
+    }
+    for j in 0..world.sheep.len() {
+        commands.spawn((
+            Sheep {
+                id: world.sheep_ids[j],
+            },
+            Body(world.sheep.pose(j)),
+            SheepIntent::default(),
+        ));
+    }
+}
+
+/// Runs the steps playback asks for this frame (after Update, so that a trial started
+/// there is in place).
+fn advance(world: &mut bevy::prelude::World) {
+    let Some(trial) = world.get_resource::<Trial>() else {
+        return;
+    };
+    let remaining = trial.sim.scene.steps_per_trial.saturating_sub(trial.step);
+    let mut playback = world.resource_mut::<Playback>();
+    let wanted = if playback.playing {
+        playback.steps_per_frame
+    } else {
+        0
+    } + playback.pending;
+    playback.pending = 0;
+    for _ in 0..wanted.min(remaining) {
+        world.run_schedule(SimStep);
+    }
+}
+
+fn gather(
+    trial: Res<Trial>,
+    mut snapshot: ResMut<Snapshot>,
+    dogs: Query<(&Dog, &Body)>,
+    sheep: Query<(&Sheep, &Body)>,
+) {
+    let mut d: Vec<(usize, Pose)> = dogs.iter().map(|(dog, b)| (dog.index, b.0)).collect();
+    d.sort_by_key(|(i, _)| *i);
+    let mut s: Vec<(u32, Pose)> = sheep.iter().map(|(sh, b)| (sh.id, b.0)).collect();
+    s.sort_by_key(|(id, _)| *id);
+    let w = &mut snapshot.0;
+    w.dogs = Agents::default();
+    d.iter().for_each(|(_, p)| w.dogs.push_pose(*p));
+    w.sheep = Agents::default();
+    s.iter().for_each(|(_, p)| w.sheep.push_pose(*p));
+    w.sheep_ids = s.iter().map(|(id, _)| *id).collect();
+    w.captured = trial.captured;
+    w.step = trial.step;
+    trial.sim.update_neighbours(w);
+}
+
+fn sense_dogs(
+    trial: Res<Trial>,
+    snapshot: Res<Snapshot>,
+    mut dogs: Query<(&Dog, &mut RadarView, &mut DogIntent)>,
+) {
+    for (dog, mut radar, mut intent) in &mut dogs {
+        radar.0 = trial.sim.dog_reading(&snapshot.0, dog.index);
+        intent.0 =
+            trial
+                .sim
+                .dog_action(&snapshot.0, dog.index, trial.controllers.network(dog.index));
+    }
+}
+
+fn decide_sheep(
+    trial: Res<Trial>,
+    snapshot: Res<Snapshot>,
+    mut sheep: Query<(&Sheep, &mut SheepIntent)>,
+) {
+    let ids = &snapshot.0.sheep_ids;
+    for (s, mut intent) in &mut sheep {
+        if let Ok(j) = ids.binary_search(&s.id) {
+            intent.0 = trial.sim.sheep_turn(&snapshot.0, j);
+        }
+    }
+}
+
+fn move_agents(
+    trial: Res<Trial>,
+    mut dogs: Query<(&mut Body, &DogIntent), With<Dog>>,
+    mut sheep: Query<(&mut Body, &SheepIntent), Without<Dog>>,
+) {
+    for (mut body, intent) in &mut dogs {
+        body.0 = trial.sim.moved_dog(body.0, intent.0);
+    }
+    for (mut body, intent) in &mut sheep {
+        body.0 = trial.sim.moved_sheep(body.0, intent.0);
+    }
+}
+
+fn capture_sheep(
+    mut commands: Commands,
+    mut trial: ResMut<Trial>,
+    sheep: Query<(Entity, &Body), With<Sheep>>,
+) {
+    for (e, body) in &sheep {
+        if trial.sim.is_captured(body.0.position) {
+            commands.entity(e).despawn();
+            trial.captured += 1;
+        }
+    }
+}
+
+fn sample(mut trial: ResMut<Trial>, snapshot: Res<Snapshot>) {
+    let s = trial.sim.sample(&snapshot.0);
+    trial.means.add(s);
+    trial.step += 1;
+}
+
+/// Puts a trial's start into a Bevy world directly (headless apps and tests).
+pub fn insert_trial(world: &mut bevy::prelude::World, trial: Trial) {
+    let start = trial.sim.new_world(trial.seed);
+    for i in 0..start.dogs.len() {
+        world.spawn((
+            Dog { index: i },
+            Body(start.dogs.pose(i)),
+            RadarView::default(),
+            DogIntent::default(),
+        ));
+    }
+    for j in 0..start.sheep.len() {
+        world.spawn((
+            Sheep {
+                id: start.sheep_ids[j],
+            },
+            Body(start.sheep.pose(j)),
+            SheepIntent::default(),
+        ));
+    }
+    world.insert_resource(trial);
+}
+
+/// The agents' state read back from the entities: (dog poses by index, sheep (id, pose) by id).
+pub fn read_agents(world: &mut bevy::prelude::World) -> (Vec<Pose>, Vec<(u32, Pose)>) {
+    let mut dogs: Vec<(usize, Pose)> = world
+        .query::<(&Dog, &Body)>()
+        .iter(world)
+        .map(|(d, b)| (d.index, b.0))
+        .collect();
+    dogs.sort_by_key(|(i, _)| *i);
+    let mut sheep: Vec<(u32, Pose)> = world
+        .query::<(&Sheep, &Body)>()
+        .iter(world)
+        .map(|(s, b)| (s.id, b.0))
+        .collect();
+    sheep.sort_by_key(|(id, _)| *id);
+    (dogs.into_iter().map(|(_, p)| p).collect(), sheep)
+}

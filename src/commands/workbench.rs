@@ -1,0 +1,90 @@
+//! `sheepdog` with no subcommand: the workbench, evolving at once.
+
+use anyhow::Result;
+use sheepdog::evo::Algorithm;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scene to evolve on: a file, or easy, medium, difficult.
+    #[arg(long, default_value = "easy")]
+    scene: String,
+    /// Algorithm to evolve with.
+    #[arg(long, default_value = "mhom")]
+    algorithm: Algorithm,
+    #[arg(long)]
+    population: Option<u32>,
+    #[arg(long)]
+    generations: Option<u32>,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Reference archive, for ashet and amhet.
+    #[arg(long)]
+    reference: Option<PathBuf>,
+    /// Show a run directory (finished or running) instead of starting a run.
+    #[arg(long)]
+    open: Option<PathBuf>,
+    /// Save a PNG of the whole window after --exit-after-frames frames, then exit.
+    #[arg(long)]
+    screenshot: Option<PathBuf>,
+    /// Exit after this many frames.
+    #[arg(long)]
+    exit_after_frames: Option<u32>,
+}
+
+#[cfg(feature = "gui")]
+pub fn run(args: Args) -> Result<()> {
+    use sheepdog::app::{Start, WorkbenchOptions, panels::scene_path};
+    use sheepdog::experiment::experiment_file::default_settings;
+    use sheepdog::experiment::run_dir::load_archive;
+    use sheepdog::experiment::{Experiment, load_scene};
+
+    let start = match args.open {
+        Some(dir) => Start::Open(dir),
+        None => {
+            let scene = load_scene(&scene_path(&args.scene))?;
+            let mut settings = default_settings();
+            if let Some(p) = args.population {
+                settings.population = p;
+            }
+            if let Some(g) = args.generations {
+                settings.generations = g;
+            }
+            if let Some((field, message)) = settings.problems().first() {
+                anyhow::bail!("--{}: {message}", field.replace('_', "-"));
+            }
+            let reference = match (&args.reference, args.algorithm.reference_source()) {
+                (Some(path), Some(_)) => Some(load_archive(path)?),
+                (None, Some(_)) => anyhow::bail!(
+                    "{} allocates archived controllers: give --reference ARCHIVE",
+                    args.algorithm
+                ),
+                (Some(_), None) => anyhow::bail!("--reference is only for ashet and amhet"),
+                (None, None) => None,
+            };
+            let experiment = Experiment {
+                name: format!("{}-{}", args.algorithm.name(), scene.name),
+                algorithm: args.algorithm,
+                seed: args.seed,
+                settings,
+                scene,
+            };
+            Start::Evolve {
+                experiment: Box::new(experiment),
+                reference,
+            }
+        }
+    };
+    sheepdog::app::run(WorkbenchOptions {
+        start,
+        screenshot: args.screenshot,
+        exit_after_frames: args.exit_after_frames,
+    })
+}
+
+#[cfg(not(feature = "gui"))]
+pub fn run(_: Args) -> Result<()> {
+    anyhow::bail!(
+        "this sheepdog was built without the `gui` feature: no workbench (the subcommands all work)"
+    )
+}

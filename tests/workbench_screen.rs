@@ -1,0 +1,178 @@
+//! The workbench as a user sees it: run under Xvfb (software Vulkan), a screenshot after a
+//! few hundred frames, checked against where the simulation says things are. Needs
+//! `xvfb-run` and Mesa's Vulkan driver (`.ci/run` installs them; see README.md).
+#![cfg(feature = "gui")]
+
+use std::path::Path;
+use std::process::Command;
+
+struct Image {
+    width: usize,
+    height: usize,
+    rgb: Vec<u8>,
+}
+
+impl Image {
+    fn read(path: &Path) -> Image {
+        let decoder =
+            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        assert_eq!(
+            info.color_type,
+            png::ColorType::Rgb,
+            "the screenshot is saved as RGB"
+        );
+        buf.truncate(info.buffer_size());
+        Image {
+            width: info.width as usize,
+            height: info.height as usize,
+            rgb: buf,
+        }
+    }
+
+    fn at(&self, x: i64, y: i64) -> Option<[u8; 3]> {
+        if x < 0 || y < 0 || x as usize >= self.width || y as usize >= self.height {
+            return None;
+        }
+        let k = 3 * (y as usize * self.width + x as usize);
+        Some([self.rgb[k], self.rgb[k + 1], self.rgb[k + 2]])
+    }
+
+    /// Whether some pixel within `r` of (x, y) satisfies `f`.
+    fn near(&self, x: f64, y: f64, r: i64, f: impl Fn([u8; 3]) -> bool) -> bool {
+        let (cx, cy) = (x.round() as i64, y.round() as i64);
+        (-r..=r).any(|dy| (-r..=r).any(|dx| self.at(cx + dx, cy + dy).is_some_and(&f)))
+    }
+
+    fn count(
+        &self,
+        x0: usize,
+        x1: usize,
+        y0: usize,
+        y1: usize,
+        f: impl Fn([u8; 3]) -> bool,
+    ) -> usize {
+        (y0..y1)
+            .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+            .filter(|&(x, y)| self.at(x as i64, y as i64).is_some_and(&f))
+            .count()
+    }
+}
+
+#[test]
+fn the_workbench_draws_the_arena_where_the_simulation_says_and_its_panels() {
+    let tmp = tempfile::tempdir().unwrap();
+    let shot = tmp.path().join("workbench.png");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron");
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x800x24"])
+        .arg(env!("CARGO_BIN_EXE_sheepdog"))
+        .args(["--scene", scene.to_str().unwrap(), "--population", "10", "--generations", "3"])
+        .args(["--screenshot", shot.to_str().unwrap(), "--exit-after-frames", "200"])
+        .current_dir(tmp.path())
+        .output()
+        .expect("xvfb-run runs (install the packages .ci/run installs: xvfb mesa-vulkan-drivers libvulkan1)");
+    let log = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "the workbench failed:\n{log}");
+    assert!(!log.contains("panicked"), "the workbench panicked:\n{log}");
+    let img = Image::read(&shot);
+    let layout: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(tmp.path().join("workbench.png.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!((img.width, img.height), (1280, 800));
+
+    // Not blank: a real picture has many colours.
+    let mut colours: Vec<[u8; 3]> = img.rgb.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+    colours.sort();
+    colours.dedup();
+    assert!(
+        colours.len() > 200,
+        "only {} distinct colours",
+        colours.len()
+    );
+
+    // The model's frame to the screen: the arena camera fits 640 world units in the smaller
+    // side of its viewport, centred on the arena's centre.
+    let v = &layout["arena_viewport"];
+    let (vx, vy, vw, vh) = (
+        v["x"].as_f64().unwrap(),
+        v["y"].as_f64().unwrap(),
+        v["width"].as_f64().unwrap(),
+        v["height"].as_f64().unwrap(),
+    );
+    assert!(
+        vx >= 250.0 && vx + vw <= 1280.0 - 350.0,
+        "the arena sits between the panels: {v}"
+    );
+    let scale = vw.min(vh) / layout["view_size"].as_f64().unwrap();
+    let screen = |p: &serde_json::Value| {
+        (
+            vx + vw / 2.0 + (p[0].as_f64().unwrap() - 300.0) * scale,
+            vy + vh / 2.0 + (p[1].as_f64().unwrap() - 300.0) * scale,
+        )
+    };
+
+    let pen = &layout["pen"];
+    let green = |c: [u8; 3]| c[1] as i32 > c[0] as i32 + 40 && c[1] as i32 > c[2] as i32 + 40;
+    for k in 0..16 {
+        let a = k as f64 * std::f64::consts::TAU / 16.0;
+        let r = pen[2].as_f64().unwrap();
+        let p = serde_json::json!([
+            pen[0].as_f64().unwrap() + r * a.cos(),
+            pen[1].as_f64().unwrap() + r * a.sin()
+        ]);
+        let (x, y) = screen(&p);
+        assert!(
+            img.near(x, y, 2, green),
+            "the pen's edge at {:.0}° ({x:.0}, {y:.0}) is drawn",
+            a.to_degrees()
+        );
+    }
+    let orange = |c: [u8; 3]| c[0] > 170 && (70..=200).contains(&c[1]) && c[2] < 110;
+    let dogs = layout["dogs"].as_array().unwrap();
+    assert_eq!(dogs.len(), 20);
+    let seen = dogs.iter().filter(|p| {
+        let (x, y) = screen(p);
+        img.near(x, y, 4, orange)
+    });
+    assert!(
+        seen.count() >= 18,
+        "dogs are drawn where the simulation has them"
+    );
+    let white = |c: [u8; 3]| c.iter().all(|&v| v > 190);
+    let sheep = layout["sheep"].as_array().unwrap();
+    let drawn = sheep.iter().filter(|p| {
+        let (x, y) = screen(p);
+        img.near(x, y, 3, white)
+    });
+    assert!(
+        drawn.count() * 10 >= sheep.len() * 8,
+        "sheep are drawn where the simulation has them"
+    );
+    // Nothing is drawn where the simulation has no agent: the arena's corners are empty.
+    let (cx, cy) = screen(&serde_json::json!([12.0, 12.0]));
+    assert!(
+        !img.near(cx, cy, 3, orange)
+            || dogs
+                .iter()
+                .any(|p| p[0].as_f64().unwrap() < 30.0 && p[1].as_f64().unwrap() < 30.0)
+    );
+
+    // The panels: text (bright pixels) on the left and on the right of the arena.
+    let bright = |c: [u8; 3]| c.iter().map(|&v| v as u32).sum::<u32>() > 450;
+    assert!(
+        img.count(0, vx as usize - 5, 40, 760, bright) > 400,
+        "the controls panel has text"
+    );
+    assert!(
+        img.count((vx + vw) as usize + 5, 1280, 40, 760, bright) > 400,
+        "the results panel has text"
+    );
+}
