@@ -149,6 +149,21 @@ impl Plugin for SimulationPlugin {
     }
 }
 
+/// A dog's entity as a trial starts.
+fn dog_entity(index: usize, pose: Pose) -> impl Bundle {
+    (
+        Dog { index },
+        Body(pose),
+        RadarView::default(),
+        DogIntent::default(),
+    )
+}
+
+/// A sheep's entity as a trial starts.
+fn sheep_entity(id: u32, pose: Pose) -> impl Bundle {
+    (Sheep { id }, Body(pose), SheepIntent::default())
+}
+
 /// Spawns the trial's start (MODEL.md §3) as entities, replacing any agents there were.
 pub fn spawn_trial(
     commands: &mut Commands,
@@ -158,23 +173,12 @@ pub fn spawn_trial(
     for e in existing {
         commands.entity(e).despawn();
     }
-    let world = trial.sim.new_world(trial.seed);
-    for i in 0..world.dogs.len() {
-        commands.spawn((
-            Dog { index: i },
-            Body(world.dogs.pose(i)),
-            RadarView::default(),
-            DogIntent::default(),
-        ));
+    let start = trial.sim.new_world(trial.seed);
+    for i in 0..start.dogs.len() {
+        commands.spawn(dog_entity(i, start.dogs.pose(i)));
     }
-    for j in 0..world.sheep.len() {
-        commands.spawn((
-            Sheep {
-                id: world.sheep_ids[j],
-            },
-            Body(world.sheep.pose(j)),
-            SheepIntent::default(),
-        ));
+    for j in 0..start.sheep.len() {
+        commands.spawn(sheep_entity(start.sheep_ids[j], start.sheep.pose(j)));
     }
 }
 
@@ -281,21 +285,10 @@ fn sample(mut trial: ResMut<Trial>, snapshot: Res<Snapshot>) {
 pub fn insert_trial(world: &mut bevy::prelude::World, trial: Trial) {
     let start = trial.sim.new_world(trial.seed);
     for i in 0..start.dogs.len() {
-        world.spawn((
-            Dog { index: i },
-            Body(start.dogs.pose(i)),
-            RadarView::default(),
-            DogIntent::default(),
-        ));
+        world.spawn(dog_entity(i, start.dogs.pose(i)));
     }
     for j in 0..start.sheep.len() {
-        world.spawn((
-            Sheep {
-                id: start.sheep_ids[j],
-            },
-            Body(start.sheep.pose(j)),
-            SheepIntent::default(),
-        ));
+        world.spawn(sheep_entity(start.sheep_ids[j], start.sheep.pose(j)));
     }
     world.insert_resource(trial);
 }
