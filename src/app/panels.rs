@@ -168,6 +168,7 @@ pub fn panels(
                     &mut showing,
                     trial.as_deref(),
                 );
+                hidden_axis(ui, &view, &controls, &mut showing);
             });
         });
     egui::Panel::right("results")
@@ -352,6 +353,44 @@ fn arena_controls(
             "so far: D {:.3}  S {:.3}  P {:.3}",
             d.dog_dog, d.dog_sheep, d.dog_pen
         ));
+    }
+}
+
+/// The elites along the hidden axis of the picked heatmap cell, to replay any of them.
+fn hidden_axis(
+    ui: &mut egui::Ui,
+    view: &EvolutionView,
+    controls: &Controls,
+    showing: &mut Showing,
+) {
+    let (Some((plane, x, y)), Some(archive)) = (controls.picked, view.archive.as_deref()) else {
+        return;
+    };
+    let axes = PLANES[plane].1;
+    let column: Vec<_> = archive
+        .elites()
+        .iter()
+        .filter(|e| e.cell[axes[0]] as usize == x && e.cell[axes[1]] as usize == y)
+        .collect();
+    if column.len() < 2 {
+        return;
+    }
+    ui.separator();
+    let hidden = 3 - axes[0] - axes[1];
+    ui.label(format!(
+        "Along {} in this {} cell:",
+        AXES[hidden], PLANES[plane].0
+    ));
+    for e in column {
+        let current = matches!(&showing.mode, ShowMode::Elite(shown) if shown.cell == e.cell);
+        let text = format!(
+            "cell ({}, {}, {})  fitness {:.3}",
+            e.cell[0], e.cell[1], e.cell[2], e.fitness
+        );
+        if ui.selectable_label(current, text).clicked() {
+            showing.mode = ShowMode::Elite(Box::new(e.clone()));
+            showing.restart = true;
+        }
     }
 }
 
