@@ -52,6 +52,10 @@ fn every_elite_of_a_run_replays_to_its_record() {
     }
     let (ok, json, _) = replay(&["--archive", path.to_str().unwrap(), "--best"]);
     assert!(ok);
+    // With the workbench built in, the replay runs through its ECS systems, not the
+    // evaluator that wrote the record.
+    #[cfg(feature = "gui")]
+    assert_eq!(json["driver"], "headless Bevy ECS app");
     assert_eq!(
         json["fitness"].as_f64().unwrap(),
         archive.best().unwrap().fitness

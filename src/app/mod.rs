@@ -4,6 +4,7 @@
 
 pub mod arena;
 pub mod evolution;
+pub mod headless;
 pub mod panels;
 pub mod screenshot;
 pub mod showing;

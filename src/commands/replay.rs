@@ -40,7 +40,7 @@ pub fn run(args: Args) -> Result<()> {
         Some(s) => vec![s],
         None => elite.seeds.clone(),
     };
-    let e = source.replay(elite, &seeds);
+    let (e, driver) = replay_trials(&source, elite, &seeds);
     let recorded = args.seed.is_none();
     let matches = e.fitness == elite.fitness && e.descriptors == elite.descriptors;
     if args.json {
@@ -53,6 +53,7 @@ pub fn run(args: Args) -> Result<()> {
             "recorded_fitness": elite.fitness,
             "recorded_descriptors": elite.descriptors,
             "matches_record": recorded.then_some(matches),
+            "driver": driver,
         });
         println!("{out}");
         return Ok(());
@@ -65,6 +66,7 @@ pub fn run(args: Args) -> Result<()> {
         args.archive.display(),
         source.scene.name
     );
+    println!("replayed by the {driver}");
     for t in &e.trials {
         println!(
             "  trial seed {}: captured {}/{}",
@@ -120,4 +122,27 @@ fn workbench(source: &ReplaySource, elite: &sheepdog::evo::Elite, seed: Option<u
 #[cfg(not(feature = "gui"))]
 fn workbench(_: &ReplaySource, _: &sheepdog::evo::Elite, _: Option<u64>) -> Result<()> {
     bail!("this sheepdog was built without the `gui` feature: use --headless")
+}
+
+/// With the workbench built in, trials run through its headless ECS app: what the arena
+/// would show, checked against the record the evaluator wrote.
+#[cfg(feature = "gui")]
+fn replay_trials(
+    source: &ReplaySource,
+    elite: &sheepdog::evo::Elite,
+    seeds: &[u64],
+) -> (sheepdog::evo::Evaluation, &'static str) {
+    (
+        source.replay_with(elite, seeds, sheepdog::app::headless::run_trial),
+        "headless Bevy ECS app",
+    )
+}
+
+#[cfg(not(feature = "gui"))]
+fn replay_trials(
+    source: &ReplaySource,
+    elite: &sheepdog::evo::Elite,
+    seeds: &[u64],
+) -> (sheepdog::evo::Evaluation, &'static str) {
+    (source.replay(elite, seeds), "evaluator")
 }

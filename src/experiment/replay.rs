@@ -10,7 +10,7 @@ use crate::evo::algorithm::GenomeKind;
 use crate::evo::genome::{Decoder, team};
 use crate::evo::{Archive, Elite, Evaluation, Genome, evaluate};
 use crate::sim::network::{GENES, Weights};
-use crate::sim::{Scene, Simulator};
+use crate::sim::{Scene, Simulator, TrialOutcome};
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 
@@ -147,9 +147,27 @@ impl ReplaySource {
         .controllers(&elite.genome)
     }
 
-    /// The elite's trials again, on the given seeds.
+    /// The elite's trials again, on the given seeds, by the evaluator.
     pub fn replay(&self, elite: &Elite, seeds: &[u64]) -> Evaluation {
         let controllers = self.controllers(elite);
         evaluate(&Simulator::new(&self.scene), team(&controllers), seeds)
+    }
+
+    /// The elite's trials again, each run by `trial` (another driver of the same model,
+    /// such as the workbench's headless ECS app).
+    pub fn replay_with(
+        &self,
+        elite: &Elite,
+        seeds: &[u64],
+        trial: impl Fn(&Simulator, &[Weights], u64) -> TrialOutcome,
+    ) -> Evaluation {
+        let controllers = self.controllers(elite);
+        let sim = Simulator::new(&self.scene);
+        Evaluation::from_trials(
+            seeds
+                .iter()
+                .map(|&s| trial(&sim, &controllers, s))
+                .collect(),
+        )
     }
 }
