@@ -4,6 +4,7 @@
 #![cfg(feature = "gui")]
 
 use bevy::prelude::*;
+use sheepdog::app::headless::trial_app;
 use sheepdog::app::simulation::{Playback, SimulationPlugin, Trial, insert_trial, read_agents};
 use sheepdog::experiment::load_scene;
 use sheepdog::sim::descriptors::DescriptorMeans;
@@ -25,19 +26,7 @@ fn compare(scene: &str, swarm: Vec<Weights>, seed: u64) {
         &load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{scene}.ron")))
             .unwrap(),
     );
-    let dogs = sim.scene.dogs.count as usize;
-    let mut app = App::new();
-    app.add_plugins(MinimalPlugins)
-        .add_plugins(SimulationPlugin);
-    app.insert_resource(Playback {
-        playing: true,
-        steps_per_frame: 1,
-        pending: 0,
-    });
-    insert_trial(
-        app.world_mut(),
-        Trial::new(sim.clone(), &swarm, vec![0; dogs], seed, "test".into()),
-    );
+    let mut app = trial_app(&sim, &swarm, seed);
 
     let team = match swarm.as_slice() {
         [one] => Team::Homogeneous(one),

@@ -6,9 +6,9 @@ use crate::sim::network::Weights;
 use crate::sim::{Simulator, TrialOutcome};
 use bevy::prelude::*;
 
-/// Runs one whole trial of `swarm` (one controller, or one per dog) from `seed` in a
-/// headless Bevy app, a step per update.
-pub fn run_trial(sim: &Simulator, swarm: &[Weights], seed: u64) -> TrialOutcome {
+/// A windowless app at the start of a trial of `swarm` (one controller, or one per dog)
+/// from `seed`, taking one step per update.
+pub fn trial_app(sim: &Simulator, swarm: &[Weights], seed: u64) -> App {
     let dogs = sim.scene.dogs.count as usize;
     let mut app = App::new();
     app.add_plugins(MinimalPlugins)
@@ -18,10 +18,14 @@ pub fn run_trial(sim: &Simulator, swarm: &[Weights], seed: u64) -> TrialOutcome 
         steps_per_frame: 1,
         pending: 0,
     });
-    insert_trial(
-        app.world_mut(),
-        Trial::new(sim.clone(), swarm, vec![0; dogs], seed, String::new()),
-    );
+    let trial = Trial::new(sim.clone(), swarm, vec![0; dogs], seed, String::new());
+    insert_trial(app.world_mut(), trial);
+    app
+}
+
+/// Runs one whole trial in a headless Bevy app.
+pub fn run_trial(sim: &Simulator, swarm: &[Weights], seed: u64) -> TrialOutcome {
+    let mut app = trial_app(sim, swarm, seed);
     while !app.world().resource::<Trial>().finished() {
         app.update();
     }
