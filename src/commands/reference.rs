@@ -1,7 +1,7 @@
 //! `sheepdog reference`: the reference archive for allocation runs, merged from runs.
 
-use anyhow::{Context, Result};
-use sheepdog::experiment::atomic::write_atomic;
+use anyhow::Result;
+use sheepdog::experiment::atomic::write_ron_atomic;
 use sheepdog::experiment::run_dir::merge_runs;
 use std::path::PathBuf;
 
@@ -17,12 +17,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let merged = merge_runs(&args.runs)?;
-    let text = ron::ser::to_string_pretty(
-        &merged,
-        ron::ser::PrettyConfig::default().compact_arrays(true),
-    )?;
-    write_atomic(&args.out, text.as_bytes())
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    write_ron_atomic(&args.out, &merged)?;
     eprintln!(
         "{}: {} elites from {} runs (best fitness {:.3})",
         args.out.display(),

@@ -1,8 +1,18 @@
 //! Writing result files so that a run killed at any moment leaves either the old file or
 //! the new one, never half of one: write beside it, flush to disk, then rename over it.
 
+use anyhow::Context;
+use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
+
+/// Writes `value` as pretty RON (number lists on one line), atomically.
+pub fn write_ron_atomic<T: Serialize>(path: &Path, value: &T) -> anyhow::Result<()> {
+    let config = ron::ser::PrettyConfig::default().compact_arrays(true);
+    let text = ron::ser::to_string_pretty(value, config)
+        .with_context(|| format!("cannot encode {}", path.display()))?;
+    write_atomic(path, text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))
+}
 
 pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
     let dir = path

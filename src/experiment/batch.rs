@@ -2,7 +2,7 @@
 //! allocation experiments of a scene after the runs their reference archive is merged from.
 //! A batch started again skips finished runs and resumes unfinished ones.
 
-use super::atomic::write_atomic;
+use super::atomic::write_ron_atomic;
 use super::experiment_file::{Experiment, Study, StudyExperiment};
 use super::run_dir::{
     MetricsRow, REFERENCE, RunDir, RunOptions, RunOutcome, RunStatus, merge_runs,
@@ -115,6 +115,7 @@ pub trait BatchObserver {
 /// Runs the plan; finished runs of the same experiment are skipped, others resumed.
 pub fn run_batch(plan: &[PlannedRun], observer: &mut dyn BatchObserver) -> Result<()> {
     let total = plan.len();
+    let mut references: Vec<(Vec<PathBuf>, crate::evo::Archive)> = Vec::new();
     for (index, p) in plan.iter().enumerate() {
         let dir = RunDir::new(&p.dir);
         let status = dir.status()?;
@@ -135,34 +136,32 @@ pub fn run_batch(plan: &[PlannedRun], observer: &mut dyn BatchObserver) -> Resul
         let reference = if p.reference_runs.is_empty() {
             None
         } else {
-            let merged = merge_runs(&p.reference_runs).with_context(|| {
-                format!(
-                    "{} needs the finished runs its reference archive is merged from",
-                    p.experiment.name
-                )
-            })?;
-            let experiment_dir = p.dir.parent().unwrap_or(Path::new("."));
-            std::fs::create_dir_all(experiment_dir)
-                .with_context(|| format!("cannot create {}", experiment_dir.display()))?;
-            let shared = experiment_dir.join(REFERENCE);
-            let text = ron::ser::to_string_pretty(
-                &merged,
-                ron::ser::PrettyConfig::default().compact_arrays(true),
-            )?;
-            write_atomic(&shared, text.as_bytes())
-                .with_context(|| format!("cannot write {}", shared.display()))?;
-            Some(merged)
+            // Merged once per set of source runs, shared by all runs allocating from it.
+            if !references.iter().any(|(runs, _)| runs == &p.reference_runs) {
+                let merged = merge_runs(&p.reference_runs).with_context(|| {
+                    format!(
+                        "{} needs the finished runs its reference archive is merged from",
+                        p.experiment.name
+                    )
+                })?;
+                let experiment_dir = p.dir.parent().unwrap_or(Path::new("."));
+                std::fs::create_dir_all(experiment_dir)
+                    .with_context(|| format!("cannot create {}", experiment_dir.display()))?;
+                write_ron_atomic(&experiment_dir.join(REFERENCE), &merged)?;
+                references.push((p.reference_runs.clone(), merged));
+            }
+            references
+                .iter()
+                .find(|(runs, _)| runs == &p.reference_runs)
+                .map(|(_, a)| a)
         };
         let options = RunOptions {
             resume: true,
             ..Default::default()
         };
-        let outcome = dir.run(
-            Some(&p.experiment),
-            reference.as_ref(),
-            &options,
-            |row, evo| observer.generation(row, evo, p),
-        )?;
+        let outcome = dir.run(Some(&p.experiment), reference, &options, |row, evo| {
+            observer.generation(row, evo, p)
+        })?;
         debug_assert_eq!(outcome, RunOutcome::Finished);
         observer.run_ended(index, total, p, false);
     }

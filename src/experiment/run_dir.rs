@@ -12,7 +12,7 @@
 //! population.ron   when finished: the final population (MAP-Elites: the last offspring)
 //! ```
 
-use super::atomic::write_atomic;
+use super::atomic::{write_atomic, write_ron_atomic};
 use super::experiment_file::Experiment;
 use super::ron_file::{FileError, read_ron};
 use crate::evo::algorithm::GenomeKind;
@@ -137,14 +137,7 @@ impl RunDir {
     }
 
     fn write_ron<T: Serialize>(&self, name: &str, value: &T) -> Result<()> {
-        let text = ron::ser::to_string_pretty(
-            value,
-            ron::ser::PrettyConfig::default().compact_arrays(true),
-        )
-        .with_context(|| format!("cannot encode {name}"))?;
-        let path = self.file(name);
-        write_atomic(&path, text.as_bytes())
-            .with_context(|| format!("cannot write {}", path.display()))
+        write_ron_atomic(&self.file(name), value)
     }
 
     fn write_metrics(&self, history: &[MetricsRow]) -> Result<()> {
