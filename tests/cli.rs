@@ -170,3 +170,24 @@ fn bench_json_reports_throughput() {
         r["agent_steps_per_second"].as_f64().unwrap() / r["trials_per_second"].as_f64().unwrap();
     assert!((ratio - 30.0 * 800.0).abs() < 1e-6);
 }
+
+#[test]
+fn the_shipped_scenes_are_found_by_name_from_any_directory() {
+    let elsewhere = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
+        .current_dir(elsewhere.path())
+        .args([
+            "evaluate", "--scene", "medium", "--random", "--trials", "1", "--json",
+        ])
+        .output()
+        .unwrap();
+    let v = json(&out);
+    assert_eq!(v["scene"], "medium");
+    assert_eq!(v["sheep"], 15);
+    let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
+        .current_dir(elsewhere.path())
+        .args(["evaluate", "--scene", "no-such-scene", "--random"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-scene"));
+}

@@ -6,9 +6,10 @@ use super::evolution::{EvolutionLink, EvolutionView, start_run, watch_run};
 use super::showing::{ShowMode, Showing};
 use super::simulation::{Playback, Trial};
 use crate::evo::{Algorithm, Archive};
+use crate::experiment::Experiment;
 use crate::experiment::experiment_file::default_settings;
 use crate::experiment::run_dir::load_archive;
-use crate::experiment::{Experiment, load_scene};
+use crate::experiment::scene_file::load_named_scene;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 use egui_plot::{Legend, Line, Plot};
@@ -57,11 +58,7 @@ impl Controls {
     /// The experiment the controls describe.
     pub fn experiment(&self) -> anyhow::Result<Experiment> {
         let file = self.scene_file.trim();
-        let scene = load_scene(&scene_path(if file.is_empty() {
-            &self.scene
-        } else {
-            file
-        }))?;
+        let scene = load_named_scene(if file.is_empty() { &self.scene } else { file })?;
         let mut settings = default_settings();
         settings.population = self.population;
         settings.generations = self.generations;
@@ -75,14 +72,6 @@ impl Controls {
             settings,
             scene,
         })
-    }
-}
-
-/// "easy", "medium", "difficult" name the shipped scenes; anything else is a path.
-pub fn scene_path(choice: &str) -> PathBuf {
-    match choice {
-        "easy" | "medium" | "difficult" => PathBuf::from(format!("scenes/{choice}.ron")),
-        other => PathBuf::from(other),
     }
 }
 

@@ -2,16 +2,15 @@
 
 use anyhow::Result;
 use sheepdog::evo::throughput::{Throughput, measure};
-use sheepdog::experiment::load_scene;
+use sheepdog::experiment::scene_file::load_named_scene;
 use sheepdog::sim::Simulator;
-use std::path::PathBuf;
 use std::time::Duration;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Scene file (RON).
-    #[arg(long, default_value = "scenes/easy.ron")]
-    scene: PathBuf,
+    /// Scene: a file, or easy, medium, difficult.
+    #[arg(long, default_value = "easy")]
+    scene: String,
     /// Threads for the parallel measurement [default: all cores].
     #[arg(long)]
     threads: Option<usize>,
@@ -24,7 +23,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let scene = load_scene(&args.scene)?;
+    let scene = load_named_scene(&args.scene)?;
     anyhow::ensure!(
         args.seconds.is_finite() && args.seconds > 0.0,
         "--seconds must be a positive number, not {}",

@@ -3,7 +3,7 @@
 use anyhow::Result;
 use sheepdog::evo::{evaluate, trial_seed};
 use sheepdog::experiment::genome_file::load_genome;
-use sheepdog::experiment::load_scene;
+use sheepdog::experiment::scene_file::load_named_scene;
 use sheepdog::sim::network::{GENES, Weights};
 use sheepdog::sim::rng::{Rng, derive_seed};
 use sheepdog::sim::{Simulator, Team};
@@ -12,7 +12,7 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 #[command(group = clap::ArgGroup::new("controller").required(true).args(["genome", "random"]))]
 pub struct Args {
-    /// Scene file (RON), e.g. scenes/easy.ron.
+    /// Scene file (RON), or easy, medium, difficult.
     #[arg(long)]
     scene: PathBuf,
     /// Genome file: a RON list of 110 weights in [-1, 1] (or 110 × dogs, one controller per dog).
@@ -36,7 +36,7 @@ pub struct Args {
 const RANDOM_GENOME_STREAM: u64 = 0x6765_6e6f_6d65; // "genome"
 
 pub fn run(args: Args) -> Result<()> {
-    let scene = load_scene(&args.scene)?;
+    let scene = load_named_scene(&args.scene.to_string_lossy())?;
     let dogs = scene.dogs.count as usize;
     let controllers: Vec<Weights> = match &args.genome {
         Some(path) => load_genome(path, dogs)?,

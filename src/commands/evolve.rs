@@ -6,7 +6,8 @@ use sheepdog::evo::Algorithm;
 use sheepdog::evo::algorithm::GenomeKind;
 use sheepdog::experiment::experiment_file::default_settings;
 use sheepdog::experiment::run_dir::{RunDir, load_archive};
-use sheepdog::experiment::{Experiment, RunOptions, RunOutcome, load_experiment, load_scene};
+use sheepdog::experiment::scene_file::load_named_scene;
+use sheepdog::experiment::{Experiment, RunOptions, RunOutcome, load_experiment};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -14,7 +15,8 @@ pub struct Args {
     /// Experiment file (RON): algorithm, scene, settings and seed.
     #[arg(long, conflicts_with_all = ["scene", "algorithm"])]
     experiment: Option<PathBuf>,
-    /// Scene file, with --algorithm, for the study's default settings.
+    /// Scene file (or easy, medium, difficult), with --algorithm, for the study's default
+    /// settings.
     #[arg(long, requires = "algorithm")]
     scene: Option<PathBuf>,
     /// shom, shet, mhom, mhet, ashet or amhet.
@@ -121,7 +123,7 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
     let mut e = match (&args.experiment, &args.scene, args.algorithm) {
         (Some(path), _, _) => load_experiment(path)?,
         (None, Some(scene), Some(algorithm)) => {
-            let scene = load_scene(scene)?;
+            let scene = load_named_scene(&scene.to_string_lossy())?;
             Experiment {
                 name: format!("{}-{}", algorithm.name(), scene.name),
                 algorithm,

@@ -34,15 +34,16 @@ pub struct Args {
 
 #[cfg(feature = "gui")]
 pub fn run(args: Args) -> Result<()> {
-    use sheepdog::app::{Start, WorkbenchOptions, panels::scene_path};
+    use sheepdog::app::{Start, WorkbenchOptions};
+    use sheepdog::experiment::Experiment;
     use sheepdog::experiment::experiment_file::default_settings;
     use sheepdog::experiment::run_dir::load_archive;
-    use sheepdog::experiment::{Experiment, load_scene};
+    use sheepdog::experiment::scene_file::load_named_scene;
 
     let start = match args.open {
         Some(dir) => Start::Open(dir),
         None => {
-            let scene = load_scene(&scene_path(&args.scene))?;
+            let scene = load_named_scene(&args.scene)?;
             let mut settings = default_settings();
             if let Some(p) = args.population {
                 settings.population = p;
