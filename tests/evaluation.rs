@@ -2,7 +2,7 @@
 
 use sheepdog::evo::{evaluate, evaluate_all, trial_seed};
 use sheepdog::experiment::load_scene;
-use sheepdog::sim::network::GENES;
+use sheepdog::sim::network;
 use sheepdog::sim::rng::Rng;
 use sheepdog::sim::{Simulator, Team, Weights};
 use std::path::Path;
@@ -12,11 +12,8 @@ fn simulator(name: &str) -> Simulator {
     Simulator::new(&load_scene(&path).unwrap())
 }
 
-fn random_weights(seed: u64) -> Weights {
-    let mut rng = Rng::new(seed);
-    let mut w = [0.0; GENES];
-    w.iter_mut().for_each(|g| *g = rng.uniform(-1.0, 1.0));
-    w
+fn weights_from(seed: u64) -> Weights {
+    network::random_weights(&mut Rng::new(seed))
 }
 
 fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
@@ -30,7 +27,7 @@ fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
 #[test]
 fn the_same_seed_gives_the_same_trial_and_another_seed_another_start() {
     let sim = simulator("easy");
-    let w = random_weights(3);
+    let w = weights_from(3);
     let a = sim.run_trial(Team::Homogeneous(&w), 42);
     let b = sim.run_trial(Team::Homogeneous(&w), 42);
     assert_eq!(a, b);
@@ -59,7 +56,7 @@ fn start_positions_follow_the_placement_rules() {
 #[test]
 fn results_are_identical_on_one_and_two_threads() {
     let sim = simulator("medium");
-    let genomes: Vec<Weights> = (0..6).map(random_weights).collect();
+    let genomes: Vec<Weights> = (0..6).map(weights_from).collect();
     let teams: Vec<Team> = genomes.iter().map(Team::Homogeneous).collect();
     let seeds = |i: usize| (0..3).map(|t| trial_seed(9, 1, i as u64, t)).collect();
     let one = in_pool(1, || evaluate_all(&sim, &teams, seeds));
@@ -73,7 +70,7 @@ fn results_are_identical_on_one_and_two_threads() {
 #[test]
 fn a_heterogeneous_team_of_one_genome_equals_the_homogeneous_team() {
     let sim = simulator("easy");
-    let w = random_weights(5);
+    let w = weights_from(5);
     let many = vec![w; 20];
     let hom = sim.run_trial(Team::Homogeneous(&w), 7);
     let het = sim.run_trial(Team::Heterogeneous(&many), 7);
@@ -83,7 +80,7 @@ fn a_heterogeneous_team_of_one_genome_equals_the_homogeneous_team() {
 #[test]
 fn an_evaluation_is_the_mean_of_its_trials_with_descriptors_in_range() {
     let sim = simulator("easy");
-    let w = random_weights(11);
+    let w = weights_from(11);
     let seeds: Vec<u64> = (0..3).map(|t| trial_seed(1, 0, 0, t)).collect();
     let e = evaluate(&sim, Team::Homogeneous(&w), &seeds);
     let mean = e.trials.iter().map(|t| t.score).sum::<f64>() / 3.0;
@@ -111,7 +108,7 @@ fn sheep_are_captured_over_a_whole_trial_and_never_come_back() {
     // Dogs that drive forward and turn: over 800 steps of the easy scene with 10 seeds
     // some sheep end in the pen, and the captured count only ever grows.
     let sim = simulator("easy");
-    let w = random_weights(21);
+    let w = weights_from(21);
     let controllers = sheepdog::sim::simulator::Controllers::new(Team::Homogeneous(&w));
     let mut total = 0;
     for seed in 0..10 {

@@ -8,17 +8,14 @@ use sheepdog::app::headless::trial_app;
 use sheepdog::app::simulation::{Playback, SimulationPlugin, Trial, insert_trial, read_agents};
 use sheepdog::experiment::load_scene;
 use sheepdog::sim::descriptors::DescriptorMeans;
-use sheepdog::sim::network::{GENES, Weights};
+use sheepdog::sim::network::{Weights, random_weights};
 use sheepdog::sim::rng::Rng;
 use sheepdog::sim::simulator::{Controllers, StepBuffers};
 use sheepdog::sim::{Simulator, Team};
 use std::path::Path;
 
 fn weights(seed: u64) -> Weights {
-    let mut rng = Rng::new(seed);
-    let mut w = [0.0; GENES];
-    w.iter_mut().for_each(|g| *g = rng.uniform(-1.0, 1.0));
-    w
+    random_weights(&mut Rng::new(seed))
 }
 
 fn compare(scene: &str, swarm: Vec<Weights>, seed: u64) {

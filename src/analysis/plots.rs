@@ -3,6 +3,7 @@
 
 use super::results::{BatchResults, ExperimentResults, Metric};
 use super::stats;
+use crate::evo::archive::PLANES;
 use crate::evo::{Algorithm, Archive};
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
@@ -186,10 +187,6 @@ pub fn trend_figure(
 /// A flattened plane: its name, its (x, y) axes (0 = D, 1 = S, 2 = P) and, for each x then
 /// y bin, the best fitness along the hidden axis (None where no cell is filled).
 pub type Plane = (&'static str, [usize; 2], Vec<Vec<Option<f64>>>);
-
-/// The thesis' three planes: D × S, P × S and P × D.
-pub const PLANES: [(&str, [usize; 2]); 3] =
-    [("D × S", [0, 1]), ("P × S", [2, 1]), ("P × D", [2, 0])];
 
 /// The three flattened planes of an archive.
 pub fn flatten(archive: &Archive) -> [Plane; 3] {

@@ -5,6 +5,7 @@ use super::arena::{ArenaRect, ArenaStyle};
 use super::evolution::{EvolutionLink, EvolutionView, start_run, watch_run};
 use super::showing::{ShowMode, Showing};
 use super::simulation::{Playback, Trial};
+use crate::evo::archive::PLANES;
 use crate::evo::{Algorithm, Archive};
 use crate::experiment::Experiment;
 use crate::experiment::experiment_file::default_settings;
@@ -483,7 +484,6 @@ fn viridis(v: f64) -> egui::Color32 {
     egui::Color32::from_rgb(c(0), c(1), c(2))
 }
 
-const PLANES: [(&str, [usize; 2]); 3] = [("D × S", [0, 1]), ("P × S", [2, 1]), ("P × D", [2, 0])];
 const AXES: [&str; 3] = ["D", "S", "P"];
 
 fn heatmaps(

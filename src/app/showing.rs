@@ -5,7 +5,7 @@
 use super::evolution::EvolutionView;
 use super::simulation::{Dog, Sheep, Trial, spawn_trial};
 use crate::evo::{Elite, Genome};
-use crate::sim::network::{GENES, Weights};
+use crate::sim::network::{GENES, Weights, random_weights};
 use crate::sim::rng::{Rng, derive_seed};
 use crate::sim::{Scene, Simulator};
 use bevy::prelude::*;
@@ -71,10 +71,7 @@ pub fn swarm(
 
 /// Controllers drawn at random, shown until the first generation arrives.
 fn random_swarm(seed: u64) -> Weights {
-    let mut rng = Rng::new(seed);
-    let mut w = [0.0; GENES];
-    w.iter_mut().for_each(|g| *g = rng.uniform(-1.0, 1.0));
-    w
+    random_weights(&mut Rng::new(seed))
 }
 
 /// Dogs and sheep alike.

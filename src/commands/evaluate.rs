@@ -4,7 +4,7 @@ use anyhow::Result;
 use sheepdog::evo::{evaluate, trial_seed};
 use sheepdog::experiment::genome_file::load_genome;
 use sheepdog::experiment::scene_file::load_named_scene;
-use sheepdog::sim::network::{GENES, Weights};
+use sheepdog::sim::network::{Weights, random_weights};
 use sheepdog::sim::rng::{Rng, derive_seed};
 use sheepdog::sim::{Simulator, Team};
 use std::path::PathBuf;
@@ -42,9 +42,7 @@ pub fn run(args: Args) -> Result<()> {
         Some(path) => load_genome(path, dogs)?,
         None => {
             let mut rng = Rng::new(derive_seed(args.seed, &[RANDOM_GENOME_STREAM]));
-            let mut w = [0.0; GENES];
-            w.iter_mut().for_each(|g| *g = rng.uniform(-1.0, 1.0));
-            vec![w]
+            vec![random_weights(&mut rng)]
         }
     };
     let team = match controllers.as_slice() {

@@ -35,6 +35,11 @@ impl Elite {
     }
 }
 
+/// The three planes the study flattens archives onto (thesis figures 5.2, 5.4): a name and
+/// the (x, y) descriptor axes, 0 = D, 1 = S, 2 = P; the third axis is the hidden one.
+pub const PLANES: [(&str, [usize; 2]); 3] =
+    [("D × S", [0, 1]), ("P × S", [2, 1]), ("P × D", [2, 0])];
+
 /// The elites in cell order (D, then S, then P), filled cells only.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Archive {

@@ -1,7 +1,7 @@
 //! How fast the simulation runs: trials per second on a given number of threads. Used by
 //! `sheepdog bench`; a measurement, never a test.
 
-use crate::sim::network::{GENES, Weights};
+use crate::sim::network::{Weights, random_weights};
 use crate::sim::rng::{Rng, derive_seed};
 use crate::sim::{Simulator, Team};
 use rayon::prelude::*;
@@ -21,9 +21,7 @@ pub struct Throughput {
 /// that every measurement simulates the same behaviour.
 pub fn benchmark_weights() -> Weights {
     let mut rng = Rng::new(derive_seed(1, &[0x0062_656e_6368])); // "bench"
-    let mut w = [0.0; GENES];
-    w.iter_mut().for_each(|g| *g = rng.uniform(-1.0, 1.0));
-    w
+    random_weights(&mut rng)
 }
 
 /// Runs homogeneous trials of `benchmark_weights` on `threads` threads for at least `budget`.

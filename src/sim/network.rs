@@ -12,6 +12,11 @@ pub const GENES: usize = HIDDEN * INPUTS + OUTPUTS * HIDDEN;
 /// The 110 weights of one dog's network, each in [−1, 1].
 pub type Weights = [f64; GENES];
 
+/// Weights uniform in [−1, 1], drawn in gene order.
+pub fn random_weights(rng: &mut super::rng::Rng) -> Weights {
+    std::array::from_fn(|_| rng.uniform(-1.0, 1.0))
+}
+
 /// The network's two outputs, each in [−1, 1].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outputs {
