@@ -69,7 +69,8 @@ impl Network {
 }
 
 /// The forward pass of `L` networks side by side. Each sum adds its terms in input (or
-/// hidden node) order, whatever `L` is.
+/// hidden node) order, whatever `L` is. The hidden layer's tanh runs over all `L` networks'
+/// sums in one flat loop, which the compiler can vectorise.
 #[inline(always)]
 fn forward_lanes<const L: usize>(
     networks: [&Network; L],
@@ -83,9 +84,10 @@ fn forward_lanes<const L: usize>(
             }
         }
     }
-    for sums in &mut hidden {
-        sums.iter_mut().for_each(|h| *h = tanh(*h));
-    }
+    hidden
+        .as_flattened_mut()
+        .iter_mut()
+        .for_each(|h| *h = tanh(*h));
     let mut out = [[0.0; OUTPUTS]; L];
     for h in 0..HIDDEN {
         for ((sums, net), y) in out.iter_mut().zip(&networks).zip(&hidden) {
@@ -94,10 +96,10 @@ fn forward_lanes<const L: usize>(
             }
         }
     }
-    out.map(|[speed, turn]| Outputs {
-        speed: tanh(speed),
-        turn: tanh(turn),
-    })
+    out.as_flattened_mut()
+        .iter_mut()
+        .for_each(|o| *o = tanh(*o));
+    out.map(|[speed, turn]| Outputs { speed, turn })
 }
 
 /// tanh, within 2.3e-16 of the libm function everywhere, and within 7e-16 of it relative
@@ -109,6 +111,7 @@ fn forward_lanes<const L: usize>(
 /// and sech²a come from a table and tanh b from a short series. The correction term is
 /// small, so its rounding is negligible next to that of the table entry: the result is
 /// within about half an ulp plus the final rounding.
+#[inline(always)]
 pub fn tanh(x: f64) -> f64 {
     // Beyond 20, tanh rounds to 1 (the table's last entries are 1 and their sech² 0).
     let y = x.abs();
@@ -134,9 +137,10 @@ const TANH_CAP: f64 = 20.0;
 /// 1.5·2⁵²: adding it to a number of magnitude below 2⁵¹ rounds it to an integer.
 const ROUND_SHIFT: f64 = 6755399441055744.0;
 
-/// [tanh(j/16), sech²(j/16)] for j = 0..=320, sech² as (1 − tanh)(1 + tanh).
-const TANH_TABLE: [[f64; 2]; 321] = {
-    let mut table = [[0.0; 2]; 321];
+/// [tanh(j/16), sech²(j/16)] for j = 0..=320, sech² as (1 − tanh)(1 + tanh); then [1, 0]
+/// up to 511, so that any 9-bit index is in bounds and the lookup needs no check.
+const TANH_TABLE: [[f64; 2]; 512] = {
+    let mut table = [[1.0, 0.0]; 512];
     let mut j = 0;
     while j < 321 {
         let t = TANH_SIXTEENTHS[j];
