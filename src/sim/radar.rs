@@ -291,13 +291,12 @@ impl Radar {
                 // Most discs: small enough, seen from here, for one ray at most.
                 test(self.nearest_ray(index), &mut best);
             } else {
-                // The disc spans ±asin(r / l) around its centre's bearing; r / √(l² − r²)
-                // bounds that from above (tan ≥ its angle), and the slack covers the
-                // approximate bearing. Capped at a whole turn, which wider windows repeat.
-                let half_width = ((radius / (l2 - r2).sqrt() + ANGLE_SLACK) * self.per_radian)
-                    .min(self.rays.len() as f64);
-                let (lo, hi) = (ceil(index - half_width), floor(index + half_width));
-                self.for_window(lo, hi, |k| test(k, &mut best));
+                // Close enough to span several rays. The ray closest in angle to the
+                // centre's bearing still meets the disc first (a ray farther in angle passes
+                // farther from the centre), so only the two either side of the bearing are
+                // tested: they hold the closest, or both closest on a tie.
+                let below = floor(index);
+                self.for_window(below, below + 1, |k| test(k, &mut best));
             }
         }
         self.hit(best)
