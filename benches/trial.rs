@@ -5,7 +5,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use sheepdog::evo::throughput::benchmark_weights;
 use sheepdog::experiment::load_scene;
 use sheepdog::sim::network::Network;
-use sheepdog::sim::{Simulator, Team};
+use sheepdog::sim::rng::derive_seed;
+use sheepdog::sim::simulator::{Controllers, StepBuffers};
+use sheepdog::sim::{Simulator, Team, World};
 use std::hint::black_box;
 use std::path::Path;
 
@@ -24,6 +26,69 @@ fn trials(c: &mut Criterion) {
     }
 }
 
+/// The parts of a step, each over the same 200 states of four easy trials: every dog's
+/// reading, every sheep's turn, the neighbour update and whole steps. Per state, so that
+/// the parts add up to about a step.
+fn step_parts(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron");
+    let sim = Simulator::new(&load_scene(&path).expect("the shipped scenes are valid"));
+    let weights = benchmark_weights();
+    let controllers = Controllers::new(Team::Homogeneous(&weights));
+    let mut buffers = StepBuffers::default();
+    let mut states: Vec<World> = Vec::new();
+    for trial in 0..4 {
+        let mut world = sim.new_world(derive_seed(2, &[trial]));
+        for step in 0..sim.scene.steps_per_trial {
+            sim.step(&mut world, &controllers, &mut buffers);
+            if step % 16 == 0 {
+                states.push(world.clone());
+            }
+        }
+    }
+    let mut group = c.benchmark_group("step_parts");
+    group.throughput(criterion::Throughput::Elements(states.len() as u64));
+    group.bench_function("dog_readings", |b| {
+        b.iter(|| {
+            for w in &states {
+                (0..w.dogs.len()).for_each(|i| {
+                    black_box(sim.dog_reading(w, i));
+                });
+            }
+        })
+    });
+    group.bench_function("dog_inputs", |b| {
+        b.iter(|| {
+            for w in &states {
+                (0..w.dogs.len()).for_each(|i| {
+                    black_box(sim.dog_inputs(w, i));
+                });
+            }
+        })
+    });
+    group.bench_function("sheep_turns", |b| {
+        b.iter(|| {
+            for w in &states {
+                (0..w.sheep.len()).for_each(|j| {
+                    black_box(sim.sheep_turn(w, j));
+                });
+            }
+        })
+    });
+    let mut scratch = states.clone();
+    group.bench_function("neighbours", |b| {
+        b.iter(|| scratch.iter_mut().for_each(|w| sim.update_neighbours(w)))
+    });
+    group.bench_function("step", |b| {
+        b.iter(|| {
+            for (w, state) in scratch.iter_mut().zip(&states) {
+                w.clone_from(state);
+                sim.step(w, &controllers, &mut buffers);
+            }
+        })
+    });
+    group.finish();
+}
+
 fn network(c: &mut Criterion) {
     let net = Network::new(&benchmark_weights());
     let inputs = [1.0, 0.3, -0.2, 0.0, 0.0, 0.7, 0.1, 0.4, -0.5];
@@ -38,5 +103,5 @@ fn network(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, trials, network);
+criterion_group!(benches, trials, step_parts, network);
 criterion_main!(benches);
