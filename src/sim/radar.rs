@@ -6,10 +6,11 @@
 //! one: each ray carries its rank in that order, and a hit replaces the best so far when it
 //! is nearer, or as near on a ray of better rank.
 //!
-//! A disc or wall is tested only against the few rays that can touch it first (for a disc,
-//! those within its angular half-width of its bearing; for a wall, those either side of its
-//! normal); which rays those are is found from the bearing, and each is then tested
-//! exactly, so the culling never changes a result.
+//! A disc or wall is tested only against the rays that can touch it first: the ray closest
+//! in angle to a disc's bearing (or the two either side of it, for a disc close enough to
+//! span several rays), and the rays either side of a wall's normal. Which rays those are is
+//! found from the bearing, and each is then tested exactly, so the culling never changes a
+//! result.
 //!
 //! Whether a given ray hits is data no branch predictor can learn, so a ray's test and the
 //! comparison with the best hit so far are written as selects rather than branches.
