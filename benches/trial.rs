@@ -4,7 +4,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use sheepdog::evo::throughput::benchmark_weights;
 use sheepdog::experiment::load_scene;
-use sheepdog::sim::network::Network;
+use sheepdog::sim::lanes::{F4, LANES};
+use sheepdog::sim::network::{InputLanes, Network, NetworkLanes};
 use sheepdog::sim::rng::derive_seed;
 use sheepdog::sim::simulator::{Controllers, StepBuffers};
 use sheepdog::sim::{Simulator, Team, World};
@@ -95,11 +96,13 @@ fn network(c: &mut Criterion) {
     c.bench_function("network/forward", |b| {
         b.iter(|| black_box(&net).forward(black_box(&inputs)))
     });
-    // Two dogs' networks at once, as `Simulator::step` runs them: compare with twice the
-    // single pass.
-    let other = [1.0, -0.6, 0.4, 0.2, -0.1, 0.0, 0.0, 0.9, 0.3];
-    c.bench_function("network/forward_pair", |b| {
-        b.iter(|| Network::forward_pair([black_box(&net); 2], [black_box(&inputs), &other]))
+    // Four dogs' networks at once, as `Simulator::step` runs them: compare with four times
+    // the single pass.
+    let lanes = NetworkLanes::new([&net; LANES]);
+    let four: InputLanes =
+        std::array::from_fn(|i| F4::from_fn(|l| inputs[i] * (1.0 - 0.3 * l as f64)));
+    c.bench_function("network/lanes", |b| {
+        b.iter(|| black_box(&lanes).run(black_box(&four)))
     });
 }
 

@@ -2,6 +2,7 @@
 //! network inputs, and the two outputs become a speed and a turn.
 
 use super::geometry::bearing;
+use super::lanes::{F4, LANES};
 use super::network::{INPUTS, Network, Outputs};
 use super::radar::{Hit, Reading};
 use super::simulator::{Controllers, Simulator};
@@ -57,7 +58,7 @@ impl Simulator {
     }
 
     /// What every dog does this step, into `actions`: exactly `dog_action` of each, with
-    /// the networks run two by two (`Network::forward_pair`).
+    /// the networks run four at a time (`NetworkLanes`).
     pub fn dog_actions(
         &self,
         world: &World,
@@ -66,15 +67,23 @@ impl Simulator {
     ) {
         actions.clear();
         let n = world.dogs.len();
-        for i in (0..n).step_by(2) {
-            if i + 1 < n {
-                let inputs = [self.dog_inputs(world, i), self.dog_inputs(world, i + 1)];
-                let networks = [controllers.network(i), controllers.network(i + 1)];
-                let outs = Network::forward_pair(networks, [&inputs[0], &inputs[1]]);
-                actions.extend(outs.map(|out| self.action_of(out)));
-            } else {
-                actions.push(self.dog_action(world, i, controllers.network(i)));
+        for first in (0..n).step_by(LANES) {
+            let count = LANES.min(n - first);
+            // Lanes past the last dog see all-zero inputs; their outputs are dropped.
+            let mut inputs = [F4::splat(0.0); INPUTS];
+            for l in 0..count {
+                let x = self.dog_inputs(world, first + l);
+                for (lane, v) in inputs.iter_mut().zip(x) {
+                    lane.0[l] = v;
+                }
             }
+            let [speed, turn] = controllers.lanes(first / LANES).run(&inputs);
+            actions.extend((0..count).map(|l| {
+                self.action_of(Outputs {
+                    speed: speed.0[l],
+                    turn: turn.0[l],
+                })
+            }));
         }
     }
 

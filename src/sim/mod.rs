@@ -4,6 +4,7 @@
 pub mod descriptors;
 pub mod dog;
 pub mod geometry;
+pub mod lanes;
 pub mod neighbours;
 pub mod network;
 pub mod radar;

@@ -1,6 +1,7 @@
 //! The dog's evolved controller (MODEL.md §5): a fully connected 9 → 10 → 2 network with
 //! tanh on both layers and no bias but input 0.
 
+use super::lanes::{F4, LANES};
 use super::tanh_table::TANH_SIXTEENTHS;
 
 pub const INPUTS: usize = 9;
@@ -55,51 +56,90 @@ impl Network {
     }
 
     pub fn forward(&self, inputs: &[f64; INPUTS]) -> Outputs {
-        let [out] = forward_lanes([self], [inputs]);
-        out
-    }
-
-    /// Two networks' outputs at once (the evaluator runs the dogs two by two): exactly
-    /// those of `forward` for each, as the same arithmetic runs for each lane. The network
-    /// is one long chain of dependent operations; interleaving two independent chains lets
-    /// the processor overlap them, about 15% quicker than one after the other.
-    pub fn forward_pair(networks: [&Network; 2], inputs: [&[f64; INPUTS]; 2]) -> [Outputs; 2] {
-        forward_lanes(networks, inputs)
+        let mut hidden = [0.0; HIDDEN];
+        for (row, &x) in self.to_hidden.iter().zip(inputs) {
+            for (sum, &w) in hidden.iter_mut().zip(row) {
+                *sum += w * x;
+            }
+        }
+        let hidden = hidden.map(tanh);
+        let mut out = [0.0; OUTPUTS];
+        for (row, &y) in self.to_output.iter().zip(&hidden) {
+            for (sum, &w) in out.iter_mut().zip(row) {
+                *sum += w * y;
+            }
+        }
+        let [speed, turn] = out.map(tanh);
+        Outputs { speed, turn }
     }
 }
 
-/// The forward pass of `L` networks side by side. Each sum adds its terms in input (or
-/// hidden node) order, whatever `L` is. The hidden layer's tanh runs over all `L` networks'
-/// sums in one flat loop, which the compiler can vectorise.
-#[inline(always)]
-fn forward_lanes<const L: usize>(
-    networks: [&Network; L],
-    inputs: [&[f64; INPUTS]; L],
-) -> [Outputs; L] {
-    let mut hidden = [[0.0; HIDDEN]; L];
-    for i in 0..INPUTS {
-        for ((sums, net), x) in hidden.iter_mut().zip(&networks).zip(&inputs) {
-            for (sum, &w) in sums.iter_mut().zip(&net.to_hidden[i]) {
-                *sum += w * x[i];
-            }
+/// Four networks side by side, lane l of every weight belonging to network l: four dogs'
+/// controllers run at once, one vector instruction doing the same step of all four. Each
+/// lane computes exactly what `Network::forward` computes for its network, operation for
+/// operation, so the outputs are the same to the last bit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NetworkLanes {
+    to_hidden: [[F4; HIDDEN]; INPUTS],
+    to_output: [[F4; OUTPUTS]; HIDDEN],
+}
+
+/// The inputs of four dogs, input-major: `[i].0[l]` is input i of the dog in lane l.
+pub type InputLanes = [F4; INPUTS];
+
+impl NetworkLanes {
+    pub fn new(networks: [&Network; LANES]) -> Self {
+        NetworkLanes {
+            to_hidden: std::array::from_fn(|i| {
+                std::array::from_fn(|h| F4::from_fn(|l| networks[l].to_hidden[i][h]))
+            }),
+            to_output: std::array::from_fn(|h| {
+                std::array::from_fn(|o| F4::from_fn(|l| networks[l].to_output[h][o]))
+            }),
         }
     }
-    hidden
-        .as_flattened_mut()
-        .iter_mut()
-        .for_each(|h| *h = tanh(*h));
-    let mut out = [[0.0; OUTPUTS]; L];
-    for h in 0..HIDDEN {
-        for ((sums, net), y) in out.iter_mut().zip(&networks).zip(&hidden) {
-            for (sum, &w) in sums.iter_mut().zip(&net.to_output[h]) {
-                *sum += w * y[h];
+
+    /// The four networks' outputs, speeds then turns (`forward`), in AVX registers when
+    /// the processor has them: the same operations either way, so the same bits.
+    pub fn run(&self, inputs: &InputLanes) -> [F4; OUTPUTS] {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, as just checked.
+            return unsafe { self.forward_avx2(inputs) };
+        }
+        self.forward(inputs)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn forward_avx2(&self, inputs: &InputLanes) -> [F4; OUTPUTS] {
+        self.forward(inputs)
+    }
+
+    /// The four networks' outputs: speeds, then turns, lane by lane.
+    #[inline(always)]
+    pub fn forward(&self, inputs: &InputLanes) -> [F4; OUTPUTS] {
+        let mut hidden = [F4::splat(0.0); HIDDEN];
+        for (row, &x) in self.to_hidden.iter().zip(inputs) {
+            for (sum, &w) in hidden.iter_mut().zip(row) {
+                *sum = *sum + w * x;
             }
         }
+        // Loops rather than `map`, whose closure may not be inlined into `forward_avx2`.
+        for h in hidden.iter_mut() {
+            *h = tanh_lanes(*h);
+        }
+        let mut out = [F4::splat(0.0); OUTPUTS];
+        for (row, &y) in self.to_output.iter().zip(&hidden) {
+            for (sum, &w) in out.iter_mut().zip(row) {
+                *sum = *sum + w * y;
+            }
+        }
+        for o in out.iter_mut() {
+            *o = tanh_lanes(*o);
+        }
+        out
     }
-    out.as_flattened_mut()
-        .iter_mut()
-        .for_each(|o| *o = tanh(*o));
-    out.map(|[speed, turn]| Outputs { speed, turn })
 }
 
 /// tanh, within 2.3e-16 of the libm function everywhere, and within 7e-16 of it relative
@@ -131,6 +171,27 @@ pub fn tanh(x: f64) -> f64 {
         * ((-1.0 / 3.0 + b2 * (2.0 / 15.0)) + b4 * (-17.0 / 315.0 + b2 * (62.0 / 2835.0)));
     let [tanh_a, sech2_a] = TANH_TABLE[j];
     (tanh_a + tanh_b * sech2_a / (1.0 + tanh_a * tanh_b)).copysign(x)
+}
+
+/// `tanh` of each lane, by the same operations.
+#[inline(always)]
+pub fn tanh_lanes(x: F4) -> F4 {
+    let y = x.abs();
+    let cap = F4::splat(TANH_CAP);
+    let y = y.lt(cap).select(y, cap);
+    let shift = F4::splat(ROUND_SHIFT);
+    let shifted = y * F4::splat(16.0) + shift;
+    let b = y - (shifted - shift) * F4::splat(1.0 / 16.0);
+    let b2 = b * b;
+    let b4 = b2 * b2;
+    let k = |c: f64| F4::splat(c);
+    let tanh_b = b + b
+        * b2
+        * ((k(-1.0 / 3.0) + b2 * k(2.0 / 15.0)) + b4 * (k(-17.0 / 315.0) + b2 * k(62.0 / 2835.0)));
+    let entry = |l: usize| TANH_TABLE[(shifted.0[l].to_bits() & 0x1ff) as usize];
+    let tanh_a = F4::from_fn(|l| entry(l)[0]);
+    let sech2_a = F4::from_fn(|l| entry(l)[1]);
+    (tanh_a + tanh_b * sech2_a / (k(1.0) + tanh_a * tanh_b)).copysign(x)
 }
 
 const TANH_CAP: f64 = 20.0;
@@ -185,22 +246,49 @@ mod tests {
     }
 
     #[test]
-    fn a_pair_gives_exactly_what_each_network_gives_alone() {
+    fn four_lanes_give_exactly_what_each_network_gives_alone() {
         let mut rng = crate::sim::rng::Rng::new(9);
-        let mut weights = || {
-            let mut w = [0.0; GENES];
-            w.iter_mut().for_each(|g| *g = rng.uniform(-1.0, 1.0));
-            w
-        };
-        let (a, b) = (Network::new(&weights()), Network::new(&weights()));
-        let (x, y) = (X, [1.0, -0.3, 0.9, 0.0, 0.0, 0.25, -0.5, 0.6, 0.1]);
+        let networks: Vec<Network> = (0..LANES)
+            .map(|_| Network::new(&random_weights(&mut rng)))
+            .collect();
+        // Inputs over the whole range, with large sums (tanh saturating) and exact zeros.
+        let inputs: Vec<[f64; INPUTS]> = (0..LANES)
+            .map(|l| {
+                std::array::from_fn(|i| match (i, l) {
+                    (0, _) => 1.0,
+                    (_, 3) => 0.0,
+                    _ => rng.uniform(-1.0, 1.0) * if l == 2 { 40.0 } else { 1.0 },
+                })
+            })
+            .collect();
+        let lanes = NetworkLanes::new(std::array::from_fn(|l| &networks[l]));
+        let x: InputLanes = std::array::from_fn(|i| F4::from_fn(|l| inputs[l][i]));
+        let [speed, turn] = lanes.forward(&x);
+        // `run` takes the AVX path where the processor has one: the same bits.
+        assert_eq!(lanes.run(&x), [speed, turn]);
+        for l in 0..LANES {
+            let alone = networks[l].forward(&inputs[l]);
+            assert_eq!(speed.0[l].to_bits(), alone.speed.to_bits(), "lane {l}");
+            assert_eq!(turn.0[l].to_bits(), alone.turn.to_bits(), "lane {l}");
+        }
+    }
+
+    #[test]
+    fn tanh_of_lanes_is_tanh_of_each_lane() {
+        let mut rng = crate::sim::rng::Rng::new(10);
+        for _ in 0..20_000 {
+            let x = F4(std::array::from_fn(|_| {
+                rng.uniform(-1.0, 1.0) * 10f64.powf(rng.uniform(-6.0, 2.0))
+            }));
+            let t = tanh_lanes(x);
+            for l in 0..LANES {
+                assert_eq!(t.0[l].to_bits(), tanh(x.0[l]).to_bits(), "{}", x.0[l]);
+            }
+        }
+        let edge = tanh_lanes(F4([0.0, -0.0, 800.0, -20.0]));
         assert_eq!(
-            Network::forward_pair([&a, &b], [&x, &y]),
-            [a.forward(&x), b.forward(&y)]
-        );
-        assert_eq!(
-            Network::forward_pair([&a, &a], [&x, &y]),
-            [a.forward(&x), a.forward(&y)]
+            edge.0.map(f64::to_bits),
+            [0.0, -0.0, 1.0, -1.0].map(f64::to_bits)
         );
     }
 

@@ -4,8 +4,9 @@
 
 use super::dog::DogAction;
 use super::geometry::Vec2;
+use super::lanes::LANES;
 use super::neighbours::Reach;
-use super::network::{Network, Weights};
+use super::network::{GENES, Network, NetworkLanes, Weights};
 use super::radar::Radar;
 use super::scene::Scene;
 use super::world::{Bounds, Pose, World};
@@ -39,19 +40,43 @@ impl Team<'_> {
     }
 }
 
-/// A team's networks, built once per trial.
+/// A team's networks, built once per trial: one per dog, and the same four dogs at a time
+/// for stepping (`NetworkLanes`). A homogeneous team has one of each, which every dog uses.
 #[derive(Clone, Debug)]
 pub struct Controllers {
     networks: Vec<Network>,
+    /// Group g runs dogs 4g..4g+3; lanes past the last dog hold an idle network.
+    lanes: Vec<NetworkLanes>,
 }
 
 impl Controllers {
     pub fn new(team: Team) -> Self {
-        let networks = match team {
+        let networks: Vec<Network> = match team {
             Team::Homogeneous(w) => vec![Network::new(w)],
             Team::Heterogeneous(ws) => ws.iter().map(Network::new).collect(),
         };
-        Controllers { networks }
+        let lanes = match team {
+            Team::Homogeneous(_) => vec![NetworkLanes::new([&networks[0]; LANES])],
+            Team::Heterogeneous(_) => {
+                let idle = Network::new(&[0.0; GENES]);
+                networks
+                    .chunks(LANES)
+                    .map(|group| {
+                        NetworkLanes::new(std::array::from_fn(|l| group.get(l).unwrap_or(&idle)))
+                    })
+                    .collect()
+            }
+        };
+        Controllers { networks, lanes }
+    }
+
+    /// The networks of dogs 4g..4g+3.
+    pub fn lanes(&self, group: usize) -> &NetworkLanes {
+        if self.lanes.len() == 1 {
+            &self.lanes[0]
+        } else {
+            &self.lanes[group]
+        }
     }
 
     pub fn network(&self, dog: usize) -> &Network {
@@ -177,7 +202,6 @@ impl Simulator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::network::GENES;
     use crate::sim::test_support::{easy_scene, world_with};
 
     #[test]
