@@ -204,19 +204,22 @@ impl Radar {
         let reach = reach.min(self.range);
         let (o, h) = (view.origin, view.direction);
         let mut best = Best::NONE;
-        // Each wall: its distance, outward normal as a unit axis, and that normal's angle.
-        for (gap, normal, normal_angle) in [
-            (width - o.x, Vec2::new(1.0, 0.0), 0.0),
-            (o.x, Vec2::new(-1.0, 0.0), PI),
-            (height - o.y, Vec2::new(0.0, 1.0), FRAC_PI_2),
-            (o.y, Vec2::new(0.0, -1.0), -FRAC_PI_2),
-        ] {
+        // Each wall's distance; its outward normal is WALL_NORMALS' entry.
+        let gaps = [width - o.x, o.x, height - o.y, o.y];
+        for (wall, &gap) in gaps.iter().enumerate() {
             if gap > reach {
                 continue;
             }
             let test = |k: usize, best: &mut Best| {
                 let ray = &self.rays[k];
-                let towards = h.rotated(ray.cos, ray.sin).dot(normal);
+                let u = h.rotated(ray.cos, ray.sin);
+                // u·normal for the axis normals: exactly the dot product where it is > 0.
+                let towards = match wall {
+                    0 => u.x,
+                    1 => -u.x,
+                    2 => u.y,
+                    _ => -u.y,
+                };
                 let t = gap / towards;
                 let t = if (towards > 0.0) & (t <= reach) {
                     t
@@ -229,12 +232,11 @@ impl Radar {
                 (0..self.rays.len()).for_each(|k| test(k, &mut best));
                 continue;
             }
-            // The rays either side of the normal (the nearest edge ray when it is outside a
-            // partial field of view); both when it lies on a ray, as a tie may need them.
-            let index = self.index(wrap_angle(normal_angle - view.heading));
-            let slack = ANGLE_SLACK * self.per_radian;
-            let (lo, hi) = (floor(index - slack), ceil(index + slack));
-            self.for_window(lo, hi, |k| test(k, &mut best));
+            // The rays either side of the normal: the closest in angle meets the wall first.
+            let index = self.index(wrap_angle(WALL_NORMALS[wall] - view.heading));
+            let [below, above] = self.bracket(index);
+            test(below, &mut best);
+            test(above, &mut best);
         }
         self.hit(best)
     }
@@ -296,8 +298,9 @@ impl Radar {
                 // centre's bearing still meets the disc first (a ray farther in angle passes
                 // farther from the centre), so only the two either side of the bearing are
                 // tested: they hold the closest, or both closest on a tie.
-                let below = floor(index);
-                self.for_window(below, below + 1, |k| test(k, &mut best));
+                let [below, above] = self.bracket(index);
+                test(below, &mut best);
+                test(above, &mut best);
             }
         }
         self.hit(best)
@@ -330,32 +333,34 @@ impl Radar {
         k as usize
     }
 
-    /// Calls `f` with each ray of indices `lo..=hi`: clipped to the rays of a forward field
-    /// of view, taken round the turn (each ray at most once) all round.
-    fn for_window(&self, lo: i64, hi: i64, mut f: impl FnMut(usize)) {
+    /// The rays either side of a fractional index: the ray below it (or at it) and the
+    /// next, in angular order. Beyond a forward field of view, the nearest edge ray twice
+    /// (testing a ray twice changes nothing); all round, taken round the turn. An index off
+    /// by less than half a ray still brackets the ray closest to the true one, or both on
+    /// a tie. Not for `Layout::Other`.
+    #[inline]
+    fn bracket(&self, index: f64) -> [usize; 2] {
         let n = self.rays.len() as i64;
+        let below = floor(index);
+        let above = below + 1;
         match self.layout {
-            Layout::Forward => {
-                // A window wholly outside the field of view keeps its nearest edge ray: a
-                // wall's normal behind the agent is still met first by that ray.
-                let (lo, hi) = (lo.clamp(0, n - 1), hi.clamp(0, n - 1));
-                (lo..=hi).for_each(|k| f(k as usize));
-            }
-            Layout::Circle => {
-                for k in lo..=hi.min(lo + n - 1) {
-                    // Windows reach at most a turn below 0 (and a turn above n), so one
-                    // correction is enough in the common case; rem_euclid covers the rest.
-                    let k = if (0..n).contains(&k) {
-                        k
-                    } else if (-n..0).contains(&k) {
+            Layout::Forward => [
+                below.clamp(0, n - 1) as usize,
+                above.clamp(0, n - 1) as usize,
+            ],
+            // |index| ≤ n/2: bearings are within ±π of the first ray at 0.
+            _ => {
+                let wrap = |k: i64| {
+                    if k < 0 {
                         k + n
+                    } else if k >= n {
+                        k - n
                     } else {
-                        k.rem_euclid(n)
-                    };
-                    f(k as usize);
-                }
+                        k
+                    }
+                };
+                [wrap(below) as usize, wrap(above) as usize]
             }
-            Layout::Other => (0..n).for_each(|k| f(k as usize)),
         }
     }
 
@@ -366,6 +371,9 @@ impl Radar {
         })
     }
 }
+
+/// The angles of the walls' outward normals: +x, −x, +y, −y.
+const WALL_NORMALS: [f64; 4] = [0.0, PI, FRAC_PI_2, -FRAC_PI_2];
 
 /// How far `approx_atan2` may be off, with a wide margin: rays are chosen with this slack,
 /// then tested exactly.
@@ -412,11 +420,6 @@ fn round(x: f64) -> i64 {
 fn floor(x: f64) -> i64 {
     let t = x as i64;
     if (t as f64) > x { t - 1 } else { t }
-}
-
-fn ceil(x: f64) -> i64 {
-    let t = x as i64;
-    if (t as f64) < x { t + 1 } else { t }
 }
 
 #[cfg(test)]
