@@ -2,7 +2,7 @@
 //! network inputs, and the two outputs become a speed and a turn.
 
 use super::geometry::bearing;
-use super::lanes::{F4, LANES};
+use super::lanes::{F4, LANES, Real};
 use super::network::{INPUTS, Network, Outputs};
 use super::radar::{Hit, Reading};
 use super::simulator::{Controllers, Simulator};

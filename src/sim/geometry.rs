@@ -1,6 +1,7 @@
 //! Plane geometry in the arena's frame: x right, y down, so a positive angle turns
 //! clockwise on screen. Angles are radians here; files and reports speak degrees.
 
+use super::lanes::Real;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI, TAU};
 use std::ops::{Add, AddAssign, Mul, Sub};
@@ -81,18 +82,23 @@ impl Mul<f64> for Vec2 {
 /// An angle brought into (−π, π], the range every relative angle of the model is reported in.
 pub fn wrap_angle(angle: f64) -> f64 {
     // Sums of two wrapped angles, the common case, need no division.
-    let r = if angle > -3.0 * PI && angle <= 3.0 * PI {
-        if angle > PI {
-            angle - TAU
-        } else if angle <= -PI {
-            angle + TAU
-        } else {
-            angle
-        }
+    if angle > -3.0 * PI && angle <= 3.0 * PI {
+        wrap_near(angle)
     } else {
-        angle.rem_euclid(TAU)
-    };
-    if r > PI { r - TAU } else { r }
+        let r = angle.rem_euclid(TAU);
+        if r > PI { r - TAU } else { r }
+    }
+}
+
+/// `wrap_angle` of an angle within (−3π, 3π] (of each lane): at most one turn to undo.
+#[inline(always)]
+pub fn wrap_near<T: Real>(angle: T) -> T {
+    let (pi, tau) = (T::splat(PI), T::splat(TAU));
+    let above = pi.lt(angle);
+    let below = !(-pi).lt(angle);
+    let r = T::select(above, angle - tau, T::select(below, angle + tau, angle));
+    // Rounding can leave 3π − 2π a hair above π.
+    T::select(pi.lt(r), r - tau, r)
 }
 
 /// sin and cos of an angle, within an ulp or so of libm's `sin_cos`, several times cheaper
@@ -104,35 +110,40 @@ pub fn sin_cos(angle: f64) -> (f64, f64) {
     if angle.is_nan() || angle.abs() > 4.0 {
         return angle.sin_cos();
     }
+    sin_cos_near(angle)
+}
+
+/// `sin_cos` of an angle within ±4 rad (of each lane), by the same operations.
+#[inline(always)]
+pub fn sin_cos_near<T: Real>(angle: T) -> (T, T) {
+    let k = T::splat;
     // n = angle·2/π rounded to the nearest integer by adding 1.5·2⁵², which leaves n in
     // the low bits of the sum; r = angle − n·π/2 in [−π/4, π/4] (and a hair beyond).
-    let shifted = angle * FRAC_2_PI + 6_755_399_441_055_744.0;
-    let quadrant = shifted.to_bits() & 3;
-    let n = shifted - 6_755_399_441_055_744.0;
-    let r = (angle - n * PIO2_HI) - n * PIO2_LO;
+    let shifted = angle * k(FRAC_2_PI) + k(6_755_399_441_055_744.0);
+    let n = shifted - k(6_755_399_441_055_744.0);
+    let r = (angle - n * k(PIO2_HI)) - n * k(PIO2_LO);
     let z = r * r;
     let w = z * z;
     let s = {
         let (s1, s2, s3, s4, s5, s6) = SIN_COEFFICIENTS;
-        let tail = s2 + z * (s3 + z * s4) + z * w * (s5 + z * s6);
-        r + z * r * (s1 + z * tail)
+        let tail = k(s2) + z * (k(s3) + z * k(s4)) + z * w * (k(s5) + z * k(s6));
+        r + z * r * (k(s1) + z * tail)
     };
     let c = {
         let (c1, c2, c3, c4, c5, c6) = COS_COEFFICIENTS;
-        let tail = z * (c1 + z * (c2 + z * c3)) + w * w * (c4 + z * (c5 + z * c6));
-        let hz = 0.5 * z;
-        let one_minus_hz = 1.0 - hz;
-        one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * tail)
+        let tail =
+            z * (k(c1) + z * (k(c2) + z * k(c3))) + w * w * (k(c4) + z * (k(c5) + z * k(c6)));
+        let hz = k(0.5) * z;
+        let one_minus_hz = k(1.0) - hz;
+        one_minus_hz + (((k(1.0) - one_minus_hz) - hz) + z * tail)
     };
-    // angle = n·π/2 + r: sin and cos of r, swapped in odd quadrants, negated as the
-    // quadrant requires.
-    let odd = quadrant & 1 == 1;
-    let (s, c) = if odd { (c, s) } else { (s, c) };
-    let negate = |v: f64, yes: bool| f64::from_bits(v.to_bits() ^ ((yes as u64) << 63));
-    (
-        negate(s, quadrant & 2 != 0),
-        negate(c, (quadrant + 1) & 2 != 0),
-    )
+    // angle = n·π/2 + r, n's quadrant in the sum's two lowest bits: sin and cos of r,
+    // swapped in odd quadrants (bit 0), sin negated in quadrants 2 and 3 (bit 1), cos in
+    // 1 and 2 (bits 0 and 1 differ).
+    let (odd, high) = (shifted.bit(0), shifted.bit(1));
+    let (s, c) = (T::select(odd, c, s), T::select(odd, s, c));
+    let negate = |v: T, yes: T::Mask| T::select(yes, -v, v);
+    (negate(s, high), negate(c, (high & !odd) | (odd & !high)))
 }
 
 /// π/2 = PIO2_HI + PIO2_LO, PIO2_HI with 33 significant bits (n·PIO2_HI is exact).

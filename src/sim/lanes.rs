@@ -1,11 +1,104 @@
 //! Four f64 lanes side by side, for kernels that run four agents at once (the dogs'
-//! networks): every operation is the same IEEE operation on each lane (so a lane's result is
+//! networks, every agent's move), and `Real`, what a kernel needs of its numbers, so that
+//! one source serves one f64 and four lanes alike: every operation is the same IEEE operation on each lane (so a lane's result is
 //! bit for bit that of scalar code), written so that the compiler emits one vector
 //! instruction for the four (or two, without AVX). No `unsafe`, no platform code: on
 //! another architecture the same source compiles to that architecture's vectors or to
 //! scalar code.
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+/// What the model's kernels (tanh, sin and cos) need of a number: one f64, or four lanes
+/// of them with each operation done lane by lane. Masks are the comparisons' results.
+pub trait Real:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    type Mask: Copy
+        + BitAnd<Output = Self::Mask>
+        + BitOr<Output = Self::Mask>
+        + Not<Output = Self::Mask>;
+    fn splat(x: f64) -> Self;
+    fn abs(self) -> Self;
+    fn copysign(self, sign: Self) -> Self;
+    fn lt(self, o: Self) -> Self::Mask;
+    /// `yes` where `mask` holds, else `no`.
+    fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
+    /// Where bit `bit` of the representation is set.
+    fn bit(self, bit: u32) -> Self::Mask;
+    /// Entry `bits & index_mask` of `table`, `bits` being the representation.
+    fn lookup<const N: usize>(self, index_mask: u64, table: &[[f64; 2]; N]) -> [Self; 2];
+}
+
+impl Real for f64 {
+    type Mask = bool;
+    #[inline(always)]
+    fn splat(x: f64) -> f64 {
+        x
+    }
+    #[inline(always)]
+    fn abs(self) -> f64 {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn copysign(self, sign: f64) -> f64 {
+        f64::copysign(self, sign)
+    }
+    #[inline(always)]
+    fn lt(self, o: f64) -> bool {
+        self < o
+    }
+    #[inline(always)]
+    fn select(mask: bool, yes: f64, no: f64) -> f64 {
+        if mask { yes } else { no }
+    }
+    #[inline(always)]
+    fn bit(self, bit: u32) -> bool {
+        (self.to_bits() >> bit) & 1 == 1
+    }
+    #[inline(always)]
+    fn lookup<const N: usize>(self, index_mask: u64, table: &[[f64; 2]; N]) -> [f64; 2] {
+        table[(self.to_bits() & index_mask) as usize]
+    }
+}
+
+impl Real for F4 {
+    type Mask = M4;
+    #[inline(always)]
+    fn splat(x: f64) -> F4 {
+        F4([x; LANES])
+    }
+    #[inline(always)]
+    fn abs(self) -> F4 {
+        F4(map(self.0, f64::abs))
+    }
+    #[inline(always)]
+    fn copysign(self, sign: F4) -> F4 {
+        F4(zip(self.0, sign.0, f64::copysign))
+    }
+    #[inline(always)]
+    fn lt(self, o: F4) -> M4 {
+        M4(zip(self.0, o.0, |a, b| mask(a < b)))
+    }
+    #[inline(always)]
+    fn select(m: M4, yes: F4, no: F4) -> F4 {
+        m.select(yes, no)
+    }
+    #[inline(always)]
+    fn bit(self, bit: u32) -> M4 {
+        M4(map(self.0, |x| 0u64.wrapping_sub((x.to_bits() >> bit) & 1)))
+    }
+    #[inline(always)]
+    fn lookup<const N: usize>(self, index_mask: u64, table: &[[f64; 2]; N]) -> [F4; 2] {
+        let entry = |l: usize| table[(self.0[l].to_bits() & index_mask) as usize];
+        let entries = [entry(0), entry(1), entry(2), entry(3)];
+        [F4(entries.map(|e| e[0])), F4(entries.map(|e| e[1]))]
+    }
+}
 
 /// Lanes per vector.
 pub const LANES: usize = 4;
@@ -36,11 +129,6 @@ fn mask(b: bool) -> u64 {
 }
 
 impl F4 {
-    #[inline(always)]
-    pub fn splat(x: f64) -> F4 {
-        F4([x; LANES])
-    }
-
     /// Lane l is `f(l)`.
     #[inline(always)]
     pub fn from_fn(f: impl Fn(usize) -> f64) -> F4 {
@@ -53,29 +141,13 @@ impl F4 {
     }
 
     #[inline(always)]
-    pub fn abs(self) -> F4 {
-        F4(map(self.0, f64::abs))
-    }
-
-    /// The magnitude of each lane with the sign of `sign`'s.
-    #[inline(always)]
-    pub fn copysign(self, sign: F4) -> F4 {
-        F4(zip(self.0, sign.0, f64::copysign))
-    }
-
-    #[inline(always)]
-    pub fn lt(self, o: F4) -> M4 {
-        M4(zip(self.0, o.0, |a, b| mask(a < b)))
-    }
-
-    #[inline(always)]
     pub fn le(self, o: F4) -> M4 {
         M4(zip(self.0, o.0, |a, b| mask(a <= b)))
     }
 
     #[inline(always)]
     pub fn gt(self, o: F4) -> M4 {
-        o.lt(self)
+        Real::lt(o, self)
     }
 
     #[inline(always)]
@@ -155,6 +227,7 @@ impl Not for M4 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::lanes::Real;
 
     #[test]
     fn lanes_compute_what_scalars_compute() {

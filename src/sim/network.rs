@@ -1,7 +1,7 @@
 //! The dog's evolved controller (MODEL.md §5): a fully connected 9 → 10 → 2 network with
 //! tanh on both layers and no bias but input 0.
 
-use super::lanes::{F4, LANES};
+use super::lanes::{F4, LANES, Real};
 use super::tanh_table::TANH_SIXTEENTHS;
 
 pub const INPUTS: usize = 9;
@@ -127,7 +127,7 @@ impl NetworkLanes {
         }
         // Loops rather than `map`, whose closure may not be inlined into `forward_avx2`.
         for h in hidden.iter_mut() {
-            *h = tanh_lanes(*h);
+            *h = tanh(*h);
         }
         let mut out = [F4::splat(0.0); OUTPUTS];
         for (row, &y) in self.to_output.iter().zip(&hidden) {
@@ -136,13 +136,13 @@ impl NetworkLanes {
             }
         }
         for o in out.iter_mut() {
-            *o = tanh_lanes(*o);
+            *o = tanh(*o);
         }
         out
     }
 }
 
-/// tanh, within 2.3e-16 of the libm function everywhere, and within 7e-16 of it relative
+/// tanh, of one f64 or of each of four lanes (`Real`), within 2.3e-16 of the libm function everywhere, and within 7e-16 of it relative
 /// to its value (so also near 0, unlike 1 − 2/(e²ˣ + 1)).
 ///
 /// 12 of these per dog per step were most of the network's cost through libm's `exp`. This
@@ -152,45 +152,24 @@ impl NetworkLanes {
 /// small, so its rounding is negligible next to that of the table entry: the result is
 /// within about half an ulp plus the final rounding.
 #[inline(always)]
-pub fn tanh(x: f64) -> f64 {
+pub fn tanh<T: Real>(x: T) -> T {
+    let k = T::splat;
     // Beyond 20, tanh rounds to 1 (the table's last entries are 1 and their sech² 0).
     let y = x.abs();
-    let y = if y < TANH_CAP { y } else { TANH_CAP };
+    let y = T::select(y.lt(k(TANH_CAP)), y, k(TANH_CAP));
     // 16·y rounded to the nearest integer j by adding 1.5·2⁵², which leaves j in the low
     // bits of the sum.
-    let shifted = y * 16.0 + ROUND_SHIFT;
-    let j = (shifted.to_bits() & 0x1ff) as usize;
+    let shifted = y * k(16.0) + k(ROUND_SHIFT);
     // Exact: a = j/16 is within a factor 2 of y whenever j > 0.
-    let b = y - (shifted - ROUND_SHIFT) * (1.0 / 16.0);
+    let b = y - (shifted - k(ROUND_SHIFT)) * k(1.0 / 16.0);
     // tanh b by its series to b⁹ (the next term is below 3e-19), in Estrin's order for a
     // short dependency chain.
     let b2 = b * b;
     let b4 = b2 * b2;
     let tanh_b = b + b
         * b2
-        * ((-1.0 / 3.0 + b2 * (2.0 / 15.0)) + b4 * (-17.0 / 315.0 + b2 * (62.0 / 2835.0)));
-    let [tanh_a, sech2_a] = TANH_TABLE[j];
-    (tanh_a + tanh_b * sech2_a / (1.0 + tanh_a * tanh_b)).copysign(x)
-}
-
-/// `tanh` of each lane, by the same operations.
-#[inline(always)]
-pub fn tanh_lanes(x: F4) -> F4 {
-    let y = x.abs();
-    let cap = F4::splat(TANH_CAP);
-    let y = y.lt(cap).select(y, cap);
-    let shift = F4::splat(ROUND_SHIFT);
-    let shifted = y * F4::splat(16.0) + shift;
-    let b = y - (shifted - shift) * F4::splat(1.0 / 16.0);
-    let b2 = b * b;
-    let b4 = b2 * b2;
-    let k = |c: f64| F4::splat(c);
-    let tanh_b = b + b
-        * b2
         * ((k(-1.0 / 3.0) + b2 * k(2.0 / 15.0)) + b4 * (k(-17.0 / 315.0) + b2 * k(62.0 / 2835.0)));
-    let entry = |l: usize| TANH_TABLE[(shifted.0[l].to_bits() & 0x1ff) as usize];
-    let tanh_a = F4::from_fn(|l| entry(l)[0]);
-    let sech2_a = F4::from_fn(|l| entry(l)[1]);
+    let [tanh_a, sech2_a] = shifted.lookup(0x1ff, &TANH_TABLE);
     (tanh_a + tanh_b * sech2_a / (k(1.0) + tanh_a * tanh_b)).copysign(x)
 }
 
@@ -274,18 +253,23 @@ mod tests {
     }
 
     #[test]
-    fn tanh_of_lanes_is_tanh_of_each_lane() {
+    fn tanh_of_lanes_is_tanh_of_each_lane_alone() {
         let mut rng = crate::sim::rng::Rng::new(10);
         for _ in 0..20_000 {
             let x = F4(std::array::from_fn(|_| {
                 rng.uniform(-1.0, 1.0) * 10f64.powf(rng.uniform(-6.0, 2.0))
             }));
-            let t = tanh_lanes(x);
+            let t = tanh(x);
             for l in 0..LANES {
-                assert_eq!(t.0[l].to_bits(), tanh(x.0[l]).to_bits(), "{}", x.0[l]);
+                assert_eq!(
+                    t.0[l].to_bits(),
+                    tanh::<f64>(x.0[l]).to_bits(),
+                    "{}",
+                    x.0[l]
+                );
             }
         }
-        let edge = tanh_lanes(F4([0.0, -0.0, 800.0, -20.0]));
+        let edge = tanh(F4([0.0, -0.0, 800.0, -20.0]));
         assert_eq!(
             edge.0.map(f64::to_bits),
             [0.0, -0.0, 1.0, -1.0].map(f64::to_bits)

@@ -148,12 +148,15 @@ impl Simulator {
         buffers
             .sheep_turns
             .extend((0..world.sheep.len()).map(|j| self.sheep_turn(world, j)));
-        for (i, action) in buffers.dog_actions.iter().enumerate() {
-            self.move_dog(world, i, *action);
-        }
-        for (j, &turn) in buffers.sheep_turns.iter().enumerate() {
-            self.move_sheep(world, j, turn);
-        }
+        let actions = &buffers.dog_actions;
+        world
+            .dogs
+            .turn_and_move_all(|i| (actions[i].turn, actions[i].speed), &self.bounds);
+        let (turns, max_turn) = (&buffers.sheep_turns, self.sheep_max_turn);
+        let speed = self.scene.sheep.speed;
+        world
+            .sheep
+            .turn_and_move_all(|j| (turns[j] * max_turn, speed), &self.bounds);
         self.capture(world);
         self.update_neighbours(world);
         world.step += 1;
