@@ -102,7 +102,7 @@ fn network(c: &mut Criterion) {
     let four: InputLanes =
         std::array::from_fn(|i| F4::from_fn(|l| inputs[i] * (1.0 - 0.3 * l as f64)));
     c.bench_function("network/lanes", |b| {
-        b.iter(|| black_box(&lanes).run(black_box(&four)))
+        b.iter(|| black_box(&lanes).forward(black_box(&four)))
     });
 }
 

@@ -18,6 +18,7 @@ pub struct DogAction {
 
 impl Simulator {
     /// The nearest wall, other dog and sheep on dog `i`'s radar.
+    #[inline(always)]
     pub fn dog_reading(&self, world: &World, i: usize) -> Reading {
         let dogs = &world.dogs;
         let view = dogs.viewpoint(i);
@@ -33,6 +34,7 @@ impl Simulator {
     }
 
     /// The network's inputs for dog `i`, in the order of MODEL.md §5.
+    #[inline(always)]
     pub fn dog_inputs(&self, world: &World, i: usize) -> [f64; INPUTS] {
         let reading = self.dog_reading(world, i);
         let range = self.dog_radar.range();
@@ -59,6 +61,7 @@ impl Simulator {
 
     /// What every dog does this step, into `actions`: exactly `dog_action` of each, with
     /// the networks run four at a time (`NetworkLanes`).
+    #[inline(always)]
     pub fn dog_actions(
         &self,
         world: &World,
@@ -77,7 +80,7 @@ impl Simulator {
                     lane.0[l] = v;
                 }
             }
-            let [speed, turn] = controllers.lanes(first / LANES).run(&inputs);
+            let [speed, turn] = controllers.lanes(first / LANES).forward(&inputs);
             actions.extend((0..count).map(|l| {
                 self.action_of(Outputs {
                     speed: speed.0[l],

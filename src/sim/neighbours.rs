@@ -43,6 +43,7 @@ impl Neighbours {
     /// Measures every pair once. The pair loops are the hot path of the step, so they are
     /// written as slice iterators (no bounds checks) with a NaN-free `min`; most pairs are
     /// far apart, so the branch that files the near ones is well predicted.
+    #[inline(always)]
     pub fn update(&mut self, dogs: &[Vec2], sheep: &[Vec2], reach: &Reach) {
         let dog2 = reach.dog * reach.dog;
         let sheep_dog2 = reach.sheep_to_dog * reach.sheep_to_dog;

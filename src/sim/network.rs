@@ -99,23 +99,6 @@ impl NetworkLanes {
         }
     }
 
-    /// The four networks' outputs, speeds then turns (`forward`), in AVX registers when
-    /// the processor has them: the same operations either way, so the same bits.
-    pub fn run(&self, inputs: &InputLanes) -> [F4; OUTPUTS] {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor has AVX2, as just checked.
-            return unsafe { self.forward_avx2(inputs) };
-        }
-        self.forward(inputs)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn forward_avx2(&self, inputs: &InputLanes) -> [F4; OUTPUTS] {
-        self.forward(inputs)
-    }
-
     /// The four networks' outputs: speeds, then turns, lane by lane.
     #[inline(always)]
     pub fn forward(&self, inputs: &InputLanes) -> [F4; OUTPUTS] {
@@ -125,7 +108,7 @@ impl NetworkLanes {
                 *sum = *sum + w * x;
             }
         }
-        // Loops rather than `map`, whose closure may not be inlined into `forward_avx2`.
+        // Loops rather than `map`, whose closure may not be inlined into an AVX2 caller.
         for h in hidden.iter_mut() {
             *h = tanh(*h);
         }
@@ -243,8 +226,6 @@ mod tests {
         let lanes = NetworkLanes::new(std::array::from_fn(|l| &networks[l]));
         let x: InputLanes = std::array::from_fn(|i| F4::from_fn(|l| inputs[l][i]));
         let [speed, turn] = lanes.forward(&x);
-        // `run` takes the AVX path where the processor has one: the same bits.
-        assert_eq!(lanes.run(&x), [speed, turn]);
         for l in 0..LANES {
             let alone = networks[l].forward(&inputs[l]);
             assert_eq!(speed.0[l].to_bits(), alone.speed.to_bits(), "lane {l}");

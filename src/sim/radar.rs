@@ -194,6 +194,7 @@ impl Radar {
     /// by any ray; and a wall is crossed nearest by the rays closest in angle to its normal.
     /// Only those (either side of each near wall's normal) are tested, each against its
     /// own wall.
+    #[inline(always)]
     pub fn nearest_wall(
         &self,
         view: Viewpoint,
@@ -244,6 +245,7 @@ impl Radar {
     /// The nearest hit on any of the discs of radius `radius` whose centres lie at the
     /// neighbours' offsets, within `reach` (at most the radar's range). A ray that starts
     /// inside a disc hits it at distance 0.
+    #[inline(always)]
     pub fn nearest_disc(
         &self,
         view: Viewpoint,

@@ -16,6 +16,7 @@ pub fn avoid(d: f64, a: f64, radius: f64) -> f64 {
 
 impl Simulator {
     /// The rotation sheep `j` chooses this step, as a fraction of its max turn.
+    #[inline(always)]
     pub fn sheep_turn(&self, world: &World, j: usize) -> f64 {
         let rules = &self.scene.sheep;
         let flock = &world.sheep;
@@ -47,6 +48,7 @@ impl Simulator {
     }
 
     /// Cohesion towards and alignment with the other sheep within the flocking radius.
+    #[inline(always)]
     fn flocking_turn(&self, world: &World, j: usize) -> f64 {
         let f = &self.scene.sheep.flocking;
         let radius2 = f.radius * f.radius;

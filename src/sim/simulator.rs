@@ -129,6 +129,7 @@ impl Simulator {
     }
 
     /// Measures who is near whom; needed after anything moves agents or removes sheep.
+    #[inline(always)]
     pub fn update_neighbours(&self, world: &mut World) {
         world
             .neighbours
@@ -136,8 +137,30 @@ impl Simulator {
     }
 
     /// One step of the whole world. Its neighbours must be up to date (they are, for a
-    /// world made by `new_world` and stepped only here).
+    /// world made by `new_world` and stepped only here). Run as `step_avx2` where the
+    /// processor has AVX2.
     pub fn step(&self, world: &mut World, controllers: &Controllers, buffers: &mut StepBuffers) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, as just checked.
+            unsafe { self.step_avx2(world, controllers, buffers) };
+            return;
+        }
+        self.step_body(world, controllers, buffers);
+    }
+
+    /// The step compiled for AVX2, with everything it calls inlined into it: three-operand
+    /// instructions, blends for selects and wider vectors make it about 15% shorter. The
+    /// same IEEE operations either way (nothing fuses a multiply and an add), so the same
+    /// bits.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn step_avx2(&self, world: &mut World, controllers: &Controllers, buffers: &mut StepBuffers) {
+        self.step_body(world, controllers, buffers);
+    }
+
+    #[inline(always)]
+    fn step_body(&self, world: &mut World, controllers: &Controllers, buffers: &mut StepBuffers) {
         assert_eq!(
             world.dogs.len(),
             self.scene.dogs.count as usize,
@@ -145,9 +168,10 @@ impl Simulator {
         );
         self.dog_actions(world, controllers, &mut buffers.dog_actions);
         buffers.sheep_turns.clear();
-        buffers
-            .sheep_turns
-            .extend((0..world.sheep.len()).map(|j| self.sheep_turn(world, j)));
+        for j in 0..world.sheep.len() {
+            let turn = self.sheep_turn(world, j);
+            buffers.sheep_turns.push(turn);
+        }
         let actions = &buffers.dog_actions;
         world
             .dogs
@@ -229,6 +253,31 @@ mod tests {
         assert_eq!(world.sheep_ids, vec![1]);
         sim.step(&mut world, &idle, &mut buffers);
         assert_eq!(world.captured, 1, "a captured sheep is not counted again");
+    }
+
+    #[test]
+    fn the_step_gives_the_same_bits_with_and_without_avx2() {
+        // `step` takes the AVX2 build where the processor has it; `step_body` here is the
+        // baseline build. Two teams, two scenes' worth of steps, every state compared.
+        let sim = Simulator::new(&easy_scene());
+        let mut rng = crate::sim::rng::Rng::new(31);
+        let team: Vec<Weights> = (0..sim.scene.dogs.count)
+            .map(|_| crate::sim::network::random_weights(&mut rng))
+            .collect();
+        for controllers in [
+            Controllers::new(Team::Heterogeneous(&team)),
+            Controllers::new(Team::Homogeneous(&team[3])),
+        ] {
+            let mut fast = sim.new_world(7);
+            let mut plain = fast.clone();
+            let (mut a, mut b) = (StepBuffers::default(), StepBuffers::default());
+            for step in 0..400 {
+                sim.step(&mut fast, &controllers, &mut a);
+                sim.step_body(&mut plain, &controllers, &mut b);
+                // Debug prints every f64 exactly: the same text is the same bits.
+                assert_eq!(format!("{fast:?}"), format!("{plain:?}"), "step {step}");
+            }
+        }
     }
 
     #[test]

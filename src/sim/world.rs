@@ -96,25 +96,8 @@ impl Agents {
     /// Every agent i turned and moved by `motion(i)` = (turn, distance): exactly
     /// `turn_and_move` of each, in one loop of straight-line arithmetic and selects, with
     /// no call and no branch (wrapping and sin and cos of angles within a turn and a half).
-    pub fn turn_and_move_all(&mut self, motion: impl Fn(usize) -> (f64, f64), bounds: &Bounds) {
-        // The same loop compiled for AVX2 is a tenth shorter (three-operand instructions).
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor has AVX2, as just checked.
-            unsafe { self.turn_and_move_avx2(&motion, bounds) };
-            return;
-        }
-        self.turn_and_move_loop(&motion, bounds);
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn turn_and_move_avx2(&mut self, motion: &impl Fn(usize) -> (f64, f64), bounds: &Bounds) {
-        self.turn_and_move_loop(motion, bounds);
-    }
-
     #[inline(always)]
-    fn turn_and_move_loop(&mut self, motion: &impl Fn(usize) -> (f64, f64), bounds: &Bounds) {
+    pub fn turn_and_move_all(&mut self, motion: impl Fn(usize) -> (f64, f64), bounds: &Bounds) {
         let n = self.len();
         // Turns of more than a turn and a half (no scene has them) take the one-agent
         // path, whose wrapping handles any angle.
