@@ -1,7 +1,7 @@
 //! What a dog senses and does (MODEL.md §5): its radar and pen sensor become the nine
 //! network inputs, and the two outputs become a speed and a turn.
 
-use super::geometry::bearing;
+use super::geometry::{atan2_finite, bearing};
 use super::lanes::{F4, LANES, Real};
 use super::network::{INPUTS, Network, Outputs};
 use super::radar::{Hit, Reading};
@@ -36,7 +36,16 @@ impl Simulator {
     /// The network's inputs for dog `i`, in the order of MODEL.md §5.
     #[inline(always)]
     pub fn dog_inputs(&self, world: &World, i: usize) -> [f64; INPUTS] {
-        let reading = self.dog_reading(world, i);
+        let p = world.dogs.position[i];
+        let to_pen = self.pen_centre - p;
+        let pen_d = 1.0 - self.pen_edge_distance(p) / self.scene.dogs.pen_distance_scale;
+        let pen_a = bearing(world.dogs.direction[i], to_pen) / PI;
+        self.inputs_of(self.dog_reading(world, i), pen_d, pen_a)
+    }
+
+    /// The inputs from a radar reading and the pen sensor's distance and angle inputs.
+    #[inline(always)]
+    fn inputs_of(&self, reading: Reading, pen_d: f64, pen_a: f64) -> [f64; INPUTS] {
         let range = self.dog_radar.range();
         let encode = |hit: Option<Hit>| match hit {
             Some(h) => (1.0 - h.distance / range, h.angle / PI),
@@ -45,13 +54,44 @@ impl Simulator {
         let (wall_d, wall_a) = encode(reading.wall);
         let (dog_d, dog_a) = encode(reading.dog);
         let (sheep_d, sheep_a) = encode(reading.sheep);
-        let p = world.dogs.position[i];
-        let to_pen = self.pen_centre - p;
-        let pen_d = 1.0 - self.pen_edge_distance(p) / self.scene.dogs.pen_distance_scale;
-        let pen_a = bearing(world.dogs.direction[i], to_pen) / PI;
         [
             1.0, wall_d, wall_a, dog_d, dog_a, sheep_d, sheep_a, pen_d, pen_a,
         ]
+    }
+
+    /// The pen sensor's inputs (distance, angle) of the four dogs from `first` (the last
+    /// dog's again past the last): exactly those of `dog_inputs`, in lanes.
+    #[inline(always)]
+    fn pen_inputs(&self, world: &World, first: usize) -> [F4; 2] {
+        let dogs = &world.dogs;
+        let dog = |l: usize| (first + l).min(dogs.len() - 1);
+        let (c, pen) = (self.pen_centre, &self.scene.pen);
+        // to_pen = pen_centre − p, as `dog_inputs` has it.
+        let to_x = F4::splat(c.x) - F4::from_fn(|l| dogs.position[dog(l)].x);
+        let to_y = F4::splat(c.y) - F4::from_fn(|l| dogs.position[dog(l)].y);
+        // |p − pen_centre| of `pen_edge_distance`: the same squares.
+        let length = (to_x * to_x + to_y * to_y).sqrt();
+        let edge = F4::from_fn(|l| (length.0[l] - pen.radius).max(0.0));
+        let pen_d = F4::splat(1.0) - edge / F4::splat(self.scene.dogs.pen_distance_scale);
+        let (hx, hy) = (
+            F4::from_fn(|l| dogs.direction[dog(l)].x),
+            F4::from_fn(|l| dogs.direction[dog(l)].y),
+        );
+        // `bearing`: atan2 of heading × to_pen and heading · to_pen.
+        let (cross, dot) = (hx * to_y - hy * to_x, hx * to_x + hy * to_y);
+        // Where `atan2` would go to libm (a dog at the pen's centre), all four do.
+        let finite = (0..LANES).all(|l| {
+            let (ax, ay) = (dot.0[l].abs(), cross.0[l].abs());
+            let den = if ay > ax { ay } else { ax };
+            den > 0.0 && den < f64::INFINITY
+        });
+        let angle = if finite {
+            let a = atan2_finite(cross, dot);
+            a.eq(F4::splat(-PI)).select(F4::splat(PI), a)
+        } else {
+            F4::from_fn(|l| bearing(dogs.direction[dog(l)], c - dogs.position[dog(l)]))
+        };
+        [pen_d, angle / F4::splat(PI)]
     }
 
     /// What dog `i`, driven by `network`, does this step.
@@ -74,8 +114,10 @@ impl Simulator {
             let count = LANES.min(n - first);
             // Lanes past the last dog see all-zero inputs; their outputs are dropped.
             let mut inputs = [F4::splat(0.0); INPUTS];
+            let [pen_d, pen_a] = self.pen_inputs(world, first);
             for l in 0..count {
-                let x = self.dog_inputs(world, first + l);
+                let reading = self.dog_reading(world, first + l);
+                let x = self.inputs_of(reading, pen_d.0[l], pen_a.0[l]);
                 for (lane, v) in inputs.iter_mut().zip(x) {
                     lane.0[l] = v;
                 }
@@ -103,7 +145,7 @@ impl Simulator {
 mod tests {
     use super::*;
     use crate::sim::geometry::Vec2;
-    use crate::sim::network::{GENES, HIDDEN, Network};
+    use crate::sim::network::{GENES, HIDDEN, Network, Weights};
     use crate::sim::simulator::Team;
     use crate::sim::test_support::{easy_scene, world_with};
 
@@ -145,17 +187,16 @@ mod tests {
     fn all_dogs_acting_at_once_is_each_dog_acting_alone() {
         let sim = Simulator::new(&easy_scene());
         let mut rng = crate::sim::rng::Rng::new(4);
-        let team: Vec<[f64; GENES]> = (0..5)
-            .map(|_| {
-                let mut w = [0.0; GENES];
-                w.iter_mut().for_each(|g| *g = rng.uniform(-1.0, 1.0));
-                w
-            })
+        let team: Vec<Weights> = (0..6)
+            .map(|_| crate::sim::network::random_weights(&mut rng))
             .collect();
-        // An odd number of dogs (the last runs alone), close enough to see each other.
-        let dogs: Vec<(Vec2, f64)> = (0..5)
+        // Close enough to see each other; six, so that the second group of four has two
+        // empty lanes; one dog exactly at the pen's centre, where the pen's bearing takes
+        // the library's atan2.
+        let mut dogs: Vec<(Vec2, f64)> = (0..5)
             .map(|i| (Vec2::new(200.0 + 30.0 * i as f64, 150.0), 0.4 * i as f64))
             .collect();
+        dogs.push((sim.pen_centre, 1.0));
         let world = world_with(&sim, &dogs, &[(Vec2::new(260.0, 180.0), 0.0)]);
         for controllers in [
             Controllers::new(Team::Heterogeneous(&team)),
@@ -163,10 +204,11 @@ mod tests {
         ] {
             let mut actions = Vec::new();
             sim.dog_actions(&world, &controllers, &mut actions);
-            let alone: Vec<DogAction> = (0..5)
+            let alone: Vec<DogAction> = (0..6)
                 .map(|i| sim.dog_action(&world, i, controllers.network(i)))
                 .collect();
-            assert_eq!(actions, alone);
+            // Debug prints every f64 exactly: the same text is the same bits.
+            assert_eq!(format!("{actions:?}"), format!("{alone:?}"));
         }
     }
 

@@ -182,40 +182,42 @@ pub fn bearing(heading: Vec2, target: Vec2) -> f64 {
 /// most 1/32); the octant is then restored.
 pub fn atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
-    let steep = ay > ax;
-    let (num, den) = if steep { (ax, ay) } else { (ay, ax) };
+    let den = if ay > ax { ay } else { ax };
     if !(den > 0.0 && den < f64::INFINITY) {
         return y.atan2(x);
     }
+    atan2_finite(y, x)
+}
+
+/// `atan2` where the larger of |x| and |y| is positive and finite (of each lane), by the
+/// same operations.
+#[inline(always)]
+pub fn atan2_finite<T: Real>(y: T, x: T) -> T {
+    let k = T::splat;
+    let (ax, ay) = (x.abs(), y.abs());
+    let steep = ax.lt(ay);
+    let (num, den) = (T::select(steep, ax, ay), T::select(steep, ay, ax));
     let z = num / den;
     // 16z rounded to the nearest integer j by adding 1.5·2⁵², which leaves j in the low
     // bits of the sum.
-    let shifted = z * 16.0 + 6_755_399_441_055_744.0;
-    let j = (shifted.to_bits() & 31) as usize;
-    let c = (shifted - 6_755_399_441_055_744.0) * (1.0 / 16.0);
-    let t = (z - c) / (1.0 + c * z);
+    let shifted = z * k(16.0) + k(6_755_399_441_055_744.0);
+    let c = (shifted - k(6_755_399_441_055_744.0)) * k(1.0 / 16.0);
+    let t = (z - c) / (k(1.0) + c * z);
     // atan t by its series to t⁹ (the next term is below 3e-18), in Estrin's order.
     let (t2, t4) = (t * t, t * t * t * t);
     let atan_t =
-        t - t * t2 * ((1.0 / 3.0 - t2 * (1.0 / 5.0)) + t4 * (1.0 / 7.0 - t2 * (1.0 / 9.0)));
-    let [hi, lo] = ATAN_SIXTEENTHS[j];
+        t - t * t2 * ((k(1.0 / 3.0) - t2 * k(1.0 / 5.0)) + t4 * (k(1.0 / 7.0) - t2 * k(1.0 / 9.0)));
+    let [hi, lo] = shifted.lookup(31, &ATAN_SIXTEENTHS);
     let a = hi + (lo + atan_t);
     // π/2 and π in two parts, so that restoring the octant rounds once more at most.
-    let a = if steep {
-        (FRAC_PI_2 - a) + 6.123233995736766e-17
-    } else {
-        a
-    };
-    let a = if x < 0.0 {
-        (PI - a) + 1.2246467991473532e-16
-    } else {
-        a
-    };
+    let a = T::select(steep, (k(FRAC_PI_2) - a) + k(6.123233995736766e-17), a);
+    let a = T::select(x.lt(k(0.0)), (k(PI) - a) + k(1.2246467991473532e-16), a);
     a.copysign(y)
 }
 
-/// atan(j/16) for j = 0..=16 as the nearest double and the remainder (mpmath, 200 bits).
-const ATAN_SIXTEENTHS: [[f64; 2]; 17] = [
+/// atan(j/16) for j = 0..=16 as the nearest double and the remainder (mpmath, 200 bits);
+/// zeros up to 31, so that any 5-bit index is in bounds (only 0..=16 occur).
+const ATAN_SIXTEENTHS: [[f64; 2]; 32] = [
     [0.0, 0.0],
     [0.06241880999595735, -1.5490756308295046e-18],
     [0.12435499454676144, -3.1253241424539383e-18],
@@ -233,6 +235,21 @@ const ATAN_SIXTEENTHS: [[f64; 2]; 17] = [
     [0.7188299996216245, -2.1478388444456983e-17],
     [0.7531512809621944, -2.4256934659182068e-17],
     [FRAC_PI_4, 3.061616997868383e-17],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
+    [0.0; 2],
 ];
 
 #[cfg(test)]
