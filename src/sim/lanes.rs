@@ -1,15 +1,127 @@
-//! Four f64 lanes side by side, for kernels that run four agents at once (the dogs'
-//! networks, every agent's move), and `Real`, what a kernel needs of its numbers, so that
-//! one source serves one f64 and four lanes alike: every operation is the same IEEE operation on each lane (so a lane's result is
-//! bit for bit that of scalar code), written so that the compiler emits one vector
-//! instruction for the four (or two, without AVX). No `unsafe`, no platform code: on
-//! another architecture the same source compiles to that architecture's vectors or to
-//! scalar code.
+//! Four f64 lanes side by side (`F4`), for kernels that run four dogs at once (their
+//! networks and pen sensors), and `Real`, what those kernels need of their numbers, so
+//! that one source serves one f64 and four lanes alike.
+//!
+//! Every lane operation is the same IEEE operation as on one f64, so a lane's result is
+//! bit for bit that of scalar code. The operations are written lane by lane for the
+//! compiler to turn into vector instructions (four lanes to a register in the AVX2 build
+//! of the step, two without). No `unsafe` and no platform code: elsewhere the same source
+//! compiles to that platform's vectors or to scalar code.
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
-/// What the model's kernels (tanh, sin and cos) need of a number: one f64, or four lanes
-/// of them with each operation done lane by lane. Masks are the comparisons' results.
+/// Lanes per vector.
+pub const LANES: usize = 4;
+
+/// Four f64.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(32))]
+pub struct F4(pub [f64; LANES]);
+
+/// Four lane masks, each all ones (true) or all zeros (false).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(C, align(32))]
+pub struct M4(pub [u64; LANES]);
+
+#[inline(always)]
+fn map<T: Copy, U>(a: [T; LANES], f: impl Fn(T) -> U) -> [U; LANES] {
+    [f(a[0]), f(a[1]), f(a[2]), f(a[3])]
+}
+
+#[inline(always)]
+fn zip<T: Copy, U>(a: [T; LANES], b: [T; LANES], f: impl Fn(T, T) -> U) -> [U; LANES] {
+    [f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])]
+}
+
+#[inline(always)]
+fn mask(b: bool) -> u64 {
+    if b { u64::MAX } else { 0 }
+}
+
+impl F4 {
+    /// Lane l is `f(l)`.
+    #[inline(always)]
+    pub fn from_fn(f: impl Fn(usize) -> f64) -> F4 {
+        F4([f(0), f(1), f(2), f(3)])
+    }
+
+    #[inline(always)]
+    pub fn sqrt(self) -> F4 {
+        F4(map(self.0, f64::sqrt))
+    }
+
+    #[inline(always)]
+    pub fn eq(self, o: F4) -> M4 {
+        M4(zip(self.0, o.0, |a, b| mask(a == b)))
+    }
+}
+
+impl M4 {
+    /// Lane by lane, `yes` where this mask is set, else `no`.
+    #[inline(always)]
+    pub fn select(self, yes: F4, no: F4) -> F4 {
+        let pick = |m: u64, y: f64, n: f64| f64::from_bits((y.to_bits() & m) | (n.to_bits() & !m));
+        F4([
+            pick(self.0[0], yes.0[0], no.0[0]),
+            pick(self.0[1], yes.0[1], no.0[1]),
+            pick(self.0[2], yes.0[2], no.0[2]),
+            pick(self.0[3], yes.0[3], no.0[3]),
+        ])
+    }
+}
+
+macro_rules! lane_op {
+    ($trait:ident, $f:ident, $op:tt) => {
+        impl $trait for F4 {
+            type Output = F4;
+            #[inline(always)]
+            fn $f(self, o: F4) -> F4 {
+                F4(zip(self.0, o.0, |a, b| a $op b))
+            }
+        }
+    };
+}
+
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
+
+impl Neg for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn neg(self) -> F4 {
+        F4(map(self.0, |a| -a))
+    }
+}
+
+impl BitAnd for M4 {
+    type Output = M4;
+    #[inline(always)]
+    fn bitand(self, o: M4) -> M4 {
+        M4(zip(self.0, o.0, |a, b| a & b))
+    }
+}
+
+impl BitOr for M4 {
+    type Output = M4;
+    #[inline(always)]
+    fn bitor(self, o: M4) -> M4 {
+        M4(zip(self.0, o.0, |a, b| a | b))
+    }
+}
+
+impl Not for M4 {
+    type Output = M4;
+    #[inline(always)]
+    fn not(self) -> M4 {
+        M4(map(self.0, |a| !a))
+    }
+}
+
+/// What the model's numeric kernels (tanh, sin and cos, atan2, angle wrapping) need of a
+/// number: one f64, or four lanes of them with each operation done lane by lane. Masks
+/// are the comparisons' results.
 pub trait Real:
     Copy
     + Add<Output = Self>
@@ -24,13 +136,15 @@ pub trait Real:
         + Not<Output = Self::Mask>;
     fn splat(x: f64) -> Self;
     fn abs(self) -> Self;
+    /// The magnitude of `self` with the sign of `sign`.
     fn copysign(self, sign: Self) -> Self;
     fn lt(self, o: Self) -> Self::Mask;
     /// `yes` where `mask` holds, else `no`.
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
     /// Where bit `bit` of the representation is set.
     fn bit(self, bit: u32) -> Self::Mask;
-    /// Entry `bits & index_mask` of `table`, `bits` being the representation.
+    /// Entry `bits & index_mask` of `table`, `bits` being the representation; the table
+    /// must have an entry for every index the mask lets through.
     fn lookup<const N: usize>(self, index_mask: u64, table: &[[f64; 2]; N]) -> [Self; 2];
 }
 
@@ -100,134 +214,9 @@ impl Real for F4 {
     }
 }
 
-/// Lanes per vector.
-pub const LANES: usize = 4;
-
-/// Four f64.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(32))]
-pub struct F4(pub [f64; LANES]);
-
-/// Four lane masks, each all ones (true) or all zeros (false).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(C, align(32))]
-pub struct M4(pub [u64; LANES]);
-
-#[inline(always)]
-fn map<T: Copy, U>(a: [T; LANES], f: impl Fn(T) -> U) -> [U; LANES] {
-    [f(a[0]), f(a[1]), f(a[2]), f(a[3])]
-}
-
-#[inline(always)]
-fn zip<T: Copy, U>(a: [T; LANES], b: [T; LANES], f: impl Fn(T, T) -> U) -> [U; LANES] {
-    [f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])]
-}
-
-#[inline(always)]
-fn mask(b: bool) -> u64 {
-    if b { u64::MAX } else { 0 }
-}
-
-impl F4 {
-    /// Lane l is `f(l)`.
-    #[inline(always)]
-    pub fn from_fn(f: impl Fn(usize) -> f64) -> F4 {
-        F4([f(0), f(1), f(2), f(3)])
-    }
-
-    #[inline(always)]
-    pub fn sqrt(self) -> F4 {
-        F4(map(self.0, f64::sqrt))
-    }
-
-    #[inline(always)]
-    pub fn le(self, o: F4) -> M4 {
-        M4(zip(self.0, o.0, |a, b| mask(a <= b)))
-    }
-
-    #[inline(always)]
-    pub fn gt(self, o: F4) -> M4 {
-        Real::lt(o, self)
-    }
-
-    #[inline(always)]
-    pub fn eq(self, o: F4) -> M4 {
-        M4(zip(self.0, o.0, |a, b| mask(a == b)))
-    }
-}
-
-impl M4 {
-    /// Lane by lane, `yes` where this mask is set, else `no`.
-    #[inline(always)]
-    pub fn select(self, yes: F4, no: F4) -> F4 {
-        let pick = |m: u64, y: f64, n: f64| f64::from_bits((y.to_bits() & m) | (n.to_bits() & !m));
-        F4([
-            pick(self.0[0], yes.0[0], no.0[0]),
-            pick(self.0[1], yes.0[1], no.0[1]),
-            pick(self.0[2], yes.0[2], no.0[2]),
-            pick(self.0[3], yes.0[3], no.0[3]),
-        ])
-    }
-
-    #[inline(always)]
-    pub fn splat(b: bool) -> M4 {
-        M4([mask(b); LANES])
-    }
-}
-
-macro_rules! lane_op {
-    ($trait:ident, $f:ident, $op:tt) => {
-        impl $trait for F4 {
-            type Output = F4;
-            #[inline(always)]
-            fn $f(self, o: F4) -> F4 {
-                F4(zip(self.0, o.0, |a, b| a $op b))
-            }
-        }
-    };
-}
-
-lane_op!(Add, add, +);
-lane_op!(Sub, sub, -);
-lane_op!(Mul, mul, *);
-lane_op!(Div, div, /);
-
-impl Neg for F4 {
-    type Output = F4;
-    #[inline(always)]
-    fn neg(self) -> F4 {
-        F4(map(self.0, |a| -a))
-    }
-}
-
-impl BitAnd for M4 {
-    type Output = M4;
-    #[inline(always)]
-    fn bitand(self, o: M4) -> M4 {
-        M4(zip(self.0, o.0, |a, b| a & b))
-    }
-}
-
-impl BitOr for M4 {
-    type Output = M4;
-    #[inline(always)]
-    fn bitor(self, o: M4) -> M4 {
-        M4(zip(self.0, o.0, |a, b| a | b))
-    }
-}
-
-impl Not for M4 {
-    type Output = M4;
-    #[inline(always)]
-    fn not(self) -> M4 {
-        M4(map(self.0, |a| !a))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::lanes::Real;
 
     #[test]
     fn lanes_compute_what_scalars_compute() {
@@ -237,6 +226,7 @@ mod tests {
         assert_eq!((a - b).0, [1.0, -5.0, 0.0, 0.0]);
         assert_eq!((a * b).0, [0.75, -6.0, -0.0, 52.5625]);
         assert_eq!((a / b).0[0], 3.0);
+        assert_eq!((-a).0, [-1.5, 2.0, -0.0, -7.25]);
         assert_eq!(a.abs().0, [1.5, 2.0, 0.0, 7.25]);
         assert_eq!(
             F4([4.0, 9.0, 2.0, 0.0]).sqrt().0,
@@ -245,8 +235,10 @@ mod tests {
         let lt = a.lt(b);
         assert_eq!(lt.0, [0, u64::MAX, 0, 0]);
         assert_eq!(lt.select(a, b).0, [0.5, -2.0, -0.0, 7.25]);
+        assert_eq!(F4::select(!lt, a, b).0, [1.5, 3.0, 0.0, 7.25]);
         assert_eq!(a.eq(b).0, [0, 0, u64::MAX, u64::MAX], "0 == −0");
-        assert_eq!((a.le(b) & !a.eq(b)).0, lt.0);
+        assert_eq!((lt | a.eq(b)).0, [0, u64::MAX, u64::MAX, u64::MAX]);
+        assert_eq!((lt & a.eq(b)).0, [0; 4]);
         assert_eq!(
             F4([1.0, -1.0, 0.0, -0.0])
                 .copysign(F4([-2.0, 3.0, -0.0, 1.0]))
@@ -255,6 +247,22 @@ mod tests {
         );
         // NaN fails every comparison.
         let nan = F4::splat(f64::NAN);
-        assert_eq!((nan.lt(a) | nan.le(a) | nan.gt(a) | nan.eq(nan)).0, [0; 4]);
+        assert_eq!((nan.lt(a) | a.lt(nan) | nan.eq(nan)).0, [0; 4]);
+    }
+
+    #[test]
+    fn bits_and_lookups_are_those_of_each_lane() {
+        // 1.5·2⁵² + k holds k in its low bits.
+        let k = F4::from_fn(|l| 6_755_399_441_055_744.0 + l as f64);
+        assert_eq!(k.bit(0).0, [0, u64::MAX, 0, u64::MAX]);
+        assert_eq!(k.bit(1).0, [0, 0, u64::MAX, u64::MAX]);
+        let table = [[10.0, 11.0], [20.0, 21.0], [30.0, 31.0], [40.0, 41.0]];
+        let [first, second] = k.lookup(3, &table);
+        assert_eq!(first.0, [10.0, 20.0, 30.0, 40.0]);
+        assert_eq!(second.0, [11.0, 21.0, 31.0, 41.0]);
+        for l in 0..LANES {
+            assert_eq!(k.0[l].bit(1), k.bit(1).0[l] != 0);
+            assert_eq!(k.0[l].lookup(3, &table), [first.0[l], second.0[l]]);
+        }
     }
 }
