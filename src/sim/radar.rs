@@ -15,7 +15,7 @@
 //! Whether a given ray hits is data no branch predictor can learn, so a ray's test and the
 //! comparison with the best hit so far are written as selects rather than branches.
 
-use super::geometry::{Vec2, wrap_angle};
+use super::geometry::{Vec2, wrap_angle, wrap_near};
 use super::neighbours::Neighbour;
 use super::scene::RadarSpec;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -234,7 +234,8 @@ impl Radar {
                 continue;
             }
             // The rays either side of the normal: the closest in angle meets the wall first.
-            let index = self.index(wrap_angle(WALL_NORMALS[wall] - view.heading));
+            // Both angles are within (−π, π]: at most one turn to undo.
+            let index = self.index(wrap_near(WALL_NORMALS[wall] - view.heading));
             let [below, above] = self.bracket(index);
             test(below, &mut best);
             test(above, &mut best);
@@ -343,7 +344,9 @@ impl Radar {
     #[inline]
     fn bracket(&self, index: f64) -> [usize; 2] {
         let n = self.rays.len() as i64;
-        let below = floor(index);
+        // The integer part, or one less at an exact integer: either brackets the closest
+        // ray, as the index is off by far less than half a ray.
+        let below = round(index - 0.5);
         let above = below + 1;
         match self.layout {
             Layout::Forward => [
@@ -414,14 +417,9 @@ const ATAN_COEFFICIENTS: [f64; 6] = [
 ];
 
 /// `x` rounded to the nearest integer (ties to even), for |x| < 2³¹: adding 1.5·2⁵² leaves
-/// it in the low bits of the sum, which is quicker than converting twice as `floor` does.
+/// it in the low bits of the sum, which is quicker than a saturating conversion.
 fn round(x: f64) -> i64 {
     ((x + 6_755_399_441_055_744.0).to_bits() as u32 as i32).into()
-}
-
-fn floor(x: f64) -> i64 {
-    let t = x as i64;
-    if (t as f64) > x { t - 1 } else { t }
 }
 
 #[cfg(test)]
