@@ -384,8 +384,10 @@ const WALL_NORMALS: [f64; 4] = [0.0, PI, FRAC_PI_2, -FRAC_PI_2];
 /// then tested exactly.
 const ANGLE_SLACK: f64 = 1e-3;
 
-/// atan2 to within 1e-5 rad (a minimax polynomial on [0, 1] and octant folding): only used
-/// to choose which rays to test, several times cheaper than the exact function.
+/// atan2 to within 1e-4 rad (a minimax polynomial on [0, 1] and octant folding): only used
+/// to choose which rays to test, several times cheaper than the exact function. It sits on
+/// the critical path of every disc's test, so its polynomial is no longer than the slack
+/// (ten times its error) needs.
 fn approx_atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     let (num, den) = if ax >= ay { (ay, ax) } else { (ax, ay) };
@@ -396,7 +398,7 @@ fn approx_atan2(y: f64, x: f64) -> f64 {
     let (z2, c) = (z * z, &ATAN_COEFFICIENTS);
     // Estrin's order: a shorter chain of dependent operations than Horner's.
     let z4 = z2 * z2;
-    let mut a = z * ((c[0] + c[1] * z2) + z4 * ((c[2] + c[3] * z2) + z4 * (c[4] + c[5] * z2)));
+    let mut a = z * ((c[0] + c[1] * z2) + z4 * (c[2] + c[3] * z2));
     if ay > ax {
         a = FRAC_PI_2 - a;
     }
@@ -406,14 +408,13 @@ fn approx_atan2(y: f64, x: f64) -> f64 {
     if y < 0.0 { -a } else { a }
 }
 
-/// The minimax polynomial of `approx_atan2`: atan z ≈ z·Σ cₙ z²ⁿ on [0, 1].
-const ATAN_COEFFICIENTS: [f64; 6] = [
-    0.999_977_26,
-    -0.332_623_47,
-    0.193_543_46,
-    -0.116_432_87,
-    0.052_653_32,
-    -0.011_721_20,
+/// The minimax polynomial of `approx_atan2`: atan z ≈ z·Σ cₙ z²ⁿ on [0, 1], within
+/// 8.2e-5 (fitted by iteratively reweighted least squares).
+const ATAN_COEFFICIENTS: [f64; 4] = [
+    0.999_213_881,
+    -0.321_175_684,
+    0.146_266_231,
+    -0.038_987_716_1,
 ];
 
 /// `x` rounded to the nearest integer (ties to even), for |x| < 2³¹: adding 1.5·2⁵² leaves
@@ -651,7 +652,7 @@ mod tests {
                 worst = worst.max(wrap_angle(approx_atan2(y, x) - y.atan2(x)).abs());
             }
         }
-        assert!(worst < 2e-5, "worst error {worst}");
+        assert!(worst < 8.5e-5, "worst error {worst}");
         assert!(worst < ANGLE_SLACK / 10.0);
     }
 
