@@ -74,6 +74,10 @@ pub struct Radar {
     /// by the ray nearest its bearing: it spans less than half a spacing either side, less
     /// the slack of the approximate bearing. 1 / sin²(spacing / 2 − slack), or ∞.
     one_ray: f64,
+    /// For `Layout::Forward`: the directions half-way between consecutive rays, as cosines
+    /// and sines of their angles (see `nearest_forward_ray`).
+    midway_cos: Vec<f64>,
+    midway_sin: Vec<f64>,
 }
 
 /// An agent's viewpoint: where it is, its heading and that heading's unit vector.
@@ -162,7 +166,15 @@ impl Radar {
             Layout::Other
         };
         let margin = spacing / 2.0 - ANGLE_SLACK;
+        let midways: Vec<f64> = match layout {
+            Layout::Forward => (1..count)
+                .map(|k| first + (k as f64 - 0.5) * spacing)
+                .collect(),
+            _ => Vec::new(),
+        };
         Radar {
+            midway_cos: midways.iter().map(|a| a.cos()).collect(),
+            midway_sin: midways.iter().map(|a| a.sin()).collect(),
             range: spec.range,
             first,
             per_radian: 1.0 / spacing,
@@ -292,16 +304,20 @@ impl Radar {
                 (0..self.rays.len()).for_each(|k| test(k, &mut best));
                 continue;
             }
-            let index = self.index(approx_atan2(right, ahead));
             if l2 > one_ray {
                 // Most discs: small enough, seen from here, for one ray at most.
-                test(self.nearest_ray(index), &mut best);
+                let k = if self.layout == Layout::Forward {
+                    self.nearest_forward_ray(ahead, right)
+                } else {
+                    self.nearest_ray(self.index(approx_atan2(right, ahead)))
+                };
+                test(k, &mut best);
             } else {
                 // Close enough to span several rays. The ray closest in angle to the
                 // centre's bearing still meets the disc first (a ray farther in angle passes
                 // farther from the centre), so only the two either side of the bearing are
                 // tested: they hold the closest, or both closest on a tie.
-                let [below, above] = self.bracket(index);
+                let [below, above] = self.bracket(self.index(approx_atan2(right, ahead)));
                 test(below, &mut best);
                 test(above, &mut best);
             }
@@ -312,6 +328,22 @@ impl Radar {
     /// The fractional ray index of a relative angle (a ray at each integer).
     fn index(&self, angle: f64) -> f64 {
         (angle - self.first) * self.per_radian
+    }
+
+    /// The ray nearest the bearing of a disc at (`ahead`, `right`) in the agent's frame, in
+    /// a forward field of view: the number of half-way directions between rays that the
+    /// disc lies clockwise of. Each test is a sign (of the cross product with that
+    /// direction), independent of the others and exact but for the last bit: quicker to
+    /// reach than the bearing itself. Right for every disc not culled as behind the agent
+    /// (one so close to the side line that it is within half a ray of the edge ray), and
+    /// for a disc one ray at most can touch, the last bit decides only between two rays
+    /// that both miss it.
+    #[inline]
+    fn nearest_forward_ray(&self, ahead: f64, right: f64) -> usize {
+        let sides = self.midway_cos.iter().zip(&self.midway_sin);
+        sides
+            .filter(|&(&c, &s)| c * right - s * ahead > 0.0)
+            .count()
     }
 
     /// The ray nearest a fractional index (the nearest edge ray beyond a forward field of
@@ -654,6 +686,37 @@ mod tests {
         }
         assert!(worst < 8.5e-5, "worst error {worst}");
         assert!(worst < ANGLE_SLACK / 10.0);
+    }
+
+    #[test]
+    fn the_nearest_forward_ray_is_counted_from_the_midways() {
+        let radar = dog_radar();
+        let ray = |bearing_deg: f64| {
+            let (right, ahead) = deg(bearing_deg).sin_cos();
+            radar.nearest_forward_ray(ahead * 40.0, right * 40.0)
+        };
+        // Rays every 15° from −90° (ray 0) to 90° (ray 12); 0° is ray 6.
+        assert_eq!(ray(0.0), 6);
+        assert_eq!(ray(7.4), 6);
+        assert_eq!(ray(7.6), 7);
+        assert_eq!(ray(-7.6), 5);
+        assert_eq!(ray(89.0), 12);
+        assert_eq!(ray(-89.0), 0);
+        // Just behind the side line (not culled when within a radius of it): the edge ray.
+        assert_eq!(ray(96.0), 12);
+        assert_eq!(ray(-96.0), 0);
+        // As the nearest ray of the bearing's index, away from the midways.
+        let mut rng = crate::sim::rng::Rng::new(6);
+        for _ in 0..10_000 {
+            let b = rng.uniform(-97.0, 97.0);
+            let between = ((b + 90.0) / 15.0).rem_euclid(1.0);
+            if (between - 0.5).abs() < 1e-3 {
+                continue;
+            }
+            let (right, ahead) = deg(b).sin_cos();
+            let expected = radar.nearest_ray(radar.index(deg(b)));
+            assert_eq!(radar.nearest_forward_ray(ahead, right), expected, "{b}°");
+        }
     }
 
     #[test]
