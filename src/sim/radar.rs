@@ -9,11 +9,14 @@
 //! A disc or wall is tested only against the rays that can touch it first: the ray closest
 //! in angle to a disc's bearing (or the two either side of it, for a disc close enough to
 //! span several rays), and the rays either side of a wall's normal. Which rays those are is
-//! found from the bearing, and each is then tested exactly, so the culling never changes a
-//! result.
+//! found from an approximate bearing (or, for a far disc in a forward field of view, from
+//! the signs of cross products with the directions half-way between rays), and each is
+//! then tested exactly, so the culling never changes a result.
 //!
 //! Whether a given ray hits is data no branch predictor can learn, so a ray's test and the
-//! comparison with the best hit so far are written as selects rather than branches.
+//! comparison with the best hit so far are written as selects rather than branches. Which
+//! discs are close or behind the agent is left to branches: testing every disc on two rays
+//! without them was measured slower, the extra work costing more than the mispredictions.
 
 use super::geometry::{Vec2, wrap_angle, wrap_near};
 use super::neighbours::Neighbour;
