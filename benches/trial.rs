@@ -29,7 +29,9 @@ fn trials(c: &mut Criterion) {
 
 /// The parts of a step, each over the same 200 states of four easy trials: every dog's
 /// reading, every sheep's turn, the neighbour update and whole steps. Per state, so that
-/// the parts add up to about a step.
+/// the parts add up to about a step. The parts run in the plain build; whole steps run as
+/// the evaluator runs them, in the AVX2 build where the processor has it, so they can come
+/// out shorter than the parts' sum.
 fn step_parts(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron");
     let sim = Simulator::new(&load_scene(&path).expect("the shipped scenes are valid"));
