@@ -207,7 +207,7 @@ pub fn atan2_finite<T: Real>(y: T, x: T) -> T {
     let (t2, t4) = (t * t, t * t * t * t);
     let atan_t =
         t - t * t2 * ((k(1.0 / 3.0) - t2 * k(1.0 / 5.0)) + t4 * (k(1.0 / 7.0) - t2 * k(1.0 / 9.0)));
-    let [hi, lo] = shifted.lookup(31, &ATAN_SIXTEENTHS);
+    let [hi, lo] = shifted.lookup(31, &ATAN_TABLE);
     let a = hi + (lo + atan_t);
     // π/2 and π in two parts, so that restoring the octant rounds once more at most.
     let a = T::select(steep, (k(FRAC_PI_2) - a) + k(6.123233995736766e-17), a);
@@ -215,9 +215,8 @@ pub fn atan2_finite<T: Real>(y: T, x: T) -> T {
     a.copysign(y)
 }
 
-/// atan(j/16) for j = 0..=16 as the nearest double and the remainder (mpmath, 200 bits);
-/// zeros up to 31, so that any 5-bit index is in bounds (only 0..=16 occur).
-const ATAN_SIXTEENTHS: [[f64; 2]; 32] = [
+/// atan(j/16) for j = 0..=16 as the nearest double and the remainder (mpmath, 200 bits).
+const ATAN_SIXTEENTHS: [[f64; 2]; 17] = [
     [0.0, 0.0],
     [0.06241880999595735, -1.5490756308295046e-18],
     [0.12435499454676144, -3.1253241424539383e-18],
@@ -235,22 +234,19 @@ const ATAN_SIXTEENTHS: [[f64; 2]; 32] = [
     [0.7188299996216245, -2.1478388444456983e-17],
     [0.7531512809621944, -2.4256934659182068e-17],
     [FRAC_PI_4, 3.061616997868383e-17],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
-    [0.0; 2],
 ];
+
+/// `ATAN_SIXTEENTHS` padded with zeros to 32 entries, so that any 5-bit index is in bounds
+/// and the lookup needs no check (only 0..=16 occur).
+const ATAN_TABLE: [[f64; 2]; 32] = {
+    let mut table = [[0.0; 2]; 32];
+    let mut j = 0;
+    while j < ATAN_SIXTEENTHS.len() {
+        table[j] = ATAN_SIXTEENTHS[j];
+        j += 1;
+    }
+    table
+};
 
 #[cfg(test)]
 mod tests {
