@@ -56,28 +56,15 @@ impl Network {
     }
 
     pub fn forward(&self, inputs: &[f64; INPUTS]) -> Outputs {
-        let mut hidden = [0.0; HIDDEN];
-        for (row, &x) in self.to_hidden.iter().zip(inputs) {
-            for (sum, &w) in hidden.iter_mut().zip(row) {
-                *sum += w * x;
-            }
-        }
-        let hidden = hidden.map(tanh);
-        let mut out = [0.0; OUTPUTS];
-        for (row, &y) in self.to_output.iter().zip(&hidden) {
-            for (sum, &w) in out.iter_mut().zip(row) {
-                *sum += w * y;
-            }
-        }
-        let [speed, turn] = out.map(tanh);
+        let [speed, turn] = forward(&self.to_hidden, &self.to_output, inputs);
         Outputs { speed, turn }
     }
 }
 
 /// Four networks side by side, lane l of every weight belonging to network l: four dogs'
-/// controllers run at once, one vector instruction doing the same step of all four. Each
-/// lane computes exactly what `Network::forward` computes for its network, operation for
-/// operation, so the outputs are the same to the last bit.
+/// controllers run at once, one vector instruction doing the same step of all four. The
+/// forward pass is the one `Network::forward` runs, on lanes, so each lane's outputs are
+/// its network's to the last bit.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NetworkLanes {
     to_hidden: [[F4; HIDDEN]; INPUTS],
@@ -102,31 +89,43 @@ impl NetworkLanes {
     /// The four networks' outputs: speeds, then turns, lane by lane.
     #[inline(always)]
     pub fn forward(&self, inputs: &InputLanes) -> [F4; OUTPUTS] {
-        let mut hidden = [F4::splat(0.0); HIDDEN];
-        for (row, &x) in self.to_hidden.iter().zip(inputs) {
-            for (sum, &w) in hidden.iter_mut().zip(row) {
-                *sum = *sum + w * x;
-            }
-        }
-        // Loops rather than `map`, whose closure may not be inlined into an AVX2 caller.
-        for h in hidden.iter_mut() {
-            *h = tanh(*h);
-        }
-        let mut out = [F4::splat(0.0); OUTPUTS];
-        for (row, &y) in self.to_output.iter().zip(&hidden) {
-            for (sum, &w) in out.iter_mut().zip(row) {
-                *sum = *sum + w * y;
-            }
-        }
-        for o in out.iter_mut() {
-            *o = tanh(*o);
-        }
-        out
+        forward(&self.to_hidden, &self.to_output, inputs)
     }
 }
 
-/// tanh, of one f64 or of each of four lanes (`Real`), within 2.3e-16 of the libm function everywhere, and within 7e-16 of it relative
-/// to its value (so also near 0, unlike 1 − 2/(e²ˣ + 1)).
+/// The forward pass of one network (`f64`) or of four side by side (`F4`): each sum adds
+/// its terms in input (or hidden node) order, from 0.
+#[inline(always)]
+fn forward<T: Real>(
+    to_hidden: &[[T; HIDDEN]; INPUTS],
+    to_output: &[[T; OUTPUTS]; HIDDEN],
+    inputs: &[T; INPUTS],
+) -> [T; OUTPUTS] {
+    let mut hidden = [T::splat(0.0); HIDDEN];
+    for (row, &x) in to_hidden.iter().zip(inputs) {
+        for (sum, &w) in hidden.iter_mut().zip(row) {
+            *sum = *sum + w * x;
+        }
+    }
+    // Loops rather than `map`, whose closure may not be inlined into an AVX2 caller.
+    for h in hidden.iter_mut() {
+        *h = tanh(*h);
+    }
+    let mut out = [T::splat(0.0); OUTPUTS];
+    for (row, &y) in to_output.iter().zip(&hidden) {
+        for (sum, &w) in out.iter_mut().zip(row) {
+            *sum = *sum + w * y;
+        }
+    }
+    for o in out.iter_mut() {
+        *o = tanh(*o);
+    }
+    out
+}
+
+/// tanh, of one f64 or of each of four lanes (`Real`), within 2.3e-16 of the libm function
+/// everywhere, and within 7e-16 of it relative to its value (so also near 0, unlike
+/// 1 − 2/(e²ˣ + 1)).
 ///
 /// 12 of these per dog per step were most of the network's cost through libm's `exp`. This
 /// one has no call and no branch: with a = |x| rounded to a sixteenth and b = |x| − a
