@@ -227,22 +227,16 @@ impl Radar {
                 continue;
             }
             let test = |k: usize, best: &mut Best| {
-                let ray = &self.rays[k];
-                let u = h.rotated(ray.cos, ray.sin);
-                // u·normal for the axis normals: exactly the dot product where it is > 0.
-                let towards = match wall {
-                    0 => u.x,
-                    1 => -u.x,
-                    2 => u.y,
-                    _ => -u.y,
-                };
-                let t = gap / towards;
-                let t = if (towards > 0.0) & (t <= reach) {
-                    t
-                } else {
-                    f64::INFINITY
-                };
-                best.offer(t, ray.rank, k);
+                self.offer_ray(best, k, h, reach, |u| {
+                    // u·normal for the axis normals: exactly the dot product where it is > 0.
+                    let towards = match wall {
+                        0 => u.x,
+                        1 => -u.x,
+                        2 => u.y,
+                        _ => -u.y,
+                    };
+                    (gap / towards, towards > 0.0)
+                })
             };
             if self.layout == Layout::Other {
                 (0..self.rays.len()).for_each(|k| test(k, &mut best));
@@ -290,18 +284,12 @@ impl Radar {
                 continue;
             }
             let test = |k: usize, best: &mut Best| {
-                let ray = &self.rays[k];
-                let u = h.rotated(ray.cos, ray.sin);
-                let along = w.dot(u);
-                let off = u.cross(w);
-                // NaN when the ray passes beside the disc, which fails the comparison.
-                let t = along - (r2 - off * off).sqrt();
-                let t = if (along > 0.0) & (t <= reach) {
-                    t
-                } else {
-                    f64::INFINITY
-                };
-                best.offer(t, ray.rank, k);
+                self.offer_ray(best, k, h, reach, |u| {
+                    let along = w.dot(u);
+                    let off = u.cross(w);
+                    // NaN when the ray passes beside the disc, which fails the comparison.
+                    (along - (r2 - off * off).sqrt(), along > 0.0)
+                })
             };
             if self.layout == Layout::Other {
                 (0..self.rays.len()).for_each(|k| test(k, &mut best));
@@ -326,6 +314,28 @@ impl Radar {
             }
         }
         self.hit(best)
+    }
+
+    /// Offers `best` the hit of ray `k` of an agent heading along `h`: `hit` gives, from the
+    /// ray's direction, the distance along it and whether the ray meets the object ahead;
+    /// a hit counts within `reach`.
+    #[inline(always)]
+    fn offer_ray(
+        &self,
+        best: &mut Best,
+        k: usize,
+        h: Vec2,
+        reach: f64,
+        hit: impl Fn(Vec2) -> (f64, bool),
+    ) {
+        let ray = &self.rays[k];
+        let (t, ahead) = hit(h.rotated(ray.cos, ray.sin));
+        let t = if ahead & (t <= reach) {
+            t
+        } else {
+            f64::INFINITY
+        };
+        best.offer(t, ray.rank, k);
     }
 
     /// The fractional ray index of a relative angle (a ray at each integer).
@@ -353,22 +363,8 @@ impl Radar {
     /// view). Not for `Layout::Other`.
     #[inline]
     fn nearest_ray(&self, index: f64) -> usize {
-        let n = self.rays.len() as i64;
-        let k = round(index);
-        let k = match self.layout {
-            Layout::Forward => k.clamp(0, n - 1),
-            // |index| ≤ n/2: bearings are within ±π of the first ray at 0.
-            _ => {
-                if k < 0 {
-                    k + n
-                } else if k >= n {
-                    k - n
-                } else {
-                    k
-                }
-            }
-        };
-        k as usize
+        let [k] = self.rays_at([round(index)]);
+        k
     }
 
     /// The rays either side of a fractional index: the ray below it (or at it) and the
@@ -378,29 +374,29 @@ impl Radar {
     /// a tie. Not for `Layout::Other`.
     #[inline]
     fn bracket(&self, index: f64) -> [usize; 2] {
-        let n = self.rays.len() as i64;
         // The integer part, or one less at an exact integer: either brackets the closest
         // ray, as the index is off by far less than half a ray.
         let below = round(index - 0.5);
-        let above = below + 1;
+        self.rays_at([below, below + 1])
+    }
+
+    /// The rays of integer indices: the nearest edge ray beyond a forward field of view,
+    /// taken round the turn all round. Indices come from bearings within ±π of the first
+    /// ray (at 0 all round), so at most one turn is undone. Not for `Layout::Other`.
+    #[inline]
+    fn rays_at<const N: usize>(&self, ks: [i64; N]) -> [usize; N] {
+        let n = self.rays.len() as i64;
         match self.layout {
-            Layout::Forward => [
-                below.clamp(0, n - 1) as usize,
-                above.clamp(0, n - 1) as usize,
-            ],
-            // |index| ≤ n/2: bearings are within ±π of the first ray at 0.
-            _ => {
-                let wrap = |k: i64| {
-                    if k < 0 {
-                        k + n
-                    } else if k >= n {
-                        k - n
-                    } else {
-                        k
-                    }
-                };
-                [wrap(below) as usize, wrap(above) as usize]
-            }
+            Layout::Forward => ks.map(|k| k.clamp(0, n - 1) as usize),
+            _ => ks.map(|k| {
+                (if k < 0 {
+                    k + n
+                } else if k >= n {
+                    k - n
+                } else {
+                    k
+                }) as usize
+            }),
         }
     }
 
