@@ -36,11 +36,9 @@ impl Simulator {
     /// The network's inputs for dog `i`, in the order of MODEL.md §5.
     #[inline(always)]
     pub fn dog_inputs(&self, world: &World, i: usize) -> [f64; INPUTS] {
-        let p = world.dogs.position[i];
-        let to_pen = self.pen_centre - p;
-        let pen_d = 1.0 - self.pen_edge_distance(p) / self.scene.dogs.pen_distance_scale;
-        let pen_a = bearing(world.dogs.direction[i], to_pen) / PI;
-        self.inputs_of(self.dog_reading(world, i), pen_d, pen_a)
+        // The pen sensor is only written for lanes: dog i's is the first lane of its four.
+        let [pen_d, pen_a] = self.pen_inputs(world, i);
+        self.inputs_of(self.dog_reading(world, i), pen_d.0[0], pen_a.0[0])
     }
 
     /// The inputs from a radar reading and the pen sensor's distance and angle inputs.
@@ -60,16 +58,17 @@ impl Simulator {
     }
 
     /// The pen sensor's inputs (distance, angle) of the four dogs from `first` (the last
-    /// dog's again past the last): exactly those of `dog_inputs`, in lanes.
+    /// dog's again past the last): 1 − the distance to the pen's edge over the scene's
+    /// scale, and the bearing of the pen's centre over π.
     #[inline(always)]
     fn pen_inputs(&self, world: &World, first: usize) -> [F4; 2] {
         let dogs = &world.dogs;
         let dog = |l: usize| (first + l).min(dogs.len() - 1);
         let (c, pen) = (self.pen_centre, &self.scene.pen);
-        // to_pen = pen_centre − p, as `dog_inputs` has it.
+        // to_pen = pen_centre − p.
         let to_x = F4::splat(c.x) - F4::from_fn(|l| dogs.position[dog(l)].x);
         let to_y = F4::splat(c.y) - F4::from_fn(|l| dogs.position[dog(l)].y);
-        // |p − pen_centre| of `pen_edge_distance`: the same squares.
+        // |p − pen_centre|, as `pen_edge_distance` has it: the same squares.
         let length = (to_x * to_x + to_y * to_y).sqrt();
         let edge = F4::from_fn(|l| (length.0[l] - pen.radius).max(0.0));
         let pen_d = F4::splat(1.0) - edge / F4::splat(self.scene.dogs.pen_distance_scale);
@@ -181,6 +180,33 @@ mod tests {
         let x = sim.dog_inputs(&world, 0);
         assert_eq!(x[7], 1.0);
         assert!((x[8] - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn pen_inputs_are_the_pen_distance_and_bearing_of_each_dog() {
+        let sim = Simulator::new(&easy_scene());
+        let mut rng = crate::sim::rng::Rng::new(13);
+        // Seven dogs anywhere (two lanes of the second group past the last dog), one at
+        // the pen's centre (the library's atan2).
+        let mut dogs: Vec<(Vec2, f64)> = (0..6)
+            .map(|_| {
+                let p = Vec2::new(rng.uniform(2.5, 597.5), rng.uniform(2.5, 597.5));
+                (p, rng.uniform(-PI, PI))
+            })
+            .collect();
+        dogs.push((sim.pen_centre, 0.3));
+        let world = world_with(&sim, &dogs, &[]);
+        for first in [0, 4] {
+            let [pen_d, pen_a] = sim.pen_inputs(&world, first);
+            for l in 0..LANES.min(dogs.len() - first) {
+                let i = first + l;
+                let p = world.dogs.position[i];
+                let d = 1.0 - sim.pen_edge_distance(p) / sim.scene.dogs.pen_distance_scale;
+                let a = bearing(world.dogs.direction[i], sim.pen_centre - p) / PI;
+                assert_eq!(pen_d.0[l].to_bits(), d.to_bits(), "dog {i}");
+                assert_eq!(pen_a.0[l].to_bits(), a.to_bits(), "dog {i}");
+            }
+        }
     }
 
     #[test]
