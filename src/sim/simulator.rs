@@ -200,16 +200,6 @@ impl Simulator {
         )
     }
 
-    pub fn move_dog(&self, world: &mut World, i: usize, action: DogAction) {
-        let pose = self.moved_dog(world.dogs.pose(i), action);
-        world.dogs.set_pose(i, pose);
-    }
-
-    pub fn move_sheep(&self, world: &mut World, j: usize, turn: f64) {
-        let pose = self.moved_sheep(world.sheep.pose(j), turn);
-        world.sheep.set_pose(j, pose);
-    }
-
     /// Whether a sheep whose centre is at `p` is in the pen.
     pub fn is_captured(&self, p: Vec2) -> bool {
         (p - self.pen_centre).length_squared() <= self.scene.pen.radius.powi(2)
@@ -258,7 +248,7 @@ mod tests {
     #[test]
     fn the_step_gives_the_same_bits_with_and_without_avx2() {
         // `step` takes the AVX2 build where the processor has it; `step_body` here is the
-        // baseline build. Two teams, two scenes' worth of steps, every state compared.
+        // baseline build. Two teams, 400 steps each, every state compared.
         let sim = Simulator::new(&easy_scene());
         let mut rng = crate::sim::rng::Rng::new(31);
         let team: Vec<Weights> = (0..sim.scene.dogs.count)
@@ -283,36 +273,34 @@ mod tests {
     #[test]
     fn walls_clamp_the_disc_inside_the_arena() {
         let sim = Simulator::new(&easy_scene());
-        let mut world = world_with(&sim, &[(Vec2::new(3.0, 300.0), std::f64::consts::PI)], &[]);
-        sim.move_dog(
-            &mut world,
-            0,
+        let world = world_with(&sim, &[(Vec2::new(3.0, 300.0), std::f64::consts::PI)], &[]);
+        let moved = sim.moved_dog(
+            world.dogs.pose(0),
             DogAction {
                 speed: 2.0,
                 turn: 0.0,
             },
         );
-        assert_eq!(world.dogs.position[0], Vec2::new(2.5, 300.0));
+        assert_eq!(moved.position, Vec2::new(2.5, 300.0));
     }
 
     #[test]
     fn a_dog_turns_before_it_moves() {
         let sim = Simulator::new(&easy_scene());
-        let mut world = world_with(&sim, &[(Vec2::new(100.0, 100.0), 0.0)], &[]);
+        let world = world_with(&sim, &[(Vec2::new(100.0, 100.0), 0.0)], &[]);
         let quarter = std::f64::consts::FRAC_PI_2;
-        sim.move_dog(
-            &mut world,
-            0,
+        let moved = sim.moved_dog(
+            world.dogs.pose(0),
             DogAction {
                 speed: -2.0,
                 turn: quarter,
             },
         );
-        let p = world.dogs.position[0];
+        let p = moved.position;
         assert!(
             (p.x - 100.0).abs() < 1e-12 && (p.y - 98.0).abs() < 1e-12,
             "{p:?}"
         );
-        assert!((world.dogs.heading[0] - quarter).abs() < 1e-12);
+        assert!((moved.heading - quarter).abs() < 1e-12);
     }
 }
