@@ -14,10 +14,13 @@
 //! then tested exactly, so the culling never changes a result.
 //!
 //! Whether a given ray hits is data no branch predictor can learn, so a ray's test and the
-//! comparison with the best hit so far are written as selects rather than branches. Which
-//! discs are close or behind the agent is left to branches: testing every disc on two rays
-//! without them was measured slower, the extra work costing more than the mispredictions.
+//! comparison with the best hit so far choose with masks (`branchless`), which the compiler
+//! cannot turn back into branches as it did with plain selects. Which discs are close or
+//! behind the agent is left to branches: testing every disc on two rays, or a disc behind
+//! on one, without them was measured slower, the extra work costing more than the
+//! mispredictions.
 
+use super::branchless::{Mask, eq, le, lt};
 use super::geometry::{Vec2, wrap_angle, wrap_near};
 use super::neighbours::Neighbour;
 use super::scene::RadarSpec;
@@ -44,8 +47,9 @@ struct Ray {
     angle: f64,
     cos: f64,
     sin: f64,
-    /// Tie-break rank: 0 is the preferred ray.
-    rank: u32,
+    /// Tie-break rank: 0 is the preferred ray. A float, so that the comparisons of
+    /// `Best::offer` are all floating-point and its selects blends, not branches.
+    rank: f64,
 }
 
 /// How the rays are laid out, which decides how candidate rays are found.
@@ -92,33 +96,28 @@ pub struct Viewpoint {
     pub direction: Vec2,
 }
 
-/// The best hit so far: its distance (∞ for none), its ray's rank and its ray's index.
+/// The best hit so far: its distance and its ray's rank (the ray is `by_rank[rank]`), or
+/// ∞ and −1 for none, which a miss (at ∞) does not replace.
 #[derive(Clone, Copy)]
 struct Best {
     distance: f64,
-    rank: u32,
-    ray: usize,
+    rank: f64,
 }
 
 impl Best {
     const NONE: Best = Best {
         distance: f64::INFINITY,
-        rank: u32::MAX,
-        ray: 0,
+        rank: -1.0,
     };
 
-    /// Keeps a hit at `distance` (∞ for a miss) on ray `ray` of rank `rank` if it beats the
+    /// Keeps a hit at `distance` (∞ for a miss) on the ray of rank `rank` if it beats the
     /// best so far: nearer, or as near on a ray of better rank.
     #[inline]
-    fn offer(&mut self, distance: f64, rank: u32, ray: usize) {
-        let better =
-            (distance < self.distance) | ((distance == self.distance) & (rank < self.rank));
-        let candidate = Best {
-            distance,
-            rank,
-            ray,
-        };
-        *self = if better { candidate } else { *self };
+    fn offer(&mut self, distance: f64, rank: f64) {
+        let nearer = lt(distance, self.distance);
+        let better = nearer | (eq(distance, self.distance) & lt(rank, self.rank));
+        self.distance = better.select(distance, self.distance);
+        self.rank = better.select(rank, self.rank);
     }
 }
 
@@ -154,12 +153,12 @@ impl Radar {
                     angle,
                     cos: u.x,
                     sin: u.y,
-                    rank: 0,
+                    rank: 0.0,
                 }
             })
             .collect();
         for (r, &k) in by_rank.iter().enumerate() {
-            rays[k].rank = r as u32;
+            rays[k].rank = r as f64;
         }
         let layout = if spec.fov_deg <= 180.0 {
             Layout::Forward
@@ -235,7 +234,7 @@ impl Radar {
                         2 => u.y,
                         _ => -u.y,
                     };
-                    (gap / towards, towards > 0.0)
+                    (gap / towards, lt(0.0, towards))
                 })
             };
             if self.layout == Layout::Other {
@@ -275,8 +274,7 @@ impl Radar {
                 continue;
             }
             if l2 <= r2 {
-                let k = self.by_rank[0];
-                best.offer(0.0, self.rays[k].rank, k);
+                best.offer(0.0, 0.0);
                 continue;
             }
             let (ahead, right) = (h.dot(w), h.cross(w));
@@ -288,7 +286,7 @@ impl Radar {
                     let along = w.dot(u);
                     let off = u.cross(w);
                     // NaN when the ray passes beside the disc, which fails the comparison.
-                    (along - (r2 - off * off).sqrt(), along > 0.0)
+                    (along - (r2 - off * off).sqrt(), lt(0.0, along))
                 })
             };
             if self.layout == Layout::Other {
@@ -326,16 +324,12 @@ impl Radar {
         k: usize,
         h: Vec2,
         reach: f64,
-        hit: impl Fn(Vec2) -> (f64, bool),
+        hit: impl Fn(Vec2) -> (f64, Mask),
     ) {
         let ray = &self.rays[k];
         let (t, ahead) = hit(h.rotated(ray.cos, ray.sin));
-        let t = if ahead & (t <= reach) {
-            t
-        } else {
-            f64::INFINITY
-        };
-        best.offer(t, ray.rank, k);
+        let t = (ahead & le(t, reach)).select(t, f64::INFINITY);
+        best.offer(t, ray.rank);
     }
 
     /// The fractional ray index of a relative angle (a ray at each integer).
@@ -403,7 +397,7 @@ impl Radar {
     fn hit(&self, best: Best) -> Option<Hit> {
         (best.distance < f64::INFINITY).then(|| Hit {
             distance: best.distance,
-            angle: self.rays[best.ray].angle,
+            angle: self.rays[self.by_rank[best.rank as usize]].angle,
         })
     }
 }
@@ -436,7 +430,7 @@ fn approx_atan2(y: f64, x: f64) -> f64 {
     if x < 0.0 {
         a = PI - a;
     }
-    if y < 0.0 { -a } else { a }
+    lt(y, 0.0).select(-a, a)
 }
 
 /// The minimax polynomial of `approx_atan2`: atan z ≈ z·Σ cₙ z²ⁿ on [0, 1], within
