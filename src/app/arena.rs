@@ -164,12 +164,12 @@ fn draw_rays(gizmos: &mut Gizmos, trial: &Trial, body: &Body, radar: &RadarView,
         gizmos.line_2d(p, p + ray(angle) * range, Color::srgba(0.6, 0.7, 1.0, 0.10));
     }
     let reading = radar.0;
-    for (hit, colour) in [
+    for (sighting, colour) in [
         (reading.wall, WALL),
         (reading.dog, DOG),
         (reading.sheep, SHEEP),
     ] {
-        if let Some(hit) = hit {
+        if let Some(hit) = sighting.hit() {
             gizmos.line_2d(
                 p,
                 p + ray(hit.angle) * hit.distance as f32,

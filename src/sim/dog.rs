@@ -4,7 +4,7 @@
 use super::geometry::{atan2_finite, bearing};
 use super::lanes::{F4, LANES, Real};
 use super::network::{INPUTS, Network, Outputs};
-use super::radar::{Hit, Reading};
+use super::radar::{Reading, Sighting};
 use super::simulator::{Controllers, Simulator};
 use super::world::World;
 use std::f64::consts::PI;
@@ -45,9 +45,13 @@ impl Simulator {
     #[inline(always)]
     fn inputs_of(&self, reading: Reading, pen_d: f64, pen_a: f64) -> [f64; INPUTS] {
         let range = self.dog_radar.range();
-        let encode = |hit: Option<Hit>| match hit {
-            Some(h) => (1.0 - h.distance / range, h.angle / PI),
-            None => (0.0, 0.0),
+        // No hit is (0, 0): its angle is 0, and the distance input is chosen without a
+        // branch, as whether a radar sees something is data no predictor learns.
+        let encode = |s: Sighting| {
+            (
+                s.found().select(1.0 - s.distance / range, 0.0),
+                s.angle / PI,
+            )
         };
         let (wall_d, wall_a) = encode(reading.wall);
         let (dog_d, dog_a) = encode(reading.dog);

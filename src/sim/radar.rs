@@ -34,12 +34,47 @@ pub struct Hit {
     pub angle: f64,
 }
 
+/// What a radar reports of one kind of object: the nearest hit, or none (distance ∞,
+/// angle 0). A plain pair rather than an `Option`, so that turning it into network inputs
+/// needs no branch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sighting {
+    pub distance: f64,
+    pub angle: f64,
+}
+
+impl Sighting {
+    pub const NONE: Sighting = Sighting {
+        distance: f64::INFINITY,
+        angle: 0.0,
+    };
+
+    pub fn hit(self) -> Option<Hit> {
+        (self.distance < f64::INFINITY).then_some(Hit {
+            distance: self.distance,
+            angle: self.angle,
+        })
+    }
+
+    /// Whether there is a hit, as a mask to choose with.
+    #[inline(always)]
+    pub fn found(self) -> Mask {
+        lt(self.distance, f64::INFINITY)
+    }
+}
+
+impl Default for Sighting {
+    fn default() -> Self {
+        Sighting::NONE
+    }
+}
+
 /// The nearest hit of each kind of object.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Reading {
-    pub wall: Option<Hit>,
-    pub dog: Option<Hit>,
-    pub sheep: Option<Hit>,
+    pub wall: Sighting,
+    pub dog: Sighting,
+    pub sheep: Sighting,
 }
 
 #[derive(Clone, Debug)]
@@ -96,28 +131,38 @@ pub struct Viewpoint {
     pub direction: Vec2,
 }
 
-/// The best hit so far: its distance and its ray's rank (the ray is `by_rank[rank]`), or
-/// ∞ and −1 for none, which a miss (at ∞) does not replace.
+/// The best hit so far: its distance, its ray's rank and its ray's angle, or ∞, −1 and 0
+/// for none, which a miss (at ∞) does not replace.
 #[derive(Clone, Copy)]
 struct Best {
     distance: f64,
     rank: f64,
+    angle: f64,
 }
 
 impl Best {
     const NONE: Best = Best {
         distance: f64::INFINITY,
         rank: -1.0,
+        angle: 0.0,
     };
 
-    /// Keeps a hit at `distance` (∞ for a miss) on the ray of rank `rank` if it beats the
-    /// best so far: nearer, or as near on a ray of better rank.
+    /// Keeps a hit at `distance` (∞ for a miss) on `ray` if it beats the best so far:
+    /// nearer, or as near on a ray of better rank.
     #[inline]
-    fn offer(&mut self, distance: f64, rank: f64) {
+    fn offer(&mut self, distance: f64, ray: &Ray) {
         let nearer = lt(distance, self.distance);
-        let better = nearer | (eq(distance, self.distance) & lt(rank, self.rank));
+        let better = nearer | (eq(distance, self.distance) & lt(ray.rank, self.rank));
         self.distance = better.select(distance, self.distance);
-        self.rank = better.select(rank, self.rank);
+        self.rank = better.select(ray.rank, self.rank);
+        self.angle = better.select(ray.angle, self.angle);
+    }
+
+    fn sighting(self) -> Sighting {
+        Sighting {
+            distance: self.distance,
+            angle: self.angle,
+        }
     }
 }
 
@@ -209,13 +254,7 @@ impl Radar {
     /// Only those (either side of each near wall's normal) are tested, each against its
     /// own wall.
     #[inline(always)]
-    pub fn nearest_wall(
-        &self,
-        view: Viewpoint,
-        width: f64,
-        height: f64,
-        reach: f64,
-    ) -> Option<Hit> {
+    pub fn nearest_wall(&self, view: Viewpoint, width: f64, height: f64, reach: f64) -> Sighting {
         let reach = reach.min(self.range);
         let (o, h) = (view.origin, view.direction);
         let mut best = Best::NONE;
@@ -248,7 +287,7 @@ impl Radar {
             test(below, &mut best);
             test(above, &mut best);
         }
-        self.hit(best)
+        best.sighting()
     }
 
     /// The nearest hit on any of the discs of radius `radius` whose centres lie at the
@@ -261,7 +300,7 @@ impl Radar {
         neighbours: &[Neighbour],
         radius: f64,
         reach: f64,
-    ) -> Option<Hit> {
+    ) -> Sighting {
         let reach = reach.min(self.range);
         let cull = (reach + radius) * (reach + radius);
         let r2 = radius * radius;
@@ -274,7 +313,7 @@ impl Radar {
                 continue;
             }
             if l2 <= r2 {
-                best.offer(0.0, 0.0);
+                best.offer(0.0, &self.rays[self.by_rank[0]]);
                 continue;
             }
             let (ahead, right) = (h.dot(w), h.cross(w));
@@ -311,7 +350,7 @@ impl Radar {
                 test(above, &mut best);
             }
         }
-        self.hit(best)
+        best.sighting()
     }
 
     /// Offers `best` the hit of ray `k` of an agent heading along `h`: `hit` gives, from the
@@ -329,7 +368,7 @@ impl Radar {
         let ray = &self.rays[k];
         let (t, ahead) = hit(h.rotated(ray.cos, ray.sin));
         let t = (ahead & le(t, reach)).select(t, f64::INFINITY);
-        best.offer(t, ray.rank);
+        best.offer(t, ray);
     }
 
     /// The fractional ray index of a relative angle (a ray at each integer).
@@ -392,13 +431,6 @@ impl Radar {
                 }) as usize
             }),
         }
-    }
-
-    fn hit(&self, best: Best) -> Option<Hit> {
-        (best.distance < f64::INFINITY).then(|| Hit {
-            distance: best.distance,
-            angle: self.rays[self.by_rank[best.rank as usize]].angle,
-        })
     }
 }
 
@@ -490,7 +522,9 @@ mod tests {
         skip: Option<usize>,
         reach: f64,
     ) -> Option<Hit> {
-        radar.nearest_disc(v, &around(v.origin, centres, skip), 2.5, reach)
+        radar
+            .nearest_disc(v, &around(v.origin, centres, skip), 2.5, reach)
+            .hit()
     }
 
     fn deg(a: f64) -> f64 {
@@ -642,17 +676,22 @@ mod tests {
         let radar = dog_radar();
         let hit = radar
             .nearest_wall(view(540.0, 300.0, 0.0), 600.0, 600.0, 100.0)
+            .hit()
             .unwrap();
         assert!((hit.distance - 60.0).abs() < 1e-9);
         assert_eq!(hit.angle, 0.0);
         assert_eq!(
-            radar.nearest_wall(view(300.0, 300.0, 0.0), 600.0, 600.0, 100.0),
+            radar
+                .nearest_wall(view(300.0, 300.0, 0.0), 600.0, 600.0, 100.0)
+                .hit(),
             None
         );
         // The only near wall is behind: outside a 180° field of view, and the ±90° rays run
         // parallel to it.
         assert_eq!(
-            radar.nearest_wall(view(50.0, 300.0, 0.0), 600.0, 600.0, 100.0),
+            radar
+                .nearest_wall(view(50.0, 300.0, 0.0), 600.0, 600.0, 100.0)
+                .hit(),
             None
         );
     }
@@ -662,6 +701,7 @@ mod tests {
         // 40 px from the top wall, heading east: the −90° ray meets it at 40 px.
         let hit = dog_radar()
             .nearest_wall(view(300.0, 40.0, 0.0), 600.0, 600.0, 100.0)
+            .hit()
             .unwrap();
         assert!((hit.distance - 40.0).abs() < 1e-9);
         assert!((hit.angle + deg(90.0)).abs() < 1e-9);
@@ -750,7 +790,7 @@ mod tests {
                     brute_force_disc(&radar, v, &centres, 2.5),
                     "{v:?} {centres:?}"
                 );
-                let fast = radar.nearest_wall(v, 600.0, 600.0, 100.0);
+                let fast = radar.nearest_wall(v, 600.0, 600.0, 100.0).hit();
                 let slow = brute_force_wall(&radar, v, 600.0, 600.0);
                 match (fast, slow) {
                     (Some(f), Some(s)) => {

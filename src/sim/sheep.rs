@@ -26,7 +26,10 @@ impl Simulator {
         let near = &world.neighbours;
 
         let dogs = &rules.dog_avoidance;
-        if let Some(hit) = radar.nearest_disc(view, &near.dogs_near_sheep[j], r, dogs.radius) {
+        if let Some(hit) = radar
+            .nearest_disc(view, &near.dogs_near_sheep[j], r, dogs.radius)
+            .hit()
+        {
             return dogs.strength * avoid(hit.distance, hit.angle, dogs.radius);
         }
         let pen = &rules.pen_avoidance;
@@ -37,11 +40,14 @@ impl Simulator {
         }
         let walls = &rules.wall_avoidance;
         let (w, h) = (self.scene.arena.width, self.scene.arena.height);
-        if let Some(hit) = radar.nearest_wall(view, w, h, walls.radius) {
+        if let Some(hit) = radar.nearest_wall(view, w, h, walls.radius).hit() {
             return walls.strength * avoid(hit.distance, hit.angle, walls.radius);
         }
         let others = &rules.sheep_avoidance;
-        if let Some(hit) = radar.nearest_disc(view, &near.sheep_near_sheep[j], r, others.radius) {
+        if let Some(hit) = radar
+            .nearest_disc(view, &near.sheep_near_sheep[j], r, others.radius)
+            .hit()
+        {
             return others.strength * avoid(hit.distance, hit.angle, others.radius);
         }
         self.flocking_turn(world, j)
