@@ -38,26 +38,38 @@ impl Simulator {
     pub fn dog_inputs(&self, world: &World, i: usize) -> [f64; INPUTS] {
         // The pen sensor is only written for lanes: dog i's is the first lane of its four.
         let [pen_d, pen_a] = self.pen_inputs(world, i);
-        self.inputs_of(self.dog_reading(world, i), pen_d.0[0], pen_a.0[0])
+        let reading = self.dog_reading(world, i);
+        let sighting = |s: Sighting| [s.distance, s.angle];
+        let sightings = [reading.wall, reading.dog, reading.sheep].map(sighting);
+        self.inputs(sightings, [pen_d.0[0], pen_a.0[0]])
     }
 
-    /// The inputs from a radar reading and the pen sensor's distance and angle inputs.
+    /// The inputs of one dog (`f64`) or of four side by side (`F4`), in the order of
+    /// MODEL.md §5, from the distances and angles the radar reports of the wall, the
+    /// nearest dog and the nearest sheep (∞ and 0 for none), and the pen sensor's inputs.
     #[inline(always)]
-    fn inputs_of(&self, reading: Reading, pen_d: f64, pen_a: f64) -> [f64; INPUTS] {
-        let range = self.dog_radar.range();
-        // No hit is (0, 0): its angle is 0, and the distance input is chosen without a
-        // branch, as whether a radar sees something is data no predictor learns.
-        let encode = |s: Sighting| {
-            (
-                s.found().select(1.0 - s.distance / range, 0.0),
-                s.angle / PI,
-            )
+    fn inputs<T: Real>(&self, sightings: [[T; 2]; 3], pen: [T; 2]) -> [T; INPUTS] {
+        let (k, range) = (T::splat, T::splat(self.dog_radar.range()));
+        // No hit is (0, 0): its angle is 0, and the distance input is chosen by a mask, as
+        // whether a radar sees something is data no branch predictor learns.
+        let encode = |[d, a]: [T; 2]| {
+            let found = d.lt(k(f64::INFINITY));
+            [T::select(found, k(1.0) - d / range, k(0.0)), a / k(PI)]
         };
-        let (wall_d, wall_a) = encode(reading.wall);
-        let (dog_d, dog_a) = encode(reading.dog);
-        let (sheep_d, sheep_a) = encode(reading.sheep);
+        let [wall_d, wall_a] = encode(sightings[0]);
+        let [dog_d, dog_a] = encode(sightings[1]);
+        let [sheep_d, sheep_a] = encode(sightings[2]);
+        let [pen_d, pen_a] = pen;
         [
-            1.0, wall_d, wall_a, dog_d, dog_a, sheep_d, sheep_a, pen_d, pen_a,
+            k(1.0),
+            wall_d,
+            wall_a,
+            dog_d,
+            dog_a,
+            sheep_d,
+            sheep_a,
+            pen_d,
+            pen_a,
         ]
     }
 
@@ -115,16 +127,21 @@ impl Simulator {
         let n = world.dogs.len();
         for first in (0..n).step_by(LANES) {
             let count = LANES.min(n - first);
-            // Lanes past the last dog see all-zero inputs; their outputs are dropped.
-            let mut inputs = [F4::splat(0.0); INPUTS];
-            let [pen_d, pen_a] = self.pen_inputs(world, first);
-            for l in 0..count {
-                let reading = self.dog_reading(world, first + l);
-                let x = self.inputs_of(reading, pen_d.0[l], pen_a.0[l]);
-                for (lane, v) in inputs.iter_mut().zip(x) {
-                    lane.0[l] = v;
-                }
-            }
+            // Lanes past the last dog read the last dog again; their outputs are dropped.
+            // Each input is gathered into lanes from numbers, not stored lane by lane into
+            // memory and loaded back as a vector, which the processor cannot forward.
+            // (Plain code, no closures: those may not be inlined into the AVX2 step.)
+            let dog = |l: usize| (first + l).min(n - 1);
+            let r0 = self.dog_reading(world, dog(0));
+            let r1 = self.dog_reading(world, dog(1));
+            let r2 = self.dog_reading(world, dog(2));
+            let r3 = self.dog_reading(world, dog(3));
+            let sightings = [
+                sighting_lanes([r0.wall, r1.wall, r2.wall, r3.wall]),
+                sighting_lanes([r0.dog, r1.dog, r2.dog, r3.dog]),
+                sighting_lanes([r0.sheep, r1.sheep, r2.sheep, r3.sheep]),
+            ];
+            let inputs = self.inputs(sightings, self.pen_inputs(world, first));
             let [speed, turn] = controllers.lanes(first / LANES).forward(&inputs);
             actions.extend((0..count).map(|l| {
                 self.action_of(Outputs {
@@ -142,6 +159,15 @@ impl Simulator {
             turn: out.turn * self.dog_max_turn,
         }
     }
+}
+
+/// Four dogs' sightings of one kind as lanes: distances, then angles.
+#[inline(always)]
+fn sighting_lanes(s: [Sighting; LANES]) -> [F4; 2] {
+    [
+        F4([s[0].distance, s[1].distance, s[2].distance, s[3].distance]),
+        F4([s[0].angle, s[1].angle, s[2].angle, s[3].angle]),
+    ]
 }
 
 #[cfg(test)]
