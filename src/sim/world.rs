@@ -1,6 +1,7 @@
 //! The state of one trial: where every dog and remaining sheep is and where it heads.
 
 use super::geometry::{Vec2, sin_cos_near, wrap_angle, wrap_near};
+use super::lanes::{F4, LANES, Real};
 use super::neighbours::Neighbours;
 use super::radar::Viewpoint;
 use super::rng::Rng;
@@ -94,8 +95,10 @@ impl Agents {
     }
 
     /// Every agent i turned and moved by `motion(i)` = (turn, distance): exactly
-    /// `turn_and_move` of each, in one loop of straight-line arithmetic and selects, with
-    /// no call and no branch (wrapping and sin and cos of angles within a turn and a half).
+    /// `turn_and_move` of each, four agents at a time in lanes, in straight-line arithmetic
+    /// and selects with no call and no branch (wrapping and sin and cos of angles within a
+    /// turn and a half). One agent at a time, the polynomials' chains of dependent
+    /// operations kept the loop waiting; in lanes the step is about 6% shorter.
     #[inline(always)]
     pub fn turn_and_move_all(&mut self, motion: impl Fn(usize) -> (f64, f64), bounds: &Bounds) {
         let n = self.len();
@@ -117,15 +120,26 @@ impl Agents {
             &mut self.heading[..n],
             &mut self.direction[..n],
         );
-        for i in 0..n {
-            let (turn, distance) = motion(i);
+        // Four agents at a time in lanes (past the last agent, the last again, not stored).
+        for first in (0..n).step_by(LANES) {
+            let at = |l: usize| (first + l).min(n - 1);
+            let m = [motion(at(0)), motion(at(1)), motion(at(2)), motion(at(3))];
+            let turn = F4([m[0].0, m[1].0, m[2].0, m[3].0]);
+            let distance = F4([m[0].1, m[1].1, m[2].1, m[3].1]);
             // Wrapped, the heading is within ±π: in `sin_cos_near`'s range.
-            let h = wrap_near(heading[i] + turn);
+            let h = wrap_near(F4::from_fn(|l| heading[at(l)]) + turn);
             let (sin, cos) = sin_cos_near(h);
-            let p = position[i];
-            position[i] = bounds.clamp(Vec2::new(p.x + cos * distance, p.y + sin * distance));
-            heading[i] = h;
-            direction[i] = Vec2::new(cos, sin);
+            let x = F4::from_fn(|l| position[at(l)].x) + cos * distance;
+            let y = F4::from_fn(|l| position[at(l)].y) + sin * distance;
+            let (x, y) = (
+                clamp(x, bounds.min.x, bounds.max.x),
+                clamp(y, bounds.min.y, bounds.max.y),
+            );
+            for l in 0..LANES.min(n - first) {
+                position[first + l] = Vec2::new(x.0[l], y.0[l]);
+                heading[first + l] = h.0[l];
+                direction[first + l] = Vec2::new(cos.0[l], sin.0[l]);
+            }
         }
     }
 }
@@ -135,6 +149,14 @@ impl Agents {
 pub struct Bounds {
     pub min: Vec2,
     pub max: Vec2,
+}
+
+/// `f64::clamp` of each lane (none is NaN).
+#[inline(always)]
+fn clamp(x: F4, min: f64, max: f64) -> F4 {
+    let (min, max) = (F4::splat(min), F4::splat(max));
+    let x = F4::select(x.lt(min), min, x);
+    F4::select(max.lt(x), max, x)
 }
 
 impl Bounds {
