@@ -1,6 +1,7 @@
 //! The three behaviour descriptors of a swarm (MODEL.md §7): how far dogs keep from each
 //! other, from the sheep and from the pen, sampled after every step's moves and captures.
 
+use super::lanes::{F4, LANES};
 use super::simulator::Simulator;
 use super::world::World;
 use serde::{Deserialize, Serialize};
@@ -40,17 +41,43 @@ pub struct StepSample {
 }
 
 impl Simulator {
+    #[inline(always)]
     pub fn sample(&self, world: &World) -> StepSample {
         let dogs = &world.dogs.position;
         let near = &world.neighbours;
         let n = dogs.len() as f64;
-        let mean_distance = |d2: &[f64]| d2.iter().map(|d| d.sqrt()).sum::<f64>() / n;
+        let c = self.pen_centre;
+        // `pen_edge_distance` of each dog, four at a time.
+        let mut pen = -0.0;
+        for group in dogs.chunks(LANES) {
+            let at = |l: usize| group[l.min(group.len() - 1)];
+            let edge = self.pen_edge_distances(
+                F4::from_fn(|l| at(l).x - c.x),
+                F4::from_fn(|l| at(l).y - c.y),
+            );
+            for &e in &edge.0[..group.len()] {
+                pen += e;
+            }
+        }
         StepSample {
-            dog_dog: (dogs.len() > 1).then(|| mean_distance(&near.nearest_dog)),
-            dog_sheep: (!world.sheep.is_empty()).then(|| mean_distance(&near.nearest_sheep)),
-            dog_pen: dogs.iter().map(|&p| self.pen_edge_distance(p)).sum::<f64>() / n,
+            dog_dog: (dogs.len() > 1).then_some(sum_of_roots(&near.nearest_dog) / n),
+            dog_sheep: (!world.sheep.is_empty()).then_some(sum_of_roots(&near.nearest_sheep) / n),
+            dog_pen: pen / n,
         }
     }
+}
+
+/// Σ √dᵢ in order, as `Iterator::sum` adds (from −0), the roots taken four at a time.
+#[inline(always)]
+fn sum_of_roots(d2: &[f64]) -> f64 {
+    let mut sum = -0.0;
+    for group in d2.chunks(LANES) {
+        let roots = F4::from_fn(|l| group[l.min(group.len() - 1)]).sqrt();
+        for &r in &roots.0[..group.len()] {
+            sum += r;
+        }
+    }
+    sum
 }
 
 /// Means of the step samples over a trial. A descriptor with no sample is 0.
@@ -61,6 +88,7 @@ pub struct DescriptorMeans {
 }
 
 impl DescriptorMeans {
+    #[inline(always)]
     pub fn add(&mut self, s: StepSample) {
         for (k, v) in [s.dog_dog, s.dog_sheep, Some(s.dog_pen)]
             .into_iter()

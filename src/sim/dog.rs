@@ -80,13 +80,11 @@ impl Simulator {
     fn pen_inputs(&self, world: &World, first: usize) -> [F4; 2] {
         let dogs = &world.dogs;
         let dog = |l: usize| (first + l).min(dogs.len() - 1);
-        let (c, pen) = (self.pen_centre, &self.scene.pen);
+        let c = self.pen_centre;
         // to_pen = pen_centre − p.
         let to_x = F4::splat(c.x) - F4::from_fn(|l| dogs.position[dog(l)].x);
         let to_y = F4::splat(c.y) - F4::from_fn(|l| dogs.position[dog(l)].y);
-        // |p − pen_centre|, as `pen_edge_distance` has it: the same squares.
-        let length = (to_x * to_x + to_y * to_y).sqrt();
-        let edge = F4::from_fn(|l| (length.0[l] - pen.radius).max(0.0));
+        let edge = self.pen_edge_distances(to_x, to_y);
         let pen_d = F4::splat(1.0) - edge / F4::splat(self.scene.dogs.pen_distance_scale);
         let (hx, hy) = (
             F4::from_fn(|l| dogs.direction[dog(l)].x),

@@ -4,7 +4,7 @@
 
 use super::dog::DogAction;
 use super::geometry::Vec2;
-use super::lanes::LANES;
+use super::lanes::{F4, LANES, Real};
 use super::neighbours::Reach;
 use super::network::{GENES, Network, NetworkLanes, Weights};
 use super::radar::Radar;
@@ -160,7 +160,12 @@ impl Simulator {
     }
 
     #[inline(always)]
-    fn step_body(&self, world: &mut World, controllers: &Controllers, buffers: &mut StepBuffers) {
+    pub(super) fn step_body(
+        &self,
+        world: &mut World,
+        controllers: &Controllers,
+        buffers: &mut StepBuffers,
+    ) {
         assert_eq!(
             world.dogs.len(),
             self.scene.dogs.count as usize,
@@ -213,6 +218,15 @@ impl Simulator {
     /// Distance from `p` to the pen's edge; 0 inside the pen.
     pub fn pen_edge_distance(&self, p: Vec2) -> f64 {
         ((p - self.pen_centre).length() - self.scene.pen.radius).max(0.0)
+    }
+
+    /// `pen_edge_distance` of four points, from their offsets (x, y) to or from the pen's
+    /// centre: the same squares either way.
+    #[inline(always)]
+    pub fn pen_edge_distances(&self, x: F4, y: F4) -> F4 {
+        let edge = (x * x + y * y).sqrt() - F4::splat(self.scene.pen.radius);
+        // As `max(0)`: no offset is NaN, and no edge distance −0.
+        F4::select(edge.lt(F4::splat(0.0)), F4::splat(0.0), edge)
     }
 }
 

@@ -2,6 +2,7 @@
 
 use super::descriptors::{DescriptorMeans, Descriptors};
 use super::simulator::{Controllers, Simulator, StepBuffers, Team};
+use super::world::World;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -20,15 +21,57 @@ impl Simulator {
         let mut world = self.new_world(seed);
         let mut buffers = StepBuffers::default();
         let mut means = DescriptorMeans::default();
-        for _ in 0..self.scene.steps_per_trial {
-            self.step(&mut world, &controllers, &mut buffers);
-            means.add(self.sample(&world));
-        }
+        self.run_steps(&mut world, &controllers, &mut buffers, &mut means);
         TrialOutcome {
             seed,
             captured: world.captured,
             score: world.captured as f64 / self.scene.sheep.count as f64,
             descriptors: means.normalised(self),
+        }
+    }
+
+    /// The trial's steps, each sampled for the descriptors: the loop compiled for AVX2
+    /// where the processor has it, as `step` is, so that the samples are too and the
+    /// processor is asked once a trial.
+    fn run_steps(
+        &self,
+        world: &mut World,
+        controllers: &Controllers,
+        buffers: &mut StepBuffers,
+        means: &mut DescriptorMeans,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, as just checked.
+            unsafe { self.run_steps_avx2(world, controllers, buffers, means) };
+            return;
+        }
+        self.run_steps_body(world, controllers, buffers, means);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn run_steps_avx2(
+        &self,
+        world: &mut World,
+        controllers: &Controllers,
+        buffers: &mut StepBuffers,
+        means: &mut DescriptorMeans,
+    ) {
+        self.run_steps_body(world, controllers, buffers, means);
+    }
+
+    #[inline(always)]
+    fn run_steps_body(
+        &self,
+        world: &mut World,
+        controllers: &Controllers,
+        buffers: &mut StepBuffers,
+        means: &mut DescriptorMeans,
+    ) {
+        for _ in 0..self.scene.steps_per_trial {
+            self.step_body(world, controllers, buffers);
+            means.add(self.sample(world));
         }
     }
 }
