@@ -3,11 +3,16 @@
 //!
 //! On x86, LLVM compiles a choice between two f64 whose condition combines comparisons
 //! into a branch, `if` and `select_unpredictable` alike: in the radar, a mispredicted
-//! branch on about every other ray test, which cost about 8% of the whole step. A `Mask` here is
-//! the result of an SSE2 comparison (SSE2 is part of every x86_64 processor) and choosing
-//! with it is three logic operations, which the compiler keeps as they are. Elsewhere a
-//! `Mask` is a `bool` and the choice `select_unpredictable`. Either way the result is the
-//! chosen number, bit for bit.
+//! branch on about every other ray test, which cost about 8% of the whole step. A `Mask`
+//! here is the result of an SSE2 comparison (SSE2 is part of every x86_64 processor), and
+//! choosing with it is three logic operations, which the compiler keeps as they are.
+//! Elsewhere a `Mask` is a `bool` and the choice `select_unpredictable`. Either way the
+//! result is the chosen number, bit for bit.
+//!
+//! A `Num` is a number kept where masks choose (a vector register on x86_64): the nearest
+//! hit so far, compared and chosen again on every ray test, stays there instead of being
+//! copied in for each comparison. Those copies sat on the chain of dependent operations of
+//! every agent's readings and cost about 6% of the step.
 
 use std::ops::{BitAnd, BitOr};
 
@@ -39,6 +44,42 @@ impl Mask {
     pub fn select(self, yes: f64, no: f64) -> f64 {
         imp::select(self.0, yes, no)
     }
+
+    /// `select` of numbers held as `Num`.
+    #[inline(always)]
+    pub fn choose(self, yes: Num, no: Num) -> Num {
+        Num(imp::choose(self.0, yes.0, no.0))
+    }
+}
+
+/// A number held where masks choose (a vector register on x86_64): a value chosen again
+/// and again, like the nearest hit so far, then stays there rather than being moved in for
+/// every comparison and out after every choice.
+#[derive(Clone, Copy)]
+pub struct Num(imp::Num);
+
+impl Num {
+    #[inline(always)]
+    pub fn new(x: f64) -> Num {
+        Num(imp::num(x))
+    }
+
+    #[inline(always)]
+    pub fn get(self) -> f64 {
+        imp::get(self.0)
+    }
+
+    /// self < o.
+    #[inline(always)]
+    pub fn lt(self, o: Num) -> Mask {
+        Mask(imp::lt_num(self.0, o.0))
+    }
+
+    /// self = o.
+    #[inline(always)]
+    pub fn eq(self, o: Num) -> Mask {
+        Mask(imp::eq_num(self.0, o.0))
+    }
 }
 
 impl BitAnd for Mask {
@@ -67,6 +108,32 @@ mod imp {
     };
 
     pub type Mask = __m128d;
+    pub type Num = __m128d;
+
+    #[inline(always)]
+    pub fn num(x: f64) -> Num {
+        unsafe { _mm_set1_pd(x) }
+    }
+
+    #[inline(always)]
+    pub fn get(x: Num) -> f64 {
+        unsafe { _mm_cvtsd_f64(x) }
+    }
+
+    #[inline(always)]
+    pub fn lt_num(a: Num, b: Num) -> Mask {
+        unsafe { _mm_cmplt_sd(a, b) }
+    }
+
+    #[inline(always)]
+    pub fn eq_num(a: Num, b: Num) -> Mask {
+        unsafe { _mm_cmpeq_sd(a, b) }
+    }
+
+    #[inline(always)]
+    pub fn choose(m: Mask, yes: Num, no: Num) -> Num {
+        unsafe { _mm_or_pd(_mm_and_pd(m, yes), _mm_andnot_pd(m, no)) }
+    }
 
     #[inline(always)]
     pub fn lt(a: f64, b: f64) -> Mask {
@@ -105,6 +172,32 @@ mod imp {
 #[cfg(not(target_arch = "x86_64"))]
 mod imp {
     pub type Mask = bool;
+    pub type Num = f64;
+
+    #[inline(always)]
+    pub fn num(x: f64) -> Num {
+        x
+    }
+
+    #[inline(always)]
+    pub fn get(x: Num) -> f64 {
+        x
+    }
+
+    #[inline(always)]
+    pub fn lt_num(a: Num, b: Num) -> Mask {
+        a < b
+    }
+
+    #[inline(always)]
+    pub fn eq_num(a: Num, b: Num) -> Mask {
+        a == b
+    }
+
+    #[inline(always)]
+    pub fn choose(m: Mask, yes: Num, no: Num) -> Num {
+        std::hint::select_unpredictable(m, yes, no)
+    }
 
     #[inline(always)]
     pub fn lt(a: f64, b: f64) -> Mask {
@@ -154,6 +247,15 @@ mod tests {
                 assert_eq!(pick(le(a, b) & eq(a, b)), a <= b && a == b);
             }
         }
+        for &a in &values {
+            for &b in &values {
+                let (x, y) = (Num::new(a), Num::new(b));
+                let pick = |m: Mask| m.choose(Num::new(10.0), Num::new(20.0)).get() == 10.0;
+                assert_eq!(pick(x.lt(y)), a < b, "{a} < {b} held as numbers");
+                assert_eq!(pick(x.eq(y)), a == b, "{a} == {b} held as numbers");
+                assert_eq!(x.get().to_bits(), a.to_bits());
+            }
+        }
         // The chosen number is returned bit for bit, −0 and NaN included.
         let (minus_zero, nan) = (-0.0f64, f64::from_bits(0x7ff8_0000_0000_1234));
         assert_eq!(
@@ -161,5 +263,7 @@ mod tests {
             minus_zero.to_bits()
         );
         assert_eq!(lt(2.0, 1.0).select(1.0, nan).to_bits(), nan.to_bits());
+        let chosen = lt(1.0, 2.0).choose(Num::new(minus_zero), Num::new(1.0));
+        assert_eq!(chosen.get().to_bits(), minus_zero.to_bits());
     }
 }

@@ -20,7 +20,7 @@
 //! on one, without them was measured slower, the extra work costing more than the
 //! mispredictions.
 
-use super::branchless::{Mask, eq, le, lt};
+use super::branchless::{Mask, Num, le, lt};
 use super::geometry::{Vec2, wrap_angle, wrap_near};
 use super::neighbours::Neighbour;
 use super::scene::RadarSpec;
@@ -135,33 +135,37 @@ pub struct Viewpoint {
 /// for none, which a miss (at ∞) does not replace.
 #[derive(Clone, Copy)]
 struct Best {
-    distance: f64,
-    rank: f64,
-    angle: f64,
+    distance: Num,
+    rank: Num,
+    angle: Num,
 }
 
 impl Best {
-    const NONE: Best = Best {
-        distance: f64::INFINITY,
-        rank: -1.0,
-        angle: 0.0,
-    };
+    #[inline(always)]
+    fn none() -> Best {
+        Best {
+            distance: Num::new(f64::INFINITY),
+            rank: Num::new(-1.0),
+            angle: Num::new(0.0),
+        }
+    }
 
     /// Keeps a hit at `distance` (∞ for a miss) on `ray` if it beats the best so far:
     /// nearer, or as near on a ray of better rank.
     #[inline]
     fn offer(&mut self, distance: f64, ray: &Ray) {
-        let nearer = lt(distance, self.distance);
-        let better = nearer | (eq(distance, self.distance) & lt(ray.rank, self.rank));
-        self.distance = better.select(distance, self.distance);
-        self.rank = better.select(ray.rank, self.rank);
-        self.angle = better.select(ray.angle, self.angle);
+        let (distance, rank) = (Num::new(distance), Num::new(ray.rank));
+        let nearer = distance.lt(self.distance);
+        let better = nearer | (distance.eq(self.distance) & rank.lt(self.rank));
+        self.distance = better.choose(distance, self.distance);
+        self.rank = better.choose(rank, self.rank);
+        self.angle = better.choose(Num::new(ray.angle), self.angle);
     }
 
     fn sighting(self) -> Sighting {
         Sighting {
-            distance: self.distance,
-            angle: self.angle,
+            distance: self.distance.get(),
+            angle: self.angle.get(),
         }
     }
 }
@@ -257,7 +261,7 @@ impl Radar {
     pub fn nearest_wall(&self, view: Viewpoint, width: f64, height: f64, reach: f64) -> Sighting {
         let reach = reach.min(self.range);
         let (o, h) = (view.origin, view.direction);
-        let mut best = Best::NONE;
+        let mut best = Best::none();
         // Each wall's distance; its outward normal is WALL_NORMALS' entry.
         let gaps = [width - o.x, o.x, height - o.y, o.y];
         for (wall, &gap) in gaps.iter().enumerate() {
@@ -306,7 +310,7 @@ impl Radar {
         let r2 = radius * radius;
         let one_ray = r2 * self.one_ray;
         let h = view.direction;
-        let mut best = Best::NONE;
+        let mut best = Best::none();
         for n in neighbours {
             let (w, l2) = (n.offset, n.distance_squared);
             if l2 > cull {
