@@ -3,7 +3,7 @@
 
 use super::geometry::{atan2_finite, bearing};
 use super::lanes::{F4, LANES, Real};
-use super::network::{INPUTS, Network, Outputs};
+use super::network::{INPUTS, InputLanes, Network, Outputs};
 use super::radar::{Reading, Sighting};
 use super::simulator::{Controllers, Simulator};
 use super::world::World;
@@ -113,18 +113,21 @@ impl Simulator {
     }
 
     /// What every dog does this step, into `actions`: exactly `dog_action` of each, with
-    /// the networks run four at a time (`NetworkLanes`).
+    /// the networks run four at a time (`NetworkLanes`). `input_lanes` holds the groups'
+    /// inputs between the two passes (kept by the caller so that stepping does not
+    /// allocate).
     #[inline(always)]
     pub fn dog_actions(
         &self,
         world: &World,
         controllers: &Controllers,
         actions: &mut Vec<DogAction>,
+        input_lanes: &mut Vec<InputLanes>,
     ) {
         actions.clear();
+        input_lanes.clear();
         let n = world.dogs.len();
         for first in (0..n).step_by(LANES) {
-            let count = LANES.min(n - first);
             // Lanes past the last dog read the last dog again; their outputs are dropped.
             // Each input is gathered into lanes from numbers, not stored lane by lane into
             // memory and loaded back as a vector, which the processor cannot forward.
@@ -139,8 +142,14 @@ impl Simulator {
                 sighting_lanes([r0.dog, r1.dog, r2.dog, r3.dog]),
                 sighting_lanes([r0.sheep, r1.sheep, r2.sheep, r3.sheep]),
             ];
-            let inputs = self.inputs(sightings, self.pen_inputs(world, first));
-            let [speed, turn] = controllers.lanes(first / LANES).forward(&inputs);
+            input_lanes.push(self.inputs(sightings, self.pen_inputs(world, first)));
+        }
+        // Every group's networks after every group's sensing: one group's network need
+        // not wait for the next group's readings, nor the readings for a network.
+        for (g, inputs) in input_lanes.iter().enumerate() {
+            let first = g * LANES;
+            let count = LANES.min(n - first);
+            let [speed, turn] = controllers.lanes(g).forward(inputs);
             actions.extend((0..count).map(|l| {
                 self.action_of(Outputs {
                     speed: speed.0[l],
@@ -257,7 +266,7 @@ mod tests {
             Controllers::new(Team::Homogeneous(&team[0])),
         ] {
             let mut actions = Vec::new();
-            sim.dog_actions(&world, &controllers, &mut actions);
+            sim.dog_actions(&world, &controllers, &mut actions, &mut Vec::new());
             let alone: Vec<DogAction> = (0..6)
                 .map(|i| sim.dog_action(&world, i, controllers.network(i)))
                 .collect();

@@ -153,8 +153,8 @@ impl Best {
     /// Keeps a hit at `distance` (∞ for a miss) on `ray` if it beats the best so far:
     /// nearer, or as near on a ray of better rank.
     #[inline]
-    fn offer(&mut self, distance: f64, ray: &Ray) {
-        let (distance, rank) = (Num::new(distance), Num::new(ray.rank));
+    fn offer(&mut self, distance: Num, ray: &Ray) {
+        let rank = Num::new(ray.rank);
         let nearer = distance.lt(self.distance);
         let better = nearer | (distance.eq(self.distance) & rank.lt(self.rank));
         self.distance = better.choose(distance, self.distance);
@@ -317,7 +317,7 @@ impl Radar {
                 continue;
             }
             if l2 <= r2 {
-                best.offer(0.0, &self.rays[self.by_rank[0]]);
+                best.offer(Num::new(0.0), &self.rays[self.by_rank[0]]);
                 continue;
             }
             let (ahead, right) = (h.dot(w), h.cross(w));
@@ -371,7 +371,7 @@ impl Radar {
     ) {
         let ray = &self.rays[k];
         let (t, ahead) = hit(h.rotated(ray.cos, ray.sin));
-        let t = (ahead & le(t, reach)).select(t, f64::INFINITY);
+        let t = (ahead & le(t, reach)).choose(Num::new(t), Num::new(f64::INFINITY));
         best.offer(t, ray);
     }
 

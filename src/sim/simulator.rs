@@ -92,6 +92,7 @@ impl Controllers {
 #[derive(Clone, Debug, Default)]
 pub struct StepBuffers {
     dog_actions: Vec<DogAction>,
+    dog_inputs: Vec<super::network::InputLanes>,
     sheep_turns: Vec<f64>,
 }
 
@@ -171,7 +172,12 @@ impl Simulator {
             self.scene.dogs.count as usize,
             "the world must have the scene's dogs"
         );
-        self.dog_actions(world, controllers, &mut buffers.dog_actions);
+        self.dog_actions(
+            world,
+            controllers,
+            &mut buffers.dog_actions,
+            &mut buffers.dog_inputs,
+        );
         buffers.sheep_turns.clear();
         for j in 0..world.sheep.len() {
             let turn = self.sheep_turn(world, j);
