@@ -20,38 +20,6 @@ use std::ops::{BitAnd, BitOr};
 #[derive(Clone, Copy)]
 pub struct Mask(imp::Mask);
 
-/// a < b.
-#[inline(always)]
-pub fn lt(a: f64, b: f64) -> Mask {
-    Mask(imp::lt(a, b))
-}
-
-/// a ≤ b.
-#[inline(always)]
-pub fn le(a: f64, b: f64) -> Mask {
-    Mask(imp::le(a, b))
-}
-
-/// a = b.
-#[inline(always)]
-pub fn eq(a: f64, b: f64) -> Mask {
-    Mask(imp::eq(a, b))
-}
-
-impl Mask {
-    /// `yes` where the comparison held, else `no`.
-    #[inline(always)]
-    pub fn select(self, yes: f64, no: f64) -> f64 {
-        imp::select(self.0, yes, no)
-    }
-
-    /// `select` of numbers held as `Num`.
-    #[inline(always)]
-    pub fn choose(self, yes: Num, no: Num) -> Num {
-        Num(imp::choose(self.0, yes.0, no.0))
-    }
-}
-
 /// A number held where masks choose (a vector register on x86_64): a value chosen again
 /// and again, like the nearest hit so far, then stays there rather than being moved in for
 /// every comparison and out after every choice.
@@ -72,13 +40,45 @@ impl Num {
     /// self < o.
     #[inline(always)]
     pub fn lt(self, o: Num) -> Mask {
-        Mask(imp::lt_num(self.0, o.0))
+        Mask(imp::lt(self.0, o.0))
+    }
+
+    /// self ≤ o.
+    #[inline(always)]
+    pub fn le(self, o: Num) -> Mask {
+        Mask(imp::le(self.0, o.0))
     }
 
     /// self = o.
     #[inline(always)]
     pub fn eq(self, o: Num) -> Mask {
-        Mask(imp::eq_num(self.0, o.0))
+        Mask(imp::eq(self.0, o.0))
+    }
+}
+
+/// a < b.
+#[inline(always)]
+pub fn lt(a: f64, b: f64) -> Mask {
+    Num::new(a).lt(Num::new(b))
+}
+
+/// a ≤ b.
+#[inline(always)]
+pub fn le(a: f64, b: f64) -> Mask {
+    Num::new(a).le(Num::new(b))
+}
+
+impl Mask {
+    /// `yes` where the comparison held, else `no`.
+    #[inline(always)]
+    pub fn choose(self, yes: Num, no: Num) -> Num {
+        Num(imp::choose(self.0, yes.0, no.0))
+    }
+
+    /// `choose` of numbers not held as `Num`.
+    #[inline(always)]
+    pub fn select(self, yes: f64, no: f64) -> f64 {
+        self.choose(Num::new(yes), Num::new(no)).get()
     }
 }
 
@@ -108,6 +108,8 @@ mod imp {
     };
 
     pub type Mask = __m128d;
+    /// The number in the low lane. Set in both (not with `_mm_set_sd`, whose `vmovq`
+    /// valgrind 3.19 cannot run), though only the low lane is ever read.
     pub type Num = __m128d;
 
     #[inline(always)]
@@ -121,33 +123,18 @@ mod imp {
     }
 
     #[inline(always)]
-    pub fn lt_num(a: Num, b: Num) -> Mask {
+    pub fn lt(a: Num, b: Num) -> Mask {
         unsafe { _mm_cmplt_sd(a, b) }
     }
 
     #[inline(always)]
-    pub fn eq_num(a: Num, b: Num) -> Mask {
+    pub fn le(a: Num, b: Num) -> Mask {
+        unsafe { _mm_cmple_sd(a, b) }
+    }
+
+    #[inline(always)]
+    pub fn eq(a: Num, b: Num) -> Mask {
         unsafe { _mm_cmpeq_sd(a, b) }
-    }
-
-    #[inline(always)]
-    pub fn choose(m: Mask, yes: Num, no: Num) -> Num {
-        unsafe { _mm_or_pd(_mm_and_pd(m, yes), _mm_andnot_pd(m, no)) }
-    }
-
-    #[inline(always)]
-    pub fn lt(a: f64, b: f64) -> Mask {
-        unsafe { _mm_cmplt_sd(_mm_set1_pd(a), _mm_set1_pd(b)) }
-    }
-
-    #[inline(always)]
-    pub fn le(a: f64, b: f64) -> Mask {
-        unsafe { _mm_cmple_sd(_mm_set1_pd(a), _mm_set1_pd(b)) }
-    }
-
-    #[inline(always)]
-    pub fn eq(a: f64, b: f64) -> Mask {
-        unsafe { _mm_cmpeq_sd(_mm_set1_pd(a), _mm_set1_pd(b)) }
     }
 
     #[inline(always)]
@@ -161,11 +148,8 @@ mod imp {
     }
 
     #[inline(always)]
-    pub fn select(m: Mask, yes: f64, no: f64) -> f64 {
-        unsafe {
-            let (yes, no) = (_mm_set1_pd(yes), _mm_set1_pd(no));
-            _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(m, yes), _mm_andnot_pd(m, no)))
-        }
+    pub fn choose(m: Mask, yes: Num, no: Num) -> Num {
+        unsafe { _mm_or_pd(_mm_and_pd(m, yes), _mm_andnot_pd(m, no)) }
     }
 }
 
@@ -185,32 +169,17 @@ mod imp {
     }
 
     #[inline(always)]
-    pub fn lt_num(a: Num, b: Num) -> Mask {
+    pub fn lt(a: Num, b: Num) -> Mask {
         a < b
     }
 
     #[inline(always)]
-    pub fn eq_num(a: Num, b: Num) -> Mask {
-        a == b
-    }
-
-    #[inline(always)]
-    pub fn choose(m: Mask, yes: Num, no: Num) -> Num {
-        std::hint::select_unpredictable(m, yes, no)
-    }
-
-    #[inline(always)]
-    pub fn lt(a: f64, b: f64) -> Mask {
-        a < b
-    }
-
-    #[inline(always)]
-    pub fn le(a: f64, b: f64) -> Mask {
+    pub fn le(a: Num, b: Num) -> Mask {
         a <= b
     }
 
     #[inline(always)]
-    pub fn eq(a: f64, b: f64) -> Mask {
+    pub fn eq(a: Num, b: Num) -> Mask {
         a == b
     }
 
@@ -225,7 +194,7 @@ mod imp {
     }
 
     #[inline(always)]
-    pub fn select(m: Mask, yes: f64, no: f64) -> f64 {
+    pub fn choose(m: Mask, yes: Num, no: Num) -> Num {
         std::hint::select_unpredictable(m, yes, no)
     }
 }
@@ -237,6 +206,7 @@ mod tests {
     #[test]
     fn masks_choose_as_the_comparisons_say() {
         let values = [-1.5, -0.0, 0.0, 2.0, f64::INFINITY, f64::NAN];
+        let eq = |a: f64, b: f64| Num::new(a).eq(Num::new(b));
         for &a in &values {
             for &b in &values {
                 let pick = |m: Mask| m.select(10.0, 20.0) == 10.0;
@@ -252,6 +222,7 @@ mod tests {
                 let (x, y) = (Num::new(a), Num::new(b));
                 let pick = |m: Mask| m.choose(Num::new(10.0), Num::new(20.0)).get() == 10.0;
                 assert_eq!(pick(x.lt(y)), a < b, "{a} < {b} held as numbers");
+                assert_eq!(pick(x.le(y)), a <= b, "{a} <= {b} held as numbers");
                 assert_eq!(pick(x.eq(y)), a == b, "{a} == {b} held as numbers");
                 assert_eq!(x.get().to_bits(), a.to_bits());
             }

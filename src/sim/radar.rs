@@ -55,12 +55,6 @@ impl Sighting {
             angle: self.angle,
         })
     }
-
-    /// Whether there is a hit, as a mask to choose with.
-    #[inline(always)]
-    pub fn found(self) -> Mask {
-        lt(self.distance, f64::INFINITY)
-    }
 }
 
 impl Default for Sighting {
@@ -82,8 +76,8 @@ struct Ray {
     angle: f64,
     cos: f64,
     sin: f64,
-    /// Tie-break rank: 0 is the preferred ray. A float, so that the comparisons of
-    /// `Best::offer` are all floating-point and its selects blends, not branches.
+    /// Tie-break rank: 0 is the preferred ray. A float, so that `Best::offer` compares
+    /// ranks with masks, as it does distances.
     rank: f64,
 }
 
