@@ -2,7 +2,7 @@
 //! network inputs, and the two outputs become a speed and a turn.
 
 use super::geometry::{atan2_finite, bearing};
-use super::lanes::{F4, LANES, Real};
+use super::lanes::{F4, LANES, Real, lane_items};
 use super::network::{INPUTS, InputLanes, Network, Outputs};
 use super::radar::{Reading, Sighting};
 use super::simulator::{Controllers, Simulator};
@@ -79,16 +79,16 @@ impl Simulator {
     #[inline(always)]
     fn pen_inputs(&self, world: &World, first: usize) -> [F4; 2] {
         let dogs = &world.dogs;
-        let dog = |l: usize| (first + l).min(dogs.len() - 1);
+        let dog = lane_items(first, dogs.len());
         let c = self.pen_centre;
         // to_pen = pen_centre − p.
-        let to_x = F4::splat(c.x) - F4::from_fn(|l| dogs.position[dog(l)].x);
-        let to_y = F4::splat(c.y) - F4::from_fn(|l| dogs.position[dog(l)].y);
+        let to_x = F4::splat(c.x) - F4::from_fn(|l| dogs.position[dog[l]].x);
+        let to_y = F4::splat(c.y) - F4::from_fn(|l| dogs.position[dog[l]].y);
         let edge = self.pen_edge_distances(to_x, to_y);
         let pen_d = F4::splat(1.0) - edge / F4::splat(self.scene.dogs.pen_distance_scale);
         let (hx, hy) = (
-            F4::from_fn(|l| dogs.direction[dog(l)].x),
-            F4::from_fn(|l| dogs.direction[dog(l)].y),
+            F4::from_fn(|l| dogs.direction[dog[l]].x),
+            F4::from_fn(|l| dogs.direction[dog[l]].y),
         );
         // `bearing`: atan2 of heading × to_pen and heading · to_pen.
         let (cross, dot) = (hx * to_y - hy * to_x, hx * to_x + hy * to_y);
@@ -102,7 +102,7 @@ impl Simulator {
             let a = atan2_finite(cross, dot);
             a.eq(F4::splat(-PI)).select(F4::splat(PI), a)
         } else {
-            F4::from_fn(|l| bearing(dogs.direction[dog(l)], c - dogs.position[dog(l)]))
+            F4::from_fn(|l| bearing(dogs.direction[dog[l]], c - dogs.position[dog[l]]))
         };
         [pen_d, angle / F4::splat(PI)]
     }
@@ -131,12 +131,13 @@ impl Simulator {
             // Lanes past the last dog read the last dog again; their outputs are dropped.
             // Each input is gathered into lanes from numbers, not stored lane by lane into
             // memory and loaded back as a vector, which the processor cannot forward.
-            // (Plain code, no closures: those may not be inlined into the AVX2 step.)
-            let dog = |l: usize| (first + l).min(n - 1);
-            let r0 = self.dog_reading(world, dog(0));
-            let r1 = self.dog_reading(world, dog(1));
-            let r2 = self.dog_reading(world, dog(2));
-            let r3 = self.dog_reading(world, dog(3));
+            // (The four readings are written out: called from a closure in `from_fn`,
+            // `dog_reading` was not inlined into the AVX2 step.)
+            let dog = lane_items(first, n);
+            let r0 = self.dog_reading(world, dog[0]);
+            let r1 = self.dog_reading(world, dog[1]);
+            let r2 = self.dog_reading(world, dog[2]);
+            let r3 = self.dog_reading(world, dog[3]);
             let sightings = [
                 sighting_lanes([r0.wall, r1.wall, r2.wall, r3.wall]),
                 sighting_lanes([r0.dog, r1.dog, r2.dog, r3.dog]),

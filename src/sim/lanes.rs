@@ -1,6 +1,7 @@
-//! Four f64 lanes side by side (`F4`), for kernels that run four dogs at once (their
-//! networks and pen sensors), and `Real`, what those kernels need of their numbers, so
-//! that one source serves one f64 and four lanes alike.
+//! Four f64 lanes side by side (`F4`), for kernels that run four agents at once (the dogs'
+//! networks, inputs and pen sensors, every agent's move, the descriptor samples), and
+//! `Real`, what those kernels need of their numbers, so that one source serves one f64 and
+//! four lanes alike.
 //!
 //! Every lane operation is the same IEEE operation as on one f64, so a lane's result is
 //! bit for bit that of scalar code. The operations are written lane by lane for the
@@ -22,6 +23,14 @@ pub struct F4(pub [f64; LANES]);
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(C, align(32))]
 pub struct M4(pub [u64; LANES]);
+
+/// The items (indices among `n`) that lanes 0..4 of the group from `first` hold: past the
+/// last item, the last again, whose results are then dropped.
+#[inline(always)]
+pub fn lane_items(first: usize, n: usize) -> [usize; LANES] {
+    let at = |l: usize| (first + l).min(n - 1);
+    [at(0), at(1), at(2), at(3)]
+}
 
 #[inline(always)]
 fn map<T: Copy, U>(a: [T; LANES], f: impl Fn(T) -> U) -> [U; LANES] {

@@ -1,7 +1,7 @@
 //! The state of one trial: where every dog and remaining sheep is and where it heads.
 
 use super::geometry::{Vec2, sin_cos_near, wrap_angle, wrap_near};
-use super::lanes::{F4, LANES, Real};
+use super::lanes::{F4, LANES, Real, lane_items};
 use super::neighbours::Neighbours;
 use super::radar::Viewpoint;
 use super::rng::Rng;
@@ -122,15 +122,15 @@ impl Agents {
         );
         // Four agents at a time in lanes (past the last agent, the last again, not stored).
         for first in (0..n).step_by(LANES) {
-            let at = |l: usize| (first + l).min(n - 1);
-            let m = [motion(at(0)), motion(at(1)), motion(at(2)), motion(at(3))];
+            let at = lane_items(first, n);
+            let m = [motion(at[0]), motion(at[1]), motion(at[2]), motion(at[3])];
             let turn = F4([m[0].0, m[1].0, m[2].0, m[3].0]);
             let distance = F4([m[0].1, m[1].1, m[2].1, m[3].1]);
             // Wrapped, the heading is within ±π: in `sin_cos_near`'s range.
-            let h = wrap_near(F4::from_fn(|l| heading[at(l)]) + turn);
+            let h = wrap_near(F4::from_fn(|l| heading[at[l]]) + turn);
             let (sin, cos) = sin_cos_near(h);
-            let x = F4::from_fn(|l| position[at(l)].x) + cos * distance;
-            let y = F4::from_fn(|l| position[at(l)].y) + sin * distance;
+            let x = F4::from_fn(|l| position[at[l]].x) + cos * distance;
+            let y = F4::from_fn(|l| position[at[l]].y) + sin * distance;
             let (x, y) = (
                 clamp(x, bounds.min.x, bounds.max.x),
                 clamp(y, bounds.min.y, bounds.max.y),
