@@ -1,7 +1,7 @@
 //! The three behaviour descriptors of a swarm (MODEL.md §7): how far dogs keep from each
 //! other, from the sheep and from the pen, sampled after every step's moves and captures.
 
-use super::lanes::{F4, LANES, lane_items};
+use super::lanes::{F4, LANES};
 use super::simulator::Simulator;
 use super::world::World;
 use serde::{Deserialize, Serialize};
@@ -49,13 +49,13 @@ impl Simulator {
         let c = self.pen_centre;
         // `pen_edge_distance` of each dog, four at a time.
         let mut pen = -0.0;
-        for first in (0..dogs.len()).step_by(LANES) {
-            let at = lane_items(first, dogs.len());
+        for group in dogs.chunks(LANES) {
+            let at = |l: usize| group[l.min(group.len() - 1)];
             let edge = self.pen_edge_distances(
-                F4::from_fn(|l| dogs[at[l]].x - c.x),
-                F4::from_fn(|l| dogs[at[l]].y - c.y),
+                F4::from_fn(|l| at(l).x - c.x),
+                F4::from_fn(|l| at(l).y - c.y),
             );
-            for &e in &edge.0[..LANES.min(dogs.len() - first)] {
+            for &e in &edge.0[..group.len()] {
                 pen += e;
             }
         }
@@ -71,10 +71,9 @@ impl Simulator {
 #[inline(always)]
 fn sum_of_roots(d2: &[f64]) -> f64 {
     let mut sum = -0.0;
-    for first in (0..d2.len()).step_by(LANES) {
-        let at = lane_items(first, d2.len());
-        let roots = F4::from_fn(|l| d2[at[l]]).sqrt();
-        for &r in &roots.0[..LANES.min(d2.len() - first)] {
+    for group in d2.chunks(LANES) {
+        let roots = F4::from_fn(|l| group[l.min(group.len() - 1)]).sqrt();
+        for &r in &roots.0[..group.len()] {
             sum += r;
         }
     }
