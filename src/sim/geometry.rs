@@ -168,8 +168,11 @@ const COS_COEFFICIENTS: (f64, f64, f64, f64, f64, f64) = (
 );
 
 /// The angle of `target` seen from a body heading along the unit vector `heading`:
-/// in (−π, π], positive to the right (clockwise).
+/// in (−π, π], positive to the right (clockwise); 0 for a target at the body's centre.
 pub fn bearing(heading: Vec2, target: Vec2) -> f64 {
+    if target == Vec2::ZERO {
+        return 0.0;
+    }
     let a = atan2(heading.cross(target), heading.dot(target));
     if a == -PI { PI } else { a }
 }

@@ -9,6 +9,7 @@ pub mod lanes;
 pub mod neighbours;
 pub mod network;
 pub mod radar;
+pub mod reference;
 pub mod rng;
 pub mod scene;
 pub mod sheep;

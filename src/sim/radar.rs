@@ -21,7 +21,7 @@
 //! mispredictions.
 
 use super::branchless::{Mask, Num, le, lt};
-use super::geometry::{Vec2, wrap_angle, wrap_near};
+use super::geometry::{Vec2, wrap_near};
 use super::neighbours::Neighbour;
 use super::scene::RadarSpec;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -168,24 +168,28 @@ impl Radar {
     pub fn new(spec: &RadarSpec) -> Self {
         let spacing = spec.ray_spacing_deg.to_radians();
         let full_circle = spec.fov_deg >= 360.0;
-        let (first, count) = if full_circle {
+        let (first_deg, count) = if full_circle {
             (
                 0.0,
                 ((360.0 / spec.ray_spacing_deg) + 1e-9).floor() as usize,
             )
         } else {
-            let half = spec.fov_deg / 2.0;
             (
-                -half.to_radians(),
+                -spec.fov_deg / 2.0,
                 ((spec.fov_deg / spec.ray_spacing_deg) + 1e-9).floor() as usize + 1,
             )
         };
-        let angles: Vec<f64> = (0..count)
-            .map(|k| wrap_angle(first + k as f64 * spacing))
+        let first = first_deg.to_radians();
+        // Laid out in degrees, where rays either side of the heading are exact mirror
+        // images (so are their radians, sines and cosines), and ties between them are
+        // decided by rank alone.
+        let degrees: Vec<f64> = (0..count)
+            .map(|k| wrap_degrees(first_deg + k as f64 * spec.ray_spacing_deg))
             .collect();
+        let angles: Vec<f64> = degrees.iter().map(|a| a.to_radians()).collect();
         let mut by_rank: Vec<usize> = (0..count).collect();
         by_rank.sort_by(|&a, &b| {
-            let (a, b) = (angles[a], angles[b]);
+            let (a, b) = (degrees[a], degrees[b]);
             a.abs().total_cmp(&b.abs()).then((a > 0.0).cmp(&(b > 0.0)))
         });
         let mut rays: Vec<Ray> = angles
@@ -432,6 +436,12 @@ impl Radar {
     }
 }
 
+/// An angle in degrees brought into (−180°, 180°].
+fn wrap_degrees(angle: f64) -> f64 {
+    let a = angle.rem_euclid(360.0);
+    if a > 180.0 { a - 360.0 } else { a }
+}
+
 /// The angles of the walls' outward normals: +x, −x, +y, −y.
 const WALL_NORMALS: [f64; 4] = [0.0, PI, FRAC_PI_2, -FRAC_PI_2];
 
@@ -481,6 +491,7 @@ fn round(x: f64) -> i64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::geometry::wrap_angle;
 
     fn dog_radar() -> Radar {
         Radar::new(&RadarSpec {
