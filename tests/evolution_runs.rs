@@ -7,7 +7,7 @@ use sheepdog::experiment::run_dir::{ARCHIVE, METRICS, merge_runs, reference_cont
 use sheepdog::experiment::{
     Experiment, RunDir, RunOptions, RunOutcome, RunStatus, load_experiment, load_scene,
 };
-use sheepdog::sim::Simulator;
+use sheepdog::sim::{SIMULATION_VERSION, Simulator};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -118,6 +118,45 @@ fn a_stopped_and_resumed_run_ends_as_an_uninterrupted_one() {
         read(&whole, "population.ron"),
         read(&split, "population.ron")
     );
+}
+
+#[test]
+fn a_run_of_another_simulation_version_is_not_resumed() {
+    // A stopped run whose checkpoint says another build's simulation wrote it (as an
+    // edit of the file stands in for a run started before a change of results).
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("old");
+    let e = experiment(Algorithm::Mhom, 6, 4, 1);
+    let stop = RunOptions {
+        stop_after: Some(1),
+        ..Default::default()
+    };
+    run(&dir, &e, None, stop);
+    let checkpoint = dir.join("checkpoint.ron");
+    let text = read(&dir, "checkpoint.ron");
+    let current = format!("simulation_version: {SIMULATION_VERSION},");
+    assert!(text.contains(&current), "checkpoints record the version");
+    let before = text.replace(&current, "");
+    std::fs::write(&checkpoint, &before).unwrap();
+    let out = sheepdog(&[
+        "evolve",
+        "--out",
+        dir.to_str().unwrap(),
+        "--resume",
+        "--quiet",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("simulation version 1") && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(
+        read(&dir, "checkpoint.ron"),
+        before,
+        "the run is left as it was"
+    );
+    assert!(!dir.join(ARCHIVE).exists());
 }
 
 fn sheepdog(args: &[&str]) -> std::process::Output {

@@ -6,7 +6,8 @@
 //! ```text
 //! experiment.ron   the experiment, its scene included
 //! reference.ron    allocation runs: the reference archive the genomes index
-//! checkpoint.ron   the whole state after the last complete generation
+//! checkpoint.ron   the whole state after the last complete generation, and the
+//!                  simulation version that computed it
 //! metrics.csv      one row per generation so far
 //! archive.ron      when finished: the final archive (SSGA: the final population's projection)
 //! population.ron   when finished: the final population (MAP-Elites: the last offspring)
@@ -17,8 +18,8 @@ use super::experiment_file::Experiment;
 use super::ron_file::{FileError, read_ron};
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::{Archive, Evolution, GenerationMetrics, Genome, Individual, Setup};
-use crate::sim::Simulator;
 use crate::sim::network::{GENES, Weights};
+use crate::sim::{SIMULATION_VERSION, Simulator};
 use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -42,8 +43,16 @@ pub struct MetricsRow {
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint {
+    /// The `SIMULATION_VERSION` of the build that wrote it (1 where none is recorded).
+    #[serde(default = "unrecorded_version")]
+    pub simulation_version: u32,
     pub evolution: Evolution,
     pub history: Vec<MetricsRow>,
+}
+
+/// The version of checkpoints written before versions were recorded.
+fn unrecorded_version() -> u32 {
+    1
 }
 
 /// Pausing and stopping a run from another thread (the workbench's buttons).
@@ -171,6 +180,12 @@ impl RunDir {
         }
         let resuming = existing && options.resume && !options.force;
         let (experiment, reference) = if resuming {
+            let version = self.checkpoint()?.simulation_version;
+            if version != SIMULATION_VERSION {
+                bail!(
+                    "{shown} holds a run of simulation version {version}, and this build simulates version {SIMULATION_VERSION}, whose trials come out differently: resuming would mix the two in one run. Finish it with the build that started it, or pass --force to start it again"
+                );
+            }
             let stored = self.experiment()?;
             if let Some(diff) = experiment.and_then(|given| difference(&stored, given)) {
                 bail!(
@@ -257,6 +272,7 @@ impl RunDir {
 
     fn save(&self, evolution: &Evolution, history: &[MetricsRow]) -> Result<()> {
         let checkpoint = Checkpoint {
+            simulation_version: SIMULATION_VERSION,
             evolution: evolution.clone(),
             history: history.to_vec(),
         };

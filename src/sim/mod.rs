@@ -27,3 +27,10 @@ pub use scene::Scene;
 pub use simulator::{Simulator, Team};
 pub use trial::TrialOutcome;
 pub use world::World;
+
+/// The version of the simulation's results. Any change that makes a trial come out
+/// differently, to the last bit, bumps it: `tests/golden_trials.rs` pins a few trials'
+/// outcomes and refuses new ones under an old version. Run directories record it, and a
+/// run is only resumed by a build of the version that started it (docs/MODEL.md §13).
+/// Version 1 is every build before it was recorded.
+pub const SIMULATION_VERSION: u32 = 2;

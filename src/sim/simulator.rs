@@ -268,7 +268,14 @@ mod tests {
     #[test]
     fn the_step_gives_the_same_bits_with_and_without_avx2() {
         // `step` takes the AVX2 build where the processor has it; `step_body` here is the
-        // baseline build. Two teams, 400 steps each, every state compared.
+        // baseline build. Two teams, 400 steps each, every state compared. Without AVX2
+        // both are the baseline: nothing to compare (the golden pins still hold either
+        // build to the same bits).
+        #[cfg(target_arch = "x86_64")]
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("skipped: this processor has no AVX2, so there is no AVX2 build to compare");
+            return;
+        }
         let sim = Simulator::new(&easy_scene());
         let mut rng = crate::sim::rng::Rng::new(31);
         let team: Vec<Weights> = (0..sim.scene.dogs.count)
