@@ -1,5 +1,5 @@
-//! Scene files: the shipped ones load with MODEL.md's values, and every kind of bad file is
-//! refused with a message naming the file, the line and the field.
+//! Scene files: the shipped ones load with docs/MODEL.md's values, and every kind of bad file
+//! is refused with a message naming the file, the line and the field.
 
 use sheepdog::experiment::load_scene;
 use std::path::{Path, PathBuf};
@@ -12,7 +12,7 @@ fn shipped(name: &str) -> PathBuf {
 
 #[test]
 fn shipped_scenes_hold_the_model_table() {
-    // (dogs, sheep, dog max speed, sheep speed) of MODEL.md §2.
+    // (dogs, sheep, dog max speed, sheep speed) of docs/MODEL.md §2.
     for (name, dogs, sheep, dog_speed, sheep_speed) in [
         ("easy", 20, 10, 2.0, 1.0),
         ("medium", 15, 15, 1.5, 1.5),

@@ -1,4 +1,4 @@
-//! The study's analysis (MODEL.md §11): results read back from run directories, the
+//! The study's analysis (docs/MODEL.md §11): results read back from run directories, the
 //! statistics, the thesis' tables as Markdown and its figures as PNG, and the report.
 
 pub mod plots;

@@ -326,7 +326,7 @@ pub fn thesis_means() -> Vec<PublishedMean> {
 /// This implementation's final means beside the thesis' published ones.
 pub fn thesis_comparison_markdown(results: &BatchResults) -> String {
     let mut md = String::from(
-        "### This implementation against the thesis (table 5.6)\n\nThe thesis' numbers come from its own code, with the defects MODEL.md §12 lists and fixes: they are a neighbourhood to land in, not digits to match.\n\n| Metric | Difficulty | Algorithm | Thesis | This implementation | Runs | Difference |\n|---|---|---|---|---|---|---|\n",
+        "### This implementation against the thesis (table 5.6)\n\nThe thesis' numbers come from its own code, with the defects docs/MODEL.md §12 lists and fixes: they are a neighbourhood to land in, not digits to match.\n\n| Metric | Difficulty | Algorithm | Thesis | This implementation | Runs | Difference |\n|---|---|---|---|---|---|---|\n",
     );
     for p in thesis_means() {
         let metric = Metric::ALL

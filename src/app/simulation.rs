@@ -164,7 +164,8 @@ fn sheep_entity(id: u32, pose: Pose) -> impl Bundle {
     (Sheep { id }, Body(pose), SheepIntent::default())
 }
 
-/// Spawns the trial's start (MODEL.md §3) as entities, replacing any agents there were.
+/// Spawns the trial's start (docs/MODEL.md §3) as entities, replacing any agents there
+/// were.
 pub fn spawn_trial(
     commands: &mut Commands,
     trial: &Trial,

@@ -1,4 +1,4 @@
-//! The six algorithms of the study (MODEL.md §9): a genome kind and a search.
+//! The six algorithms of the study (docs/MODEL.md §9): a genome kind and a search.
 
 use serde::{Deserialize, Serialize};
 use std::fmt;

@@ -1,5 +1,5 @@
-//! The grid archive of MAP-Elites (MODEL.md §9): one elite per cell of a grid over the
-//! three behaviour descriptors. It only stores and answers.
+//! The grid archive of MAP-Elites (docs/MODEL.md §9): one elite per cell of a grid over
+//! the three behaviour descriptors. It only stores and answers.
 
 use super::genome::Genome;
 use crate::sim::Descriptors;

@@ -1,5 +1,5 @@
-//! Evaluation of swarms (MODEL.md §7–8): the mean of a swarm's trial scores, each trial
-//! run from a seed derived from the master seed, all trials of all swarms in parallel.
+//! Evaluation of swarms (docs/MODEL.md §7–8): the mean of a swarm's trial scores, each
+//! trial run from a seed derived from the master seed, all trials of all swarms in parallel.
 //!
 //! Each trial is a pure function of its seed and results are gathered in a fixed order, so
 //! the numbers are bit-identical whatever the number of threads.

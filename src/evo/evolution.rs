@@ -1,6 +1,6 @@
-//! The evolution loop (MODEL.md §9): SSGA or MAP-Elites, one generation at a time. The loop
-//! only asks (select and vary) and tells (evaluate and keep); its whole state is plain data,
-//! so a checkpoint is the state itself and a resumed run continues bit for bit.
+//! The evolution loop (docs/MODEL.md §9): SSGA or MAP-Elites, one generation at a time. The
+//! loop only asks (select and vary) and tells (evaluate and keep); its whole state is plain
+//! data, so a checkpoint is the state itself and a resumed run continues bit for bit.
 
 use super::algorithm::{Algorithm, GenomeKind, Search};
 use super::archive::{Archive, Individual};

@@ -1,5 +1,5 @@
-//! Genomes (MODEL.md §9): controller weights, or an allocation of archived controllers to
-//! dogs, and the swarm each one stands for.
+//! Genomes (docs/MODEL.md §9): controller weights, or an allocation of archived controllers
+//! to dogs, and the swarm each one stands for.
 
 use super::algorithm::GenomeKind;
 use crate::sim::Team;

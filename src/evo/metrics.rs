@@ -1,4 +1,4 @@
-//! What a run reports after each generation (MODEL.md §10).
+//! What a run reports after each generation (docs/MODEL.md §10).
 
 use super::archive::{Archive, Individual};
 use serde::{Deserialize, Serialize};

@@ -1,5 +1,5 @@
-//! Evolution over the simulation (MODEL.md §8–10): genomes and their operators, the grid
-//! archive, parallel evaluation, the SSGA and MAP-Elites loops, per-generation metrics.
+//! Evolution over the simulation (docs/MODEL.md §8–10): genomes and their operators, the
+//! grid archive, parallel evaluation, the SSGA and MAP-Elites loops, per-generation metrics.
 //! The archive only stores, the operators only vary, the loop only asks and tells.
 
 pub mod algorithm;

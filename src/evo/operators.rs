@@ -1,4 +1,4 @@
-//! Variation and selection with DEAP's semantics (MODEL.md §9): tournament selection,
+//! Variation and selection with DEAP's semantics (docs/MODEL.md §9): tournament selection,
 //! two-point crossover on consecutive pairs, per-gene mutation, combined as `varAnd`.
 //! Operators only vary: they know nothing of fitness beyond what they are handed.
 

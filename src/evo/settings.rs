@@ -1,4 +1,4 @@
-//! The numbers of an evolution run (MODEL.md §9), as written in experiment files.
+//! The numbers of an evolution run (docs/MODEL.md §9), as written in experiment files.
 
 use serde::{Deserialize, Serialize};
 

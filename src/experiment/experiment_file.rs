@@ -66,7 +66,7 @@ pub struct StudyExperiment {
     pub scene_path: PathBuf,
 }
 
-/// The evolution settings of MODEL.md §9, shipped as `scenes/evolution.ron`.
+/// The evolution settings of docs/MODEL.md §9, shipped as `scenes/evolution.ron`.
 pub fn default_settings() -> Settings {
     const TEXT: &str = include_str!("../../scenes/evolution.ron");
     super::ron_file::parse_ron(TEXT).expect("scenes/evolution.ron is valid")

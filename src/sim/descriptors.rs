@@ -1,4 +1,4 @@
-//! The three behaviour descriptors of a swarm (MODEL.md §7): how far dogs keep from each
+//! The three behaviour descriptors of a swarm (docs/MODEL.md §7): how far dogs keep from each
 //! other, from the sheep and from the pen, sampled after every step's moves and captures.
 
 use super::lanes::{F4, LANES};

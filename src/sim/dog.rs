@@ -1,4 +1,4 @@
-//! What a dog senses and does (MODEL.md §5): its radar and pen sensor become the nine
+//! What a dog senses and does (docs/MODEL.md §5): its radar and pen sensor become the nine
 //! network inputs, and the two outputs become a speed and a turn.
 
 use super::geometry::{atan2_finite, bearing};
@@ -33,7 +33,7 @@ impl Simulator {
         }
     }
 
-    /// The network's inputs for dog `i`, in the order of MODEL.md §5.
+    /// The network's inputs for dog `i`, in the order of docs/MODEL.md §5.
     #[inline(always)]
     pub fn dog_inputs(&self, world: &World, i: usize) -> [f64; INPUTS] {
         // The pen sensor is only written for lanes: dog i's is the first lane of its four.
@@ -45,7 +45,7 @@ impl Simulator {
     }
 
     /// The inputs of one dog (`f64`) or of four side by side (`F4`), in the order of
-    /// MODEL.md §5, from the distances and angles the radar reports of the wall, the
+    /// docs/MODEL.md §5, from the distances and angles the radar reports of the wall, the
     /// nearest dog and the nearest sheep (∞ and 0 for none), and the pen sensor's inputs.
     #[inline(always)]
     fn inputs<T: Real>(&self, sightings: [[T; 2]; 3], pen: [T; 2]) -> [T; INPUTS] {

@@ -1,4 +1,4 @@
-//! The herding model of MODEL.md §1–8 as plain data and pure functions: no engine, no I/O,
+//! The herding model of docs/MODEL.md §1–8 as plain data and pure functions: no engine, no I/O,
 //! no threads. The evaluator (`Simulator::run_trial`) and the Bevy app both drive it.
 
 pub mod branchless;

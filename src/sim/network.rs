@@ -1,4 +1,4 @@
-//! The dog's evolved controller (MODEL.md §5): a fully connected 9 → 10 → 2 network with
+//! The dog's evolved controller (docs/MODEL.md §5): a fully connected 9 → 10 → 2 network with
 //! tanh on both layers and no bias but input 0.
 
 use super::lanes::{F4, LANES, Real};
@@ -27,7 +27,7 @@ pub struct Outputs {
     pub turn: f64,
 }
 
-/// A controller ready to run: the weights of MODEL.md's layout (genes 9h..9h+8 feed
+/// A controller ready to run: the weights of docs/MODEL.md's layout (genes 9h..9h+8 feed
 /// hidden node h; genes 90+10o..90+10o+9 feed output o), stored input-major so that each
 /// input adds to all hidden sums in one contiguous sweep. Each sum still adds its terms in
 /// input order.

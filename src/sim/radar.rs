@@ -1,4 +1,4 @@
-//! The radar sensor shared by dogs and sheep (MODEL.md §4).
+//! The radar sensor shared by dogs and sheep (docs/MODEL.md §4).
 //!
 //! Rays leave the agent's centre at fixed angles to its heading. For each kind of object the
 //! radar reports the nearest hit over all rays: its distance along the ray and the ray's

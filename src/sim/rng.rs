@@ -1,4 +1,4 @@
-//! The model's only source of randomness (MODEL.md §8).
+//! The model's only source of randomness (docs/MODEL.md §8).
 //!
 //! Owned here rather than taken from a crate so that a run stays a pure function of its
 //! seed forever: a dependency upgrade can never change which start positions or which

@@ -1,4 +1,4 @@
-//! A scene: every number of the herding model (MODEL.md §1–7), as read from
+//! A scene: every number of the herding model (docs/MODEL.md §1–7), as read from
 //! `scenes/*.ron`. Angles are in degrees here, as in the files.
 
 use serde::{Deserialize, Serialize};

@@ -1,4 +1,4 @@
-//! The sheep's fixed boids controller (MODEL.md §6): the first rule that applies sets the
+//! The sheep's fixed boids controller (docs/MODEL.md §6): the first rule that applies sets the
 //! rotation, in priority order dog, pen, wall, sheep, flocking.
 
 use super::geometry::{Vec2, bearing};

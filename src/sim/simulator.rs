@@ -1,4 +1,4 @@
-//! A scene made ready to simulate, and one synchronous step of the world (MODEL.md §1):
+//! A scene made ready to simulate, and one synchronous step of the world (docs/MODEL.md §1):
 //! every agent senses the state at the start of the step and decides, then all move, then
 //! sheep in the pen are captured.
 

@@ -183,7 +183,7 @@ pub struct World {
 }
 
 impl World {
-    /// The start of a trial (MODEL.md §3), before its neighbours are measured
+    /// The start of a trial (docs/MODEL.md §3), before its neighbours are measured
     /// (`Simulator::new_world` does both): every agent uniform in the placement box, redrawn
     /// until it is far enough from the pen, heading uniform; dogs first, then sheep, each
     /// drawing x, y (repeated until accepted) then its heading.
