@@ -4,8 +4,9 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use sheepdog::evo::throughput::benchmark_weights;
 use sheepdog::experiment::load_scene;
-use sheepdog::sim::lanes::{F4, LANES};
-use sheepdog::sim::network::{InputLanes, Network, NetworkLanes};
+use sheepdog::sim::kernels::four_dogs::{InputLanes, NetworkLanes};
+use sheepdog::sim::kernels::lanes::{F4, LANES};
+use sheepdog::sim::network::Network;
 use sheepdog::sim::rng::derive_seed;
 use sheepdog::sim::simulator::{Controllers, StepBuffers};
 use sheepdog::sim::{Simulator, Team, World};

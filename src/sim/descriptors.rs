@@ -1,7 +1,7 @@
 //! The three behaviour descriptors of a swarm (docs/MODEL.md §7): how far dogs keep from each
 //! other, from the sheep and from the pen, sampled after every step's moves and captures.
 
-use super::lanes::{F4, LANES};
+use super::kernels::samples::sum_of_roots;
 use super::simulator::Simulator;
 use super::world::World;
 use serde::{Deserialize, Serialize};
@@ -41,43 +41,19 @@ pub struct StepSample {
 }
 
 impl Simulator {
+    /// This step's sample: each distance averaged over the dogs (the nearest-neighbour
+    /// distances were measured with the neighbours, after the step's moves and captures).
     #[inline(always)]
     pub fn sample(&self, world: &World) -> StepSample {
         let dogs = &world.dogs.position;
         let near = &world.neighbours;
         let n = dogs.len() as f64;
-        let c = self.pen_centre;
-        // `pen_edge_distance` of each dog, four at a time.
-        let mut pen = -0.0;
-        for group in dogs.chunks(LANES) {
-            let at = |l: usize| group[l.min(group.len() - 1)];
-            let edge = self.pen_edge_distances(
-                F4::from_fn(|l| at(l).x - c.x),
-                F4::from_fn(|l| at(l).y - c.y),
-            );
-            for &e in &edge.0[..group.len()] {
-                pen += e;
-            }
-        }
         StepSample {
             dog_dog: (dogs.len() > 1).then_some(sum_of_roots(&near.nearest_dog) / n),
             dog_sheep: (!world.sheep.is_empty()).then_some(sum_of_roots(&near.nearest_sheep) / n),
-            dog_pen: pen / n,
+            dog_pen: self.pen_edge_distance_sum(dogs) / n,
         }
     }
-}
-
-/// Σ √dᵢ in order, as `Iterator::sum` adds (from −0), the roots taken four at a time.
-#[inline(always)]
-fn sum_of_roots(d2: &[f64]) -> f64 {
-    let mut sum = -0.0;
-    for group in d2.chunks(LANES) {
-        let roots = F4::from_fn(|l| group[l.min(group.len() - 1)]).sqrt();
-        for &r in &roots.0[..group.len()] {
-            sum += r;
-        }
-    }
-    sum
 }
 
 /// Means of the step samples over a trial. A descriptor with no sample is 0.

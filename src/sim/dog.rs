@@ -1,11 +1,12 @@
 //! What a dog senses and does (docs/MODEL.md §5): its radar and pen sensor become the nine
-//! network inputs, and the two outputs become a speed and a turn.
+//! network inputs, and the two outputs become a speed and a turn. The evaluator does the
+//! same for four dogs at a time (`kernels::four_dogs`), to the same bits.
 
-use super::geometry::{atan2_finite, bearing};
-use super::lanes::{F4, LANES, Real, lane_items};
-use super::network::{INPUTS, InputLanes, Network, Outputs};
+use super::geometry::bearing;
+use super::kernels::lanes::Real;
+use super::network::{INPUTS, Network, Outputs};
 use super::radar::{Reading, Sighting};
-use super::simulator::{Controllers, Simulator};
+use super::simulator::Simulator;
 use super::world::World;
 use std::f64::consts::PI;
 
@@ -34,24 +35,28 @@ impl Simulator {
     }
 
     /// The network's inputs for dog `i`, in the order of docs/MODEL.md §5.
-    #[inline(always)]
     pub fn dog_inputs(&self, world: &World, i: usize) -> [f64; INPUTS] {
-        // The pen sensor is only written for lanes: dog i's is the first lane of its four.
-        let [pen_d, pen_a] = self.pen_inputs(world, i);
-        let reading = self.dog_reading(world, i);
+        self.dog_inputs_from(world, i, &self.dog_reading(world, i))
+    }
+
+    /// The network's inputs for dog `i` whose radar gave `reading`.
+    pub fn dog_inputs_from(&self, world: &World, i: usize, reading: &Reading) -> [f64; INPUTS] {
+        let p = world.dogs.position[i];
+        let pen_distance = 1.0 - self.pen_edge_distance(p) / self.scene.dogs.pen_distance_scale;
+        let pen_angle = bearing(world.dogs.direction[i], self.pen_centre - p) / PI;
         let sighting = |s: Sighting| [s.distance, s.angle];
         let sightings = [reading.wall, reading.dog, reading.sheep].map(sighting);
-        self.inputs(sightings, [pen_d.0[0], pen_a.0[0]])
+        self.inputs(sightings, [pen_distance, pen_angle])
     }
 
     /// The inputs of one dog (`f64`) or of four side by side (`F4`), in the order of
     /// docs/MODEL.md §5, from the distances and angles the radar reports of the wall, the
     /// nearest dog and the nearest sheep (∞ and 0 for none), and the pen sensor's inputs.
     #[inline(always)]
-    fn inputs<T: Real>(&self, sightings: [[T; 2]; 3], pen: [T; 2]) -> [T; INPUTS] {
+    pub(crate) fn inputs<T: Real>(&self, sightings: [[T; 2]; 3], pen: [T; 2]) -> [T; INPUTS] {
         let (k, range) = (T::splat, T::splat(self.dog_radar.range()));
-        // No hit is (0, 0): its angle is 0, and the distance input is chosen by a mask, as
-        // whether a radar sees something is data no branch predictor learns.
+        // Seen: 1 − d/range and angle/π; nothing seen: (0, 0). Chosen by a mask, as whether
+        // a radar sees something is data no branch predictor learns.
         let encode = |[d, a]: [T; 2]| {
             let found = d.lt(k(f64::INFINITY));
             [T::select(found, k(1.0) - d / range, k(0.0)), a / k(PI)]
@@ -73,95 +78,24 @@ impl Simulator {
         ]
     }
 
-    /// The pen sensor's inputs (distance, angle) of the four dogs from `first` (the last
-    /// dog's again past the last): 1 − the distance to the pen's edge over the scene's
-    /// scale, and the bearing of the pen's centre over π.
-    #[inline(always)]
-    fn pen_inputs(&self, world: &World, first: usize) -> [F4; 2] {
-        let dogs = &world.dogs;
-        let dog = lane_items(first, dogs.len());
-        let c = self.pen_centre;
-        // to_pen = pen_centre − p.
-        let to_x = F4::splat(c.x) - F4::from_fn(|l| dogs.position[dog[l]].x);
-        let to_y = F4::splat(c.y) - F4::from_fn(|l| dogs.position[dog[l]].y);
-        let edge = self.pen_edge_distances(to_x, to_y);
-        let pen_d = F4::splat(1.0) - edge / F4::splat(self.scene.dogs.pen_distance_scale);
-        let (hx, hy) = (
-            F4::from_fn(|l| dogs.direction[dog[l]].x),
-            F4::from_fn(|l| dogs.direction[dog[l]].y),
-        );
-        // `bearing`: atan2 of heading × to_pen and heading · to_pen.
-        let (cross, dot) = (hx * to_y - hy * to_x, hx * to_x + hy * to_y);
-        // Where `atan2` would go to libm (a dog at the pen's centre), all four do.
-        let finite = (0..LANES).all(|l| {
-            let (ax, ay) = (dot.0[l].abs(), cross.0[l].abs());
-            let den = if ay > ax { ay } else { ax };
-            den > 0.0 && den < f64::INFINITY
-        });
-        let angle = if finite {
-            let a = atan2_finite(cross, dot);
-            a.eq(F4::splat(-PI)).select(F4::splat(PI), a)
-        } else {
-            F4::from_fn(|l| bearing(dogs.direction[dog[l]], c - dogs.position[dog[l]]))
-        };
-        [pen_d, angle / F4::splat(PI)]
-    }
-
     /// What dog `i`, driven by `network`, does this step.
     pub fn dog_action(&self, world: &World, i: usize, network: &Network) -> DogAction {
-        self.action_of(network.forward(&self.dog_inputs(world, i)))
+        self.dog_action_from(world, i, &self.dog_reading(world, i), network)
     }
 
-    /// What every dog does this step, into `actions`: exactly `dog_action` of each, with
-    /// the networks run four at a time (`NetworkLanes`). `input_lanes` holds the groups'
-    /// inputs between the two passes (kept by the caller so that stepping does not
-    /// allocate).
-    #[inline(always)]
-    pub fn dog_actions(
+    /// What dog `i`, driven by `network`, does this step when its radar gave `reading`.
+    pub fn dog_action_from(
         &self,
         world: &World,
-        controllers: &Controllers,
-        actions: &mut Vec<DogAction>,
-        input_lanes: &mut Vec<InputLanes>,
-    ) {
-        actions.clear();
-        input_lanes.clear();
-        let n = world.dogs.len();
-        for first in (0..n).step_by(LANES) {
-            // Lanes past the last dog read the last dog again; their outputs are dropped.
-            // Each input is gathered into lanes from numbers, not stored lane by lane into
-            // memory and loaded back as a vector, which the processor cannot forward.
-            // (The four readings are written out: called from a closure in `from_fn`,
-            // `dog_reading` was not inlined into the AVX2 step.)
-            let dog = lane_items(first, n);
-            let r0 = self.dog_reading(world, dog[0]);
-            let r1 = self.dog_reading(world, dog[1]);
-            let r2 = self.dog_reading(world, dog[2]);
-            let r3 = self.dog_reading(world, dog[3]);
-            let sightings = [
-                sighting_lanes([r0.wall, r1.wall, r2.wall, r3.wall]),
-                sighting_lanes([r0.dog, r1.dog, r2.dog, r3.dog]),
-                sighting_lanes([r0.sheep, r1.sheep, r2.sheep, r3.sheep]),
-            ];
-            input_lanes.push(self.inputs(sightings, self.pen_inputs(world, first)));
-        }
-        // Every group's networks after every group's sensing: one group's network need
-        // not wait for the next group's readings, nor the readings for a network.
-        for (g, inputs) in input_lanes.iter().enumerate() {
-            let first = g * LANES;
-            let count = LANES.min(n - first);
-            let [speed, turn] = controllers.lanes(g).forward(inputs);
-            actions.extend((0..count).map(|l| {
-                self.action_of(Outputs {
-                    speed: speed.0[l],
-                    turn: turn.0[l],
-                })
-            }));
-        }
+        i: usize,
+        reading: &Reading,
+        network: &Network,
+    ) -> DogAction {
+        self.action_of(network.forward(&self.dog_inputs_from(world, i, reading)))
     }
 
     /// The network's outputs as a speed and a turn.
-    fn action_of(&self, out: Outputs) -> DogAction {
+    pub(crate) fn action_of(&self, out: Outputs) -> DogAction {
         DogAction {
             speed: out.speed * self.scene.dogs.max_speed,
             turn: out.turn * self.dog_max_turn,
@@ -169,21 +103,11 @@ impl Simulator {
     }
 }
 
-/// Four dogs' sightings of one kind as lanes: distances, then angles.
-#[inline(always)]
-fn sighting_lanes(s: [Sighting; LANES]) -> [F4; 2] {
-    [
-        F4([s[0].distance, s[1].distance, s[2].distance, s[3].distance]),
-        F4([s[0].angle, s[1].angle, s[2].angle, s[3].angle]),
-    ]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::sim::geometry::Vec2;
-    use crate::sim::network::{GENES, HIDDEN, Network, Weights};
-    use crate::sim::simulator::Team;
+    use crate::sim::network::{GENES, HIDDEN, Network};
     use crate::sim::test_support::{easy_scene, world_with};
 
     #[test]
@@ -221,62 +145,6 @@ mod tests {
     }
 
     #[test]
-    fn pen_inputs_are_the_pen_distance_and_bearing_of_each_dog() {
-        let sim = Simulator::new(&easy_scene());
-        let mut rng = crate::sim::rng::Rng::new(13);
-        // Seven dogs anywhere (two lanes of the second group past the last dog), one at
-        // the pen's centre (the library's atan2).
-        let mut dogs: Vec<(Vec2, f64)> = (0..6)
-            .map(|_| {
-                let p = Vec2::new(rng.uniform(2.5, 597.5), rng.uniform(2.5, 597.5));
-                (p, rng.uniform(-PI, PI))
-            })
-            .collect();
-        dogs.push((sim.pen_centre, 0.3));
-        let world = world_with(&sim, &dogs, &[]);
-        for first in [0, 4] {
-            let [pen_d, pen_a] = sim.pen_inputs(&world, first);
-            for l in 0..LANES.min(dogs.len() - first) {
-                let i = first + l;
-                let p = world.dogs.position[i];
-                let d = 1.0 - sim.pen_edge_distance(p) / sim.scene.dogs.pen_distance_scale;
-                let a = bearing(world.dogs.direction[i], sim.pen_centre - p) / PI;
-                assert_eq!(pen_d.0[l].to_bits(), d.to_bits(), "dog {i}");
-                assert_eq!(pen_a.0[l].to_bits(), a.to_bits(), "dog {i}");
-            }
-        }
-    }
-
-    #[test]
-    fn all_dogs_acting_at_once_is_each_dog_acting_alone() {
-        let sim = Simulator::new(&easy_scene());
-        let mut rng = crate::sim::rng::Rng::new(4);
-        let team: Vec<Weights> = (0..6)
-            .map(|_| crate::sim::network::random_weights(&mut rng))
-            .collect();
-        // Close enough to see each other; six, so that the second group of four has two
-        // empty lanes; one dog exactly at the pen's centre, where the pen's bearing takes
-        // the library's atan2.
-        let mut dogs: Vec<(Vec2, f64)> = (0..5)
-            .map(|i| (Vec2::new(200.0 + 30.0 * i as f64, 150.0), 0.4 * i as f64))
-            .collect();
-        dogs.push((sim.pen_centre, 1.0));
-        let world = world_with(&sim, &dogs, &[(Vec2::new(260.0, 180.0), 0.0)]);
-        for controllers in [
-            Controllers::new(Team::Heterogeneous(&team)),
-            Controllers::new(Team::Homogeneous(&team[0])),
-        ] {
-            let mut actions = Vec::new();
-            sim.dog_actions(&world, &controllers, &mut actions, &mut Vec::new());
-            let alone: Vec<DogAction> = (0..6)
-                .map(|i| sim.dog_action(&world, i, controllers.network(i)))
-                .collect();
-            // Debug prints every f64 exactly: the same text is the same bits.
-            assert_eq!(format!("{actions:?}"), format!("{alone:?}"));
-        }
-    }
-
-    #[test]
     fn the_action_scales_outputs_by_max_speed_and_max_turn() {
         let sim = Simulator::new(&easy_scene());
         let world = world_with(&sim, &[(Vec2::new(300.0, 300.0), 0.0)], &[]);
@@ -286,7 +154,7 @@ mod tests {
         w[90] = 1.0;
         w[90 + HIDDEN] = -1.0;
         let a = sim.dog_action(&world, 0, &Network::new(&w));
-        let out = crate::sim::network::tanh(crate::sim::network::tanh(1.0));
+        let out = 1f64.tanh().tanh();
         assert!((a.speed - 2.0 * out).abs() < 1e-12);
         assert!((a.turn + 30f64.to_radians() * out).abs() < 1e-12);
     }

@@ -1,12 +1,17 @@
-//! The herding model of docs/MODEL.md §1–8 as plain data and pure functions: no engine, no I/O,
-//! no threads. The evaluator (`Simulator::run_trial`) and the Bevy app both drive it.
+//! The herding model of docs/MODEL.md §1–8 as plain data and pure functions: no engine, no
+//! I/O, no threads. The evaluator (`Simulator::run_trial`) and the Bevy app both drive it.
+//!
+//! The files a researcher edits read as the model: `scene` (its numbers), `world` (state,
+//! placement, motion), `radar` (§4), `dog` and `network` (§5), `sheep` (§6), `simulator`
+//! (the step and capture, §1, §7), `descriptors` (§7), `rng` (§8). What makes them fast lives
+//! apart in `kernels`, each kernel beside the plain twin its tests hold it to. `reference`
+//! is the whole model written the plain way, which the fast code is tested against
+//! (`tests/differential.rs`): to change the model, change it there first.
 
-pub mod branchless;
 pub mod descriptors;
 pub mod dog;
 pub mod geometry;
-pub mod lanes;
-pub mod neighbours;
+pub mod kernels;
 pub mod network;
 pub mod radar;
 pub mod reference;
@@ -14,7 +19,6 @@ pub mod rng;
 pub mod scene;
 pub mod sheep;
 pub mod simulator;
-mod tanh_table;
 pub mod trial;
 pub mod world;
 

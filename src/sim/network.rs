@@ -1,8 +1,8 @@
 //! The dog's evolved controller (docs/MODEL.md §5): a fully connected 9 → 10 → 2 network with
 //! tanh on both layers and no bias but input 0.
 
-use super::lanes::{F4, LANES, Real};
-use super::tanh_table::TANH_SIXTEENTHS;
+use super::kernels::lanes::Real;
+use super::kernels::math::tanh;
 
 pub const INPUTS: usize = 9;
 pub const HIDDEN: usize = 10;
@@ -33,8 +33,8 @@ pub struct Outputs {
 /// input order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Network {
-    to_hidden: [[f64; HIDDEN]; INPUTS],
-    to_output: [[f64; OUTPUTS]; HIDDEN],
+    pub(super) to_hidden: [[f64; HIDDEN]; INPUTS],
+    pub(super) to_output: [[f64; OUTPUTS]; HIDDEN],
 }
 
 impl Network {
@@ -61,42 +61,10 @@ impl Network {
     }
 }
 
-/// Four networks side by side, lane l of every weight belonging to network l: four dogs'
-/// controllers run at once, one vector instruction doing the same step of all four. The
-/// forward pass is the one `Network::forward` runs, on lanes, so each lane's outputs are
-/// its network's to the last bit.
-#[derive(Clone, Debug, PartialEq)]
-pub struct NetworkLanes {
-    to_hidden: [[F4; HIDDEN]; INPUTS],
-    to_output: [[F4; OUTPUTS]; HIDDEN],
-}
-
-/// The inputs of four dogs, input-major: `[i].0[l]` is input i of the dog in lane l.
-pub type InputLanes = [F4; INPUTS];
-
-impl NetworkLanes {
-    pub fn new(networks: [&Network; LANES]) -> Self {
-        NetworkLanes {
-            to_hidden: std::array::from_fn(|i| {
-                std::array::from_fn(|h| F4::from_fn(|l| networks[l].to_hidden[i][h]))
-            }),
-            to_output: std::array::from_fn(|h| {
-                std::array::from_fn(|o| F4::from_fn(|l| networks[l].to_output[h][o]))
-            }),
-        }
-    }
-
-    /// The four networks' outputs: speeds, then turns, lane by lane.
-    #[inline(always)]
-    pub fn forward(&self, inputs: &InputLanes) -> [F4; OUTPUTS] {
-        forward(&self.to_hidden, &self.to_output, inputs)
-    }
-}
-
 /// The forward pass of one network (`f64`) or of four side by side (`F4`): each sum adds
 /// its terms in input (or hidden node) order, from 0.
 #[inline(always)]
-fn forward<T: Real>(
+pub(super) fn forward<T: Real>(
     to_hidden: &[[T; HIDDEN]; INPUTS],
     to_output: &[[T; OUTPUTS]; HIDDEN],
     inputs: &[T; INPUTS],
@@ -123,55 +91,6 @@ fn forward<T: Real>(
     out
 }
 
-/// tanh, of one f64 or of each of four lanes (`Real`), within 2.3e-16 of the libm function
-/// everywhere, and within 7e-16 of it relative to its value (so also near 0, unlike
-/// 1 − 2/(e²ˣ + 1)).
-///
-/// 12 of these per dog per step were most of the network's cost through libm's `exp`. This
-/// one has no call and no branch: with a = |x| rounded to a sixteenth and b = |x| − a
-/// (|b| ≤ 1/32), tanh|x| = tanh a + tanh b · sech²a / (1 + tanh a · tanh b), where tanh a
-/// and sech²a come from a table and tanh b from a short series. The correction term is
-/// small, so its rounding is negligible next to that of the table entry: the result is
-/// within about half an ulp plus the final rounding.
-#[inline(always)]
-pub fn tanh<T: Real>(x: T) -> T {
-    let k = T::splat;
-    // Beyond 20, tanh rounds to 1 (the table's last entries are 1 and their sech² 0).
-    let y = x.abs();
-    let y = T::select(y.lt(k(TANH_CAP)), y, k(TANH_CAP));
-    // 16·y rounded to the nearest integer j by adding 1.5·2⁵², which leaves j in the low
-    // bits of the sum.
-    let shifted = y * k(16.0) + k(ROUND_SHIFT);
-    // Exact: a = j/16 is within a factor 2 of y whenever j > 0.
-    let b = y - (shifted - k(ROUND_SHIFT)) * k(1.0 / 16.0);
-    // tanh b by its series to b⁹ (the next term is below 3e-19), in Estrin's order for a
-    // short dependency chain.
-    let b2 = b * b;
-    let b4 = b2 * b2;
-    let tanh_b = b + b
-        * b2
-        * ((k(-1.0 / 3.0) + b2 * k(2.0 / 15.0)) + b4 * (k(-17.0 / 315.0) + b2 * k(62.0 / 2835.0)));
-    let [tanh_a, sech2_a] = shifted.lookup(0x1ff, &TANH_TABLE);
-    (tanh_a + tanh_b * sech2_a / (k(1.0) + tanh_a * tanh_b)).copysign(x)
-}
-
-const TANH_CAP: f64 = 20.0;
-/// 1.5·2⁵²: adding it to a number of magnitude below 2⁵¹ rounds it to an integer.
-const ROUND_SHIFT: f64 = 6755399441055744.0;
-
-/// [tanh(j/16), sech²(j/16)] for j = 0..=320, sech² as (1 − tanh)(1 + tanh); then [1, 0]
-/// up to 511, so that any 9-bit index is in bounds and the lookup needs no check.
-const TANH_TABLE: [[f64; 2]; 512] = {
-    let mut table = [[1.0, 0.0]; 512];
-    let mut j = 0;
-    while j < 321 {
-        let t = TANH_SIXTEENTHS[j];
-        table[j] = [t, (1.0 - t) * (1.0 + t)];
-        j += 1;
-    }
-    table
-};
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -181,79 +100,6 @@ mod tests {
 
     fn forward(weights: &Weights, inputs: &[f64; INPUTS]) -> Outputs {
         Network::new(weights).forward(inputs)
-    }
-
-    #[test]
-    fn tanh_matches_the_library_function() {
-        let mut worst: f64 = 0.0;
-        for k in -40_000..=40_000 {
-            let x = k as f64 * 5e-4;
-            worst = worst.max((tanh(x) - x.tanh()).abs());
-        }
-        assert!(worst <= 3e-16, "worst absolute error {worst}");
-        let mut rng = crate::sim::rng::Rng::new(8);
-        let mut worst_relative: f64 = 0.0;
-        for _ in 0..200_000 {
-            let x = rng.uniform(-1.0, 1.0) * 10f64.powf(rng.uniform(-8.0, 1.4));
-            worst_relative = worst_relative.max(((tanh(x) - x.tanh()) / x.tanh()).abs());
-        }
-        assert!(
-            worst_relative <= 7e-16,
-            "worst relative error {worst_relative}"
-        );
-        assert_eq!(tanh(0.0), 0.0);
-        assert_eq!(tanh(800.0), 1.0);
-        assert_eq!(tanh(-800.0), -1.0);
-    }
-
-    #[test]
-    fn four_lanes_give_exactly_what_each_network_gives_alone() {
-        let mut rng = crate::sim::rng::Rng::new(9);
-        let networks: Vec<Network> = (0..LANES)
-            .map(|_| Network::new(&random_weights(&mut rng)))
-            .collect();
-        // Inputs over the whole range, with large sums (tanh saturating) and exact zeros.
-        let inputs: Vec<[f64; INPUTS]> = (0..LANES)
-            .map(|l| {
-                std::array::from_fn(|i| match (i, l) {
-                    (0, _) => 1.0,
-                    (_, 3) => 0.0,
-                    _ => rng.uniform(-1.0, 1.0) * if l == 2 { 40.0 } else { 1.0 },
-                })
-            })
-            .collect();
-        let lanes = NetworkLanes::new(std::array::from_fn(|l| &networks[l]));
-        let x: InputLanes = std::array::from_fn(|i| F4::from_fn(|l| inputs[l][i]));
-        let [speed, turn] = lanes.forward(&x);
-        for l in 0..LANES {
-            let alone = networks[l].forward(&inputs[l]);
-            assert_eq!(speed.0[l].to_bits(), alone.speed.to_bits(), "lane {l}");
-            assert_eq!(turn.0[l].to_bits(), alone.turn.to_bits(), "lane {l}");
-        }
-    }
-
-    #[test]
-    fn tanh_of_lanes_is_tanh_of_each_lane_alone() {
-        let mut rng = crate::sim::rng::Rng::new(10);
-        for _ in 0..20_000 {
-            let x = F4(std::array::from_fn(|_| {
-                rng.uniform(-1.0, 1.0) * 10f64.powf(rng.uniform(-6.0, 2.0))
-            }));
-            let t = tanh(x);
-            for l in 0..LANES {
-                assert_eq!(
-                    t.0[l].to_bits(),
-                    tanh::<f64>(x.0[l]).to_bits(),
-                    "{}",
-                    x.0[l]
-                );
-            }
-        }
-        let edge = tanh(F4([0.0, -0.0, 800.0, -20.0]));
-        assert_eq!(
-            edge.0.map(f64::to_bits),
-            [0.0, -0.0, 1.0, -1.0].map(f64::to_bits)
-        );
     }
 
     #[test]

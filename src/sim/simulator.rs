@@ -4,9 +4,11 @@
 
 use super::dog::DogAction;
 use super::geometry::Vec2;
-use super::lanes::{F4, LANES, Real};
-use super::neighbours::Reach;
-use super::network::{GENES, Network, NetworkLanes, Weights};
+use super::kernels::dispatch::avx2_dispatch;
+use super::kernels::four_dogs::{InputLanes, NetworkLanes};
+use super::kernels::lanes::LANES;
+use super::kernels::neighbours::Reach;
+use super::network::{GENES, Network, Weights};
 use super::radar::Radar;
 use super::scene::Scene;
 use super::world::{Bounds, Pose, World};
@@ -92,7 +94,7 @@ impl Controllers {
 #[derive(Clone, Debug, Default)]
 pub struct StepBuffers {
     dog_actions: Vec<DogAction>,
-    dog_inputs: Vec<super::network::InputLanes>,
+    dog_inputs: Vec<InputLanes>,
     sheep_turns: Vec<f64>,
 }
 
@@ -100,14 +102,6 @@ impl Simulator {
     /// `scene` must be valid (`Scene::problems` empty): scene files are checked on loading.
     pub fn new(scene: &Scene) -> Self {
         let r = scene.body_radius;
-        let sheep = &scene.sheep;
-        let sheep_range = sheep.radar.range;
-        let reach = Reach {
-            dog: scene.dogs.radar.range + r,
-            sheep_to_dog: sheep_range.min(sheep.dog_avoidance.radius) + r,
-            sheep_to_sheep: (sheep_range.min(sheep.sheep_avoidance.radius) + r)
-                .max(sheep.flocking.radius),
-        };
         Simulator {
             scene: scene.clone(),
             dog_radar: Radar::new(&scene.dogs.radar),
@@ -119,7 +113,7 @@ impl Simulator {
             },
             dog_max_turn: scene.dogs.max_turn_deg.to_radians(),
             sheep_max_turn: scene.sheep.max_turn_deg.to_radians(),
-            reach,
+            reach: Reach::of(scene),
         }
     }
 
@@ -137,27 +131,16 @@ impl Simulator {
             .update(&world.dogs.position, &world.sheep.position, &self.reach);
     }
 
-    /// One step of the whole world. Its neighbours must be up to date (they are, for a
-    /// world made by `new_world` and stepped only here). Run as `step_avx2` where the
-    /// processor has AVX2.
-    pub fn step(&self, world: &mut World, controllers: &Controllers, buffers: &mut StepBuffers) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor has AVX2, as just checked.
-            unsafe { self.step_avx2(world, controllers, buffers) };
-            return;
-        }
-        self.step_body(world, controllers, buffers);
-    }
-
-    /// The step compiled for AVX2, with everything it calls inlined into it: three-operand
-    /// instructions, blends for selects and wider vectors make it about 15% shorter. The
-    /// same IEEE operations either way (nothing fuses a multiply and an add), so the same
-    /// bits.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn step_avx2(&self, world: &mut World, controllers: &Controllers, buffers: &mut StepBuffers) {
-        self.step_body(world, controllers, buffers);
+    avx2_dispatch! {
+        /// One step of the whole world. Its neighbours must be up to date (they are, for a
+        /// world made by `new_world` and stepped only here). Compiled for AVX2 where the
+        /// processor has it (`kernels::dispatch`).
+        pub fn step / step_avx2 => step_body(
+            &self,
+            world: &mut World,
+            controllers: &Controllers,
+            buffers: &mut StepBuffers,
+        )
     }
 
     #[inline(always)]
@@ -224,15 +207,6 @@ impl Simulator {
     /// Distance from `p` to the pen's edge; 0 inside the pen.
     pub fn pen_edge_distance(&self, p: Vec2) -> f64 {
         ((p - self.pen_centre).length() - self.scene.pen.radius).max(0.0)
-    }
-
-    /// `pen_edge_distance` of four points, from their offsets (x, y) to or from the pen's
-    /// centre: the same squares either way.
-    #[inline(always)]
-    pub fn pen_edge_distances(&self, x: F4, y: F4) -> F4 {
-        let edge = (x * x + y * y).sqrt() - F4::splat(self.scene.pen.radius);
-        // As `max(0)`: no offset is NaN, and no edge distance −0.
-        F4::select(edge.lt(F4::splat(0.0)), F4::splat(0.0), edge)
     }
 }
 

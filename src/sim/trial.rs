@@ -1,6 +1,7 @@
 //! A trial: one scene run for its steps from one seed, the evaluator's unit of work.
 
 use super::descriptors::{DescriptorMeans, Descriptors};
+use super::kernels::dispatch::avx2_dispatch;
 use super::simulator::{Controllers, Simulator, StepBuffers, Team};
 use super::world::World;
 use serde::{Deserialize, Serialize};
@@ -30,35 +31,17 @@ impl Simulator {
         }
     }
 
-    /// The trial's steps, each sampled for the descriptors: the loop compiled for AVX2
-    /// where the processor has it, as `step` is, so that the samples are too and the
-    /// processor is asked once a trial.
-    fn run_steps(
-        &self,
-        world: &mut World,
-        controllers: &Controllers,
-        buffers: &mut StepBuffers,
-        means: &mut DescriptorMeans,
-    ) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor has AVX2, as just checked.
-            unsafe { self.run_steps_avx2(world, controllers, buffers, means) };
-            return;
-        }
-        self.run_steps_body(world, controllers, buffers, means);
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn run_steps_avx2(
-        &self,
-        world: &mut World,
-        controllers: &Controllers,
-        buffers: &mut StepBuffers,
-        means: &mut DescriptorMeans,
-    ) {
-        self.run_steps_body(world, controllers, buffers, means);
+    avx2_dispatch! {
+        /// The trial's steps, each sampled for the descriptors, compiled for AVX2 where the
+        /// processor has it (`kernels::dispatch`), so that the samples are too and the
+        /// processor is asked once a trial.
+        fn run_steps / run_steps_avx2 => run_steps_body(
+            &self,
+            world: &mut World,
+            controllers: &Controllers,
+            buffers: &mut StepBuffers,
+            means: &mut DescriptorMeans,
+        )
     }
 
     #[inline(always)]

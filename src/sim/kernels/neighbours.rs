@@ -3,8 +3,12 @@
 //!
 //! Every sensor of the model only reacts to agents within a short reach, so each agent
 //! keeps the list of those within the largest reach any of its sensors has, in index order.
+//! The reference model (`sim::reference`) measures every pair instead; the differential
+//! tests run scenes whose radars and radii differ from the shipped ones, so a reach that
+//! fell short of what a sensor can see would show there.
 
-use super::geometry::Vec2;
+use crate::sim::geometry::Vec2;
+use crate::sim::scene::Scene;
 
 /// Another agent near this one.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -25,6 +29,26 @@ pub struct Reach {
     pub sheep_to_dog: f64,
     /// A sheep's reaction to other sheep (avoidance or flocking).
     pub sheep_to_sheep: f64,
+}
+
+impl Reach {
+    /// What each sensor of the scene can react to, as centre distances: a radar sees a disc
+    /// whose edge is within its range (range + body radius); a sheep reacts to a dog only
+    /// within the smaller of its radar's range and its dog-avoidance radius, to another
+    /// sheep within the smaller of its range and its sheep-avoidance radius, and flocks by
+    /// centre distance within the flocking radius. The pen and the walls need no
+    /// neighbours.
+    pub fn of(scene: &Scene) -> Reach {
+        let r = scene.body_radius;
+        let sheep = &scene.sheep;
+        let sheep_range = sheep.radar.range;
+        Reach {
+            dog: scene.dogs.radar.range + r,
+            sheep_to_dog: sheep_range.min(sheep.dog_avoidance.radius) + r,
+            sheep_to_sheep: (sheep_range.min(sheep.sheep_avoidance.radius) + r)
+                .max(sheep.flocking.radius),
+        }
+    }
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
