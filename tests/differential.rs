@@ -136,6 +136,20 @@ impl Worst {
         }
     }
 
+    /// An agent's place and heading after a move, within [position, heading] tolerances.
+    fn pose(
+        &mut self,
+        what: [&'static str; 2],
+        (p, heading): (Vec2, f64),
+        expected: &Agent,
+        [at, towards]: [f64; 2],
+        case: &str,
+    ) {
+        self.check(what[0], p.x, expected.position.x, at, case);
+        self.check(what[0], p.y, expected.position.y, at, case);
+        self.angle(what[1], heading, expected.heading, towards, case);
+    }
+
     fn angle(&mut self, what: &'static str, fast: f64, slow: f64, tolerance: f64, case: &str) {
         // Angles near ±π are the same angle: compare the wrapped difference.
         let d = reference::wrap(fast - slow);
@@ -558,14 +572,12 @@ fn compare_step(sim: &Simulator, team: Team, st: &State, worst: &mut Worst) -> u
         let heading_tol = turn_tol + ANGLE;
         let tol = OFFSET + speed_tol + slow.dogs[i].speed.abs() * heading_tol;
         moved_tol = moved_tol.max(tol);
-        let p = fast.dogs.position[i];
-        worst.check("dog's position", p.x, expected.position.x, tol, case);
-        worst.check("dog's position", p.y, expected.position.y, tol, case);
-        worst.angle(
-            "dog's heading",
-            fast.dogs.heading[i],
-            expected.heading,
-            heading_tol,
+        let moved = (fast.dogs.position[i], fast.dogs.heading[i]);
+        worst.pose(
+            ["dog's position", "dog's heading"],
+            moved,
+            expected,
+            [tol, heading_tol],
             case,
         );
     }
@@ -577,14 +589,12 @@ fn compare_step(sim: &Simulator, team: Team, st: &State, worst: &mut Worst) -> u
             continue;
         }
         moved_tol = moved_tol.max(tol);
-        let p = fast.sheep.position[j];
-        worst.check("sheep's position", p.x, expected.position.x, tol, case);
-        worst.check("sheep's position", p.y, expected.position.y, tol, case);
-        worst.angle(
-            "sheep's heading",
-            fast.sheep.heading[j],
-            expected.heading,
-            heading_tol,
+        let moved = (fast.sheep.position[j], fast.sheep.heading[j]);
+        worst.pose(
+            ["sheep's position", "sheep's heading"],
+            moved,
+            expected,
+            [tol, heading_tol],
             case,
         );
     }

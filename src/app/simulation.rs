@@ -228,12 +228,13 @@ fn sense_dogs(
     snapshot: Res<Snapshot>,
     mut dogs: Query<(&Dog, &mut RadarView, &mut DogIntent)>,
 ) {
+    let (sim, world) = (&trial.sim, &snapshot.0);
     for (dog, mut radar, mut intent) in &mut dogs {
-        radar.0 = trial.sim.dog_reading(&snapshot.0, dog.index);
-        intent.0 =
-            trial
-                .sim
-                .dog_action(&snapshot.0, dog.index, trial.controllers.network(dog.index));
+        // The radar once a step: shown as rays, and what the dog acts on.
+        let reading = sim.dog_reading(world, dog.index);
+        radar.0 = reading;
+        let network = trial.controllers.network(dog.index);
+        intent.0 = sim.dog_action_from(world, dog.index, &reading, network);
     }
 }
 

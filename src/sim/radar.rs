@@ -277,8 +277,8 @@ const WALL_NORMALS: [f64; 4] = [0.0, PI, FRAC_PI_2, -FRAC_PI_2];
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::geometry::wrap_angle;
     use crate::sim::kernels::neighbours::Neighbour;
+    use crate::sim::test_support::view;
 
     fn dog_radar() -> Radar {
         Radar::new(&RadarSpec {
@@ -325,15 +325,6 @@ mod tests {
 
     fn deg(a: f64) -> f64 {
         a.to_radians()
-    }
-
-    fn view(x: f64, y: f64, heading_deg: f64) -> Viewpoint {
-        let heading = wrap_angle(deg(heading_deg));
-        Viewpoint {
-            origin: Vec2::new(x, y),
-            heading,
-            direction: Vec2::from_angle(heading),
-        }
     }
 
     #[test]

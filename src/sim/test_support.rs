@@ -1,6 +1,7 @@
 //! Small worlds built by hand for the model's unit tests.
 
-use super::geometry::Vec2;
+use super::geometry::{Vec2, wrap_angle};
+use super::radar::Viewpoint;
 use super::scene::Scene;
 use super::simulator::Simulator;
 use super::world::{Agents, World};
@@ -28,4 +29,14 @@ pub fn world_with(sim: &Simulator, dogs: &[(Vec2, f64)], sheep: &[(Vec2, f64)]) 
     };
     sim.update_neighbours(&mut world);
     world
+}
+
+/// The viewpoint of an agent at (x, y) heading `heading_deg` degrees.
+pub fn view(x: f64, y: f64, heading_deg: f64) -> Viewpoint {
+    let heading = wrap_angle(heading_deg.to_radians());
+    Viewpoint {
+        origin: Vec2::new(x, y),
+        heading,
+        direction: Vec2::from_angle(heading),
+    }
 }

@@ -2,8 +2,8 @@
 //! learn: whether a ray hits, and whether a hit is nearer than the best so far.
 //!
 //! On x86, LLVM compiles a choice between two f64 whose condition combines comparisons
-//! into a branch, `if` and `select_unpredictable` alike: in the radar, a mispredicted
-//! branch on about every other ray test, which cost about 8% of the whole step. A `Mask`
+//! into a branch, `if` and `select_unpredictable` alike: in the radar, a branch that goes
+//! either way about every other ray test, and so is mispredicted as often. A `Mask`
 //! here is the result of an SSE2 comparison (SSE2 is part of every x86_64 processor), and
 //! choosing with it is three logic operations, which the compiler keeps as they are.
 //! Elsewhere a `Mask` is a `bool` and the choice `select_unpredictable`. Either way the
@@ -11,8 +11,8 @@
 //!
 //! A `Num` is a number kept where masks choose (a vector register on x86_64): the nearest
 //! hit so far, compared and chosen again on every ray test, stays there instead of being
-//! copied in for each comparison. Those copies sat on the chain of dependent operations of
-//! every agent's readings and cost about 6% of the step.
+//! copied in for each comparison, which would put the copies on the chain of dependent
+//! operations of every agent's readings.
 
 use std::ops::{BitAnd, BitOr};
 
@@ -109,7 +109,8 @@ mod imp {
 
     pub type Mask = __m128d;
     /// The number in the low lane. Set in both (not with `_mm_set_sd`, whose `vmovq`
-    /// valgrind 3.19 cannot run), though only the low lane is ever read.
+    /// the valgrind of the project's machines cannot run, so that instructions can be
+    /// counted), though only the low lane is ever read.
     pub type Num = __m128d;
 
     #[inline(always)]

@@ -118,10 +118,14 @@ pub fn atan2_finite<T: Real>(y: T, x: T) -> T {
     let [hi, lo] = shifted.lookup(31, &ATAN_TABLE);
     let a = hi + (lo + atan_t);
     // π/2 and π in two parts, so that restoring the octant rounds once more at most.
-    let a = T::select(steep, (k(FRAC_PI_2) - a) + k(6.123233995736766e-17), a);
-    let a = T::select(x.lt(k(0.0)), (k(PI) - a) + k(1.2246467991473532e-16), a);
+    let a = T::select(steep, (k(FRAC_PI_2) - a) + k(FRAC_PI_2_LO), a);
+    let a = T::select(x.lt(k(0.0)), (k(PI) - a) + k(PI_LO), a);
     a.copysign(y)
 }
+
+/// π/2 − FRAC_PI_2 and π − PI, rounded: the parts of π/2 and π that f64 drops.
+const FRAC_PI_2_LO: f64 = 6.123233995736766e-17;
+const PI_LO: f64 = 1.2246467991473532e-16;
 
 /// atan(j/16) for j = 0..=16 as the nearest double and the remainder (mpmath, 200 bits).
 const ATAN_SIXTEENTHS: [[f64; 2]; 17] = [

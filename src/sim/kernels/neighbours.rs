@@ -196,4 +196,61 @@ mod tests {
         assert_eq!(n.nearest_dog[2], 190.0 * 190.0);
         assert_eq!(n.nearest_sheep[2], 200.0 * 200.0 + 40.0 * 40.0);
     }
+
+    #[test]
+    fn lists_are_every_pair_within_reach_as_a_scan_of_all_pairs_finds_them() {
+        let mut rng = crate::sim::rng::Rng::new(23);
+        for round in 0..200 {
+            let (n_dogs, n_sheep) = (1 + rng.below(12) as usize, rng.below(15) as usize);
+            let place = |rng: &mut crate::sim::rng::Rng| {
+                Vec2::new(rng.uniform(0.0, 300.0), rng.uniform(0.0, 300.0))
+            };
+            let dogs: Vec<Vec2> = (0..n_dogs).map(|_| place(&mut rng)).collect();
+            let sheep: Vec<Vec2> = (0..n_sheep).map(|_| place(&mut rng)).collect();
+            let reach = Reach {
+                dog: rng.uniform(10.0, 200.0),
+                sheep_to_dog: rng.uniform(10.0, 200.0),
+                sheep_to_sheep: rng.uniform(10.0, 200.0),
+            };
+            let mut n = Neighbours::default();
+            n.update(&dogs, &sheep, &reach);
+            // The plain twin: every pair, in index order.
+            let within = |from: Vec2, to: &[Vec2], skip: Option<usize>, r: f64| -> Vec<u32> {
+                (0..to.len())
+                    .filter(|&k| Some(k) != skip && (to[k] - from).length_squared() <= r * r)
+                    .map(|k| k as u32)
+                    .collect()
+            };
+            let idx = |l: &Vec<Neighbour>| l.iter().map(|n| n.index).collect::<Vec<_>>();
+            for (i, &p) in dogs.iter().enumerate() {
+                assert_eq!(
+                    idx(&n.dogs_near_dog[i]),
+                    within(p, &dogs, Some(i), reach.dog),
+                    "{round}"
+                );
+                assert_eq!(
+                    idx(&n.sheep_near_dog[i]),
+                    within(p, &sheep, None, reach.dog),
+                    "{round}"
+                );
+                let nearest = |to: &[Vec2], skip: Option<usize>| {
+                    (0..to.len())
+                        .filter(|&k| Some(k) != skip)
+                        .map(|k| (to[k] - p).length_squared())
+                        .fold(f64::INFINITY, f64::min)
+                };
+                assert_eq!(n.nearest_dog[i], nearest(&dogs, Some(i)), "{round}");
+                assert_eq!(n.nearest_sheep[i], nearest(&sheep, None), "{round}");
+                for m in &n.dogs_near_dog[i] {
+                    assert_eq!(m.offset, dogs[m.index as usize] - p);
+                }
+            }
+            for (j, &p) in sheep.iter().enumerate() {
+                let to_dogs = within(p, &dogs, None, reach.sheep_to_dog);
+                assert_eq!(idx(&n.dogs_near_sheep[j]), to_dogs, "{round}");
+                let to_sheep = within(p, &sheep, Some(j), reach.sheep_to_sheep);
+                assert_eq!(idx(&n.sheep_near_sheep[j]), to_sheep, "{round}");
+            }
+        }
+    }
 }

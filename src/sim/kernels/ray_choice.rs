@@ -187,9 +187,10 @@ impl RayChoice {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::geometry::{Vec2, wrap_angle};
+    use crate::sim::geometry::Vec2;
     use crate::sim::kernels::neighbours::Neighbour;
     use crate::sim::radar::{Hit, Radar, Viewpoint};
+    use crate::sim::test_support::view;
     use std::f64::consts::PI;
 
     fn dog_spec() -> RadarSpec {
@@ -206,15 +207,6 @@ mod tests {
 
     fn deg(a: f64) -> f64 {
         a.to_radians()
-    }
-
-    fn view(x: f64, y: f64, heading_deg: f64) -> Viewpoint {
-        let heading = wrap_angle(deg(heading_deg));
-        Viewpoint {
-            origin: Vec2::new(x, y),
-            heading,
-            direction: Vec2::from_angle(heading),
-        }
     }
 
     fn see(radar: &Radar, v: Viewpoint, centres: &[Vec2], reach: f64) -> Option<Hit> {
