@@ -198,7 +198,12 @@ fn a_killed_run_resumes_to_the_same_result() {
         .spawn()
         .unwrap();
     // Kill it (SIGKILL) once its first checkpoint is on disk, wherever it is then.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
     while !killed.join("checkpoint.ron").exists() {
+        if std::time::Instant::now() > deadline || child.try_wait().unwrap().is_some() {
+            let _ = child.kill();
+            panic!("the run wrote no checkpoint within 120 s, or ended before it");
+        }
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     std::thread::sleep(std::time::Duration::from_millis(150));
