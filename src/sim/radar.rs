@@ -277,8 +277,7 @@ const WALL_NORMALS: [f64; 4] = [0.0, PI, FRAC_PI_2, -FRAC_PI_2];
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::kernels::neighbours::Neighbour;
-    use crate::sim::test_support::view;
+    use crate::sim::test_support::{neighbours_of, view};
 
     fn dog_radar() -> Radar {
         Radar::new(&RadarSpec {
@@ -296,21 +295,6 @@ mod tests {
         })
     }
 
-    /// The neighbours list of an agent at `origin` among discs at `centres`, `skip` being
-    /// the agent itself.
-    fn around(origin: Vec2, centres: &[Vec2], skip: Option<usize>) -> Vec<Neighbour> {
-        centres
-            .iter()
-            .enumerate()
-            .filter(|&(i, _)| Some(i) != skip)
-            .map(|(i, &c)| Neighbour {
-                index: i as u32,
-                offset: c - origin,
-                distance_squared: (c - origin).length_squared(),
-            })
-            .collect()
-    }
-
     fn see(
         radar: &Radar,
         v: Viewpoint,
@@ -319,7 +303,7 @@ mod tests {
         reach: f64,
     ) -> Option<Hit> {
         radar
-            .nearest_disc(v, &around(v.origin, centres, skip), 2.5, reach)
+            .nearest_disc(v, &neighbours_of(v.origin, centres, skip), 2.5, reach)
             .hit()
     }
 

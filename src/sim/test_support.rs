@@ -1,6 +1,7 @@
 //! Small worlds built by hand for the model's unit tests.
 
 use super::geometry::{Vec2, wrap_angle};
+use super::kernels::neighbours::Neighbour;
 use super::radar::Viewpoint;
 use super::scene::Scene;
 use super::simulator::Simulator;
@@ -39,4 +40,17 @@ pub fn view(x: f64, y: f64, heading_deg: f64) -> Viewpoint {
         heading,
         direction: Vec2::from_angle(heading),
     }
+}
+
+/// The neighbour list of an agent at `origin` among discs at `centres`, `skip` being the
+/// agent itself.
+pub fn neighbours_of(origin: Vec2, centres: &[Vec2], skip: Option<usize>) -> Vec<Neighbour> {
+    (centres.iter().enumerate())
+        .filter(|&(i, _)| Some(i) != skip)
+        .map(|(i, &c)| Neighbour {
+            index: i as u32,
+            offset: c - origin,
+            distance_squared: (c - origin).length_squared(),
+        })
+        .collect()
 }

@@ -6,7 +6,7 @@
 //! the reference model.
 
 use super::lanes::{F4, LANES, Real, lane_items};
-use super::math::atan2_finite;
+use super::math::{atan2_finite, atan2_is_finite};
 use crate::sim::dog::DogAction;
 use crate::sim::geometry::bearing;
 use crate::sim::network::{HIDDEN, INPUTS, Network, OUTPUTS, Outputs, forward};
@@ -67,12 +67,9 @@ impl Simulator {
         );
         // `bearing`: atan2 of heading × to_pen and heading · to_pen.
         let (cross, dot) = (hx * to_y - hy * to_x, hx * to_x + hy * to_y);
-        // Where `atan2` would go to libm (a dog at the pen's centre), all four do.
-        let finite = (0..LANES).all(|l| {
-            let (ax, ay) = (dot.0[l].abs(), cross.0[l].abs());
-            let den = if ay > ax { ay } else { ax };
-            den > 0.0 && den < f64::INFINITY
-        });
+        // Where `atan2` leaves its fast path for one dog (a dog at the pen's centre), all
+        // four take `bearing`.
+        let finite = (0..LANES).all(|l| atan2_is_finite(cross.0[l], dot.0[l]));
         let angle = if finite {
             let a = atan2_finite(cross, dot);
             a.eq(F4::splat(-PI)).select(F4::splat(PI), a)
@@ -83,9 +80,8 @@ impl Simulator {
     }
 
     /// What every dog does this step, into `actions`: exactly `dog_action` of each, four
-    /// dogs at a time (`NetworkLanes`). `input_lanes` holds the groups'
-    /// inputs between the two passes (kept by the caller so that stepping does not
-    /// allocate).
+    /// dogs at a time (`NetworkLanes`). `input_lanes` holds the groups' inputs between the
+    /// two passes (kept by the caller so that stepping does not allocate).
     #[inline(always)]
     pub fn dog_actions(
         &self,
@@ -188,7 +184,7 @@ mod tests {
         let sim = Simulator::new(&easy_scene());
         let mut rng = crate::sim::rng::Rng::new(13);
         // Seven dogs anywhere (two lanes of the second group past the last dog), one at
-        // the pen's centre (the library's atan2).
+        // the pen's centre (atan2's slow path: bearing 0).
         let mut dogs: Vec<(Vec2, f64)> = (0..6)
             .map(|_| {
                 let p = Vec2::new(rng.uniform(2.5, 597.5), rng.uniform(2.5, 597.5));
@@ -219,7 +215,7 @@ mod tests {
             .collect();
         // Close enough to see each other; six, so that the second group of four has two
         // empty lanes; one dog exactly at the pen's centre, where the pen's bearing takes
-        // the library's atan2.
+        // atan2's slow path.
         let mut dogs: Vec<(Vec2, f64)> = (0..5)
             .map(|i| (Vec2::new(200.0 + 30.0 * i as f64, 150.0), 0.4 * i as f64))
             .collect();

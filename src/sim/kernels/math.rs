@@ -85,17 +85,27 @@ const COS_COEFFICIENTS: (f64, f64, f64, f64, f64, f64) = (
 /// atan2(y, x) in [−π, π], within two ulps of libm's, a few times cheaper (every dog needs
 /// the pen's bearing every step) and with no branch but for zero, infinite or NaN input,
 /// which goes to libm, except at the origin, where the angle is undefined: 0 there (libm
-/// gives ±0 or ±π by the zeros' signs). The ratio z of the smaller to the larger of |x| and |y| is taken
-/// to its nearest sixteenth c, whose atan comes from a table (in two parts), and
-/// atan z = atan c + atan((z − c)/(1 + cz)), the last by a short series (its argument is at
-/// most 1/32); the octant is then restored.
+/// gives ±0 or ±π by the zeros' signs). The ratio z of the smaller to the larger of |x| and
+/// |y| is taken to its nearest sixteenth c, whose atan comes from a table (in two parts),
+/// and atan z = atan c + atan((z − c)/(1 + cz)), the last by a short series (its argument
+/// is at most 1/32); the octant is then restored.
 pub fn atan2(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    let den = if ay > ax { ay } else { ax };
-    if !(den > 0.0 && den < f64::INFINITY) {
-        return if den == 0.0 { 0.0 } else { y.atan2(x) };
+    if !atan2_is_finite(y, x) {
+        return if x == 0.0 && y == 0.0 {
+            0.0
+        } else {
+            y.atan2(x)
+        };
     }
     atan2_finite(y, x)
+}
+
+/// Whether `atan2_finite` applies: the larger of |x| and |y| is positive and finite.
+#[inline(always)]
+pub fn atan2_is_finite(y: f64, x: f64) -> bool {
+    let (ax, ay) = (x.abs(), y.abs());
+    let den = if ay > ax { ay } else { ax };
+    den > 0.0 && den < f64::INFINITY
 }
 
 /// `atan2` where the larger of |x| and |y| is positive and finite (of each lane), by the

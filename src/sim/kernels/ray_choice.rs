@@ -7,7 +7,9 @@
 //! Which rays those are is found from an approximate bearing (`math::approx_atan2`), or for
 //! a far disc in a forward field of view from the signs of cross products with the
 //! directions half-way between rays, which is quicker to reach than the bearing itself.
-//! Discs behind a forward field of view are skipped before any of this.
+//! Discs behind a forward field of view are skipped before any of this. Which discs are
+//! close or behind is decided with branches, which predict well: testing every disc on two
+//! rays, or a disc behind on one, would cost more work than the mispredictions it saves.
 
 use super::math::{approx_atan2, round};
 use crate::sim::scene::RadarSpec;
@@ -51,7 +53,6 @@ pub struct RayChoice {
 impl RayChoice {
     /// For a radar of `count` rays from `first` (radians), laid out as `spec` says.
     pub fn new(spec: &RadarSpec, first: f64, count: usize) -> Self {
-        // `count` rays from `first`, `spec.ray_spacing_deg` apart.
         let spacing = spec.ray_spacing_deg.to_radians();
         let full_circle = spec.fov_deg >= 360.0;
         let layout = if spec.fov_deg <= 180.0 {
@@ -188,9 +189,8 @@ impl RayChoice {
 mod tests {
     use super::*;
     use crate::sim::geometry::Vec2;
-    use crate::sim::kernels::neighbours::Neighbour;
     use crate::sim::radar::{Hit, Radar, Viewpoint};
-    use crate::sim::test_support::view;
+    use crate::sim::test_support::{neighbours_of, view};
     use std::f64::consts::PI;
 
     fn dog_spec() -> RadarSpec {
@@ -210,15 +210,7 @@ mod tests {
     }
 
     fn see(radar: &Radar, v: Viewpoint, centres: &[Vec2], reach: f64) -> Option<Hit> {
-        let near: Vec<Neighbour> = centres
-            .iter()
-            .enumerate()
-            .map(|(i, &c)| Neighbour {
-                index: i as u32,
-                offset: c - v.origin,
-                distance_squared: (c - v.origin).length_squared(),
-            })
-            .collect();
+        let near = neighbours_of(v.origin, centres, None);
         radar.nearest_disc(v, &near, 2.5, reach).hit()
     }
 
