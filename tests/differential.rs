@@ -10,6 +10,7 @@
 use rayon::prelude::*;
 use sheepdog::experiment::genome_file::load_genome;
 use sheepdog::experiment::load_scene;
+use sheepdog::sim::dog::Unaltered;
 use sheepdog::sim::geometry::Vec2;
 use sheepdog::sim::network::{GENES, HIDDEN, INPUTS, Weights, random_weights};
 use sheepdog::sim::radar::Sighting;
@@ -409,7 +410,13 @@ fn compare_step(sim: &Simulator, team: Team, st: &State, worst: &mut Worst) -> u
     let slow = reference::step(scene, &st.slow, team);
     let controllers = Controllers::new(team);
     let mut batch = Vec::new();
-    sim.dog_actions(&st.fast, &controllers, &mut batch, &mut Vec::new());
+    sim.dog_actions(
+        &st.fast,
+        &controllers,
+        &mut batch,
+        &mut Vec::new(),
+        &mut Unaltered,
+    );
     let range = scene.dogs.radar.range;
     let pen = Vec2::new(scene.pen.x, scene.pen.y);
     let pen_scale = scene.dogs.pen_distance_scale;

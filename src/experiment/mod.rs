@@ -6,6 +6,7 @@ pub mod atomic;
 pub mod batch;
 pub mod experiment_file;
 pub mod genome_file;
+pub mod perturbation_file;
 pub mod replay;
 pub mod ron_file;
 pub mod run_dir;

@@ -141,6 +141,95 @@ pub fn locate_field(text: &str, path: &str) -> Option<(usize, usize)> {
     Some((line, column))
 }
 
+/// Where the field at `path` is written in RON `text`, like `locate_field`, with list
+/// indices: `perturbations[3].changes[0].change.dogs` is the `dogs:` inside the first
+/// item of the `changes` list of the fourth item of `perturbations`. A segment that is
+/// only an index (`[3]`) counts items of the list the text is at. Returns 1-based (line,
+/// column), or None when the path is not written out.
+pub fn locate_path(text: &str, path: &str) -> Option<(usize, usize)> {
+    let code = blank_comments(text);
+    let bytes = code.as_bytes();
+    let mut from = 0;
+    let mut at = None;
+    for segment in path.split('.') {
+        let (name, indices) = match segment.find('[') {
+            Some(k) => (&segment[..k], &segment[k..]),
+            None => (segment, ""),
+        };
+        if !name.is_empty() {
+            let start = find_field_name(&code, from, name)?;
+            at = Some(start);
+            from = start + name.len();
+        }
+        for index in indices.split('[').filter(|s| !s.is_empty()) {
+            let k: usize = index.strip_suffix(']')?.parse().ok()?;
+            let open = from + code[from..].find('[')?;
+            let start = list_item(bytes, open, k)?;
+            at = Some(start);
+            from = start;
+        }
+    }
+    let start = at?;
+    let line = text[..start].matches('\n').count() + 1;
+    let column = start - text[..start].rfind('\n').map_or(0, |n| n + 1) + 1;
+    Some((line, column))
+}
+
+/// The offset of the first `name:` at or after `from`, as a whole word.
+fn find_field_name(code: &str, from: usize, name: &str) -> Option<usize> {
+    let bytes = code.as_bytes();
+    let mut search = from;
+    while let Some(k) = code[search..].find(name) {
+        let start = search + k;
+        let end = start + name.len();
+        let word_start = start == 0 || !is_ident(bytes[start - 1]);
+        let rest = code[end..].trim_start();
+        if word_start && rest.starts_with(':') && !rest.starts_with("::") {
+            return Some(start);
+        }
+        search = end;
+    }
+    None
+}
+
+/// The offset where item `k` of the list opened at `open` (a `[`) begins, skipping
+/// nested brackets and strings; None when the list has fewer items.
+fn list_item(bytes: &[u8], open: usize, k: usize) -> Option<usize> {
+    let (mut depth, mut item, mut in_str) = (0usize, 0usize, false);
+    let mut start = None;
+    let mut i = open + 1;
+    while i < bytes.len() {
+        let b = bytes[i];
+        if in_str {
+            match b {
+                b'\\' => i += 1,
+                b'"' => in_str = false,
+                _ => {}
+            }
+        } else {
+            match b {
+                b'"' => in_str = true,
+                b'(' | b'[' | b'{' => depth += 1,
+                b')' | b']' | b'}' if depth == 0 => return None,
+                b')' | b']' | b'}' => depth -= 1,
+                b',' if depth == 0 => {
+                    item += 1;
+                    start = None;
+                    i += 1;
+                    continue;
+                }
+                _ => {}
+            }
+            if item == k && start.is_none() && !b.is_ascii_whitespace() {
+                start = Some(i);
+                return start;
+            }
+        }
+        i += 1;
+    }
+    None
+}
+
 fn is_ident(b: u8) -> bool {
     b.is_ascii_alphanumeric() || b == b'_'
 }
@@ -195,6 +284,17 @@ mod tests {
         assert_eq!(locate_field(text, "dogs.range"), Some((6, 5)));
         assert_eq!(locate_field(text, "a"), Some((3, 3)));
         assert_eq!(locate_field(text, "missing"), None);
+    }
+
+    #[test]
+    fn locates_items_of_lists_and_fields_inside_them() {
+        let text = "S(\n  list: [\n    (a: 1, b: [2, 3]),\n    // (a: 9),\n    (a: \"x,]\", b: [4]),\n  ],\n)";
+        assert_eq!(locate_path(text, "list[0].a"), Some((3, 6)));
+        assert_eq!(locate_path(text, "list[1].a"), Some((5, 6)));
+        assert_eq!(locate_path(text, "list[1].b"), Some((5, 16)));
+        assert_eq!(locate_path(text, "list[0].b[1]"), Some((3, 19)));
+        assert_eq!(locate_path(text, "list[2]"), None);
+        assert_eq!(locate_path(text, "list[1]"), Some((5, 5)));
     }
 
     #[test]

@@ -17,6 +17,31 @@ pub struct DogAction {
     pub turn: f64,
 }
 
+/// What may alter the dogs' inputs and actions from outside the model's rules: a
+/// perturbation (docs/MODEL.md §14). `Unaltered` alters nothing, at no cost.
+pub trait DogAlteration {
+    /// Whether anything is altered in step `step` (asked once a step).
+    fn active(&self, step: u32) -> bool;
+    /// Dog `dog`'s inputs, as its sensors give them this step.
+    fn inputs(&mut self, step: u32, dog: usize, inputs: &mut [f64; INPUTS]);
+    /// Dog `dog`'s action, as its actuators carry it out this step.
+    fn action(&mut self, step: u32, dog: usize, sim: &Simulator, action: &mut DogAction);
+}
+
+/// The dogs as the model has them.
+pub struct Unaltered;
+
+impl DogAlteration for Unaltered {
+    #[inline(always)]
+    fn active(&self, _: u32) -> bool {
+        false
+    }
+    #[inline(always)]
+    fn inputs(&mut self, _: u32, _: usize, _: &mut [f64; INPUTS]) {}
+    #[inline(always)]
+    fn action(&mut self, _: u32, _: usize, _: &Simulator, _: &mut DogAction) {}
+}
+
 impl Simulator {
     /// The nearest wall, other dog and sheep on dog `i`'s radar.
     #[inline(always)]
@@ -92,6 +117,29 @@ impl Simulator {
         network: &Network,
     ) -> DogAction {
         self.action_of(network.forward(&self.dog_inputs_from(world, i, reading)))
+    }
+
+    /// What dog `i`, driven by `network`, does this step when its radar gave `reading`
+    /// and `alteration` alters its inputs and action: the one-dog twin of the evaluator's
+    /// altered step, drawing in the same order when called for the dogs in index order.
+    pub fn altered_dog_action_from(
+        &self,
+        world: &World,
+        i: usize,
+        reading: &Reading,
+        network: &Network,
+        alteration: &mut impl DogAlteration,
+    ) -> DogAction {
+        let mut inputs = self.dog_inputs_from(world, i, reading);
+        let active = alteration.active(world.step);
+        if active {
+            alteration.inputs(world.step, i, &mut inputs);
+        }
+        let mut action = self.action_of(network.forward(&inputs));
+        if active {
+            alteration.action(world.step, i, self, &mut action);
+        }
+        action
     }
 
     /// The network's outputs as a speed and a turn.

@@ -13,6 +13,7 @@ pub mod dog;
 pub mod geometry;
 pub mod kernels;
 pub mod network;
+pub mod perturbation;
 pub mod radar;
 pub mod reference;
 pub mod rng;

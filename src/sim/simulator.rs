@@ -2,13 +2,14 @@
 //! every agent senses the state at the start of the step and decides, then all move, then
 //! sheep in the pen are captured.
 
-use super::dog::DogAction;
+use super::dog::{DogAction, DogAlteration, Unaltered};
 use super::geometry::Vec2;
 use super::kernels::dispatch::avx2_dispatch;
 use super::kernels::four_dogs::{InputLanes, NetworkLanes};
 use super::kernels::lanes::LANES;
 use super::kernels::neighbours::Reach;
 use super::network::{GENES, Network, Weights};
+use super::perturbation::PerturbationState;
 use super::radar::Radar;
 use super::scene::Scene;
 use super::world::{Bounds, Pose, World};
@@ -143,12 +144,46 @@ impl Simulator {
         )
     }
 
+    avx2_dispatch! {
+        /// One step of the whole world with the dogs' inputs and actions altered by a
+        /// perturbation (docs/MODEL.md §14); otherwise `step`.
+        pub fn altered_step / altered_step_avx2 => altered_step_body(
+            &self,
+            world: &mut World,
+            controllers: &Controllers,
+            buffers: &mut StepBuffers,
+            alteration: &mut PerturbationState,
+        )
+    }
+
     #[inline(always)]
     pub(super) fn step_body(
         &self,
         world: &mut World,
         controllers: &Controllers,
         buffers: &mut StepBuffers,
+    ) {
+        self.step_with(world, controllers, buffers, &mut Unaltered)
+    }
+
+    #[inline(always)]
+    fn altered_step_body(
+        &self,
+        world: &mut World,
+        controllers: &Controllers,
+        buffers: &mut StepBuffers,
+        alteration: &mut PerturbationState,
+    ) {
+        self.step_with(world, controllers, buffers, alteration)
+    }
+
+    #[inline(always)]
+    fn step_with(
+        &self,
+        world: &mut World,
+        controllers: &Controllers,
+        buffers: &mut StepBuffers,
+        alteration: &mut impl DogAlteration,
     ) {
         assert_eq!(
             world.dogs.len(),
@@ -160,6 +195,7 @@ impl Simulator {
             controllers,
             &mut buffers.dog_actions,
             &mut buffers.dog_inputs,
+            alteration,
         );
         buffers.sheep_turns.clear();
         for j in 0..world.sheep.len() {

@@ -131,18 +131,9 @@ impl World {
     /// drawing x, y (repeated until accepted) then its heading.
     pub fn new(scene: &Scene, seed: u64) -> Self {
         let mut rng = Rng::new(seed);
-        let m = scene.placement.margin;
-        let pen = Vec2::new(scene.pen.x, scene.pen.y);
-        let min2 = scene.placement.min_pen_distance.powi(2);
-        let mut place = |agents: &mut Agents| loop {
-            let p = Vec2::new(
-                rng.uniform(m, scene.arena.width - m),
-                rng.uniform(m, scene.arena.height - m),
-            );
-            if (p - pen).length_squared() > min2 {
-                agents.push(p, rng.uniform(0.0, TAU));
-                break;
-            }
+        let mut place = |agents: &mut Agents| {
+            let (p, heading) = Self::placed(scene, &mut rng);
+            agents.push(p, heading);
         };
         let mut dogs = Agents::default();
         for _ in 0..scene.dogs.count {
@@ -159,6 +150,24 @@ impl World {
             captured: 0,
             step: 0,
             neighbours: Neighbours::default(),
+        }
+    }
+
+    /// One agent placed by the start rule (docs/MODEL.md §3): x, y uniform in the placement
+    /// box, drawn again until farther than `min_pen_distance` from the pen centre, then
+    /// the heading uniform in [0, 2π).
+    pub fn placed(scene: &Scene, rng: &mut Rng) -> (Vec2, f64) {
+        let m = scene.placement.margin;
+        let pen = Vec2::new(scene.pen.x, scene.pen.y);
+        let min2 = scene.placement.min_pen_distance.powi(2);
+        loop {
+            let p = Vec2::new(
+                rng.uniform(m, scene.arena.width - m),
+                rng.uniform(m, scene.arena.height - m),
+            );
+            if (p - pen).length_squared() > min2 {
+                return (p, rng.uniform(0.0, TAU));
+            }
         }
     }
 

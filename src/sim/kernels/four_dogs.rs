@@ -7,7 +7,7 @@
 
 use super::lanes::{F4, LANES, Real, lane_items};
 use super::math::{atan2_finite, atan2_is_finite};
-use crate::sim::dog::DogAction;
+use crate::sim::dog::{DogAction, DogAlteration};
 use crate::sim::geometry::bearing;
 use crate::sim::network::{HIDDEN, INPUTS, Network, OUTPUTS, Outputs, forward};
 use crate::sim::radar::Sighting;
@@ -82,6 +82,8 @@ impl Simulator {
     /// What every dog does this step, into `actions`: exactly `dog_action` of each, four
     /// dogs at a time (`NetworkLanes`). `input_lanes` holds the groups' inputs between the
     /// two passes (kept by the caller so that stepping does not allocate).
+    /// `alteration` alters inputs and actions dog by dog in index order, as
+    /// `altered_dog_action_from` does one dog at a time.
     #[inline(always)]
     pub fn dog_actions(
         &self,
@@ -89,10 +91,12 @@ impl Simulator {
         controllers: &Controllers,
         actions: &mut Vec<DogAction>,
         input_lanes: &mut Vec<InputLanes>,
+        alteration: &mut impl DogAlteration,
     ) {
         actions.clear();
         input_lanes.clear();
         let n = world.dogs.len();
+        let (step, altered) = (world.step, alteration.active(world.step));
         for first in (0..n).step_by(LANES) {
             // Lanes past the last dog read the last dog again; their outputs are dropped.
             // Each input is gathered into lanes from numbers, not stored lane by lane into
@@ -109,7 +113,17 @@ impl Simulator {
                 sighting_lanes([r0.dog, r1.dog, r2.dog, r3.dog]),
                 sighting_lanes([r0.sheep, r1.sheep, r2.sheep, r3.sheep]),
             ];
-            input_lanes.push(self.inputs(sightings, self.pen_inputs(world, first)));
+            let mut inputs = self.inputs(sightings, self.pen_inputs(world, first));
+            if altered {
+                for l in 0..LANES.min(n - first) {
+                    let mut one: [f64; INPUTS] = std::array::from_fn(|k| inputs[k].0[l]);
+                    alteration.inputs(step, first + l, &mut one);
+                    for (lane, x) in inputs.iter_mut().zip(one) {
+                        lane.0[l] = x;
+                    }
+                }
+            }
+            input_lanes.push(inputs);
         }
         // Every group's networks after every group's sensing: one group's network need
         // not wait for the next group's readings, nor the readings for a network.
@@ -123,6 +137,11 @@ impl Simulator {
                     turn: turn.0[l],
                 })
             }));
+        }
+        if altered {
+            for (i, action) in actions.iter_mut().enumerate() {
+                alteration.action(step, i, self, action);
+            }
         }
     }
 
@@ -148,6 +167,7 @@ fn sighting_lanes(s: [Sighting; LANES]) -> [F4; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::dog::Unaltered;
     use crate::sim::geometry::Vec2;
     use crate::sim::network::{Weights, random_weights};
     use crate::sim::simulator::Team;
@@ -226,7 +246,13 @@ mod tests {
             Controllers::new(Team::Homogeneous(&team[0])),
         ] {
             let mut actions = Vec::new();
-            sim.dog_actions(&world, &controllers, &mut actions, &mut Vec::new());
+            sim.dog_actions(
+                &world,
+                &controllers,
+                &mut actions,
+                &mut Vec::new(),
+                &mut Unaltered,
+            );
             let alone: Vec<DogAction> = (0..6)
                 .map(|i| sim.dog_action(&world, i, controllers.network(i)))
                 .collect();

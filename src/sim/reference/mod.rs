@@ -12,10 +12,14 @@
 use super::descriptors::Descriptors;
 use super::geometry::Vec2;
 use super::network::{GENES, HIDDEN, INPUTS, OUTPUTS};
+use super::perturbation::Perturbation;
 use super::rng::Rng;
 use super::scene::{RadarSpec, Scene};
 use super::simulator::Team;
 use super::trial::TrialOutcome;
+
+mod perturbation;
+pub use perturbation::{Disturbance, perturbed_scene, perturbed_step, run_perturbed_trial};
 use std::f64::consts::{PI, TAU};
 
 /// One agent: where its centre is and where it heads (radians in (−π, π], 0 = +x,
@@ -49,9 +53,25 @@ pub struct World {
 /// heading uniformly in [0, 2π).
 pub fn start(scene: &Scene, seed: u64) -> World {
     let mut rng = Rng::new(seed);
+    let dogs = (0..scene.dogs.count)
+        .map(|_| place(scene, &mut rng))
+        .collect();
+    let sheep = (0..scene.sheep.count)
+        .map(|_| place(scene, &mut rng))
+        .collect();
+    World {
+        dogs,
+        sheep,
+        sheep_ids: (0..scene.sheep.count).collect(),
+        captured: 0,
+    }
+}
+
+/// One agent placed by the rule of §3, from `rng`.
+fn place(scene: &Scene, rng: &mut Rng) -> Agent {
     let margin = scene.placement.margin;
     let pen = pen_centre(scene);
-    let mut place = || loop {
+    loop {
         let x = rng.uniform(margin, scene.arena.width - margin);
         let y = rng.uniform(margin, scene.arena.height - margin);
         let position = Vec2::new(x, y);
@@ -59,14 +79,6 @@ pub fn start(scene: &Scene, seed: u64) -> World {
             let heading = wrap(rng.uniform(0.0, TAU));
             return Agent { position, heading };
         }
-    };
-    let dogs = (0..scene.dogs.count).map(|_| place()).collect();
-    let sheep = (0..scene.sheep.count).map(|_| place()).collect();
-    World {
-        dogs,
-        sheep,
-        sheep_ids: (0..scene.sheep.count).collect(),
-        captured: 0,
     }
 }
 
@@ -410,6 +422,12 @@ pub fn step(scene: &Scene, world: &World, team: Team) -> Step {
     let dogs: Vec<DogStep> = (0..world.dogs.len())
         .map(|i| dog_step(scene, world, i, team.controller(i)))
         .collect();
+    step_from(scene, world, dogs)
+}
+
+/// The rest of a step once the dogs have decided: the sheep decide, all move, the sheep
+/// within the pen are captured.
+fn step_from(scene: &Scene, world: &World, dogs: Vec<DogStep>) -> Step {
     let sheep: Vec<SheepStep> = (0..world.sheep.len())
         .map(|j| sheep_step(scene, world, j))
         .collect();
@@ -490,40 +508,45 @@ pub fn sample(scene: &Scene, world: &World) -> Sample {
 
 /// A whole trial from its seed: the steps of the scene, each sampled after it; the
 /// descriptors are the means of the samples (0 where there were none) over the scene's
-/// practical maxima, not yet clipped.
+/// practical maxima, not yet clipped. The unperturbed trial of §14.
 pub fn run_trial(scene: &Scene, team: Team, seed: u64) -> TrialOutcome {
-    let mut world = start(scene, seed);
-    let (mut sums, mut counts) = ([0.0; 3], [0u32; 3]);
-    for _ in 0..scene.steps_per_trial {
-        world = step(scene, &world, team).after;
-        let s = sample(scene, &world);
+    run_perturbed_trial(scene, team, seed, &Perturbation::none())
+}
+
+/// The sums of a trial's samples, and their means at its end.
+#[derive(Default)]
+struct SampleMeans {
+    sums: [f64; 3],
+    counts: [u32; 3],
+}
+
+impl SampleMeans {
+    fn add(&mut self, s: Sample) {
         for (k, v) in [s.dog_dog, s.dog_sheep, Some(s.dog_pen)]
             .into_iter()
             .enumerate()
         {
             if let Some(v) = v {
-                sums[k] += v;
-                counts[k] += 1;
+                self.sums[k] += v;
+                self.counts[k] += 1;
             }
         }
     }
-    let mean = |k: usize| {
-        if counts[k] == 0 {
-            0.0
-        } else {
-            sums[k] / counts[k] as f64
-        }
-    };
-    let m = &scene.descriptors;
-    TrialOutcome {
-        seed,
-        captured: world.captured,
-        score: world.captured as f64 / scene.sheep.count as f64,
-        descriptors: Descriptors {
+
+    fn descriptors(&self, scene: &Scene) -> Descriptors {
+        let mean = |k: usize| {
+            if self.counts[k] == 0 {
+                0.0
+            } else {
+                self.sums[k] / self.counts[k] as f64
+            }
+        };
+        let m = &scene.descriptors;
+        Descriptors {
             dog_dog: mean(0) / m.dog_dog_max,
             dog_sheep: mean(1) / m.dog_sheep_max,
             dog_pen: mean(2) / m.dog_pen_max,
-        },
+        }
     }
 }
 
