@@ -9,6 +9,7 @@
 //! derived from the trial's seed, so no change alters another's draws, nor the placement.
 
 use super::dog::{DogAction, DogAlteration};
+use super::geometry::Vec2;
 use super::network::INPUTS;
 use super::rng::{Rng, derive_seed};
 use super::scene::{FieldProblem, Scene};
@@ -347,14 +348,12 @@ impl PerturbedScene {
     }
 
     /// A trial's start: the world placed in the scene in effect at step 0 (docs/MODEL.md
-    /// §3), the perturbation's draws for this trial, and the extra sheep that are there
-    /// from the start.
+    /// §3), and the perturbation's draws for this trial. Sheep that are extra from the
+    /// start arrive in `before_step`, like any others.
     pub fn start(&self, seed: u64) -> (World, PerturbationState) {
         let sim = self.simulator_at(0);
-        let mut world = World::new(&sim.scene, seed);
-        let mut state = PerturbationState::new(&self.perturbation, seed, &sim.scene);
-        state.add_arriving_sheep(&mut world, &sim.scene);
-        sim.update_neighbours(&mut world);
+        let world = sim.new_world(seed);
+        let state = PerturbationState::new(&self.perturbation, seed, &sim.scene);
         (world, state)
     }
 
@@ -363,11 +362,9 @@ impl PerturbedScene {
     /// simulator for the step.
     pub fn before_step(&self, world: &mut World, state: &mut PerturbationState) -> &Simulator {
         let sim = self.simulator_at(world.step);
-        if world.step > 0 {
-            let arrived = state.add_arriving_sheep(world, &sim.scene);
-            if arrived || self.phase_begins(world.step) {
-                sim.update_neighbours(world);
-            }
+        let arrived = state.add_arriving_sheep(world, &sim.scene);
+        if arrived || self.phase_begins(world.step) {
+            sim.update_neighbours(world);
         }
         sim
     }
@@ -516,27 +513,35 @@ impl PerturbationState {
         }
     }
 
-    /// Places the extra sheep of every change that begins at `world.step`, each by the
-    /// start rule in `scene` from its change's stream, after the sheep already there.
-    /// Returns whether any arrived.
-    fn add_arriving_sheep(&mut self, world: &mut World, scene: &Scene) -> bool {
-        let mut arrived = false;
+    /// The extra sheep of every change that begins at `step`, each placed by the start
+    /// rule in `scene` from its change's stream: (id, position, heading), ids following
+    /// on from the sheep there were.
+    pub fn arriving_sheep(&mut self, step: u32, scene: &Scene) -> Vec<(u32, Vec2, f64)> {
+        let mut arriving = Vec::new();
         for c in &mut self.changes {
             let ChangeDrawKind::Sheep { count } = c.kind else {
                 continue;
             };
-            if c.from_step != world.step {
+            if c.from_step != step {
                 continue;
             }
             for _ in 0..count {
                 let (p, heading) = World::placed(scene, &mut c.rng);
-                world.sheep.push(p, heading);
-                world.sheep_ids.push(self.next_sheep_id);
+                arriving.push((self.next_sheep_id, p, heading));
                 self.next_sheep_id += 1;
             }
-            arrived = true;
         }
-        arrived
+        arriving
+    }
+
+    /// Adds the sheep arriving at `world.step` after those already there; whether any did.
+    fn add_arriving_sheep(&mut self, world: &mut World, scene: &Scene) -> bool {
+        let arriving = self.arriving_sheep(world.step, scene);
+        for &(id, p, heading) in &arriving {
+            world.sheep.push(p, heading);
+            world.sheep_ids.push(id);
+        }
+        !arriving.is_empty()
     }
 }
 
@@ -558,7 +563,6 @@ impl DogAlteration for PerturbationState {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::geometry::Vec2;
     use crate::sim::network::{GENES, Network, Weights, random_weights};
     use crate::sim::simulator::{Controllers, StepBuffers, Team};
     use crate::sim::test_support::{easy_scene, world_with};
@@ -786,7 +790,8 @@ mod tests {
         );
         // From the start, extras come after the placed sheep and leave them as they were.
         let p0 = PerturbedScene::new(&scene, &only(Change::ExtraSheep { sheep: 4 }, 0));
-        let (w0, _) = p0.start(2);
+        let (mut w0, mut s0) = p0.start(2);
+        p0.before_step(&mut w0, &mut s0);
         assert_eq!(w0.sheep.len(), 14);
         assert_eq!(
             w0.sheep.position[..10],

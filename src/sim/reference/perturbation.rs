@@ -95,7 +95,7 @@ impl Disturbance {
 
     /// Before step `t`: the extra sheep of each change beginning at `t` are placed by the
     /// rule of §3 in `scene`, from the change's stream, after those already there.
-    fn arrive(&mut self, world: &mut World, scene: &Scene, t: u32) {
+    pub fn arrive(&mut self, world: &mut World, scene: &Scene, t: u32) {
         for c in &mut self.changes {
             if let Change::ExtraSheep { sheep } = c.change
                 && c.from_step == t
