@@ -123,7 +123,7 @@ impl Change {
 }
 
 /// Tags the perturbation streams among those derived from a trial's seed.
-const PERTURBATION_STREAM: u64 = 0x7065_7274_7572_62; // "perturb"
+const PERTURBATION_STREAM: u64 = 0x0070_6572_7475_7262; // "perturb"
 
 /// The seed of change `k`'s stream in the trial of seed `trial_seed`.
 pub fn change_seed(trial_seed: u64, k: usize) -> u64 {
@@ -621,8 +621,8 @@ mod tests {
             let before = world.dogs.position.clone();
             let sim = perturbed.before_step(&mut world, &mut state);
             sim.altered_step(&mut world, &controllers, &mut buffers, &mut state);
-            for i in 0..world.dogs.len() {
-                let moved = world.dogs.position[i] != before[i];
+            for (i, was) in before.iter().enumerate() {
+                let moved = world.dogs.position[i] != *was;
                 if struck.contains(&i) && t >= 50 {
                     assert!(!moved, "stopped dog {i} moved in step {t}");
                 } else if t < 5 {

@@ -60,7 +60,7 @@ impl Disturbance {
             .iter()
             .enumerate()
             .map(|(k, c)| {
-                let mut rng = Rng::new(derive_seed(seed, &[0x7065_7274_7572_62, k as u64]));
+                let mut rng = Rng::new(derive_seed(seed, &[0x0070_6572_7475_7262, k as u64]));
                 let strikes = match c.change {
                     Change::DogsStop { dogs }
                     | Change::DogsMoveAtRandom { dogs }
