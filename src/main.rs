@@ -35,6 +35,8 @@ enum Command {
     Report(commands::report::Args),
     /// Replay an archived elite exactly as it was evaluated.
     Replay(commands::replay::Args),
+    /// Score finished runs under perturbations, and what a search of each run recovers.
+    Robustness(commands::robustness::Args),
     #[command(skip)]
     Workbench,
 }
@@ -50,6 +52,7 @@ fn main() -> ExitCode {
         Command::Batch(args) => commands::batch::run(args),
         Command::Report(args) => commands::report::run(args),
         Command::Replay(args) => commands::replay::run(args),
+        Command::Robustness(args) => commands::robustness::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,9 +1,11 @@
 //! The study's analysis (docs/MODEL.md §11): results read back from run directories, the
-//! statistics, the thesis' tables as Markdown and its figures as PNG, and the report.
+//! statistics, the thesis' tables as Markdown and its figures as PNG, the report, and
+//! robustness under perturbations.
 
 pub mod plots;
 pub mod report;
 pub mod results;
+pub mod robustness;
 pub mod stats;
 pub mod tables;
 

@@ -282,3 +282,113 @@ pub fn archive_figure(path: &Path, title: &str, archive: &Archive) -> Result<()>
     root.present().map_err(&err)?;
     Ok(())
 }
+
+/// One panel of box plots: its title, its y axis, and one (label, values) box per group.
+pub struct BoxPanel {
+    pub title: String,
+    pub axis: String,
+    pub boxes: Vec<(String, Vec<f64>)>,
+}
+
+/// Panels of box plots side by side: each box from the first to the third quartile with
+/// the median across, whiskers from the least to the greatest value, every value a dot.
+pub fn box_figure(path: &Path, title: &str, panels: &[BoxPanel]) -> Result<()> {
+    fonts()?;
+    let err = draw_err(path);
+    let cols = panels.len().max(1);
+    let root = BitMapBackend::new(path, (520 * cols as u32, 400)).into_drawing_area();
+    root.fill(&WHITE).map_err(&err)?;
+    let (top, body) = root.split_vertically(46);
+    top.draw_text(title, &(FONT, 20).into_font().color(&BLACK), (20, 12))
+        .map_err(&err)?;
+    for (area, panel) in body.split_evenly((1, cols)).iter().zip(panels) {
+        let all = panel.boxes.iter().flat_map(|(_, v)| v.iter().copied());
+        let (lo, hi) = all.fold((0f64, 0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        let pad = ((hi - lo) * 0.08).max(0.02);
+        let (y0, y1) = (lo - pad, hi + pad);
+        let n = panel.boxes.len().max(1);
+        let names: Vec<String> = panel.boxes.iter().map(|(l, _)| l.clone()).collect();
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.title, (FONT, 16))
+            .margin(12)
+            .x_label_area_size(30)
+            .y_label_area_size(58)
+            .build_cartesian_2d(-0.5f64..n as f64 - 0.5, y0..y1)
+            .map_err(&err)?;
+        chart
+            .configure_mesh()
+            .x_labels(n)
+            .x_label_formatter(&|x| {
+                let k = x.round();
+                if (x - k).abs() < 1e-6 && k >= 0.0 {
+                    names.get(k as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
+            .y_desc(panel.axis.as_str())
+            .label_style((FONT, 12))
+            .axis_desc_style((FONT, 13))
+            .light_line_style(WHITE.mix(0.0))
+            .draw()
+            .map_err(&err)?;
+        let colour = RGBColor(31, 119, 180);
+        for (k, (_, values)) in panel.boxes.iter().enumerate() {
+            let x = k as f64;
+            let (Some(q1), Some(med), Some(q3)) = (
+                stats::quantile(values, 0.25),
+                stats::median(values),
+                stats::quantile(values, 0.75),
+            ) else {
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        "no runs",
+                        (x - 0.3, (y0 + y1) / 2.0),
+                        (FONT, 12),
+                    )))
+                    .map_err(&err)?;
+                continue;
+            };
+            let (min, max) = values
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                    (a.min(v), b.max(v))
+                });
+            chart
+                .draw_series([
+                    PathElement::new(vec![(x, min), (x, q1)], BLACK.stroke_width(1)),
+                    PathElement::new(vec![(x, q3), (x, max)], BLACK.stroke_width(1)),
+                    PathElement::new(
+                        vec![(x - 0.12, min), (x + 0.12, min)],
+                        BLACK.stroke_width(1),
+                    ),
+                    PathElement::new(
+                        vec![(x - 0.12, max), (x + 0.12, max)],
+                        BLACK.stroke_width(1),
+                    ),
+                ])
+                .map_err(&err)?;
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x - 0.28, q1), (x + 0.28, q3)],
+                    colour.mix(0.35).filled(),
+                )))
+                .map_err(&err)?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(x - 0.28, med), (x + 0.28, med)],
+                    BLACK.stroke_width(2),
+                )))
+                .map_err(&err)?;
+            chart
+                .draw_series(
+                    values
+                        .iter()
+                        .map(|&v| Circle::new((x + 0.18, v), 2, BLACK.mix(0.6).filled())),
+                )
+                .map_err(&err)?;
+        }
+    }
+    root.present().map_err(&err)?;
+    Ok(())
+}

@@ -93,6 +93,8 @@ pub fn write_report(results_dir: &Path, out: &Path) -> Result<Report> {
     md.push_str(&ranking_markdown(&results));
     md.push('\n');
     md.push_str(&thesis_comparison_markdown(&results));
+    md.push('\n');
+    md.push_str(&robustness_section(results_dir, out, &mut figures)?);
 
     let markdown = out.join("REPORT.md");
     write_atomic(&markdown, md.as_bytes())
@@ -170,4 +172,31 @@ fn coverage(results: &BatchResults, md: &mut String) -> Vec<String> {
         md.push('\n');
     }
     missing
+}
+
+/// The robustness section, from `robustness.csv` and `robustness.ron` in the results
+/// directory when `sheepdog robustness` has written them; else a line saying how.
+fn robustness_section(
+    results_dir: &Path,
+    out: &Path,
+    figures: &mut Vec<PathBuf>,
+) -> Result<String> {
+    use super::robustness::table::{CSV, read_rows, read_settings};
+    let csv = results_dir.join(CSV);
+    let Some(settings) = read_settings(results_dir)? else {
+        return Ok(format!(
+            "## Robustness\n\nNot measured: `sheepdog robustness {}` measures every finished run under the perturbations of `scenes/perturbations.ron` and writes {CSV} here, which the next report includes.\n",
+            results_dir.display()
+        ));
+    };
+    if !csv.exists() {
+        return Ok(format!(
+            "## Robustness\n\nA measurement was started but no run is measured yet ({} is missing).\n",
+            csv.display()
+        ));
+    }
+    let rows = read_rows(&csv)?;
+    let (md, mut written) = super::robustness::report::section(&rows, &settings, out)?;
+    figures.append(&mut written);
+    Ok(md)
 }

@@ -72,13 +72,20 @@ impl ExperimentResults {
     }
 }
 
-/// The metrics the study compares.
+/// The metrics the study compares: the four of a run's metrics.csv, and the three that
+/// `sheepdog robustness` measures (docs/MODEL.md §15), which metrics.csv does not hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Metric {
     ArchiveSize,
     MaxFitness,
     QdScore,
     UniqueBehaviours,
+    /// The champion's fitness on fresh unperturbed trials.
+    ReevaluatedFitness,
+    /// Per run, the median over perturbations of nominal − perturbed fitness.
+    FaultImpact,
+    /// Per run, the median over perturbations of the recovered fitness.
+    RecoveredFitness,
 }
 
 impl Metric {
@@ -95,6 +102,7 @@ impl Metric {
             Metric::MaxFitness => Some(r.max_fitness),
             Metric::QdScore => Some(r.qd_score),
             Metric::UniqueBehaviours => r.unique_behaviours,
+            Metric::ReevaluatedFitness | Metric::FaultImpact | Metric::RecoveredFitness => None,
         }
     }
 
@@ -104,6 +112,9 @@ impl Metric {
             Metric::MaxFitness => "Max fitness",
             Metric::QdScore => "QD score",
             Metric::UniqueBehaviours => "Unique behaviours",
+            Metric::ReevaluatedFitness => "Re-evaluated max fitness",
+            Metric::FaultImpact => "Fault impact (median)",
+            Metric::RecoveredFitness => "Recovered fitness (median)",
         }
     }
 
@@ -114,6 +125,9 @@ impl Metric {
             Metric::MaxFitness => "max fitness (fraction of sheep penned)",
             Metric::QdScore => "QD score (sum of elite fitness)",
             Metric::UniqueBehaviours => "unique behaviours (controllers per swarm)",
+            Metric::ReevaluatedFitness => "champion's fitness on fresh trials",
+            Metric::FaultImpact => "fault impact (nominal − perturbed fitness)",
+            Metric::RecoveredFitness => "recovered fitness (fraction of sheep penned)",
         }
     }
 
@@ -123,6 +137,9 @@ impl Metric {
             Metric::MaxFitness => "max_fitness",
             Metric::QdScore => "qd_score",
             Metric::UniqueBehaviours => "unique_behaviours",
+            Metric::ReevaluatedFitness => "reevaluated_fitness",
+            Metric::FaultImpact => "fault_impact",
+            Metric::RecoveredFitness => "recovered_fitness",
         }
     }
 }

@@ -90,23 +90,36 @@ impl TestRow {
     }
 }
 
-/// The rows of a table, Holm's correction applied within it (per test).
+/// The rows of a table of final metrics, Holm's correction applied within it (per test).
 pub fn table_rows(spec: &TableSpec, results: &BatchResults) -> Vec<TestRow> {
+    let finals = |metric, alg, difficulty: &str| {
+        results
+            .get(alg, difficulty)
+            .map(|e| e.finals(metric))
+            .unwrap_or_default()
+    };
+    table_rows_of(spec, &results.difficulties(), &finals)
+}
+
+/// The rows of a table of any per-run values (`values(metric, algorithm, difficulty)`, one
+/// per run), Holm's correction applied within it (per test).
+pub fn table_rows_of(
+    spec: &TableSpec,
+    difficulties: &[String],
+    values: &dyn Fn(Metric, Algorithm, &str) -> Vec<f64>,
+) -> Vec<TestRow> {
     let mut rows = Vec::new();
     for &metric in &spec.metrics {
         for &pairing in &spec.pairings {
-            for difficulty in results.difficulties() {
-                let finals = |alg| {
-                    results
-                        .get(alg, &difficulty)
-                        .map(|e| e.finals(metric))
-                        .unwrap_or_default()
-                };
-                let (a, b) = (finals(pairing.a), finals(pairing.b));
+            for difficulty in difficulties {
+                let (a, b) = (
+                    values(metric, pairing.a, difficulty),
+                    values(metric, pairing.b, difficulty),
+                );
                 rows.push(TestRow {
                     metric,
                     pairing,
-                    difficulty: difficulty.clone(),
+                    difficulty: difficulty.to_string(),
                     student: stats::student_t_test(&a, &b),
                     welch: stats::welch_t_test(&a, &b),
                     mann_whitney: stats::mann_whitney_u(&a, &b),

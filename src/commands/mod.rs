@@ -8,4 +8,5 @@ pub mod progress;
 pub mod reference;
 pub mod replay;
 pub mod report;
+pub mod robustness;
 pub mod workbench;

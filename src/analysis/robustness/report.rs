@@ -1,0 +1,361 @@
+//! The report's robustness section: re-evaluated nominal fitness beside the archives'
+//! (table 5.6's max fitness, unbiased), fault impact and recovered fitness per algorithm
+//! as box plots, per-perturbation means, the same pairwise tests as the rest of the
+//! report, and what the numbers say about diversity and robustness.
+
+use super::measure::algorithm_rank;
+use super::table::{MeasureSettings, Row};
+use crate::analysis::plots::{BoxPanel, box_figure};
+use crate::analysis::results::{Metric, difficulty_rank};
+use crate::analysis::stats;
+use crate::analysis::tables::{
+    Pairing, TableSpec, TestRow, comparison_markdown, comparison_tables, table_rows_of,
+};
+use crate::evo::Algorithm;
+use anyhow::Result;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// One run's values, from its rows.
+struct RunValues {
+    algorithm: Algorithm,
+    difficulty: String,
+    archive: f64,
+    nominal: f64,
+    /// Medians over the perturbations other than the unperturbed one.
+    impact: Option<f64>,
+    recovered: Option<f64>,
+}
+
+fn run_values(rows: &[Row], settings: &MeasureSettings) -> Vec<RunValues> {
+    let unperturbed: Vec<&str> = settings
+        .perturbations
+        .iter()
+        .filter(|p| p.changes.is_empty())
+        .map(|p| p.name.as_str())
+        .collect();
+    let mut keys: Vec<(&str, u32)> = rows
+        .iter()
+        .map(|r| (r.experiment.as_str(), r.run))
+        .collect();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter()
+        .map(|(e, run)| {
+            let mine: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.experiment == e && r.run == run)
+                .collect();
+            let perturbed: Vec<&&Row> = mine
+                .iter()
+                .filter(|r| !unperturbed.contains(&r.perturbation.as_str()))
+                .collect();
+            let impacts: Vec<f64> = perturbed.iter().map(|r| r.fault_impact()).collect();
+            let recovered: Vec<f64> = perturbed.iter().map(|r| r.recovered).collect();
+            RunValues {
+                algorithm: mine[0].algorithm,
+                difficulty: mine[0].difficulty.clone(),
+                archive: mine[0].archive_fitness,
+                nominal: mine[0].nominal,
+                impact: stats::median(&impacts),
+                recovered: stats::median(&recovered),
+            }
+        })
+        .collect()
+}
+
+fn values(runs: &[RunValues], metric: Metric, a: Algorithm, d: &str) -> Vec<f64> {
+    runs.iter()
+        .filter(|r| r.algorithm == a && r.difficulty == d)
+        .filter_map(|r| match metric {
+            Metric::MaxFitness => Some(r.archive),
+            Metric::ReevaluatedFitness => Some(r.nominal),
+            Metric::FaultImpact => r.impact,
+            Metric::RecoveredFitness => r.recovered,
+            _ => None,
+        })
+        .collect()
+}
+
+fn mean_text(v: &[f64]) -> String {
+    stats::mean(v).map_or("—".into(), |m| format!("{m:.3}"))
+}
+
+/// The section, its figures written into `out`.
+pub fn section(
+    rows: &[Row],
+    settings: &MeasureSettings,
+    out: &Path,
+) -> Result<(String, Vec<PathBuf>)> {
+    let mut md = String::from("## Robustness\n\n");
+    let mut figures = Vec::new();
+    let runs = run_values(rows, settings);
+    let mut difficulties: Vec<String> = runs.iter().map(|r| r.difficulty.clone()).collect();
+    difficulties.sort_by_key(|d| difficulty_rank(d));
+    difficulties.dedup();
+    let mut algorithms: Vec<Algorithm> = runs.iter().map(|r| r.algorithm).collect();
+    algorithms.sort_by_key(|&a| algorithm_rank(a));
+    algorithms.dedup();
+    let _ = writeln!(
+        md,
+        "Every finished run's champion (the candidate of highest recorded fitness: the archive's best elite for MAP-Elites, the final population's best for SSGA) re-evaluated on {} fresh trials, unperturbed and under each of {} perturbations, the same trials for every run (docs/MODEL.md §14–15). Fault impact = nominal − perturbed fitness. Recovery: a search of the run's candidates under the perturbation (Intelligent Trial and Error's Bayesian optimisation, prior = recorded fitness) with {} evaluations, its choice re-evaluated on the test trials, which the search never sees. {} runs measured.\n",
+        settings.trials,
+        settings
+            .perturbations
+            .iter()
+            .filter(|p| !p.changes.is_empty())
+            .count(),
+        settings.budget,
+        runs.len()
+    );
+    md.push_str("| Perturbation | What changes |\n|---|---|\n");
+    for p in &settings.perturbations {
+        let _ = writeln!(md, "| {} | {} |", p.name, p.about);
+    }
+    md.push('\n');
+
+    // Table 5.6's max fitness, unbiased.
+    md.push_str("### Max fitness re-evaluated (table 5.6, unbiased)\n\nThe archive's max fitness is the best of many noisy 3-trial estimates, and so optimistic; MAP-Elites never re-evaluates an elite. Mean over runs:\n\n| Difficulty | Algorithm | Runs | Archive max fitness | Re-evaluated | Difference |\n|---|---|---|---|---|---|\n");
+    let mut changed_rankings = Vec::new();
+    for d in &difficulties {
+        let mut by_archive = Vec::new();
+        let mut by_fresh = Vec::new();
+        for &a in &algorithms {
+            let (arch, fresh) = (
+                values(&runs, Metric::MaxFitness, a, d),
+                values(&runs, Metric::ReevaluatedFitness, a, d),
+            );
+            if arch.is_empty() {
+                continue;
+            }
+            let (ma, mf) = (stats::mean(&arch).unwrap(), stats::mean(&fresh).unwrap());
+            by_archive.push((a, ma));
+            by_fresh.push((a, mf));
+            let _ = writeln!(
+                md,
+                "| {d} | {a} | {} | {ma:.3} | {mf:.3} | {:+.3} |",
+                arch.len(),
+                mf - ma
+            );
+        }
+        by_archive.sort_by(|x, y| y.1.total_cmp(&x.1));
+        by_fresh.sort_by(|x, y| y.1.total_cmp(&x.1));
+        let order = |v: &[(Algorithm, f64)]| {
+            v.iter()
+                .map(|x| x.0.to_string())
+                .collect::<Vec<_>>()
+                .join(" > ")
+        };
+        if by_archive
+            .iter()
+            .map(|x| x.0)
+            .ne(by_fresh.iter().map(|x| x.0))
+        {
+            changed_rankings.push(format!(
+                "on {d}, by archive fitness {}, re-evaluated {}",
+                order(&by_archive),
+                order(&by_fresh)
+            ));
+        }
+    }
+    md.push('\n');
+    if changed_rankings.is_empty() {
+        md.push_str("Re-evaluation changes no ranking of the algorithms by mean max fitness.\n\n");
+    } else {
+        let _ = writeln!(
+            md,
+            "Re-evaluation changes the ranking by mean max fitness: {}.\n",
+            changed_rankings.join("; ")
+        );
+    }
+
+    // Figures.
+    for d in &difficulties {
+        let panel = |metric: Metric, title: &str| BoxPanel {
+            title: title.to_string(),
+            axis: metric.axis().to_string(),
+            boxes: algorithms
+                .iter()
+                .map(|&a| (a.to_string(), values(&runs, metric, a, d)))
+                .collect(),
+        };
+        let file = format!("robustness-{d}.png");
+        let path = out.join(&file);
+        box_figure(
+            &path,
+            &format!(
+                "Robustness on {d}: a dot per run; fault impact and recovered fitness are its medians over the perturbations"
+            ),
+            &[
+                panel(Metric::ReevaluatedFitness, "nominal fitness (re-evaluated)"),
+                panel(Metric::FaultImpact, "fault impact"),
+                panel(Metric::RecoveredFitness, "recovered fitness"),
+            ],
+        )?;
+        let _ = writeln!(md, "![Robustness on {d}]({file})\n");
+        figures.push(path);
+    }
+
+    // Per perturbation.
+    md.push_str("### Fitness under each perturbation\n\nMean over runs of the champion's perturbed fitness, then (after the arrow) the recovered fitness.\n\n");
+    for d in &difficulties {
+        let _ = writeln!(md, "**{d}**\n");
+        let mut header = "| Perturbation |".to_string();
+        let mut rule = "|---|".to_string();
+        for a in &algorithms {
+            let _ = write!(header, " {a} |");
+            rule.push_str("---|");
+        }
+        let _ = writeln!(md, "{header}\n{rule}");
+        for p in &settings.perturbations {
+            let mut line = format!("| {} |", p.name);
+            for &a in &algorithms {
+                let mine: Vec<&Row> = rows
+                    .iter()
+                    .filter(|r| r.algorithm == a && &r.difficulty == d && r.perturbation == p.name)
+                    .collect();
+                let perturbed: Vec<f64> = mine.iter().map(|r| r.perturbed).collect();
+                let recovered: Vec<f64> = mine.iter().map(|r| r.recovered).collect();
+                if mine.is_empty() {
+                    line.push_str(" — |");
+                } else {
+                    let _ = write!(
+                        line,
+                        " {} → {} |",
+                        mean_text(&perturbed),
+                        mean_text(&recovered)
+                    );
+                }
+            }
+            let _ = writeln!(md, "{line}");
+        }
+        md.push('\n');
+    }
+
+    // Tests.
+    md.push_str("### Statistical tests\n\nThe pairings of tables 5.1–5.5 on the re-evaluated max fitness, the fault impact and the recovered fitness (per run, medians over perturbations). Lower fault impact is better.\n\n");
+    let quantities = vec![
+        Metric::ReevaluatedFitness,
+        Metric::FaultImpact,
+        Metric::RecoveredFitness,
+    ];
+    let lookup = |m: Metric, a: Algorithm, d: &str| values(&runs, m, a, d);
+    let mut all_rows: Vec<TestRow> = Vec::new();
+    for spec in comparison_tables() {
+        let spec = TableSpec {
+            number: spec.number,
+            title: spec.title,
+            pairings: spec.pairings,
+            metrics: quantities.clone(),
+        };
+        let rows = table_rows_of(&spec, &difficulties, &lookup);
+        if rows.iter().all(|r| r.a.is_empty() || r.b.is_empty()) {
+            continue;
+        }
+        md.push_str(&comparison_markdown(&spec, &rows, &difficulties).replacen(
+            "### Table ",
+            "### Robustness, table ",
+            1,
+        ));
+        md.push('\n');
+        all_rows.extend(rows);
+    }
+    md.push_str(&verdict(&all_rows));
+    Ok((md, figures))
+}
+
+/// Which side a pairing's diversity is on: MAP-Elites against SSGA, heterogeneous
+/// against homogeneous, allocations of archived controllers against evolved ones.
+fn diverse_side(p: &Pairing) -> Option<Algorithm> {
+    use Algorithm::*;
+    match (p.a, p.b) {
+        (Shom, Mhom) | (Shet, Mhet) => Some(p.b),
+        (Shom, Shet) | (Mhom, Mhet) => Some(p.b),
+        (Shet, Ashet) | (Mhet, Amhet) | (Shom, Ashet) | (Mhom, Amhet) => Some(p.b),
+        _ => None,
+    }
+}
+
+/// The paragraph: for every pairing that sets a more diverse algorithm against a less
+/// diverse one, whether the diverse one lost less to the perturbations and recovered more,
+/// by Mann–Whitney with Holm's correction.
+fn verdict(rows: &[TestRow]) -> String {
+    let mut for_diversity = Vec::new();
+    let mut against = Vec::new();
+    let mut untested = 0;
+    for r in rows {
+        if !matches!(r.metric, Metric::FaultImpact | Metric::RecoveredFitness) {
+            continue;
+        }
+        let Some(diverse) = diverse_side(&r.pairing) else {
+            continue;
+        };
+        let Some(p) = r.mann_whitney_holm else {
+            untested += 1;
+            continue;
+        };
+        let Some(higher) = r.higher() else { continue };
+        if p >= 0.05 {
+            continue;
+        }
+        let other = if diverse == r.pairing.a {
+            r.pairing.b
+        } else {
+            r.pairing.a
+        };
+        let good_for_diverse = match r.metric {
+            Metric::FaultImpact => higher != diverse,
+            _ => higher == diverse,
+        };
+        let what = match r.metric {
+            Metric::FaultImpact => "fault impact",
+            _ => "recovered fitness",
+        };
+        let text = format!(
+            "{what} on {} ({diverse} {} vs {other} {}, Holm-corrected Mann–Whitney p = {p:.3})",
+            r.difficulty,
+            mean_text(if diverse == r.pairing.a { &r.a } else { &r.b }),
+            mean_text(if diverse == r.pairing.a { &r.b } else { &r.a }),
+        );
+        if good_for_diverse {
+            for_diversity.push(text);
+        } else {
+            against.push(text);
+        }
+    }
+    let mut md = String::from("### Did diversity buy robustness?\n\n");
+    let _ = write!(
+        md,
+        "Over the pairings that set a more diverse algorithm (MAP-Elites, heterogeneous swarms, allocations of archived controllers) against a less diverse one, {} of the fault-impact and recovered-fitness comparisons favour the more diverse algorithm significantly and {} favour the less diverse one",
+        for_diversity.len(),
+        against.len()
+    );
+    if untested > 0 {
+        let _ = write!(
+            md,
+            "; {untested} could not be tested (too few runs on a side)"
+        );
+    }
+    md.push_str(". ");
+    md.push_str(match (for_diversity.is_empty(), against.is_empty()) {
+        (true, true) => "On these runs, diversity neither bought nor cost robustness measurably.",
+        (false, true) => "On these runs, diversity bought robustness where a difference was found.",
+        (true, false) => "On these runs, diversity did not buy robustness: where a difference was found, the less diverse algorithm was the more robust.",
+        (false, false) => "The evidence is mixed: diversity helped in some comparisons and hurt in others.",
+    });
+    md.push_str("\n\n");
+    for t in &for_diversity {
+        let _ = writeln!(md, "- For diversity: {t}.");
+    }
+    for t in &against {
+        let _ = writeln!(md, "- Against diversity: {t}.");
+    }
+    if !for_diversity.is_empty() || !against.is_empty() {
+        md.push('\n');
+    }
+    let _ = writeln!(
+        md,
+        "A fault's impact is bounded by the nominal fitness it starts from: a swarm that herds little cannot lose much. Read the impact beside the nominal fitness above.\n"
+    );
+    md
+}

@@ -1,0 +1,124 @@
+//! `sheepdog robustness`: every finished run's champion under the perturbations, and what
+//! a search of its run recovers (docs/MODEL.md §14–15).
+
+use anyhow::Result;
+use indicatif::{ProgressBar, ProgressStyle};
+use sheepdog::analysis::robustness::measure::{Measure, MeasuredRun};
+use sheepdog::analysis::robustness::recovery::SearchSettings;
+use sheepdog::analysis::robustness::table::Row;
+use sheepdog::analysis::robustness::{Observer, measure};
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A study directory (as `sheepdog batch` writes it), an experiment's directory of
+    /// `run-<k>/`, or one run directory (as `sheepdog evolve` writes it).
+    dir: PathBuf,
+    /// Perturbation file (RON) [default: the shipped scenes/perturbations.ron].
+    #[arg(long)]
+    perturbations: Option<PathBuf>,
+    /// Fresh test trials behind each fitness: nominal, perturbed and recovered.
+    #[arg(long, default_value_t = 100)]
+    trials: u32,
+    /// Evaluations the recovery search may spend under each perturbation (each of the
+    /// run's trials per evaluation); 0 keeps the champion.
+    #[arg(long, default_value_t = 20)]
+    budget: u32,
+    /// Master seed of every test trial and search.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Where robustness.csv and robustness.ron go [default: DIR, where `report` finds them].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Measure again, replacing a measurement made with other settings.
+    #[arg(long)]
+    force: bool,
+    /// No progress output.
+    #[arg(long)]
+    quiet: bool,
+}
+
+struct Progress {
+    bar: ProgressBar,
+    quiet: bool,
+    start: Instant,
+}
+
+impl Observer for Progress {
+    fn run_started(&mut self, index: usize, total: usize, run: &MeasuredRun, done: bool) {
+        if index == 0 {
+            self.bar.set_length(total as u64);
+        }
+        let what = format!("{} run {}", run.experiment.name, run.run);
+        if done {
+            self.bar.inc(1);
+            if !self.quiet {
+                self.bar
+                    .println(format!("{what}: measured already, skipped"));
+            }
+        } else {
+            self.bar.set_message(what);
+        }
+    }
+
+    fn run_ended(&mut self, _: usize, _: usize, rows: &[Row]) {
+        self.bar.inc(1);
+        if let Some(r) = rows.first() {
+            let impact: Vec<f64> = rows.iter().map(|r| r.fault_impact()).collect();
+            let worst = impact.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            if !self.quiet {
+                self.bar.println(format!(
+                    "{} run {}: nominal {:.3} (archive {:.3}), largest fault impact {worst:.3}",
+                    r.experiment, r.run, r.nominal, r.archive_fitness
+                ));
+            }
+        }
+    }
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let out = args.out.clone().unwrap_or_else(|| args.dir.clone());
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(0)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "robustness [{bar:28}] run {pos}/{len} {elapsed_precise} (eta {eta})  {msg}",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
+    );
+    let mut progress = Progress {
+        bar,
+        quiet: args.quiet,
+        start: Instant::now(),
+    };
+    let how = Measure {
+        seed: args.seed,
+        trials: args.trials,
+        search: SearchSettings::with_budget(args.budget),
+    };
+    let summary = measure(
+        &args.dir,
+        &out,
+        args.perturbations.as_deref(),
+        &how,
+        args.force,
+        &mut progress,
+    )?;
+    progress.bar.finish_and_clear();
+    for (dir, why) in &summary.unfinished {
+        eprintln!("left out {}: {why}", dir.display());
+    }
+    println!(
+        "{} ({} runs, {} measured now, {:.0} s)",
+        summary.csv.display(),
+        summary.runs,
+        summary.measured,
+        progress.start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

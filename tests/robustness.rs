@@ -1,0 +1,246 @@
+//! `sheepdog robustness` (docs/MODEL.md §15): a champion's fitness comes from fresh trials,
+//! not its record; a measurement resumes and refuses to mix settings; the same bits on any
+//! number of threads; bad perturbation files are refused where they are wrong.
+
+use sheepdog::analysis::robustness::measure::{Measure, MeasuredRun, test_seed};
+use sheepdog::analysis::robustness::recovery::SearchSettings;
+use sheepdog::analysis::robustness::table::{CSV, Row, read_rows};
+use sheepdog::analysis::robustness::{Observer, measure};
+use sheepdog::evo::{Algorithm, Genome, Individual};
+use sheepdog::experiment::experiment_file::default_settings;
+use sheepdog::experiment::{Experiment, RunDir, RunOptions, load_scene};
+use sheepdog::sim::network::GENES;
+use sheepdog::sim::{Descriptors, Simulator, Team};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn evolve(dir: &Path, seed: u64) {
+    let mut settings = default_settings();
+    settings.population = 6;
+    settings.generations = 2;
+    let e = Experiment {
+        name: "shom-easy".into(),
+        algorithm: Algorithm::Shom,
+        seed,
+        settings,
+        scene: load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron")).unwrap(),
+    };
+    RunDir::new(dir)
+        .run(Some(&e), None, &RunOptions::default(), |_, _| {})
+        .unwrap();
+}
+
+fn perturbation_file(dir: &Path) -> PathBuf {
+    let path = dir.join("p.ron");
+    std::fs::write(
+        &path,
+        r#"PerturbationSet(perturbations: [
+    (name: "nominal", changes: []),
+    (name: "all-stop", changes: [(from_step: 0, change: DogsStop(dogs: 20))]),
+    (name: "all-blind", changes: [(from_step: 0, change: DogsBlind(dogs: 20))]),
+    (name: "noisy", changes: [(from_step: 100, change: SensorNoise(sigma: 0.5))]),
+])"#,
+    )
+    .unwrap();
+    path
+}
+
+#[derive(Default)]
+struct Seen {
+    skipped: usize,
+    measured: usize,
+}
+
+impl Observer for Seen {
+    fn run_started(&mut self, _: usize, _: usize, _: &MeasuredRun, done: bool) {
+        self.skipped += done as usize;
+    }
+    fn run_ended(&mut self, _: usize, _: usize, _: &[Row]) {
+        self.measured += 1;
+    }
+}
+
+fn how(trials: u32, budget: u32) -> Measure {
+    Measure {
+        seed: 3,
+        trials,
+        search: SearchSettings::with_budget(budget),
+    }
+}
+
+#[test]
+fn a_swarm_that_never_moves_is_scored_by_fresh_trials_not_by_its_record() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run-0");
+    evolve(&run, 4);
+    // Its population claims perfect fitness for dogs whose networks are all zero: their
+    // speed and turn are 0 whatever they sense, so they never move.
+    let still: Vec<Individual> = (0..4)
+        .map(|k| Individual {
+            genome: Genome::Weights(vec![0.0; GENES]),
+            fitness: 1.0,
+            descriptors: Descriptors {
+                dog_dog: 0.1 * k as f64,
+                dog_sheep: 0.5,
+                dog_pen: 0.5,
+            },
+            seeds: vec![1, 2, 3],
+        })
+        .collect();
+    std::fs::write(run.join("population.ron"), ron::to_string(&still).unwrap()).unwrap();
+    let out = dir.path().join("out");
+    let pfile = perturbation_file(dir.path());
+    measure(
+        &run,
+        &out,
+        Some(&pfile),
+        &how(12, 3),
+        false,
+        &mut Seen::default(),
+    )
+    .unwrap();
+    let rows = read_rows(&out.join(CSV)).unwrap();
+    assert_eq!(rows.len(), 4);
+
+    // What those dogs truly score: the mean of the test trials, computed here directly.
+    let scene = RunDir::new(&run).experiment().unwrap().scene;
+    let sim = Simulator::new(&scene);
+    let zero = [0.0; GENES];
+    let truth = (0..12)
+        .map(|t| {
+            sim.run_trial(Team::Homogeneous(&zero), test_seed(3, t))
+                .score
+        })
+        .sum::<f64>()
+        / 12.0;
+    for r in &rows {
+        assert_eq!(r.archive_fitness, 1.0, "the record");
+        assert_eq!(
+            r.nominal, truth,
+            "{}: the nominal fitness is the trials'",
+            r.perturbation
+        );
+        // Stopped, blind or noisy, dogs that never move do exactly what they did.
+        assert_eq!(r.perturbed, r.nominal, "{}", r.perturbation);
+        assert_eq!(r.recovered, r.nominal, "{}", r.perturbation);
+        assert_eq!((r.trials, r.budget), (12, 3));
+    }
+    assert!(truth < 0.5, "idle dogs pen few sheep: {truth}");
+}
+
+#[test]
+fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("study");
+    evolve(&study.join("shom-easy/run-0"), 5);
+    evolve(&study.join("shom-easy/run-1"), 6);
+    let pfile = perturbation_file(dir.path());
+    let mut seen = Seen::default();
+    measure(&study, &study, Some(&pfile), &how(6, 2), false, &mut seen).unwrap();
+    assert_eq!((seen.measured, seen.skipped), (2, 0));
+    let csv = study.join(CSV);
+    let whole = std::fs::read_to_string(&csv).unwrap();
+
+    // As if stopped after the first run: its rows only.
+    let first: Vec<&str> = whole
+        .lines()
+        .filter(|l| !l.starts_with("shom-easy,1,"))
+        .collect();
+    std::fs::write(&csv, first.join("\n") + "\n").unwrap();
+    let mut seen = Seen::default();
+    measure(&study, &study, Some(&pfile), &how(6, 2), false, &mut seen).unwrap();
+    assert_eq!(
+        (seen.measured, seen.skipped),
+        (1, 1),
+        "only the missing run"
+    );
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), whole);
+
+    let e = measure(
+        &study,
+        &study,
+        Some(&pfile),
+        &how(7, 2),
+        false,
+        &mut Seen::default(),
+    )
+    .err()
+    .expect("other settings are refused");
+    assert!(
+        e.to_string().contains("trials") && e.to_string().contains("--force"),
+        "{e}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap(),
+        whole,
+        "and nothing is lost"
+    );
+    // A report over the study has the section and its figure.
+    let report = sheepdog::analysis::write_report(&study, &dir.path().join("report")).unwrap();
+    let md = std::fs::read_to_string(&report.markdown).unwrap();
+    assert!(
+        md.contains("## Robustness") && md.contains("robustness-easy.png"),
+        "{md}"
+    );
+    assert!(dir.path().join("report/robustness-easy.png").exists());
+}
+
+#[test]
+fn the_same_rows_on_one_thread_and_on_two() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run-0");
+    evolve(&run, 7);
+    let pfile = perturbation_file(dir.path());
+    let measured = |threads: usize, out: &Path| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                measure(
+                    &run,
+                    out,
+                    Some(&pfile),
+                    &how(8, 4),
+                    false,
+                    &mut Seen::default(),
+                )
+            })
+            .unwrap();
+        std::fs::read_to_string(out.join(CSV)).unwrap()
+    };
+    let one = measured(1, &dir.path().join("one"));
+    let two = measured(2, &dir.path().join("two"));
+    assert_eq!(one, two);
+    assert_eq!(
+        one.lines().count(),
+        5,
+        "a header and a row per perturbation"
+    );
+}
+
+#[test]
+fn a_bad_perturbation_file_is_refused_with_its_place_and_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run-0");
+    evolve(&run, 8);
+    let pfile = dir.path().join("bad.ron");
+    std::fs::write(
+        &pfile,
+        "PerturbationSet(perturbations: [\n  (name: \"x\", changes: [(from_step: 0, change: SensorNoise(sigma: -0.1))]),\n])\n",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
+        .args(["robustness", "--quiet", "--perturbations"])
+        .arg(&pfile)
+        .arg(&run)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("bad.ron:2:") && err.contains("perturbations[0].changes[0].change.sigma"),
+        "{err}"
+    );
+    assert!(!run.join(CSV).exists());
+}
