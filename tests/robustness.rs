@@ -244,3 +244,43 @@ fn a_bad_perturbation_file_is_refused_with_its_place_and_nothing_is_written() {
     );
     assert!(!run.join(CSV).exists());
 }
+
+#[test]
+fn a_study_that_asks_for_it_ends_with_the_robustness_phase() {
+    let dir = tempfile::tempdir().unwrap();
+    perturbation_file(dir.path());
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron");
+    let study = dir.path().join("study.ron");
+    let settings = ron::to_string(&default_settings()).unwrap();
+    std::fs::write(
+        &study,
+        format!(
+            "Study(runs: 1, seed: 2, settings: {settings}, experiments: [(name: \"mhom-easy\", algorithm: Mhom, scene: {:?})], robustness: Some((perturbations: Some(\"p.ron\"), trials: 4, budget: 2, seed: 9)))",
+            scene.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let status = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
+        .args([
+            "batch",
+            "--quiet",
+            "--generations",
+            "1",
+            "--population",
+            "6",
+            "--study",
+        ])
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let rows = read_rows(&out.join(CSV)).unwrap();
+    assert_eq!(rows.len(), 4, "one run, four perturbations");
+    assert!(
+        rows.iter()
+            .all(|r| r.trials == 4 && r.budget == 2 && r.experiment == "mhom-easy")
+    );
+}

@@ -27,6 +27,9 @@ pub struct Args {
     /// Only these experiments, by name (comma-separated).
     #[arg(long, value_delimiter = ',')]
     only: Option<Vec<String>>,
+    /// Skip the robustness phase the study file asks for.
+    #[arg(long)]
+    no_robustness: bool,
     /// No progress output.
     #[arg(long)]
     quiet: bool,
@@ -96,5 +99,24 @@ pub fn run(args: Args) -> Result<()> {
         bar: None,
         start: Instant::now(),
     };
-    run_batch(&planned, &mut progress)
+    run_batch(&planned, &mut progress)?;
+    if let Some(phase) = study.robustness.as_ref().filter(|_| !args.no_robustness) {
+        if !args.quiet {
+            eprintln!(
+                "robustness: {} test trials, a budget of {} evaluations, seed {}",
+                phase.trials, phase.budget, phase.seed
+            );
+        }
+        super::robustness::measure_dir(
+            &args.out,
+            &args.out,
+            phase.perturbations.as_deref(),
+            phase.trials,
+            phase.budget,
+            phase.seed,
+            false,
+            args.quiet,
+        )?;
+    }
+    Ok(())
 }

@@ -1,10 +1,13 @@
 //! `sheepdog evaluate`: the fitness and descriptors of one swarm on a scene.
 
 use anyhow::Result;
-use sheepdog::evo::{evaluate, trial_seed};
+use rayon::prelude::*;
+use sheepdog::evo::{Evaluation, evaluate, trial_seed};
 use sheepdog::experiment::genome_file::load_genome;
+use sheepdog::experiment::perturbation_file::load_perturbations;
 use sheepdog::experiment::scene_file::load_named_scene;
 use sheepdog::sim::network::{Weights, random_weights};
+use sheepdog::sim::perturbation::PerturbedScene;
 use sheepdog::sim::rng::{Rng, derive_seed};
 use sheepdog::sim::{Simulator, Team};
 use std::path::PathBuf;
@@ -27,6 +30,13 @@ pub struct Args {
     /// Master seed: the trials' seeds (and random weights) derive from it.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Evaluate under this perturbation, by name (docs/MODEL.md §14) [default: none].
+    #[arg(long)]
+    perturbation: Option<String>,
+    /// Perturbation file (RON) to find `--perturbation` in [default: the shipped
+    /// scenes/perturbations.ron].
+    #[arg(long, requires = "perturbation")]
+    perturbations: Option<PathBuf>,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
@@ -54,8 +64,34 @@ pub fn run(args: Args) -> Result<()> {
     let seeds: Vec<u64> = (0..trials as u64)
         .map(|k| trial_seed(args.seed, 0, 0, k))
         .collect();
-    let sim = Simulator::new(&scene);
-    let e = evaluate(&sim, team, &seeds);
+    let (e, sheep, label) = match &args.perturbation {
+        None => (
+            evaluate(&Simulator::new(&scene), team, &seeds),
+            scene.sheep.count,
+            String::new(),
+        ),
+        Some(name) => {
+            let set = load_perturbations(args.perturbations.as_deref(), &[&scene])?;
+            let Some(p) = set.iter().find(|p| &p.name == name) else {
+                let names: Vec<&str> = set.iter().map(|p| p.name.as_str()).collect();
+                anyhow::bail!(
+                    "no perturbation named `{name}`; there are: {}",
+                    names.join(", ")
+                );
+            };
+            let perturbed = PerturbedScene::new(&scene, p);
+            let trials = seeds
+                .par_iter()
+                .map(|&s| perturbed.run_trial(team, s))
+                .collect();
+            let about = format!(", perturbed: {} ({})", p.name, p.about);
+            (
+                Evaluation::from_trials(trials),
+                perturbed.total_sheep(),
+                about,
+            )
+        }
+    };
     let captured: Vec<u32> = e.trials.iter().map(|t| t.captured).collect();
     if args.json {
         let out = serde_json::json!({
@@ -63,7 +99,8 @@ pub fn run(args: Args) -> Result<()> {
             "seed": args.seed,
             "fitness": e.fitness,
             "captured": captured,
-            "sheep": scene.sheep.count,
+            "sheep": sheep,
+            "perturbation": args.perturbation,
             "trial_seeds": seeds,
             "descriptors": e.descriptors,
         });
@@ -74,8 +111,8 @@ pub fn run(args: Args) -> Result<()> {
             None => format!("random genome from seed {}", args.seed),
         };
         println!(
-            "scene {} ({} dogs, {} sheep), {source}",
-            scene.name, dogs, scene.sheep.count
+            "scene {} ({} dogs, {} sheep), {source}{label}",
+            scene.name, dogs, sheep
         );
         println!(
             "fitness {:.4}  (mean captured fraction over {trials} trials)",
@@ -84,7 +121,7 @@ pub fn run(args: Args) -> Result<()> {
         for (k, t) in e.trials.iter().enumerate() {
             println!(
                 "  trial {k}: captured {}/{}  seed {}",
-                t.captured, scene.sheep.count, t.seed
+                t.captured, sheep, t.seed
             );
         }
         let d = e.descriptors;

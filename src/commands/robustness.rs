@@ -7,7 +7,7 @@ use sheepdog::analysis::robustness::measure::{Measure, MeasuredRun};
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::Row;
 use sheepdog::analysis::robustness::{Observer, measure};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(clap::Args)]
@@ -79,7 +79,32 @@ impl Observer for Progress {
 
 pub fn run(args: Args) -> Result<()> {
     let out = args.out.clone().unwrap_or_else(|| args.dir.clone());
-    let bar = if args.quiet {
+    measure_dir(
+        &args.dir,
+        &out,
+        args.perturbations.as_deref(),
+        args.trials,
+        args.budget,
+        args.seed,
+        args.force,
+        args.quiet,
+    )
+}
+
+/// Measures `dir` into `out` with a progress bar (also the last phase of `batch`).
+#[allow(clippy::too_many_arguments)]
+pub fn measure_dir(
+    dir: &Path,
+    out: &Path,
+    perturbations: Option<&Path>,
+    trials: u32,
+    budget: u32,
+    seed: u64,
+    force: bool,
+    quiet: bool,
+) -> Result<()> {
+    anyhow::ensure!(trials > 0, "--trials must be at least 1");
+    let bar = if quiet {
         ProgressBar::hidden()
     } else {
         ProgressBar::new(0)
@@ -93,25 +118,18 @@ pub fn run(args: Args) -> Result<()> {
     );
     let mut progress = Progress {
         bar,
-        quiet: args.quiet,
+        quiet,
         start: Instant::now(),
     };
     let how = Measure {
-        seed: args.seed,
-        trials: args.trials,
-        search: SearchSettings::with_budget(args.budget),
+        seed,
+        trials,
+        search: SearchSettings::with_budget(budget),
     };
-    let summary = measure(
-        &args.dir,
-        &out,
-        args.perturbations.as_deref(),
-        &how,
-        args.force,
-        &mut progress,
-    )?;
+    let summary = measure(dir, out, perturbations, &how, force, &mut progress)?;
     progress.bar.finish_and_clear();
-    for (dir, why) in &summary.unfinished {
-        eprintln!("left out {}: {why}", dir.display());
+    for (d, why) in &summary.unfinished {
+        eprintln!("left out {}: {why}", d.display());
     }
     println!(
         "{} ({} runs, {} measured now, {:.0} s)",

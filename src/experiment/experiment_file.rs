@@ -39,6 +39,21 @@ pub struct StudyFile {
     pub seed: u64,
     pub settings: Settings,
     pub experiments: Vec<StudyEntry>,
+    /// When given, `sheepdog batch` ends with `sheepdog robustness` over the study.
+    #[serde(default)]
+    pub robustness: Option<RobustnessPhase>,
+}
+
+/// The robustness measurement a study asks for as its last phase (docs/MODEL.md §15).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobustnessPhase {
+    /// Perturbation file, relative to the study file [default: the shipped set].
+    #[serde(default)]
+    pub perturbations: Option<PathBuf>,
+    pub trials: u32,
+    pub budget: u32,
+    pub seed: u64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -56,6 +71,8 @@ pub struct Study {
     pub seed: u64,
     pub settings: Settings,
     pub experiments: Vec<StudyExperiment>,
+    /// Its perturbation file's path resolved against the study file's directory.
+    pub robustness: Option<RobustnessPhase>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -145,6 +162,17 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
             message: "must be at least 1".into(),
         });
     }
+    if let Some(r) = &file.robustness
+        && r.trials == 0
+    {
+        let (line, column) = locate_field(&text, "robustness.trials").unwrap_or((0, 0));
+        problems.push(Problem {
+            line,
+            column,
+            field: Some("robustness.trials".into()),
+            message: "must be at least 1".into(),
+        });
+    }
     for (k, e) in file.experiments.iter().enumerate() {
         problems.extend(check_name(&e.name, "name", &text).map(|mut p| {
             p.field = Some(format!("experiments[{k}].name"));
@@ -176,11 +204,16 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
             scene_path,
         });
     }
+    let robustness = file.robustness.map(|r| RobustnessPhase {
+        perturbations: r.perturbations.map(|p| resolve(path, &p)),
+        ..r
+    });
     Ok(Study {
         runs: file.runs,
         seed: file.seed,
         settings: file.settings,
         experiments,
+        robustness,
     })
 }
 
