@@ -4,11 +4,12 @@
 #![cfg(feature = "gui")]
 
 use bevy::prelude::*;
-use sheepdog::app::headless::trial_app;
+use sheepdog::app::headless::perturbed_trial_app;
 use sheepdog::app::simulation::{Playback, SimulationPlugin, Trial, insert_trial, read_agents};
 use sheepdog::experiment::load_scene;
 use sheepdog::sim::descriptors::DescriptorMeans;
 use sheepdog::sim::network::{Weights, random_weights};
+use sheepdog::sim::perturbation::{Change, Perturbation, PerturbedScene, TimedChange};
 use sheepdog::sim::rng::Rng;
 use sheepdog::sim::simulator::{Controllers, StepBuffers};
 use sheepdog::sim::{Simulator, Team};
@@ -19,25 +20,31 @@ fn weights(seed: u64) -> Weights {
 }
 
 fn compare(scene: &str, swarm: Vec<Weights>, seed: u64) {
-    let sim = Simulator::new(
-        &load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{scene}.ron")))
-            .unwrap(),
-    );
-    let mut app = trial_app(&sim, &swarm, seed);
+    compare_perturbed(scene, swarm, seed, &Perturbation::none());
+}
+
+fn compare_perturbed(scene: &str, swarm: Vec<Weights>, seed: u64, perturbation: &Perturbation) {
+    let nominal =
+        load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{scene}.ron")))
+            .unwrap();
+    let sim = Simulator::new(&nominal);
+    let mut app = perturbed_trial_app(&sim, &swarm, seed, perturbation);
 
     let team = match swarm.as_slice() {
         [one] => Team::Homogeneous(one),
         many => Team::Heterogeneous(many),
     };
     let controllers = Controllers::new(team);
-    let mut world = sim.new_world(seed);
+    let perturbed = PerturbedScene::new(&nominal, perturbation);
+    let (mut world, mut state) = perturbed.start(seed);
     let mut buffers = StepBuffers::default();
     let mut means = DescriptorMeans::default();
     let mut captures = 0;
     for step in 1..=sim.scene.steps_per_trial {
         app.update();
-        sim.step(&mut world, &controllers, &mut buffers);
-        means.add(sim.sample(&world));
+        let phase = perturbed.before_step(&mut world, &mut state);
+        phase.altered_step(&mut world, &controllers, &mut buffers, &mut state);
+        means.add(phase.sample(&world));
         let (ecs_dogs, ecs_sheep) = read_agents(app.world_mut());
         let expected_dogs: Vec<_> = (0..world.dogs.len()).map(|i| world.dogs.pose(i)).collect();
         assert_eq!(
@@ -63,15 +70,41 @@ fn compare(scene: &str, swarm: Vec<Weights>, seed: u64) {
     assert_eq!(trial.descriptors(), means.normalised(&sim).clipped());
     assert!(trial.finished());
     // And both agree with the evaluator's own trial.
-    let outcome = sim.run_trial(team, seed);
+    let outcome = perturbed.run_trial(team, seed);
     assert_eq!(outcome.captured, captures);
     assert_eq!(outcome.descriptors, means.normalised(&sim));
+    assert_eq!(outcome.score, trial.score());
     // A finished trial takes no more steps.
     app.update();
     assert_eq!(
         app.world().resource::<Trial>().step,
         sim.scene.steps_per_trial
     );
+}
+
+#[test]
+fn a_perturbed_trial_matches_the_evaluator_step_for_step() {
+    // Every kind of change at once, some from the start and some during the trial.
+    let changes = [
+        (0, Change::SensorNoise { sigma: 0.1 }),
+        (0, Change::ExtraSheep { sheep: 2 }),
+        (40, Change::DogsStop { dogs: 3 }),
+        (60, Change::DogsMoveAtRandom { dogs: 2 }),
+        (80, Change::DogsBlind { dogs: 2 }),
+        (100, Change::ExtraSheep { sheep: 3 }),
+        (150, Change::DogRadarRange { scale: 0.6 }),
+        (200, Change::PenMoved { x: 250.0, y: 330.0 }),
+        (250, Change::SheepSpeed { scale: 1.3 }),
+    ];
+    let p = Perturbation {
+        name: "everything".into(),
+        about: String::new(),
+        changes: changes
+            .into_iter()
+            .map(|(from_step, change)| TimedChange { from_step, change })
+            .collect(),
+    };
+    compare_perturbed("medium", (0..15).map(|k| weights(40 + k)).collect(), 13, &p);
 }
 
 #[test]

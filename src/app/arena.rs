@@ -3,6 +3,7 @@
 
 use super::simulation::{Body, Dog, RadarView, Sheep, Trial};
 use crate::sim::geometry::Vec2 as SimVec2;
+use crate::sim::perturbation::DogEffect;
 use bevy::camera::visibility::RenderLayers;
 use bevy::camera::{CameraOutputMode, ScalingMode, Viewport};
 use bevy::prelude::*;
@@ -30,6 +31,11 @@ pub const DOG: Color = Color::srgb(0.98, 0.55, 0.15);
 pub const SHEEP: Color = Color::srgb(0.95, 0.95, 0.92);
 pub const PEN: Color = Color::srgb(0.25, 0.8, 0.35);
 pub const WALL: Color = Color::srgb(0.6, 0.6, 0.65);
+/// Faulty dogs (docs/MODEL.md §14): ringed, and coloured by their fault.
+pub const FAULT: Color = Color::srgb(0.95, 0.2, 0.2);
+pub const STOPPED: Color = Color::srgb(0.45, 0.45, 0.45);
+pub const AT_RANDOM: Color = Color::srgb(0.85, 0.3, 0.9);
+pub const BLIND: Color = Color::srgb(0.3, 0.45, 0.95);
 pub const BACKGROUND: Color = Color::srgb(0.10, 0.11, 0.13);
 
 /// A distinct colour per controller, for heterogeneous and allocated swarms.
@@ -140,6 +146,18 @@ pub fn draw_arena(
         };
         if style.show_rays {
             draw_rays(&mut gizmos, &trial, body, radar, p);
+        }
+        // A struck dog is drawn in its fault's colour and ringed in red.
+        let effects = trial.effects_on(dog.index);
+        let fault = effects.iter().find_map(|e| match e {
+            DogEffect::Stop => Some(STOPPED),
+            DogEffect::MoveAtRandom => Some(AT_RANDOM),
+            DogEffect::Blind => Some(BLIND),
+            DogEffect::Noise { .. } => None,
+        });
+        let colour = fault.unwrap_or(colour);
+        if fault.is_some() {
+            gizmos.circle_2d(p, r + 5.0, FAULT).resolution(16);
         }
         // A dog is drawn a little larger than its body, with a heading arrow, to be seen.
         gizmos.circle_2d(p, r + 1.5, colour).resolution(16);

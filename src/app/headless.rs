@@ -3,12 +3,23 @@
 
 use super::simulation::{Playback, SimulationPlugin, Trial, insert_trial};
 use crate::sim::network::Weights;
+use crate::sim::perturbation::Perturbation;
 use crate::sim::{Simulator, TrialOutcome};
 use bevy::prelude::*;
 
 /// A windowless app at the start of a trial of `swarm` (one controller, or one per dog)
 /// from `seed`, taking one step per update.
 pub fn trial_app(sim: &Simulator, swarm: &[Weights], seed: u64) -> App {
+    perturbed_trial_app(sim, swarm, seed, &Perturbation::none())
+}
+
+/// `trial_app` under a perturbation (which must apply to the scene).
+pub fn perturbed_trial_app(
+    sim: &Simulator,
+    swarm: &[Weights],
+    seed: u64,
+    perturbation: &Perturbation,
+) -> App {
     let dogs = sim.scene.dogs.count as usize;
     let mut app = App::new();
     app.add_plugins(MinimalPlugins)
@@ -18,7 +29,8 @@ pub fn trial_app(sim: &Simulator, swarm: &[Weights], seed: u64) -> App {
         steps_per_frame: 1,
         pending: 0,
     });
-    let trial = Trial::new(sim.clone(), swarm, vec![0; dogs], seed, String::new());
+    let trial = Trial::new(sim.clone(), swarm, vec![0; dogs], seed, String::new())
+        .perturbed_by(perturbation);
     insert_trial(app.world_mut(), trial);
     app
 }

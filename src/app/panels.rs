@@ -324,6 +324,35 @@ fn arena_controls(
             .text("steps per frame"),
     );
     ui.checkbox(&mut style.show_rays, "Show the dogs' radar rays");
+    let names: Vec<String> = showing
+        .perturbations
+        .iter()
+        .map(|p| p.name.clone())
+        .collect();
+    let current = showing
+        .perturbation
+        .map_or("none (the scene as evolved)".to_string(), |k| {
+            names[k].clone()
+        });
+    let mut chosen = showing.perturbation;
+    egui::ComboBox::from_label("perturbation")
+        .selected_text(current)
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut chosen, None, "none (the scene as evolved)");
+            for (k, p) in showing.perturbations.iter().enumerate() {
+                ui.selectable_value(&mut chosen, Some(k), &p.name)
+                    .on_hover_text(&p.about);
+            }
+        })
+        .response
+        .on_hover_text("Replay the shown swarm under a change of its environment (docs/MODEL.md §14); faulty dogs are ringed in red");
+    if chosen != showing.perturbation {
+        showing.perturbation = chosen;
+        showing.restart = true;
+    }
+    if let Some(problem) = &showing.perturbation_problem {
+        ui.colored_label(egui::Color32::from_rgb(240, 120, 100), problem);
+    }
     if matches!(showing.mode, ShowMode::Elite(_)) && ui.button("Follow the best swarm").clicked() {
         showing.mode = ShowMode::FollowBest;
         showing.restart = true;
@@ -335,9 +364,21 @@ fn arena_controls(
         ui.label(format!(
             "captured {} / {} sheep (score {:.2})",
             t.captured,
-            scene.sheep.count,
+            t.total_sheep(),
             t.score()
         ));
+        for c in &t.perturbed.perturbation.changes {
+            let state = if t.step >= c.from_step {
+                "in effect".to_string()
+            } else {
+                format!("from step {}", c.from_step)
+            };
+            ui.label(
+                egui::RichText::new(format!("{:?}: {state}", c.change))
+                    .small()
+                    .color(egui::Color32::from_rgb(240, 120, 100)),
+            );
+        }
         let d = t.descriptors();
         ui.label(format!(
             "so far: D {:.3}  S {:.3}  P {:.3}",

@@ -5,7 +5,9 @@
 use super::evolution::EvolutionView;
 use super::simulation::{Dog, Sheep, Trial, spawn_trial};
 use crate::evo::{Elite, Genome};
+use crate::experiment::perturbation_file::{PerturbationSet, SHIPPED};
 use crate::sim::network::{GENES, Weights, random_weights};
+use crate::sim::perturbation::Perturbation;
 use crate::sim::rng::{Rng, derive_seed};
 use crate::sim::{Scene, Simulator};
 use bevy::prelude::*;
@@ -29,6 +31,12 @@ pub struct Showing {
     pub scene: Scene,
     /// Frames a finished trial stays on screen before the next starts.
     pub hold: u32,
+    /// The perturbations the arena can replay under (the shipped set).
+    pub perturbations: Vec<Perturbation>,
+    /// The one chosen, by index in `perturbations` (None: the scene as it is).
+    pub perturbation: Option<usize>,
+    /// Why the chosen perturbation cannot apply to the scene shown, if it cannot.
+    pub perturbation_problem: Option<String>,
 }
 
 impl Showing {
@@ -39,8 +47,18 @@ impl Showing {
             replays: 0,
             scene,
             hold: 0,
+            perturbations: shipped_perturbations(),
+            perturbation: None,
+            perturbation_problem: None,
         }
     }
+}
+
+/// The shipped perturbations (checked against scenes when one is chosen).
+fn shipped_perturbations() -> Vec<Perturbation> {
+    crate::experiment::ron_file::parse_ron::<PerturbationSet>(SHIPPED)
+        .map(|set| set.perturbations)
+        .unwrap_or_default()
 }
 
 /// The swarm of a genome (one controller, one per dog, or allocated ones) and which
@@ -148,6 +166,37 @@ pub fn keep_showing(
             "random controllers (no archive yet)".into(),
         )
     });
+    // Under the chosen perturbation, where it applies to this scene.
+    let chosen = showing
+        .perturbation
+        .and_then(|k| showing.perturbations.get(k))
+        .cloned();
+    showing.perturbation_problem = None;
+    let trial = match chosen {
+        Some(p) => {
+            let problems = p.problems(&scene);
+            if problems.is_empty() {
+                let label = format!("{} — perturbed: {} ({})", trial.label, p.name, p.about);
+                Trial {
+                    label,
+                    ..trial.perturbed_by(&p)
+                }
+            } else {
+                let list: Vec<String> = problems
+                    .iter()
+                    .map(|q| format!("{}: {}", q.field, q.message))
+                    .collect();
+                showing.perturbation_problem = Some(format!(
+                    "{} cannot apply to scene {}: {}",
+                    p.name,
+                    scene.name,
+                    list.join("; ")
+                ));
+                trial
+            }
+        }
+        None => trial,
+    };
     spawn_trial(&mut commands, &trial, agents.iter());
     commands.insert_resource(trial);
 }

@@ -6,6 +6,7 @@
 use crate::sim::descriptors::DescriptorMeans;
 use crate::sim::dog::DogAction;
 use crate::sim::network::Weights;
+use crate::sim::perturbation::{DogEffect, Perturbation, PerturbationState, PerturbedScene};
 use crate::sim::radar::Reading;
 use crate::sim::simulator::Controllers;
 use crate::sim::world::{Agents, Pose};
@@ -46,7 +47,11 @@ pub struct SheepIntent(pub f64);
 /// The trial being shown: the scene, the swarm, the seed, and how far it has come.
 #[derive(Resource)]
 pub struct Trial {
+    /// The simulator of the scene in effect at this step (a perturbation may change it).
     pub sim: Simulator,
+    /// The trial's perturbation (none: the scene as it is), its phases and its draws.
+    pub perturbed: PerturbedScene,
+    pub disturbance: PerturbationState,
     pub controllers: Controllers,
     /// For each dog, the controller it runs (its colour in the arena).
     pub controller_of_dog: Vec<usize>,
@@ -70,9 +75,13 @@ impl Trial {
             [one] => Team::Homogeneous(one),
             many => Team::Heterogeneous(many),
         };
+        let perturbed = PerturbedScene::nominal(&sim.scene);
+        let disturbance = PerturbationState::new(&perturbed.perturbation, seed, &sim.scene);
         Trial {
             controllers: Controllers::new(team),
             sim,
+            perturbed,
+            disturbance,
             controller_of_dog,
             seed,
             step: 0,
@@ -80,6 +89,21 @@ impl Trial {
             means: DescriptorMeans::default(),
             label,
         }
+    }
+
+    /// The same trial under `perturbation` (which must apply to the scene: perturbation
+    /// files are checked on loading).
+    pub fn perturbed_by(mut self, perturbation: &Perturbation) -> Self {
+        let scene = self.perturbed.simulator_at(0).scene.clone();
+        self.perturbed = PerturbedScene::new(&scene, perturbation);
+        self.disturbance = PerturbationState::new(perturbation, self.seed, &scene);
+        self.sim = self.perturbed.simulator_at(0).clone();
+        self
+    }
+
+    /// What strikes dog `dog` now (empty for a dog that works as evolved).
+    pub fn effects_on(&self, dog: usize) -> Vec<DogEffect> {
+        self.disturbance.effects_on(self.step, dog)
     }
 
     /// Whether the dogs run different controllers (and so are drawn in their colours).
@@ -93,8 +117,13 @@ impl Trial {
         self.step >= self.sim.scene.steps_per_trial
     }
 
+    /// Every sheep of the trial, extras included.
+    pub fn total_sheep(&self) -> u32 {
+        self.perturbed.total_sheep()
+    }
+
     pub fn score(&self) -> f64 {
-        self.captured as f64 / self.sim.scene.sheep.count as f64
+        self.captured as f64 / self.total_sheep() as f64
     }
 
     /// Descriptors of the steps so far (normalised, clipped).
@@ -136,6 +165,7 @@ impl Plugin for SimulationPlugin {
             .add_systems(
                 SimStep,
                 (
+                    begin_step,
                     gather,
                     (sense_dogs, decide_sheep),
                     move_agents,
@@ -202,6 +232,20 @@ fn advance(world: &mut bevy::prelude::World) {
     }
 }
 
+/// What a perturbation does before the step: a new scene takes effect, extra sheep arrive.
+fn begin_step(mut commands: Commands, mut trial: ResMut<Trial>) {
+    let step = trial.step;
+    if trial.perturbed.phase_begins(step) {
+        trial.sim = trial.perturbed.simulator_at(step).clone();
+    }
+    let scene = trial.sim.scene.clone();
+    for (id, p, heading) in trial.disturbance.arriving_sheep(step, &scene) {
+        let mut one = Agents::default();
+        one.push(p, heading);
+        commands.spawn(sheep_entity(id, one.pose(0)));
+    }
+}
+
 fn gather(
     trial: Res<Trial>,
     mut snapshot: ResMut<Snapshot>,
@@ -224,17 +268,25 @@ fn gather(
 }
 
 fn sense_dogs(
-    trial: Res<Trial>,
+    mut trial: ResMut<Trial>,
     snapshot: Res<Snapshot>,
     mut dogs: Query<(&Dog, &mut RadarView, &mut DogIntent)>,
 ) {
+    let trial = &mut *trial;
     let (sim, world) = (&trial.sim, &snapshot.0);
+    // The radar once a step: shown as rays, and what the dog acts on. Dogs decide in index
+    // order, the order in which a perturbation draws for them.
+    let decided: Vec<(Reading, DogAction)> = (0..world.dogs.len())
+        .map(|i| {
+            let reading = sim.dog_reading(world, i);
+            let network = trial.controllers.network(i);
+            let action =
+                sim.altered_dog_action_from(world, i, &reading, network, &mut trial.disturbance);
+            (reading, action)
+        })
+        .collect();
     for (dog, mut radar, mut intent) in &mut dogs {
-        // The radar once a step: shown as rays, and what the dog acts on.
-        let reading = sim.dog_reading(world, dog.index);
-        radar.0 = reading;
-        let network = trial.controllers.network(dog.index);
-        intent.0 = sim.dog_action_from(world, dog.index, &reading, network);
+        (radar.0, intent.0) = decided[dog.index];
     }
 }
 
