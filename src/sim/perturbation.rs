@@ -85,7 +85,14 @@ impl Change {
             Change::DogsMoveAtRandom { dogs } => Some((DogEffect::MoveAtRandom, Some(dogs))),
             Change::DogsBlind { dogs } => Some((DogEffect::Blind, Some(dogs))),
             Change::SensorNoise { sigma } => Some((DogEffect::Noise { sigma }, None)),
-            _ => None,
+            Change::DogRadarRange { .. }
+            | Change::DogMaxSpeed { .. }
+            | Change::DogMaxTurn { .. }
+            | Change::SheepSpeed { .. }
+            | Change::ExtraSheep { .. }
+            | Change::DogAvoidance { .. }
+            | Change::PenMoved { .. }
+            | Change::PenRadius { .. } => None,
         }
     }
 
@@ -102,23 +109,18 @@ impl Change {
                 scene.pen.y = y;
             }
             Change::PenRadius { scale } => scene.pen.radius *= scale,
-            _ => return false,
+            Change::DogsStop { .. }
+            | Change::DogsMoveAtRandom { .. }
+            | Change::DogsBlind { .. }
+            | Change::SensorNoise { .. }
+            | Change::ExtraSheep { .. } => return false,
         }
         true
     }
 
     /// Whether it changes the scene's numbers (and so begins a phase of its own).
     pub fn is_scene_change(&self) -> bool {
-        matches!(
-            self,
-            Change::DogRadarRange { .. }
-                | Change::DogMaxSpeed { .. }
-                | Change::DogMaxTurn { .. }
-                | Change::SheepSpeed { .. }
-                | Change::DogAvoidance { .. }
-                | Change::PenMoved { .. }
-                | Change::PenRadius { .. }
-        )
+        self.dog_effect().is_none() && !matches!(self, Change::ExtraSheep { .. })
     }
 }
 
