@@ -748,6 +748,47 @@ mod tests {
     }
 
     #[test]
+    fn scaled_radar_speed_turn_avoidance_and_pen_act_as_stated() {
+        let scene = easy_scene();
+        let at = |change| {
+            PerturbedScene::new(&scene, &only(change, 0))
+                .simulator_at(0)
+                .clone()
+        };
+        // A sheep 60 px ahead: 57.5 px to its disc, within the 100 px radar, not the 50 px.
+        let nominal = Simulator::new(&scene);
+        let short = at(Change::DogRadarRange { scale: 0.5 });
+        let dog_and_sheep = [(Vec2::new(100.0, 300.0), 0.0)];
+        let sheep = [(Vec2::new(160.0, 300.0), 0.0)];
+        let seen = |sim: &Simulator| {
+            let w = world_with(sim, &dog_and_sheep, &sheep);
+            sim.dog_reading(&w, 0).sheep.hit().map(|h| h.distance)
+        };
+        assert_eq!(seen(&nominal), Some(57.5));
+        assert_eq!(seen(&short), None);
+        // Full speed ahead and a full turn, at half the limits.
+        let slow = at(Change::DogMaxSpeed { scale: 0.5 });
+        let stiff = at(Change::DogMaxTurn { scale: 0.5 });
+        let mut w = [0.0; GENES];
+        w[0] = 20.0;
+        w[90] = 20.0;
+        w[100] = 20.0;
+        let net = Network::new(&w);
+        let world = world_with(&slow, &dog_and_sheep, &[]);
+        let a = slow.dog_action(&world, 0, &net);
+        assert!((a.speed - 1.0).abs() < 1e-12 && (a.turn - 30f64.to_radians()).abs() < 1e-12);
+        let a = stiff.dog_action(&world, 0, &net);
+        assert!((a.speed - 2.0).abs() < 1e-12 && (a.turn - 15f64.to_radians()).abs() < 1e-12);
+        // Sheep twice as afraid of dogs, and a pen of half the radius.
+        let shy = at(Change::DogAvoidance { scale: 2.0 });
+        assert_eq!(shy.scene.sheep.dog_avoidance.strength, 2.0);
+        let small = at(Change::PenRadius { scale: 0.5 });
+        assert!(nominal.is_captured(Vec2::new(360.0, 300.0)));
+        assert!(!small.is_captured(Vec2::new(360.0, 300.0)));
+        assert!(small.is_captured(Vec2::new(350.0, 300.0)));
+    }
+
+    #[test]
     fn a_sheep_at_the_new_pen_is_captured_when_the_pen_moves_and_not_before() {
         let scene = easy_scene();
         let p = only(Change::PenMoved { x: 120.0, y: 120.0 }, 3);
