@@ -299,7 +299,6 @@ pub struct PerturbedScene {
     pub perturbation: Perturbation,
     /// (first step, simulator), in step order; the first phase starts at step 0.
     phases: Vec<(u32, Simulator)>,
-    total_sheep: u32,
 }
 
 impl PerturbedScene {
@@ -323,7 +322,6 @@ impl PerturbedScene {
         PerturbedScene {
             perturbation: perturbation.clone(),
             phases,
-            total_sheep: perturbation.total_sheep(scene),
         }
     }
 
@@ -346,7 +344,7 @@ impl PerturbedScene {
 
     /// Every sheep of a trial, extras included: what the score divides by.
     pub fn total_sheep(&self) -> u32 {
-        self.total_sheep
+        self.perturbation.total_sheep(&self.simulator_at(0).scene)
     }
 
     /// A trial's start: the world placed in the scene in effect at step 0 (docs/MODEL.md
@@ -438,12 +436,15 @@ impl PerturbationState {
         }
     }
 
-    /// Whether any change acts on the dogs' inputs or actions at step `step`.
-    #[inline(always)]
-    pub fn acts_on_dogs(&self, step: u32) -> bool {
-        self.changes
-            .iter()
-            .any(|c| c.from_step <= step && matches!(c.kind, ChangeDrawKind::Dogs { .. }))
+    /// The changes that strike dog `dog` at step `step`, in the order listed: each
+    /// one's effect and its stream.
+    fn striking(&mut self, step: u32, dog: usize) -> impl Iterator<Item = (DogEffect, &mut Rng)> {
+        self.changes.iter_mut().filter_map(move |c| match &c.kind {
+            ChangeDrawKind::Dogs { effect, struck } if c.from_step <= step && struck[dog] => {
+                Some((*effect, &mut c.rng))
+            }
+            _ => None,
+        })
     }
 
     /// The effects striking dog `dog` at step `step`, in the order of the changes.
@@ -456,63 +457,6 @@ impl PerturbationState {
                 _ => None,
             })
             .collect()
-    }
-
-    /// Dog `dog`'s network inputs at step `step`, as its perturbed sensors give them:
-    /// blind inputs read 0; noise adds one normal draw per input 1–8, in input order.
-    pub fn perturb_inputs(&mut self, step: u32, dog: usize, inputs: &mut [f64; INPUTS]) {
-        for c in &mut self.changes {
-            let ChangeDrawKind::Dogs { effect, struck } = &c.kind else {
-                continue;
-            };
-            if c.from_step > step || !struck[dog] {
-                continue;
-            }
-            match *effect {
-                DogEffect::Blind => inputs[1..].fill(0.0),
-                DogEffect::Noise { sigma } => {
-                    for (k, x) in inputs.iter_mut().enumerate().skip(1) {
-                        *x = clamp_input(k, *x + sigma * c.rng.normal());
-                    }
-                }
-                DogEffect::Stop | DogEffect::MoveAtRandom => {}
-            }
-        }
-    }
-
-    /// Dog `dog`'s action at step `step`, as its perturbed actuators carry it out: a
-    /// stopped dog stands still; a dog moving at random goes full speed ahead and turns by
-    /// one uniform draw in [−1, 1] of its max turn.
-    pub fn perturb_action(
-        &mut self,
-        step: u32,
-        dog: usize,
-        sim: &Simulator,
-        action: &mut DogAction,
-    ) {
-        for c in &mut self.changes {
-            let ChangeDrawKind::Dogs { effect, struck } = &c.kind else {
-                continue;
-            };
-            if c.from_step > step || !struck[dog] {
-                continue;
-            }
-            match effect {
-                DogEffect::Stop => {
-                    *action = DogAction {
-                        speed: 0.0,
-                        turn: 0.0,
-                    }
-                }
-                DogEffect::MoveAtRandom => {
-                    *action = DogAction {
-                        speed: sim.scene.dogs.max_speed,
-                        turn: c.rng.uniform(-1.0, 1.0) * sim.dog_max_turn,
-                    }
-                }
-                DogEffect::Blind | DogEffect::Noise { .. } => {}
-            }
-        }
     }
 
     /// The extra sheep of every change that begins at `step`, each placed by the start
@@ -548,17 +492,51 @@ impl PerturbationState {
 }
 
 impl DogAlteration for PerturbationState {
+    /// Whether any change acts on the dogs' inputs or actions at step `step`.
     #[inline(always)]
     fn active(&self, step: u32) -> bool {
-        self.acts_on_dogs(step)
+        self.changes
+            .iter()
+            .any(|c| c.from_step <= step && matches!(c.kind, ChangeDrawKind::Dogs { .. }))
     }
 
+    /// Dog `dog`'s network inputs at step `step`, as its perturbed sensors give them:
+    /// blind inputs read 0; noise adds one normal draw per input 1–8, in input order.
     fn inputs(&mut self, step: u32, dog: usize, inputs: &mut [f64; INPUTS]) {
-        self.perturb_inputs(step, dog, inputs)
+        for (effect, rng) in self.striking(step, dog) {
+            match effect {
+                DogEffect::Blind => inputs[1..].fill(0.0),
+                DogEffect::Noise { sigma } => {
+                    for (k, x) in inputs.iter_mut().enumerate().skip(1) {
+                        *x = clamp_input(k, *x + sigma * rng.normal());
+                    }
+                }
+                DogEffect::Stop | DogEffect::MoveAtRandom => {}
+            }
+        }
     }
 
+    /// Dog `dog`'s action at step `step`, as its perturbed actuators carry it out: a
+    /// stopped dog stands still; a dog moving at random goes full speed ahead and turns by
+    /// one uniform draw in [−1, 1] of its max turn.
     fn action(&mut self, step: u32, dog: usize, sim: &Simulator, action: &mut DogAction) {
-        self.perturb_action(step, dog, sim, action)
+        for (effect, rng) in self.striking(step, dog) {
+            match effect {
+                DogEffect::Stop => {
+                    *action = DogAction {
+                        speed: 0.0,
+                        turn: 0.0,
+                    }
+                }
+                DogEffect::MoveAtRandom => {
+                    *action = DogAction {
+                        speed: sim.scene.dogs.max_speed,
+                        turn: rng.uniform(-1.0, 1.0) * sim.dog_max_turn,
+                    }
+                }
+                DogEffect::Blind | DogEffect::Noise { .. } => {}
+            }
+        }
     }
 }
 
@@ -656,7 +634,7 @@ mod tests {
         let p = only(Change::DogsBlind { dogs: 20 }, 0);
         let mut state = PerturbationState::new(&p, 4, &scene);
         let mut x = [0.5; INPUTS];
-        state.perturb_inputs(0, 7, &mut x);
+        state.inputs(0, 7, &mut x);
         assert_eq!(x, [0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
     }
 
@@ -668,7 +646,7 @@ mod tests {
         let mut seen_pen_below_zero = false;
         for _ in 0..200 {
             let mut x = [1.0, 0.5, 0.0, 0.5, 0.0, 0.5, 0.0, 0.5, 0.0];
-            state.perturb_inputs(0, 0, &mut x);
+            state.inputs(0, 0, &mut x);
             assert_eq!(x[0], 1.0, "the bias is not a sensor");
             for k in [1, 3, 5] {
                 assert!((0.0..=1.0).contains(&x[k]), "input {k}: {}", x[k]);
@@ -684,7 +662,7 @@ mod tests {
         let p = only(Change::SensorNoise { sigma: 0.01 }, 0);
         let mut state = PerturbationState::new(&p, 4, &scene);
         let mut x = [1.0, 0.5, 0.0, 0.5, 0.0, 0.5, 0.0, 0.5, 0.0];
-        state.perturb_inputs(0, 0, &mut x);
+        state.inputs(0, 0, &mut x);
         assert!(x[1] != 0.5 && (x[1] - 0.5).abs() < 0.06, "{}", x[1]);
     }
 
@@ -700,7 +678,7 @@ mod tests {
                 speed: -1.0,
                 turn: 0.1,
             };
-            state.perturb_action(step, 3, &sim, &mut a);
+            state.action(step, 3, &sim, &mut a);
             assert_eq!(a.speed, 2.0);
             assert!(a.turn.abs() <= 30f64.to_radians());
             turns.push(a.turn);
