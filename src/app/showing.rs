@@ -5,7 +5,7 @@
 use super::evolution::EvolutionView;
 use super::simulation::{Dog, Sheep, Trial, spawn_trial};
 use crate::evo::{Elite, Genome};
-use crate::experiment::perturbation_file::{PerturbationSet, SHIPPED};
+use crate::experiment::perturbation_file::load_perturbations;
 use crate::sim::network::{GENES, Weights, random_weights};
 use crate::sim::perturbation::Perturbation;
 use crate::sim::rng::{Rng, derive_seed};
@@ -54,11 +54,9 @@ impl Showing {
     }
 }
 
-/// The shipped perturbations (checked against scenes when one is chosen).
+/// The shipped perturbations (checked against a scene when one is chosen).
 fn shipped_perturbations() -> Vec<Perturbation> {
-    crate::experiment::ron_file::parse_ron::<PerturbationSet>(SHIPPED)
-        .map(|set| set.perturbations)
-        .unwrap_or_default()
+    load_perturbations(None, &[]).expect("the shipped scenes/perturbations.ron is valid")
 }
 
 /// The swarm of a genome (one controller, one per dog, or allocated ones) and which

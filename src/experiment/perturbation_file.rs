@@ -1,7 +1,7 @@
 //! Perturbation files (`scenes/perturbations.ron`, docs/MODEL.md §14): read, checked
 //! against the scenes they will change, and refused with every problem named.
 
-use super::ron_file::{FileError, Problem, locate_path, parse_ron, read_ron};
+use super::ron_file::{FileError, Problem, locate_field, parse_ron, read_ron};
 use crate::sim::Scene;
 use crate::sim::perturbation::Perturbation;
 use serde::{Deserialize, Serialize};
@@ -48,7 +48,7 @@ pub fn load_perturbations(
 fn problems(set: &PerturbationSet, text: &str, scenes: &[&Scene]) -> Vec<Problem> {
     let mut list = Vec::new();
     let mut add = |field: String, message: String| {
-        let (line, column) = locate_path(text, &field).unwrap_or((0, 0));
+        let (line, column) = locate_field(text, &field).unwrap_or((0, 0));
         let problem = Problem {
             line,
             column,

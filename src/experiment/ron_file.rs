@@ -110,43 +110,11 @@ pub fn parse_ron<T: DeserializeOwned>(text: &str) -> Result<T, Problem> {
 }
 
 /// Where the field at the dotted `path` (`dogs.radar.range`) is written in RON `text`:
-/// each segment is looked for as `name:` after the previous one, outside comments.
-/// Returns 1-based (line, column), or None when the path is not written out.
+/// each segment is looked for as `name:` after the previous one, outside comments. List
+/// indices count items: `perturbations[3].changes[0].change.dogs` is the `dogs:` inside
+/// the first item of the `changes` list of the fourth item of `perturbations`. Returns
+/// 1-based (line, column), or None when the path is not written out.
 pub fn locate_field(text: &str, path: &str) -> Option<(usize, usize)> {
-    let code = blank_comments(text);
-    let bytes = code.as_bytes();
-    let mut from = 0;
-    let mut at = None;
-    for segment in path.split('.') {
-        let mut found = None;
-        let mut search = from;
-        while let Some(k) = code[search..].find(segment) {
-            let start = search + k;
-            let end = start + segment.len();
-            let word_start = start == 0 || !is_ident(bytes[start - 1]);
-            let rest = code[end..].trim_start();
-            if word_start && rest.starts_with(':') && !rest.starts_with("::") {
-                found = Some(start);
-                break;
-            }
-            search = end;
-        }
-        let start = found?;
-        at = Some(start);
-        from = start + segment.len();
-    }
-    let start = at?;
-    let line = text[..start].matches('\n').count() + 1;
-    let column = start - text[..start].rfind('\n').map_or(0, |n| n + 1) + 1;
-    Some((line, column))
-}
-
-/// Where the field at `path` is written in RON `text`, like `locate_field`, with list
-/// indices: `perturbations[3].changes[0].change.dogs` is the `dogs:` inside the first
-/// item of the `changes` list of the fourth item of `perturbations`. A segment that is
-/// only an index (`[3]`) counts items of the list the text is at. Returns 1-based (line,
-/// column), or None when the path is not written out.
-pub fn locate_path(text: &str, path: &str) -> Option<(usize, usize)> {
     let code = blank_comments(text);
     let bytes = code.as_bytes();
     let mut from = 0;
@@ -289,12 +257,12 @@ mod tests {
     #[test]
     fn locates_items_of_lists_and_fields_inside_them() {
         let text = "S(\n  list: [\n    (a: 1, b: [2, 3]),\n    // (a: 9),\n    (a: \"x,]\", b: [4]),\n  ],\n)";
-        assert_eq!(locate_path(text, "list[0].a"), Some((3, 6)));
-        assert_eq!(locate_path(text, "list[1].a"), Some((5, 6)));
-        assert_eq!(locate_path(text, "list[1].b"), Some((5, 16)));
-        assert_eq!(locate_path(text, "list[0].b[1]"), Some((3, 19)));
-        assert_eq!(locate_path(text, "list[2]"), None);
-        assert_eq!(locate_path(text, "list[1]"), Some((5, 5)));
+        assert_eq!(locate_field(text, "list[0].a"), Some((3, 6)));
+        assert_eq!(locate_field(text, "list[1].a"), Some((5, 6)));
+        assert_eq!(locate_field(text, "list[1].b"), Some((5, 16)));
+        assert_eq!(locate_field(text, "list[0].b[1]"), Some((3, 19)));
+        assert_eq!(locate_field(text, "list[2]"), None);
+        assert_eq!(locate_field(text, "list[1]"), Some((5, 5)));
     }
 
     #[test]
