@@ -21,7 +21,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Evaluate a homogeneous swarm (one genome for every dog) on a scene.
+    /// Evaluate a swarm on a scene: a genome, random weights or a hand-designed baseline.
     Evaluate(commands::evaluate::Args),
     /// Measure simulation throughput: trials and agent-steps per second.
     Bench(commands::bench::Args),

@@ -191,3 +191,82 @@ fn the_shipped_scenes_are_found_by_name_from_any_directory() {
         .unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-scene"));
 }
+
+#[test]
+fn evaluate_runs_the_hand_designed_baselines_as_the_library_does() {
+    use sheepdog::evo::trial_seed;
+    use sheepdog::experiment::baseline_file::load_baseline;
+    use sheepdog::sim::{Simulator, Team};
+    let scene = sheepdog::experiment::load_scene(Path::new("scenes/easy.ron")).unwrap();
+    let sim = Simulator::new(&scene);
+    for name in ["herder", "strombom"] {
+        let args = [
+            "evaluate",
+            "--scene",
+            "easy",
+            "--controller",
+            name,
+            "--trials",
+            "4",
+            "--json",
+        ];
+        let out = json(&sheepdog(&args, None));
+        assert_eq!(out["controller"], name);
+        let baseline = load_baseline(None, name).unwrap();
+        let captured: Vec<u64> = (0..4)
+            .map(|k| {
+                sim.run_trial(Team::Baseline(&baseline), trial_seed(1, 0, 0, k))
+                    .captured as u64
+            })
+            .collect();
+        let shown: Vec<u64> = out["captured"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c.as_u64().unwrap())
+            .collect();
+        assert_eq!(shown, captured, "{name}");
+    }
+    // An unknown baseline, a bad parameter file, and a baseline with a genome are refused.
+    let unknown = sheepdog(
+        &["evaluate", "--scene", "easy", "--controller", "collie"],
+        None,
+    );
+    assert!(!unknown.status.success());
+    let err = String::from_utf8_lossy(&unknown.stderr);
+    assert!(err.contains("collie") && err.contains("herder"), "{err}");
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("baselines.ron");
+    let text = std::fs::read_to_string("scenes/baselines.ron").unwrap();
+    std::fs::write(&bad, text.replace("gain: 6.0", "gain: -6.0")).unwrap();
+    let out = sheepdog(
+        &[
+            "evaluate",
+            "--scene",
+            "easy",
+            "--controller",
+            "herder",
+            "--baselines",
+            bad.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("baselines.ron:") && err.contains("`herder.gain`"),
+        "{err}"
+    );
+    let both = sheepdog(
+        &[
+            "evaluate",
+            "--scene",
+            "easy",
+            "--controller",
+            "herder",
+            "--random",
+        ],
+        None,
+    );
+    assert!(!both.status.success());
+}

@@ -8,9 +8,11 @@
 //! code computes the model, not merely that it agrees with a sibling.
 
 use rayon::prelude::*;
+use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::experiment::genome_file::load_genome;
 use sheepdog::experiment::load_scene;
 use sheepdog::experiment::perturbation_file::load_perturbations;
+use sheepdog::sim::baseline::Baseline;
 use sheepdog::sim::dog::Unaltered;
 use sheepdog::sim::geometry::Vec2;
 use sheepdog::sim::network::{GENES, HIDDEN, INPUTS, Weights, random_weights};
@@ -419,6 +421,10 @@ fn compare_step(sim: &Simulator, team: Team, st: &State, worst: &mut Worst) -> u
         &mut Vec::new(),
         &mut Unaltered,
     );
+    let readings: Vec<_> = (0..st.fast.dogs.len())
+        .map(|i| sim.dog_reading(&st.fast, i))
+        .collect();
+    let one_by_one = sim.decide_dogs(&st.fast, &readings, &controllers, &mut Unaltered);
     let range = scene.dogs.radar.range;
     let pen = Vec2::new(scene.pen.x, scene.pen.y);
     let pen_scale = scene.dogs.pen_distance_scale;
@@ -466,27 +472,34 @@ fn compare_step(sim: &Simulator, team: Team, st: &State, worst: &mut Worst) -> u
         for k in 0..INPUTS {
             worst.check("dog's inputs", inputs[k], expected.inputs[k], dx[k], case);
         }
-        let out_tol = network_tolerance(team.controller(i), &dx);
-        let out = controllers.network(i).forward(&inputs);
-        worst.check(
-            "network's speed",
-            out.speed,
-            expected.outputs[0],
-            out_tol[0],
-            case,
-        );
-        worst.check(
-            "network's turn",
-            out.turn,
-            expected.outputs[1],
-            out_tol[1],
-            case,
-        );
-        let speed_tol = out_tol[0] * scene.dogs.max_speed;
-        let turn_tol = out_tol[1] * scene.dogs.max_turn_deg.to_radians();
+        let (speed_tol, turn_tol) = match (team, controllers.network(i)) {
+            (Team::Baseline(baseline), _) => baseline_tolerance(baseline, &dx, scene),
+            (_, Some(network)) => {
+                let out_tol = network_tolerance(team.weights(i).unwrap(), &dx);
+                let out = network.forward(&inputs);
+                worst.check(
+                    "network's speed",
+                    out.speed,
+                    expected.outputs[0],
+                    out_tol[0],
+                    case,
+                );
+                worst.check(
+                    "network's turn",
+                    out.turn,
+                    expected.outputs[1],
+                    out_tol[1],
+                    case,
+                );
+                (
+                    out_tol[0] * scene.dogs.max_speed,
+                    out_tol[1] * scene.dogs.max_turn_deg.to_radians(),
+                )
+            }
+            (_, None) => unreachable!("a team of networks has a network for every dog"),
+        };
         // The workbench's one dog at a time and the evaluator's four at a time.
-        let alone = sim.dog_action(&st.fast, i, controllers.network(i));
-        for action in [alone, batch[i]] {
+        for action in [one_by_one[i], batch[i]] {
             worst.check("dog's speed", action.speed, expected.speed, speed_tol, case);
             worst.check("dog's turn", action.turn, expected.turn, turn_tol, case);
         }
@@ -624,6 +637,21 @@ fn compare_step(sim: &Simulator, team: Team, st: &State, worst: &mut Worst) -> u
     0
 }
 
+/// How far a baseline's speed and turn may move when its inputs move by `dx`: the
+/// herder's turn is Lipschitz in the angles it reads (gain × weight each); Strömbom's
+/// dogs read positions, which both codes hold exactly, so only the rounding of the
+/// flock's centre, its geometry and an atan2 remain.
+fn baseline_tolerance(baseline: &Baseline, dx: &[f64; INPUTS], scene: &Scene) -> (f64, f64) {
+    let max_turn = scene.dogs.max_turn_deg.to_radians();
+    match baseline {
+        Baseline::Herder(h) => (
+            1e-12,
+            h.gain * (h.sheep_weight.abs() * dx[6] + h.pen_weight.abs() * dx[8]) * max_turn + 1e-12,
+        ),
+        Baseline::Strombom(_) => (1e-9, 1e-9),
+    }
+}
+
 fn herder() -> Weights {
     load_genome(&path("tests/data/herder.ron"), 1).unwrap()[0]
 }
@@ -638,6 +666,7 @@ fn one_step_agrees_with_the_reference_from_many_states() {
     let mut worst = Worst::default();
     let mut states_tried = 0;
     let (mut ties, mut agents) = (0, 0);
+    let baselines = load_baselines(None).unwrap();
     for scene in scenes() {
         let sim = Simulator::new(&scene);
         let dogs = scene.dogs.count as usize;
@@ -651,6 +680,8 @@ fn one_step_agrees_with_the_reference_from_many_states() {
                 Team::Heterogeneous(&team),
                 Team::Homogeneous(&team[0]),
                 Team::Homogeneous(&gentle),
+                Team::Baseline(&baselines[0]),
+                Team::Baseline(&baselines[1]),
             ] {
                 let tied = compare_step(&sim, t, st, &mut worst);
                 if tied > 0 {
@@ -688,18 +719,26 @@ fn paired(diffs: &[f64]) -> (f64, f64) {
 fn whole_trials_agree_with_the_reference_statistically() {
     const TRIALS: u64 = 200;
     let random = random_weights(&mut Rng::new(77));
-    let genomes = [
-        ("random", random),
-        ("herder", herder()),
-        ("champion", champion()),
+    let (herder, champion) = (herder(), champion());
+    let baselines = load_baselines(None).unwrap();
+    // The baselines' rules are simple next to a network's, so fewer trials suffice.
+    let teams = [
+        ("random", Team::Homogeneous(&random), TRIALS),
+        ("herder", Team::Homogeneous(&herder), TRIALS),
+        ("champion", Team::Homogeneous(&champion), TRIALS),
+        ("baseline herder", Team::Baseline(&baselines[0]), TRIALS / 2),
+        (
+            "baseline strombom",
+            Team::Baseline(&baselines[1]),
+            TRIALS / 2,
+        ),
     ];
     let mut failures = Vec::new();
     for name in ["easy", "medium", "difficult"] {
         let scene = shipped(name);
         let sim = Simulator::new(&scene);
-        for (genome, w) in &genomes {
-            let team = Team::Homogeneous(w);
-            let pairs: Vec<_> = (0..TRIALS)
+        for &(genome, team, trials) in &teams {
+            let pairs: Vec<_> = (0..trials)
                 .into_par_iter()
                 .map(|seed| {
                     (
@@ -710,7 +749,7 @@ fn whole_trials_agree_with_the_reference_statistically() {
                 .collect();
             let metric = |f: fn(&sheepdog::sim::TrialOutcome) -> f64| {
                 let diffs: Vec<f64> = pairs.iter().map(|(a, b)| f(a) - f(b)).collect();
-                let mean_fast = pairs.iter().map(|(a, _)| f(a)).sum::<f64>() / TRIALS as f64;
+                let mean_fast = pairs.iter().map(|(a, _)| f(a)).sum::<f64>() / trials as f64;
                 (mean_fast, paired(&diffs))
             };
             for (what, (mean, (diff, se))) in [
@@ -720,7 +759,7 @@ fn whole_trials_agree_with_the_reference_statistically() {
                 ("P", metric(|t| t.descriptors.dog_pen)),
             ] {
                 println!(
-                    "{name:<9} {genome:<8} {what:<8} fast mean {mean:.4}  fast − reference {diff:+.5} ± {se:.5}"
+                    "{name:<9} {genome:<17} {what:<8} fast mean {mean:.4}  fast − reference {diff:+.5} ± {se:.5}"
                 );
                 if diff.abs() > 3.0 * se + 1e-12 {
                     failures.push(format!("{name} {genome} {what}: {diff:+} > 3 × {se}"));
@@ -794,7 +833,7 @@ fn a_dog_aligned_with_a_sheep_reads_it_identically_in_both() {
         "aligned".into(),
     );
     let fast = sim.dog_reading(&st.fast, 0).sheep.hit().unwrap();
-    let slow = reference::dog_step(&sim.scene, &st.slow, 0, &[0.0; GENES])
+    let slow = reference::dog_step(&sim.scene, &st.slow, 0, Team::Homogeneous(&[0.0; GENES]))
         .reading
         .sheep
         .unwrap();

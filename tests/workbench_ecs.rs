@@ -1,18 +1,19 @@
-//! The workbench's simulation plugin against the evaluator: for a scene, a swarm and a
-//! trial seed, the headless ECS app and `Simulator::step` agree at every step on every
+//! The workbench's simulation plugin against the evaluator: for a scene, a swarm (of
+//! networks, or a hand-designed baseline) and a trial seed, the headless ECS app and `Simulator::step` agree at every step on every
 //! position, the captures and the descriptors.
 #![cfg(feature = "gui")]
 
 use bevy::prelude::*;
 use sheepdog::app::headless::perturbed_trial_app;
 use sheepdog::app::simulation::{Playback, SimulationPlugin, Trial, insert_trial, read_agents};
+use sheepdog::experiment::baseline_file::load_baseline;
 use sheepdog::experiment::load_scene;
 use sheepdog::sim::descriptors::DescriptorMeans;
 use sheepdog::sim::network::{Weights, random_weights};
 use sheepdog::sim::perturbation::{Change, Perturbation, PerturbedScene, TimedChange};
 use sheepdog::sim::rng::Rng;
 use sheepdog::sim::simulator::{Controllers, StepBuffers};
-use sheepdog::sim::{Simulator, Team};
+use sheepdog::sim::{Simulator, Swarm};
 use std::path::Path;
 
 fn weights(seed: u64) -> Weights {
@@ -20,20 +21,21 @@ fn weights(seed: u64) -> Weights {
 }
 
 fn compare(scene: &str, swarm: Vec<Weights>, seed: u64) {
-    compare_perturbed(scene, swarm, seed, &Perturbation::none());
+    compare_perturbed(scene, Swarm::Networks(swarm), seed, &Perturbation::none());
 }
 
-fn compare_perturbed(scene: &str, swarm: Vec<Weights>, seed: u64, perturbation: &Perturbation) {
+fn baseline(name: &str) -> Swarm {
+    Swarm::Baseline(load_baseline(None, name).unwrap())
+}
+
+fn compare_perturbed(scene: &str, swarm: Swarm, seed: u64, perturbation: &Perturbation) {
     let nominal =
         load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{scene}.ron")))
             .unwrap();
     let sim = Simulator::new(&nominal);
     let mut app = perturbed_trial_app(&sim, &swarm, seed, perturbation);
 
-    let team = match swarm.as_slice() {
-        [one] => Team::Homogeneous(one),
-        many => Team::Heterogeneous(many),
-    };
+    let team = swarm.team();
     let controllers = Controllers::new(team);
     let perturbed = PerturbedScene::new(&nominal, perturbation);
     let (mut world, mut state) = perturbed.start(seed);
@@ -104,7 +106,21 @@ fn a_perturbed_trial_matches_the_evaluator_step_for_step() {
             .map(|(from_step, change)| TimedChange { from_step, change })
             .collect(),
     };
-    compare_perturbed("medium", (0..15).map(|k| weights(40 + k)).collect(), 13, &p);
+    let networks = Swarm::Networks((0..15).map(|k| weights(40 + k)).collect());
+    compare_perturbed("medium", networks, 13, &p);
+    // The baselines under it too: the herder reads the altered inputs; both are stopped,
+    // moved at random and slowed like networks.
+    compare_perturbed("medium", baseline("herder"), 14, &p);
+    compare_perturbed("medium", baseline("strombom"), 15, &p);
+}
+
+#[test]
+fn the_baselines_match_the_evaluator_step_for_step() {
+    for (scene, seed) in [("easy", 21), ("difficult", 22)] {
+        for name in ["herder", "strombom"] {
+            compare_perturbed(scene, baseline(name), seed, &Perturbation::none());
+        }
+    }
 }
 
 #[test]
@@ -132,7 +148,13 @@ fn pausing_and_single_steps_advance_exactly_as_asked() {
     });
     insert_trial(
         app.world_mut(),
-        Trial::new(sim, &[weights(3)], vec![0; 15], 5, "t".into()),
+        Trial::new(
+            sim,
+            &Swarm::Networks(vec![weights(3)]),
+            vec![0; 15],
+            5,
+            "t".into(),
+        ),
     );
     app.update();
     assert_eq!(app.world().resource::<Trial>().step, 0, "paused");

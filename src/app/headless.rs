@@ -4,19 +4,19 @@
 use super::simulation::{Playback, SimulationPlugin, Trial, insert_trial};
 use crate::sim::network::Weights;
 use crate::sim::perturbation::Perturbation;
-use crate::sim::{Simulator, TrialOutcome};
+use crate::sim::{Simulator, Swarm, TrialOutcome};
 use bevy::prelude::*;
 
-/// A windowless app at the start of a trial of `swarm` (one controller, or one per dog)
-/// from `seed`, taking one step per update.
-pub fn trial_app(sim: &Simulator, swarm: &[Weights], seed: u64) -> App {
+/// A windowless app at the start of a trial of `swarm` from `seed`, taking one step per
+/// update.
+pub fn trial_app(sim: &Simulator, swarm: &Swarm, seed: u64) -> App {
     perturbed_trial_app(sim, swarm, seed, &Perturbation::none())
 }
 
 /// `trial_app` under a perturbation (which must apply to the scene).
 pub fn perturbed_trial_app(
     sim: &Simulator,
-    swarm: &[Weights],
+    swarm: &Swarm,
     seed: u64,
     perturbation: &Perturbation,
 ) -> App {
@@ -35,9 +35,10 @@ pub fn perturbed_trial_app(
     app
 }
 
-/// Runs one whole trial in a headless Bevy app.
+/// Runs one whole trial of networks (one for every dog, or one per dog) in a headless
+/// Bevy app.
 pub fn run_trial(sim: &Simulator, swarm: &[Weights], seed: u64) -> TrialOutcome {
-    let mut app = trial_app(sim, swarm, seed);
+    let mut app = trial_app(sim, &Swarm::Networks(swarm.to_vec()), seed);
     while !app.world().resource::<Trial>().finished() {
         app.update();
     }

@@ -324,6 +324,7 @@ fn arena_controls(
             .text("steps per frame"),
     );
     ui.checkbox(&mut style.show_rays, "Show the dogs' radar rays");
+    swarm_choice(ui, showing);
     let names: Vec<String> = showing
         .perturbations
         .iter()
@@ -384,6 +385,48 @@ fn arena_controls(
             "so far: D {:.3}  S {:.3}  P {:.3}",
             d.dog_dog, d.dog_sheep, d.dog_pen
         ));
+    }
+}
+
+/// Which swarm the arena shows: the evolution's best, a picked elite (picked in a
+/// heatmap), or a hand-designed baseline.
+fn swarm_choice(ui: &mut egui::Ui, showing: &mut Showing) {
+    let best = "the evolution's best swarm";
+    let shown = match &showing.mode {
+        ShowMode::FollowBest => best.to_string(),
+        ShowMode::Elite(e) => format!(
+            "elite of cell ({}, {}, {})",
+            e.cell[0], e.cell[1], e.cell[2]
+        ),
+        ShowMode::Baseline(k) => format!("baseline {}", showing.baselines[*k].name()),
+    };
+    let mut chosen: Option<Option<usize>> = None;
+    egui::ComboBox::from_label("swarm")
+        .selected_text(shown)
+        .show_ui(ui, |ui| {
+            let following = matches!(showing.mode, ShowMode::FollowBest);
+            if ui.selectable_label(following, best).clicked() {
+                chosen = Some(None);
+            }
+            for (k, b) in showing.baselines.iter().enumerate() {
+                let on = matches!(showing.mode, ShowMode::Baseline(j) if j == k);
+                if ui
+                    .selectable_label(on, format!("baseline {}", b.name()))
+                    .on_hover_text(b.about())
+                    .clicked()
+                {
+                    chosen = Some(Some(k));
+                }
+            }
+        })
+        .response
+        .on_hover_text("What the arena shows: the evolution's best swarm, an elite picked in a heatmap, or a hand-designed baseline (docs/MODEL.md §16) as a yardstick");
+    if let Some(choice) = chosen {
+        showing.mode = match choice {
+            None => ShowMode::FollowBest,
+            Some(k) => ShowMode::Baseline(k),
+        };
+        showing.restart = true;
     }
 }
 

@@ -1,15 +1,17 @@
 //! What the arena replays: the running evolution's current best swarm (a new trial seed
-//! each time), or an elite the user picked, on its recorded trial seeds, exactly as it was
-//! evaluated.
+//! each time), an elite the user picked, on its recorded trial seeds, exactly as it was
+//! evaluated, or a hand-designed baseline.
 
 use super::evolution::EvolutionView;
 use super::simulation::{Dog, Sheep, Trial, spawn_trial};
 use crate::evo::{Elite, Genome};
+use crate::experiment::baseline_file::load_baselines;
 use crate::experiment::perturbation_file::load_perturbations;
+use crate::sim::baseline::Baseline;
 use crate::sim::network::{GENES, Weights, random_weights};
 use crate::sim::perturbation::Perturbation;
 use crate::sim::rng::{Rng, derive_seed};
-use crate::sim::{Scene, Simulator};
+use crate::sim::{Scene, Simulator, Swarm};
 use bevy::prelude::*;
 
 #[derive(Clone, Debug)]
@@ -18,6 +20,8 @@ pub enum ShowMode {
     FollowBest,
     /// This elite, on its recorded seeds in turn.
     Elite(Box<Elite>),
+    /// A hand-designed baseline (by index in `Showing::baselines`), on fresh seeds.
+    Baseline(usize),
 }
 
 #[derive(Resource)]
@@ -37,6 +41,8 @@ pub struct Showing {
     pub perturbation: Option<usize>,
     /// Why the chosen perturbation cannot apply to the scene shown, if it cannot.
     pub perturbation_problem: Option<String>,
+    /// The hand-designed baselines the arena can show instead (the shipped parameters).
+    pub baselines: Vec<Baseline>,
 }
 
 impl Showing {
@@ -50,6 +56,7 @@ impl Showing {
             perturbations: shipped_perturbations(),
             perturbation: None,
             perturbation_problem: None,
+            baselines: load_baselines(None).expect("the shipped scenes/baselines.ron is valid"),
         }
     }
 }
@@ -127,6 +134,23 @@ pub fn keep_showing(
     let picked = match &showing.mode {
         ShowMode::Elite(e) => Some((e.as_ref().clone(), true)),
         ShowMode::FollowBest => view.best().map(|e| (e.clone(), false)),
+        ShowMode::Baseline(_) => None,
+    };
+    let baseline = match showing.mode {
+        ShowMode::Baseline(k) => showing.baselines.get(k).map(|b| {
+            let label = format!(
+                "baseline {} (hand-designed, docs/MODEL.md §16): a new trial, seed {fresh}",
+                b.name()
+            );
+            Trial::new(
+                Simulator::new(&scene),
+                &Swarm::Baseline(b.clone()),
+                vec![0; dogs],
+                fresh,
+                label,
+            )
+        }),
+        _ => None,
     };
     let next = match picked {
         Some((elite, recorded)) => {
@@ -149,16 +173,17 @@ pub fn keep_showing(
                     "{who} ({}, {}, {}), fitness {:.3}: {what}, seed {seed}",
                     elite.cell[0], elite.cell[1], elite.cell[2], elite.fitness
                 );
-                Trial::new(Simulator::new(&scene), &controllers, of_dog, seed, label)
+                let swarm = Swarm::Networks(controllers);
+                Trial::new(Simulator::new(&scene), &swarm, of_dog, seed, label)
             })
         }
         None => None,
     };
-    let trial = next.unwrap_or_else(|| {
+    let trial = baseline.or(next).unwrap_or_else(|| {
         let w = random_swarm(fresh);
         Trial::new(
             Simulator::new(&scene),
-            &[w],
+            &Swarm::Networks(vec![w]),
             vec![0; dogs],
             fresh,
             "random controllers (no archive yet)".into(),

@@ -5,12 +5,11 @@
 
 use crate::sim::descriptors::DescriptorMeans;
 use crate::sim::dog::DogAction;
-use crate::sim::network::Weights;
 use crate::sim::perturbation::{DogEffect, Perturbation, PerturbationState, PerturbedScene};
 use crate::sim::radar::Reading;
 use crate::sim::simulator::Controllers;
 use crate::sim::world::{Agents, Pose};
-use crate::sim::{Descriptors, Simulator, Team, World};
+use crate::sim::{Descriptors, Simulator, Swarm, World};
 use bevy::ecs::schedule::ScheduleLabel;
 use bevy::prelude::*;
 
@@ -66,19 +65,15 @@ pub struct Trial {
 impl Trial {
     pub fn new(
         sim: Simulator,
-        swarm: &[Weights],
+        swarm: &Swarm,
         controller_of_dog: Vec<usize>,
         seed: u64,
         label: String,
     ) -> Self {
-        let team = match swarm {
-            [one] => Team::Homogeneous(one),
-            many => Team::Heterogeneous(many),
-        };
         let perturbed = PerturbedScene::nominal(&sim.scene);
         let disturbance = PerturbationState::new(&perturbed.perturbation, seed, &sim.scene);
         Trial {
-            controllers: Controllers::new(team),
+            controllers: Controllers::new(swarm.team()),
             sim,
             perturbed,
             disturbance,
@@ -276,17 +271,12 @@ fn sense_dogs(
     let (sim, world) = (&trial.sim, &snapshot.0);
     // The radar once a step: shown as rays, and what the dog acts on. Dogs decide in index
     // order, the order in which a perturbation draws for them.
-    let decided: Vec<(Reading, DogAction)> = (0..world.dogs.len())
-        .map(|i| {
-            let reading = sim.dog_reading(world, i);
-            let network = trial.controllers.network(i);
-            let action =
-                sim.altered_dog_action_from(world, i, &reading, network, &mut trial.disturbance);
-            (reading, action)
-        })
+    let readings: Vec<Reading> = (0..world.dogs.len())
+        .map(|i| sim.dog_reading(world, i))
         .collect();
+    let actions = sim.decide_dogs(world, &readings, &trial.controllers, &mut trial.disturbance);
     for (dog, mut radar, mut intent) in &mut dogs {
-        (radar.0, intent.0) = decided[dog.index];
+        (radar.0, intent.0) = (readings[dog.index], actions[dog.index]);
     }
 }
 

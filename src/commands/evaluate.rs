@@ -3,9 +3,11 @@
 use anyhow::Result;
 use rayon::prelude::*;
 use sheepdog::evo::{Evaluation, evaluate, trial_seed};
+use sheepdog::experiment::baseline_file::load_baseline;
 use sheepdog::experiment::genome_file::load_genome;
 use sheepdog::experiment::perturbation_file::load_perturbations;
 use sheepdog::experiment::scene_file::load_named_scene;
+use sheepdog::sim::baseline::Baseline;
 use sheepdog::sim::network::{Weights, random_weights};
 use sheepdog::sim::perturbation::PerturbedScene;
 use sheepdog::sim::rng::{Rng, derive_seed};
@@ -13,7 +15,7 @@ use sheepdog::sim::{Simulator, Team};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
-#[command(group = clap::ArgGroup::new("controller").required(true).args(["genome", "random"]))]
+#[command(group = clap::ArgGroup::new("swarm").required(true).args(["genome", "random", "controller"]))]
 pub struct Args {
     /// Scene file (RON), or easy, medium, difficult.
     #[arg(long)]
@@ -24,6 +26,14 @@ pub struct Args {
     /// Use random weights, uniform in [-1, 1], drawn from the seed.
     #[arg(long)]
     random: bool,
+    /// Use a hand-designed baseline instead of a network (docs/MODEL.md §16): `herder`
+    /// (a rule on the nine network inputs) or `strombom` (collect and drive, an oracle).
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(Baseline::NAMES))]
+    controller: Option<String>,
+    /// Baselines file (RON) with the baselines' parameters [default: the shipped
+    /// scenes/baselines.ron].
+    #[arg(long, requires = "controller")]
+    baselines: Option<PathBuf>,
     /// Trials to average over [default: the scene's `trials`].
     #[arg(long)]
     trials: Option<u32>,
@@ -48,16 +58,22 @@ const RANDOM_GENOME_STREAM: u64 = 0x6765_6e6f_6d65; // "genome"
 pub fn run(args: Args) -> Result<()> {
     let scene = load_named_scene(&args.scene.to_string_lossy())?;
     let dogs = scene.dogs.count as usize;
-    let controllers: Vec<Weights> = match &args.genome {
-        Some(path) => load_genome(path, dogs)?,
-        None => {
+    let baseline = match &args.controller {
+        Some(name) => Some(load_baseline(args.baselines.as_deref(), name)?),
+        None => None,
+    };
+    let controllers: Vec<Weights> = match (&args.genome, &baseline) {
+        (Some(path), _) => load_genome(path, dogs)?,
+        (None, Some(_)) => Vec::new(),
+        (None, None) => {
             let mut rng = Rng::new(derive_seed(args.seed, &[RANDOM_GENOME_STREAM]));
             vec![random_weights(&mut rng)]
         }
     };
-    let team = match controllers.as_slice() {
-        [one] => Team::Homogeneous(one),
-        many => Team::Heterogeneous(many),
+    let team = match (&baseline, controllers.as_slice()) {
+        (Some(b), _) => Team::Baseline(b),
+        (None, [one]) => Team::Homogeneous(one),
+        (None, many) => Team::Heterogeneous(many),
     };
     let trials = args.trials.unwrap_or(scene.trials);
     anyhow::ensure!(trials > 0, "--trials must be at least 1");
@@ -101,14 +117,16 @@ pub fn run(args: Args) -> Result<()> {
             "captured": captured,
             "sheep": sheep,
             "perturbation": args.perturbation,
+            "controller": args.controller,
             "trial_seeds": seeds,
             "descriptors": e.descriptors,
         });
         println!("{out}");
     } else {
-        let source = match &args.genome {
-            Some(p) => format!("genome {}", p.display()),
-            None => format!("random genome from seed {}", args.seed),
+        let source = match (&args.genome, &baseline) {
+            (Some(p), _) => format!("genome {}", p.display()),
+            (None, Some(b)) => format!("baseline {}", b.name()),
+            (None, None) => format!("random genome from seed {}", args.seed),
         };
         println!(
             "scene {} ({} dogs, {} sheep), {source}{label}",

@@ -1,8 +1,10 @@
 //! The files a study is made of: scenes, genomes, experiments and studies, perturbations,
-//! run directories with their checkpoints and results, and batches of runs. Every file is
-//! checked on reading and refused with a message naming the file, the line and the field.
+//! baselines, run directories with their checkpoints and results, and batches of runs.
+//! Every file is checked on reading and refused with a message naming the file, the line
+//! and the field.
 
 pub mod atomic;
+pub mod baseline_file;
 pub mod batch;
 pub mod experiment_file;
 pub mod genome_file;

@@ -6,7 +6,7 @@ use super::geometry::bearing;
 use super::kernels::lanes::Real;
 use super::network::{INPUTS, Network, Outputs};
 use super::radar::{Reading, Sighting};
-use super::simulator::Simulator;
+use super::simulator::{Controllers, Simulator};
 use super::world::World;
 use std::f64::consts::PI;
 
@@ -140,6 +140,36 @@ impl Simulator {
             alteration.action(world.step, i, self, &mut action);
         }
         action
+    }
+
+    /// What every dog does this step, one dog at a time in index order, dog i from the
+    /// reading `readings[i]` its radar gave: the workbench's path, the twin of the
+    /// evaluator's `dog_actions`, drawing for `alteration` in the same order.
+    pub fn decide_dogs(
+        &self,
+        world: &World,
+        readings: &[Reading],
+        controllers: &Controllers,
+        alteration: &mut impl DogAlteration,
+    ) -> Vec<DogAction> {
+        match controllers {
+            Controllers::Networks(team) => (0..world.dogs.len())
+                .map(|i| {
+                    self.altered_dog_action_from(
+                        world,
+                        i,
+                        &readings[i],
+                        team.network(i),
+                        alteration,
+                    )
+                })
+                .collect(),
+            Controllers::Baseline(baseline) => {
+                let mut actions = Vec::new();
+                self.baseline_actions(world, baseline, alteration, &mut actions);
+                actions
+            }
+        }
     }
 
     /// The network's outputs as a speed and a turn.

@@ -2,12 +2,14 @@
 //! I/O, no threads. The evaluator (`Simulator::run_trial`) and the Bevy app both drive it.
 //!
 //! The files a researcher edits read as the model: `scene` (its numbers), `world` (state,
-//! placement, motion), `radar` (§4), `dog` and `network` (§5), `sheep` (§6), `simulator`
+//! placement, motion), `radar` (§4), `dog` and `network` (§5), `sheep` (§6), `baseline`
+//! (the hand-designed shepherds, §16), `simulator`
 //! (the step and capture, §1, §7), `descriptors` (§7), `rng` (§8). What makes them fast lives
 //! apart in `kernels`, each kernel beside the plain twin its tests hold it to. `reference`
 //! is the whole model written the plain way, which the fast code is tested against
 //! (`tests/differential.rs`): to change the model, change it there first.
 
+pub mod baseline;
 pub mod descriptors;
 pub mod dog;
 pub mod geometry;
@@ -29,7 +31,7 @@ mod test_support;
 pub use descriptors::Descriptors;
 pub use network::{GENES, Weights};
 pub use scene::Scene;
-pub use simulator::{Simulator, Team};
+pub use simulator::{Simulator, Swarm, Team};
 pub use trial::TrialOutcome;
 pub use world::World;
 

@@ -93,6 +93,12 @@ impl Simulator {
         input_lanes: &mut Vec<InputLanes>,
         alteration: &mut impl DogAlteration,
     ) {
+        let networks = match controllers {
+            Controllers::Networks(networks) => networks,
+            Controllers::Baseline(b) => {
+                return self.baseline_actions(world, b, alteration, actions);
+            }
+        };
         actions.clear();
         input_lanes.clear();
         let n = world.dogs.len();
@@ -130,7 +136,7 @@ impl Simulator {
         for (g, inputs) in input_lanes.iter().enumerate() {
             let first = g * LANES;
             let count = LANES.min(n - first);
-            let [speed, turn] = controllers.lanes(g).forward(inputs);
+            let [speed, turn] = networks.lanes(g).forward(inputs);
             actions.extend((0..count).map(|l| {
                 self.action_of(Outputs {
                     speed: speed.0[l],
@@ -254,7 +260,7 @@ mod tests {
                 &mut Unaltered,
             );
             let alone: Vec<DogAction> = (0..6)
-                .map(|i| sim.dog_action(&world, i, controllers.network(i)))
+                .map(|i| sim.dog_action(&world, i, controllers.network(i).unwrap()))
                 .collect();
             // Debug prints every f64 exactly: the same text is the same bits.
             assert_eq!(format!("{actions:?}"), format!("{alone:?}"));

@@ -18,7 +18,9 @@ use super::scene::{RadarSpec, Scene};
 use super::simulator::Team;
 use super::trial::TrialOutcome;
 
+mod baseline;
 mod perturbation;
+pub use baseline::baseline_action;
 pub use perturbation::{Disturbance, perturbed_scene, perturbed_step, run_perturbed_trial};
 use std::f64::consts::{PI, TAU};
 
@@ -264,8 +266,9 @@ pub fn network(weights: &[f64; GENES], inputs: &[f64; INPUTS]) -> [f64; OUTPUTS]
     })
 }
 
-/// Dog `i`'s step: its radar sees the walls, the other dogs and the remaining sheep.
-pub fn dog_step(scene: &Scene, world: &World, i: usize, weights: &[f64; GENES]) -> DogStep {
+/// Dog `i`'s step: its radar sees the walls, the other dogs and the remaining sheep, and
+/// its controller (its network, or the team's baseline of §16) decides.
+pub fn dog_step(scene: &Scene, world: &World, i: usize, team: Team) -> DogStep {
     let me = &world.dogs[i];
     let rays = rays(
         scene,
@@ -276,14 +279,35 @@ pub fn dog_step(scene: &Scene, world: &World, i: usize, weights: &[f64; GENES]) 
     );
     let reading = reading(&rays);
     let inputs = dog_inputs(scene, me, &reading);
-    let outputs = network(weights, &inputs);
-    DogStep {
+    let mut step = DogStep {
         rays,
         reading,
         inputs,
-        outputs,
-        speed: outputs[0] * scene.dogs.max_speed,
-        turn: outputs[1] * scene.dogs.max_turn_deg.to_radians(),
+        outputs: [0.0; OUTPUTS],
+        speed: 0.0,
+        turn: 0.0,
+    };
+    decide(scene, world, i, team, &mut step);
+    step
+}
+
+/// Sets the outputs (fractions of the max speed and turn) and the action of a dog whose
+/// inputs are `step.inputs`.
+fn decide(scene: &Scene, world: &World, i: usize, team: Team, step: &mut DogStep) {
+    let (max_speed, max_turn) = (scene.dogs.max_speed, scene.dogs.max_turn_deg.to_radians());
+    match team.weights(i) {
+        Some(weights) => {
+            step.outputs = network(weights, &step.inputs);
+            step.speed = step.outputs[0] * max_speed;
+            step.turn = step.outputs[1] * max_turn;
+        }
+        None => {
+            let Team::Baseline(b) = team else {
+                unreachable!("a team without weights is a baseline")
+            };
+            (step.speed, step.turn) = baseline_action(scene, world, i, b, &step.inputs);
+            step.outputs = [step.speed / max_speed, step.turn / max_turn];
+        }
     }
 }
 
@@ -420,7 +444,7 @@ pub struct Step {
 /// kept inside the walls; then the sheep within the pen are captured.
 pub fn step(scene: &Scene, world: &World, team: Team) -> Step {
     let dogs: Vec<DogStep> = (0..world.dogs.len())
-        .map(|i| dog_step(scene, world, i, team.controller(i)))
+        .map(|i| dog_step(scene, world, i, team))
         .collect();
     step_from(scene, world, dogs)
 }
@@ -564,7 +588,7 @@ fn positions_but(agents: &[Agent], skip: usize) -> Vec<Vec2> {
         .collect()
 }
 
-fn pen_centre(scene: &Scene) -> Vec2 {
+pub(crate) fn pen_centre(scene: &Scene) -> Vec2 {
     Vec2::new(scene.pen.x, scene.pen.y)
 }
 
@@ -584,7 +608,7 @@ pub fn bearing(me: &Agent, target: Vec2) -> f64 {
 }
 
 /// The angle that turns `from` towards `to`, in (−π, π], positive clockwise on screen.
-fn signed_angle(from: Vec2, to: Vec2) -> f64 {
+pub(crate) fn signed_angle(from: Vec2, to: Vec2) -> f64 {
     let a = from.cross(to).atan2(from.dot(to));
     if a == -PI { PI } else { a }
 }
@@ -645,7 +669,7 @@ mod tests {
     fn a_dog_aligned_with_a_sheep_sees_it_on_ray_0_at_the_disc_edge() {
         let scene = easy_scene();
         let w = world(&[agent(100.0, 300.0, 0.0)], &[agent(150.0, 300.0, 90.0)]);
-        let step = dog_step(&scene, &w, 0, &[0.0; GENES]);
+        let step = dog_step(&scene, &w, 0, Team::Homogeneous(&[0.0; GENES]));
         assert_eq!(
             step.reading.sheep,
             Some(Hit {
@@ -676,14 +700,19 @@ mod tests {
         let dog = agent(300.0, 150.0, 0.0);
         let left = agent(300.0, 110.0, 0.0);
         let right = agent(300.0, 190.0, 0.0);
-        let s = dog_step(&scene, &world(&[dog], &[right, left]), 0, &[0.0; GENES]);
+        let s = dog_step(
+            &scene,
+            &world(&[dog], &[right, left]),
+            0,
+            Team::Homogeneous(&[0.0; GENES]),
+        );
         assert_eq!(s.reading.sheep.unwrap().angle, -PI / 2.0);
         let ahead = agent(340.0, 150.0, 0.0);
         let s = dog_step(
             &scene,
             &world(&[dog], &[right, left, ahead]),
             0,
-            &[0.0; GENES],
+            Team::Homogeneous(&[0.0; GENES]),
         );
         assert_eq!(s.reading.sheep.unwrap().angle, 0.0);
     }

@@ -2,9 +2,7 @@
 //! step and its trial. Written from docs/MODEL.md §14, not from `sim::perturbation`: they
 //! share only the perturbation's data type, as the rest of the reference shares the scene.
 
-use super::{
-    DogStep, SampleMeans, Step, World, dog_step, network, place, sample, start, step_from,
-};
+use super::{DogStep, SampleMeans, Step, World, decide, dog_step, place, sample, start, step_from};
 use crate::sim::network::INPUTS;
 use crate::sim::perturbation::{Change, Perturbation};
 use crate::sim::rng::{Rng, derive_seed};
@@ -123,8 +121,7 @@ fn disturbed_dog(
     d: &mut Disturbance,
     t: u32,
 ) -> DogStep {
-    let weights = team.controller(i);
-    let mut s = dog_step(scene, world, i, weights);
+    let mut s = dog_step(scene, world, i, team);
     let active = |c: &Drawn| c.from_step <= t && c.strikes[i];
     let mut x: [f64; INPUTS] = s.inputs;
     for c in d.changes.iter_mut().filter(|c| active(c)) {
@@ -148,9 +145,7 @@ fn disturbed_dog(
         }
     }
     s.inputs = x;
-    s.outputs = network(weights, &x);
-    s.speed = s.outputs[0] * scene.dogs.max_speed;
-    s.turn = s.outputs[1] * scene.dogs.max_turn_deg.to_radians();
+    decide(scene, world, i, team, &mut s);
     for c in d.changes.iter_mut().filter(|c| active(c)) {
         match c.change {
             Change::DogsStop { .. } => {
