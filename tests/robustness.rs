@@ -4,11 +4,15 @@
 
 use sheepdog::analysis::robustness::measure::{Measure, MeasuredRun, test_seed};
 use sheepdog::analysis::robustness::recovery::SearchSettings;
-use sheepdog::analysis::robustness::table::{CSV, Row, read_rows};
+use sheepdog::analysis::robustness::table::{
+    BASELINES_CSV, CSV, Row, read_baseline_rows, read_rows,
+};
 use sheepdog::analysis::robustness::{Observer, measure};
 use sheepdog::evo::{Algorithm, Genome, Individual};
+use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::experiment::experiment_file::default_settings;
 use sheepdog::experiment::{Experiment, RunDir, RunOptions, load_scene};
+use sheepdog::sim::baseline::Baseline;
 use sheepdog::sim::network::GENES;
 use sheepdog::sim::{Descriptors, Simulator, Team};
 use std::path::{Path, PathBuf};
@@ -65,6 +69,7 @@ fn how(trials: u32, budget: u32) -> Measure {
         seed: 3,
         trials,
         search: SearchSettings::with_budget(budget),
+        baselines: load_baselines(None).unwrap(),
     }
 }
 
@@ -126,6 +131,33 @@ fn a_swarm_that_never_moves_is_scored_by_fresh_trials_not_by_its_record() {
         assert_eq!((r.trials, r.budget), (12, 3));
     }
     assert!(truth < 0.5, "idle dogs pen few sheep: {truth}");
+
+    // The baselines on the same test trials: nominal as computed directly, and with every
+    // dog stopped from the start exactly the idle networks' score.
+    let baselines = read_baseline_rows(&out.join(BASELINES_CSV)).unwrap();
+    assert_eq!(baselines.len(), 2 * 4, "two baselines × four perturbations");
+    for b in load_baselines(None).unwrap() {
+        let direct = (0..12)
+            .map(|t| sim.run_trial(Team::Baseline(&b), test_seed(3, t)).score)
+            .sum::<f64>()
+            / 12.0;
+        let mine: Vec<_> = baselines
+            .iter()
+            .filter(|r| r.baseline == b.name())
+            .collect();
+        assert_eq!(mine.len(), 4);
+        for r in &mine {
+            assert_eq!((r.difficulty.as_str(), r.trials), ("easy", 12));
+            assert_eq!(r.nominal, direct, "{} nominal", b.name());
+        }
+        let stopped = mine.iter().find(|r| r.perturbation == "all-stop").unwrap();
+        assert_eq!(
+            stopped.perturbed,
+            truth,
+            "{} with every dog stopped",
+            b.name()
+        );
+    }
 }
 
 #[test]
@@ -155,6 +187,26 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
         "only the missing run"
     );
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), whole);
+    // The baselines were measured once and kept on resuming; other baseline parameters
+    // are measured again without measuring the runs again.
+    let baselines_csv = study.join(BASELINES_CSV);
+    let measured_baselines = std::fs::read_to_string(&baselines_csv).unwrap();
+    let mut other = how(6, 2);
+    let Baseline::Herder(h) = &mut other.baselines[0] else {
+        panic!("the first baseline is the herder")
+    };
+    h.gain = 2.0;
+    let mut seen = Seen::default();
+    measure(&study, &study, Some(&pfile), &other, false, &mut seen).unwrap();
+    assert_eq!((seen.measured, seen.skipped), (0, 2));
+    let remeasured = std::fs::read_to_string(&baselines_csv).unwrap();
+    assert_ne!(remeasured, measured_baselines, "the herder's rows changed");
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), whole);
+    measure(&study, &study, Some(&pfile), &how(6, 2), false, &mut seen).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(&baselines_csv).unwrap(),
+        measured_baselines
+    );
 
     let e = measure(
         &study,
@@ -180,6 +232,13 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
     let md = std::fs::read_to_string(&report.markdown).unwrap();
     assert!(
         md.contains("## Robustness") && md.contains("robustness-easy.png"),
+        "{md}"
+    );
+    // The baselines as yardsticks: in table 5.6 and beside the runs under perturbations.
+    assert!(md.contains("| baseline herder |"), "{md}");
+    assert!(md.contains("| easy | baseline strombom | — | — |"), "{md}");
+    assert!(
+        md.contains(" baseline herder | baseline strombom |"),
         "{md}"
     );
     assert!(dir.path().join("report/robustness-easy.png").exists());

@@ -1,7 +1,8 @@
 //! The study's analysis (docs/MODEL.md §11): results read back from run directories, the
-//! statistics, the thesis' tables as Markdown and its figures as PNG, the report, and
-//! robustness under perturbations.
+//! statistics, the thesis' tables as Markdown and its figures as PNG, the report,
+//! robustness under perturbations, and the hand-designed baselines as yardsticks.
 
+pub mod baselines;
 pub mod plots;
 pub mod report;
 pub mod results;

@@ -1,6 +1,7 @@
 //! The study's figures as PNG: metric trends over generations (thesis figures 5.1, 5.3)
 //! and flattened solution archives (figures 5.2, 5.4).
 
+use super::baselines::Yardstick;
 use super::results::{BatchResults, ExperimentResults, Metric};
 use super::stats;
 use crate::evo::archive::PLANES;
@@ -69,12 +70,15 @@ fn trend(e: &ExperimentResults, metric: Metric) -> Vec<TrendPoint> {
         .collect()
 }
 
-/// One panel per algorithm, one line per difficulty with its interquartile band.
+/// One panel per algorithm, one line per difficulty with its interquartile band; each
+/// yardstick (a baseline's fitness on a difficulty) a dashed level line in the
+/// difficulty's colour, named at its right end.
 pub fn trend_figure(
     path: &Path,
     results: &BatchResults,
     metric: Metric,
     algorithms: &[Algorithm],
+    yardsticks: &[Yardstick],
 ) -> Result<()> {
     fonts()?;
     let err = draw_err(path);
@@ -146,6 +150,28 @@ pub fn trend_figure(
                 )))
                 .map_err(&err)?;
             continue;
+        }
+        for y in yardsticks {
+            if !curves.iter().any(|(d, _)| *d == y.difficulty) {
+                continue;
+            }
+            let colour = difficulty_colour(&y.difficulty);
+            let x_end = x_max.max(2.0);
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(1.0, y.fitness), (x_end, y.fitness)],
+                    6,
+                    4,
+                    colour.stroke_width(1),
+                ))
+                .map_err(&err)?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    y.baseline.clone(),
+                    (1.0 + 0.02 * (x_end - 1.0), y.fitness + 0.012 * y_max),
+                    (FONT, 11).into_font().color(&colour),
+                )))
+                .map_err(&err)?;
         }
         for (d, t) in curves {
             let colour = difficulty_colour(d);

@@ -1,6 +1,7 @@
 //! `sheepdog report`: the thesis' chapter 5 for a batch of results, as PNG figures and one
 //! REPORT.md holding every table and linking every figure.
 
+use super::baselines::{SEED, TRIALS, Yardstick, yardsticks};
 use super::plots::{archive_figure, trend_figure};
 use super::results::{BatchResults, Metric, read_batch};
 use super::tables::{
@@ -10,6 +11,8 @@ use super::tables::{
 use crate::evo::Algorithm;
 use crate::evo::algorithm::GenomeKind;
 use crate::experiment::atomic::write_atomic;
+use crate::experiment::baseline_file::load_baselines;
+use crate::sim::baseline::Baseline;
 use anyhow::{Context, Result, bail};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -22,7 +25,14 @@ pub struct Report {
     pub missing: Vec<String>,
 }
 
+/// The report of the results under `results_dir`, into `out`, with the shipped baselines
+/// as yardsticks.
 pub fn write_report(results_dir: &Path, out: &Path) -> Result<Report> {
+    write_report_with(results_dir, out, &load_baselines(None)?)
+}
+
+/// `write_report` with these baselines as yardsticks (docs/MODEL.md §16).
+pub fn write_report_with(results_dir: &Path, out: &Path, baselines: &[Baseline]) -> Result<Report> {
     let results = read_batch(results_dir)?;
     if results.experiments.is_empty() {
         bail!(
@@ -35,6 +45,7 @@ pub fn write_report(results_dir: &Path, out: &Path) -> Result<Report> {
     let _ = writeln!(md, "Results read from `{}`.\n", results_dir.display());
     let missing = coverage(&results, &mut md);
 
+    let yardsticks = yardsticks(baselines, &results.scenes(), SEED, TRIALS);
     let mut figures = Vec::new();
     md.push_str("## Metric trends\n\n");
     let allocation: Vec<Algorithm> = Algorithm::ALL
@@ -55,7 +66,12 @@ pub fn write_report(results_dir: &Path, out: &Path) -> Result<Report> {
         }
         let file = format!("trend-{}.png", metric.key().replace('_', "-"));
         let path = out.join(&file);
-        trend_figure(&path, &results, metric, &algorithms)?;
+        let levels: &[Yardstick] = if metric == Metric::MaxFitness {
+            &yardsticks
+        } else {
+            &[]
+        };
+        trend_figure(&path, &results, metric, &algorithms, levels)?;
         let _ = writeln!(md, "![{}]({file})\n", metric.title());
         figures.push(path);
     }
@@ -90,7 +106,7 @@ pub fn write_report(results_dir: &Path, out: &Path) -> Result<Report> {
         md.push('\n');
     }
     md.push_str("## Ranking\n\n");
-    md.push_str(&ranking_markdown(&results));
+    md.push_str(&ranking_markdown(&results, &yardsticks));
     md.push('\n');
     md.push_str(&thesis_comparison_markdown(&results));
     md.push('\n');
@@ -181,7 +197,9 @@ fn robustness_section(
     out: &Path,
     figures: &mut Vec<PathBuf>,
 ) -> Result<String> {
-    use super::robustness::table::{CSV, read_rows, read_settings};
+    use super::robustness::table::{
+        BASELINES_CSV, CSV, read_baseline_rows, read_rows, read_settings,
+    };
     let csv = results_dir.join(CSV);
     let Some(settings) = read_settings(results_dir)? else {
         return Ok(format!(
@@ -196,7 +214,13 @@ fn robustness_section(
         ));
     }
     let rows = read_rows(&csv)?;
-    let (md, mut written) = super::robustness::report::section(&rows, &settings, out)?;
+    let baselines_csv = results_dir.join(BASELINES_CSV);
+    let baselines = if baselines_csv.exists() {
+        read_baseline_rows(&baselines_csv)?
+    } else {
+        Vec::new()
+    };
+    let (md, mut written) = super::robustness::report::section(&rows, &baselines, &settings, out)?;
     figures.append(&mut written);
     Ok(md)
 }

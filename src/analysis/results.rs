@@ -3,6 +3,7 @@
 
 use crate::evo::{Algorithm, Archive};
 use crate::experiment::run_dir::{ARCHIVE, EXPERIMENT, METRICS, METRICS_HEADER, RunDir};
+use crate::sim::Scene;
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 
@@ -40,6 +41,8 @@ pub struct ExperimentResults {
     pub name: String,
     pub algorithm: Algorithm,
     pub difficulty: String,
+    /// The scene its runs evolved in (named `difficulty`).
+    pub scene: Scene,
     /// Generations the experiment asks for.
     pub generations: u32,
     pub runs: Vec<RunResults>,
@@ -167,6 +170,15 @@ impl BatchResults {
             .find(|e| e.algorithm == algorithm && e.difficulty == difficulty)
     }
 
+    /// One scene per difficulty, in the order of `difficulties`.
+    pub fn scenes(&self) -> Vec<&Scene> {
+        self.difficulties()
+            .iter()
+            .filter_map(|d| self.experiments.iter().find(|e| &e.difficulty == d))
+            .map(|e| &e.scene)
+            .collect()
+    }
+
     pub fn difficulties(&self) -> Vec<String> {
         let mut d: Vec<String> = self
             .experiments
@@ -224,6 +236,7 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
                 name: e.name.clone(),
                 algorithm: e.algorithm,
                 difficulty: e.scene.name.clone(),
+                scene: e.scene.clone(),
                 generations: e.settings.generations,
                 runs: Vec::new(),
             });

@@ -1,6 +1,7 @@
 //! The study's tables (thesis tables 5.1–5.6) as Markdown: pairwise tests at the final
 //! generation, the ranking of final means, and this implementation beside the thesis.
 
+use super::baselines::Yardstick;
 use super::results::{BatchResults, Metric};
 use super::stats::{self, MannWhitney, TTest};
 use crate::evo::Algorithm;
@@ -260,8 +261,10 @@ pub fn comparison_markdown(spec: &TableSpec, rows: &[TestRow], difficulties: &[S
     md
 }
 
-/// Table 5.6: algorithms ranked by final mean, per metric and difficulty.
-pub fn ranking_markdown(results: &BatchResults) -> String {
+/// Table 5.6: algorithms ranked by final mean, per metric and difficulty; below the ranks,
+/// each baseline's fitness on each difficulty's test trials (the yardsticks), under max
+/// fitness (a baseline has no archive).
+pub fn ranking_markdown(results: &BatchResults, yardsticks: &[Yardstick]) -> String {
     let metrics = [Metric::ArchiveSize, Metric::MaxFitness, Metric::QdScore];
     let difficulties = results.difficulties();
     let mut md = String::from(
@@ -301,6 +304,32 @@ pub fn ranking_markdown(results: &BatchResults) -> String {
             let _ = write!(line, " {} |", c.get(rank).map_or("", String::as_str));
         }
         let _ = writeln!(md, "{line}");
+    }
+    let mut names: Vec<&str> = Vec::new();
+    for y in yardsticks {
+        if !names.contains(&y.baseline.as_str()) {
+            names.push(&y.baseline);
+        }
+    }
+    for name in &names {
+        let mut line = format!("| baseline {name} |");
+        for m in metrics {
+            for d in &difficulties {
+                let y = yardsticks
+                    .iter()
+                    .find(|y| y.baseline == *name && &y.difficulty == d);
+                match (m, y) {
+                    (Metric::MaxFitness, Some(y)) => {
+                        let _ = write!(line, " {:.2} ({} trials) |", y.fitness, y.trials);
+                    }
+                    _ => line.push_str(" — |"),
+                }
+            }
+        }
+        let _ = writeln!(md, "{line}");
+    }
+    if !names.is_empty() {
+        md.push_str("\nThe baselines are hand-designed controllers (docs/MODEL.md §16), each scored once on fresh test trials; the algorithms' max fitness is the best of their archive's noisy 3-trial estimates, which flatters them (the robustness section re-evaluates it on the same test trials).\n");
     }
     md
 }

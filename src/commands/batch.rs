@@ -2,7 +2,10 @@
 
 use super::progress::RunBar;
 use anyhow::Result;
+use sheepdog::analysis::robustness::measure::Measure;
+use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::evo::Evolution;
+use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::experiment::batch::{BatchObserver, BatchOptions, PlannedRun, plan, run_batch};
 use sheepdog::experiment::run_dir::MetricsRow;
 use sheepdog::experiment::{RunStatus, load_study};
@@ -107,13 +110,17 @@ pub fn run(args: Args) -> Result<()> {
                 phase.trials, phase.budget, phase.seed
             );
         }
+        let how = Measure {
+            seed: phase.seed,
+            trials: phase.trials,
+            search: SearchSettings::with_budget(phase.budget),
+            baselines: load_baselines(None)?,
+        };
         super::robustness::measure_dir(
             &args.out,
             &args.out,
             phase.perturbations.as_deref(),
-            phase.trials,
-            phase.budget,
-            phase.seed,
+            &how,
             false,
             args.quiet,
         )?;

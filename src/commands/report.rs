@@ -1,7 +1,8 @@
 //! `sheepdog report`: figures and tables from batch results.
 
 use anyhow::Result;
-use sheepdog::analysis::write_report;
+use sheepdog::analysis::report::write_report_with;
+use sheepdog::experiment::baseline_file::load_baselines;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -11,11 +12,16 @@ pub struct Args {
     /// Where to write REPORT.md and the figures [default: DIR/report].
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Baselines file (RON) with the yardsticks' parameters [default: the shipped
+    /// scenes/baselines.ron].
+    #[arg(long)]
+    baselines: Option<PathBuf>,
 }
 
 pub fn run(args: Args) -> Result<()> {
     let out = args.out.unwrap_or_else(|| args.dir.join("report"));
-    let report = write_report(&args.dir, &out)?;
+    let baselines = load_baselines(args.baselines.as_deref())?;
+    let report = write_report_with(&args.dir, &out, &baselines)?;
     println!(
         "{} ({} figures)",
         report.markdown.display(),

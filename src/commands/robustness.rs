@@ -5,8 +5,9 @@ use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 use sheepdog::analysis::robustness::measure::{Measure, MeasuredRun};
 use sheepdog::analysis::robustness::recovery::SearchSettings;
-use sheepdog::analysis::robustness::table::Row;
+use sheepdog::analysis::robustness::table::{BaselineRow, Row};
 use sheepdog::analysis::robustness::{Observer, measure};
+use sheepdog::experiment::baseline_file::load_baselines;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -18,6 +19,10 @@ pub struct Args {
     /// Perturbation file (RON) [default: the shipped scenes/perturbations.ron].
     #[arg(long)]
     perturbations: Option<PathBuf>,
+    /// Baselines file (RON): the hand-designed baselines measured beside the runs, as
+    /// yardsticks [default: the shipped scenes/baselines.ron].
+    #[arg(long)]
+    baselines: Option<PathBuf>,
     /// Fresh test trials behind each fitness: nominal, perturbed and recovered.
     #[arg(long, default_value_t = 100)]
     trials: u32,
@@ -62,6 +67,25 @@ impl Observer for Progress {
         }
     }
 
+    fn baselines_measured(&mut self, rows: &[BaselineRow]) {
+        if self.quiet {
+            return;
+        }
+        let mut seen: Vec<(&str, &str, f64)> = Vec::new();
+        for r in rows {
+            if !seen
+                .iter()
+                .any(|s| s.0 == r.baseline && s.1 == r.difficulty)
+            {
+                seen.push((&r.baseline, &r.difficulty, r.nominal));
+            }
+        }
+        for (b, d, nominal) in seen {
+            self.bar
+                .println(format!("baseline {b} on {d}: nominal {nominal:.3}"));
+        }
+    }
+
     fn run_ended(&mut self, _: usize, _: usize, rows: &[Row]) {
         self.bar.inc(1);
         if let Some(r) = rows.first() {
@@ -79,31 +103,32 @@ impl Observer for Progress {
 
 pub fn run(args: Args) -> Result<()> {
     let out = args.out.clone().unwrap_or_else(|| args.dir.clone());
+    let how = Measure {
+        seed: args.seed,
+        trials: args.trials,
+        search: SearchSettings::with_budget(args.budget),
+        baselines: load_baselines(args.baselines.as_deref())?,
+    };
     measure_dir(
         &args.dir,
         &out,
         args.perturbations.as_deref(),
-        args.trials,
-        args.budget,
-        args.seed,
+        &how,
         args.force,
         args.quiet,
     )
 }
 
 /// Measures `dir` into `out` with a progress bar (also the last phase of `batch`).
-#[allow(clippy::too_many_arguments)]
 pub fn measure_dir(
     dir: &Path,
     out: &Path,
     perturbations: Option<&Path>,
-    trials: u32,
-    budget: u32,
-    seed: u64,
+    how: &Measure,
     force: bool,
     quiet: bool,
 ) -> Result<()> {
-    anyhow::ensure!(trials > 0, "--trials must be at least 1");
+    anyhow::ensure!(how.trials > 0, "--trials must be at least 1");
     let bar = if quiet {
         ProgressBar::hidden()
     } else {
@@ -121,12 +146,7 @@ pub fn measure_dir(
         quiet,
         start: Instant::now(),
     };
-    let how = Measure {
-        seed,
-        trials,
-        search: SearchSettings::with_budget(budget),
-    };
-    let summary = measure(dir, out, perturbations, &how, force, &mut progress)?;
+    let summary = measure(dir, out, perturbations, how, force, &mut progress)?;
     progress.bar.finish_and_clear();
     for (d, why) in &summary.unfinished {
         eprintln!("left out {}: {why}", d.display());

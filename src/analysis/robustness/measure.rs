@@ -11,6 +11,7 @@ use crate::evo::{Algorithm, Genome};
 use crate::experiment::Experiment;
 use crate::experiment::run_dir::{EXPERIMENT, RunDir, RunStatus, reference_controllers};
 use crate::sim::Descriptors;
+use crate::sim::baseline::Baseline;
 use crate::sim::network::Weights;
 use crate::sim::perturbation::{Perturbation, PerturbedScene};
 use crate::sim::rng::{derive_seed, mix};
@@ -194,6 +195,8 @@ pub struct Measure {
     /// Test trials per mean.
     pub trials: u32,
     pub search: SearchSettings,
+    /// The hand-designed baselines to measure beside the runs, as yardsticks.
+    pub baselines: Vec<Baseline>,
 }
 
 impl Measure {

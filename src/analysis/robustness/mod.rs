@@ -11,18 +11,25 @@ pub mod recovery;
 pub mod report;
 pub mod table;
 
+use super::baselines::under_perturbations;
 use crate::experiment::perturbation_file::load_perturbations;
 use crate::sim::SIMULATION_VERSION;
+use anyhow::Context;
 use anyhow::{Result, bail};
 use measure::{Measure, MeasuredRun, find_runs};
 use std::path::{Path, PathBuf};
-use table::{CSV, MeasureSettings, Row, read_rows, read_settings, write_rows, write_settings};
+use table::{
+    BASELINES_CSV, BaselineRow, CSV, MeasureSettings, Row, read_rows, read_settings, write_rows,
+    write_settings,
+};
 
 /// What a measurement reports as it goes.
 pub trait Observer {
     /// Before run `index` of `total`; `done` when its rows were already written.
     fn run_started(&mut self, index: usize, total: usize, run: &MeasuredRun, done: bool);
     fn run_ended(&mut self, index: usize, total: usize, rows: &[Row]);
+    /// After the baselines were measured under the perturbations.
+    fn baselines_measured(&mut self, _rows: &[BaselineRow]) {}
 }
 
 /// What was measured.
@@ -35,7 +42,8 @@ pub struct Summary {
 
 /// Measures every finished run under `dir` (a study, an experiment or one run directory)
 /// into `out`/robustness.csv, resuming from the rows already there when the settings are
-/// the same, and refusing to mix settings unless `force`.
+/// the same, and refusing to mix settings unless `force`; then the baselines on the runs'
+/// scenes into `out`/robustness-baselines.csv, unless they are there already.
 pub fn measure(
     dir: &Path,
     out: &Path,
@@ -79,11 +87,13 @@ pub fn measure(
         trials: how.trials,
         budget: how.search.budget,
         perturbations: perturbations.clone(),
+        baselines: how.baselines.clone(),
     };
     std::fs::create_dir_all(out)
         .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", out.display()))?;
     let csv = out.join(CSV);
-    let mut rows: Vec<Row> = match read_settings(out)? {
+    let old = read_settings(out)?;
+    let mut rows: Vec<Row> = match &old {
         Some(old) if !force => {
             if let Some(diff) = old.difference(&settings) {
                 bail!(
@@ -99,6 +109,17 @@ pub fn measure(
         }
         _ => Vec::new(),
     };
+    // The baselines' rows stand while the settings and the baselines are the same; else
+    // they are measured again (after the runs), and the old rows go before the settings
+    // that no longer describe them are replaced.
+    let baselines_csv = out.join(BASELINES_CSV);
+    let baselines_kept = !force
+        && old.as_ref().is_some_and(|o| o.baselines == settings.baselines)
+        && baselines_csv.exists();
+    if !baselines_kept && baselines_csv.exists() {
+        std::fs::remove_file(&baselines_csv)
+            .with_context(|| format!("cannot replace {}", baselines_csv.display()))?;
+    }
     write_settings(out, &settings)?;
     let total = runs.len();
     let mut measured = 0;
@@ -117,6 +138,17 @@ pub fn measure(
         write_rows(&csv, &rows)?;
         measured += 1;
         observer.run_ended(index, total, &new);
+    }
+    if !baselines_kept && !how.baselines.is_empty() {
+        let rows = under_perturbations(
+            &how.baselines,
+            &scenes,
+            &perturbations,
+            how.seed,
+            how.trials,
+        );
+        write_rows(&baselines_csv, &rows)?;
+        observer.baselines_measured(&rows);
     }
     Ok(Summary {
         csv,

@@ -4,7 +4,7 @@
 //! report, and what the numbers say about diversity and robustness.
 
 use super::measure::algorithm_rank;
-use super::table::{MeasureSettings, Row};
+use super::table::{BaselineRow, MeasureSettings, Row};
 use crate::analysis::plots::{BoxPanel, box_figure};
 use crate::analysis::results::{Metric, difficulty_rank};
 use crate::analysis::stats;
@@ -77,6 +77,17 @@ fn values(runs: &[RunValues], metric: Metric, a: Algorithm, d: &str) -> Vec<f64>
         .collect()
 }
 
+/// Each baseline measured on difficulty `d`, with its nominal fitness, in file order.
+fn baseline_nominals<'a>(baselines: &'a [BaselineRow], d: &str) -> Vec<(&'a str, f64)> {
+    let mut found: Vec<(&str, f64)> = Vec::new();
+    for b in baselines.iter().filter(|b| b.difficulty == d) {
+        if !found.iter().any(|(name, _)| *name == b.baseline) {
+            found.push((&b.baseline, b.nominal));
+        }
+    }
+    found
+}
+
 fn mean_text(v: &[f64]) -> String {
     stats::mean(v).map_or("—".into(), |m| format!("{m:.3}"))
 }
@@ -84,6 +95,7 @@ fn mean_text(v: &[f64]) -> String {
 /// The section, its figures written into `out`.
 pub fn section(
     rows: &[Row],
+    baselines: &[BaselineRow],
     settings: &MeasureSettings,
     out: &Path,
 ) -> Result<(String, Vec<PathBuf>)> {
@@ -137,6 +149,9 @@ pub fn section(
                 arch.len(),
                 mf - ma
             );
+        }
+        for (name, nominal) in baseline_nominals(baselines, d) {
+            let _ = writeln!(md, "| {d} | baseline {name} | — | — | {nominal:.3} | — |");
         }
         by_archive.sort_by(|x, y| y.1.total_cmp(&x.1));
         by_fresh.sort_by(|x, y| y.1.total_cmp(&x.1));
@@ -197,13 +212,21 @@ pub fn section(
     }
 
     // Per perturbation.
-    md.push_str("### Fitness under each perturbation\n\nMean over runs of the champion's perturbed fitness, then (after the arrow) the recovered fitness.\n\n");
+    md.push_str("### Fitness under each perturbation\n\nMean over runs of the champion's perturbed fitness, then (after the arrow) the recovered fitness; for a baseline, its fitness on the same test trials under the perturbation (a baseline has nothing to recover with).\n\n");
     for d in &difficulties {
         let _ = writeln!(md, "**{d}**\n");
         let mut header = "| Perturbation |".to_string();
         let mut rule = "|---|".to_string();
         for a in &algorithms {
             let _ = write!(header, " {a} |");
+            rule.push_str("---|");
+        }
+        let names: Vec<&str> = baseline_nominals(baselines, d)
+            .into_iter()
+            .map(|(name, _)| name)
+            .collect();
+        for name in &names {
+            let _ = write!(header, " baseline {name} |");
             rule.push_str("---|");
         }
         let _ = writeln!(md, "{header}\n{rule}");
@@ -225,6 +248,17 @@ pub fn section(
                         mean_text(&perturbed),
                         mean_text(&recovered)
                     );
+                }
+            }
+            for name in &names {
+                match baselines
+                    .iter()
+                    .find(|b| b.baseline == *name && &b.difficulty == d && b.perturbation == p.name)
+                {
+                    Some(b) => {
+                        let _ = write!(line, " {:.3} |", b.perturbed);
+                    }
+                    None => line.push_str(" — |"),
                 }
             }
             let _ = writeln!(md, "{line}");

@@ -1,15 +1,20 @@
-//! `robustness.csv` (one row per run and perturbation) and `robustness.ron` (the settings
-//! it was measured with), written after every run so that a stopped measurement resumes.
+//! `robustness.csv` (one row per run and perturbation), `robustness-baselines.csv` (one
+//! per baseline, difficulty and perturbation) and `robustness.ron` (the settings they
+//! were measured with), written after every run so that a stopped measurement resumes.
 
 use crate::evo::Algorithm;
 use crate::experiment::atomic::write_atomic;
 use crate::experiment::ron_file::{FileError, read_ron};
+use crate::sim::baseline::Baseline;
 use crate::sim::perturbation::Perturbation;
 use anyhow::{Context, Result};
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 pub const CSV: &str = "robustness.csv";
+/// The hand-designed baselines under the same perturbations and test trials.
+pub const BASELINES_CSV: &str = "robustness-baselines.csv";
 pub const SETTINGS: &str = "robustness.ron";
 
 /// One run under one perturbation.
@@ -44,6 +49,19 @@ impl Row {
     }
 }
 
+/// A hand-designed baseline on one difficulty under one perturbation: the yardstick.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BaselineRow {
+    pub baseline: String,
+    pub difficulty: String,
+    pub perturbation: String,
+    /// Its mean fitness on the test trials, unperturbed.
+    pub nominal: f64,
+    /// Its mean fitness on the same test trials, perturbed.
+    pub perturbed: f64,
+    pub trials: u32,
+}
+
 /// The settings a measurement is a pure function of, with the study's runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -53,6 +71,11 @@ pub struct MeasureSettings {
     pub trials: u32,
     pub budget: u32,
     pub perturbations: Vec<Perturbation>,
+    /// The baselines measured beside the runs (none in measurements made before there
+    /// were baselines). They do not bear on the runs' rows: other baselines are
+    /// measured again without measuring the runs again.
+    #[serde(default)]
+    pub baselines: Vec<Baseline>,
 }
 
 impl MeasureSettings {
@@ -91,7 +114,7 @@ pub fn read_settings(dir: &Path) -> Result<Option<MeasureSettings>, FileError> {
 }
 
 /// Writes every row, atomically.
-pub fn write_rows(path: &Path, rows: &[Row]) -> Result<()> {
+pub fn write_rows<R: Serialize>(path: &Path, rows: &[R]) -> Result<()> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
         w.serialize(r)
@@ -105,40 +128,49 @@ pub fn write_rows(path: &Path, rows: &[Row]) -> Result<()> {
 
 /// Reads `robustness.csv`, refusing a row that is not one (naming its line).
 pub fn read_rows(path: &Path) -> Result<Vec<Row>, FileError> {
+    read_checked(path, |r: &Row| {
+        [r.nominal, r.perturbed, r.recovered, r.archive_fitness]
+    })
+}
+
+/// Reads `robustness-baselines.csv`, as `read_rows`.
+pub fn read_baseline_rows(path: &Path) -> Result<Vec<BaselineRow>, FileError> {
+    read_checked(path, |r: &BaselineRow| [r.nominal, r.perturbed])
+}
+
+/// The rows of a CSV file, each refused (naming its line) when it does not parse or a
+/// fitness `fitnesses` gives of it is not in [0, 1].
+fn read_checked<R: DeserializeOwned, const N: usize>(
+    path: &Path,
+    fitnesses: impl Fn(&R) -> [f64; N],
+) -> Result<Vec<R>, FileError> {
+    let name = path
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().to_string());
+    let problem = |line: usize, message: String| {
+        FileError::single(
+            path,
+            crate::experiment::ron_file::Problem {
+                line,
+                column: 1,
+                field: None,
+                message,
+            },
+        )
+    };
     let mut reader = csv::Reader::from_path(path)
         .map_err(|e| FileError::whole(path, format!("cannot read the file: {e}")))?;
     let mut rows = Vec::new();
-    for (k, record) in reader.deserialize::<Row>().enumerate() {
+    for (k, record) in reader.deserialize::<R>().enumerate() {
         let row = record.map_err(|e| {
             let line = e.position().map_or(k + 2, |p| p.line() as usize);
-            FileError::single(
-                path,
-                crate::experiment::ron_file::Problem {
-                    line,
-                    column: 1,
-                    field: None,
-                    message: format!("not a row of robustness.csv: {e}"),
-                },
-            )
+            problem(line, format!("not a row of {name}: {e}"))
         })?;
-        let finite = [
-            row.nominal,
-            row.perturbed,
-            row.recovered,
-            row.archive_fitness,
-        ]
-        .iter()
-        .all(|v| v.is_finite() && (0.0..=1.0).contains(v));
-        if !finite {
-            return Err(FileError::single(
-                path,
-                crate::experiment::ron_file::Problem {
-                    line: k + 2,
-                    column: 1,
-                    field: None,
-                    message: "a fitness outside [0, 1]".into(),
-                },
-            ));
+        let valid = fitnesses(&row)
+            .iter()
+            .all(|v| v.is_finite() && (0.0..=1.0).contains(v));
+        if !valid {
+            return Err(problem(k + 2, "a fitness outside [0, 1]".into()));
         }
         rows.push(row);
     }
