@@ -72,7 +72,7 @@ fn trend(e: &ExperimentResults, metric: Metric) -> Vec<TrendPoint> {
 
 /// One panel per algorithm, one line per difficulty with its interquartile band; each
 /// yardstick (a baseline's fitness on a difficulty) a dashed level line in the
-/// difficulty's colour, named at its right end.
+/// difficulty's colour, named above it.
 pub fn trend_figure(
     path: &Path,
     results: &BatchResults,
@@ -151,10 +151,18 @@ pub fn trend_figure(
                 .map_err(&err)?;
             continue;
         }
+        let mut names: Vec<&str> = Vec::new();
+        for y in yardsticks {
+            if !names.contains(&y.baseline.as_str()) {
+                names.push(&y.baseline);
+            }
+        }
         for y in yardsticks {
             if !curves.iter().any(|(d, _)| *d == y.difficulty) {
                 continue;
             }
+            // Each baseline's names a quarter of the way further along, above its line.
+            let k = names.iter().position(|n| *n == y.baseline).unwrap_or(0) as f64;
             let colour = difficulty_colour(&y.difficulty);
             let x_end = x_max.max(2.0);
             chart
@@ -168,7 +176,10 @@ pub fn trend_figure(
             chart
                 .draw_series(std::iter::once(Text::new(
                     y.baseline.clone(),
-                    (1.0 + 0.02 * (x_end - 1.0), y.fitness + 0.012 * y_max),
+                    (
+                        1.0 + (0.02 + 0.25 * k) * (x_end - 1.0),
+                        y.fitness + 0.045 * y_max,
+                    ),
                     (FONT, 11).into_font().color(&colour),
                 )))
                 .map_err(&err)?;

@@ -80,6 +80,7 @@ pub fn measure(
             scenes.push(&r.experiment.scene);
         }
     }
+    scenes.sort_by_key(|s| crate::analysis::results::difficulty_rank(&s.name));
     let perturbations = load_perturbations(perturbation_file, &scenes)?;
     let settings = MeasureSettings {
         simulation_version: SIMULATION_VERSION,
@@ -114,7 +115,9 @@ pub fn measure(
     // that no longer describe them are replaced.
     let baselines_csv = out.join(BASELINES_CSV);
     let baselines_kept = !force
-        && old.as_ref().is_some_and(|o| o.baselines == settings.baselines)
+        && old
+            .as_ref()
+            .is_some_and(|o| o.baselines == settings.baselines)
         && baselines_csv.exists();
     if !baselines_kept && baselines_csv.exists() {
         std::fs::remove_file(&baselines_csv)
