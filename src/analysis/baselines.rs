@@ -2,13 +2,12 @@
 //! test trials of each difficulty, for the report's table 5.6 and max-fitness figures,
 //! and under each perturbation, for its robustness section.
 
-use super::robustness::measure::test_seed;
+use super::robustness::measure::{mean_score, test_seed};
 use super::robustness::table::BaselineRow;
 use crate::sim::Scene;
 use crate::sim::baseline::Baseline;
 use crate::sim::perturbation::{Perturbation, PerturbedScene};
 use crate::sim::simulator::Team;
-use rayon::prelude::*;
 
 /// Test trials behind a baseline's fitness in the report, and their master seed: those of
 /// `sheepdog robustness` at its defaults, so the numbers are the ones it measures too.
@@ -24,14 +23,15 @@ pub struct Yardstick {
     pub trials: u32,
 }
 
-/// `baseline`'s mean score over `seeds` in `scene` as perturbed, its trials in parallel
-/// and summed in trial order.
-pub fn fitness(baseline: &Baseline, scene: &PerturbedScene, seeds: &[u64]) -> f64 {
-    let scores: Vec<f64> = seeds
-        .par_iter()
-        .map(|&s| scene.run_trial(Team::Baseline(baseline), s).score)
-        .collect();
-    scores.iter().sum::<f64>() / scores.len().max(1) as f64
+/// The baselines `yardsticks` name, each once, in their order.
+pub fn names(yardsticks: &[Yardstick]) -> Vec<&str> {
+    let mut names: Vec<&str> = Vec::new();
+    for y in yardsticks {
+        if !names.contains(&y.baseline.as_str()) {
+            names.push(&y.baseline);
+        }
+    }
+    names
 }
 
 /// Every baseline's unperturbed fitness on every scene, on `trials` test trials of `seed`.
@@ -50,7 +50,7 @@ pub fn yardsticks(
             baselines.iter().map(move |b| Yardstick {
                 baseline: b.name().to_string(),
                 difficulty: scene.name.clone(),
-                fitness: fitness(b, &nominal, seeds),
+                fitness: mean_score(Team::Baseline(b), &nominal, seeds),
                 trials,
             })
         })
@@ -70,13 +70,13 @@ pub fn under_perturbations(
     let mut rows = Vec::new();
     for scene in scenes {
         for b in baselines {
-            let nominal = fitness(b, &PerturbedScene::nominal(scene), &seeds);
+            let nominal = mean_score(Team::Baseline(b), &PerturbedScene::nominal(scene), &seeds);
             rows.extend(perturbations.iter().map(|p| BaselineRow {
                 baseline: b.name().to_string(),
                 difficulty: scene.name.clone(),
                 perturbation: p.name.clone(),
                 nominal,
-                perturbed: fitness(b, &PerturbedScene::new(scene, p), &seeds),
+                perturbed: mean_score(Team::Baseline(b), &PerturbedScene::new(scene, p), &seeds),
                 trials,
             }));
         }

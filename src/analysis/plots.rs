@@ -151,12 +151,7 @@ pub fn trend_figure(
                 .map_err(&err)?;
             continue;
         }
-        let mut names: Vec<&str> = Vec::new();
-        for y in yardsticks {
-            if !names.contains(&y.baseline.as_str()) {
-                names.push(&y.baseline);
-            }
-        }
+        let names = super::baselines::names(yardsticks);
         for y in yardsticks {
             if !curves.iter().any(|(d, _)| *d == y.difficulty) {
                 continue;

@@ -305,12 +305,7 @@ pub fn ranking_markdown(results: &BatchResults, yardsticks: &[Yardstick]) -> Str
         }
         let _ = writeln!(md, "{line}");
     }
-    let mut names: Vec<&str> = Vec::new();
-    for y in yardsticks {
-        if !names.contains(&y.baseline.as_str()) {
-            names.push(&y.baseline);
-        }
-    }
+    let names = super::baselines::names(yardsticks);
     for name in &names {
         let mut line = format!("| baseline {name} |");
         for m in metrics {

@@ -1,7 +1,7 @@
 //! The baselines file (`scenes/baselines.ron`, docs/MODEL.md §16): the parameters of the
 //! hand-designed shepherds, read and checked, every problem named with its place.
 
-use super::ron_file::{FileError, Problem, locate_field, parse_ron, read_ron};
+use super::ron_file::{FileError, Problem, read_ron_or_built_in};
 use crate::sim::baseline::{Baseline, Herder, Strombom};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -29,41 +29,18 @@ pub const SHIPPED: &str = include_str!("../../scenes/baselines.ron");
 
 /// Every baseline of `path`, or of the shipped file when `path` is None.
 pub fn load_baselines(path: Option<&Path>) -> Result<Vec<Baseline>, FileError> {
-    let (set, text, shown): (BaselineSet, String, &Path) = match path {
-        Some(p) => {
-            let (set, text) = read_ron(p)?;
-            (set, text, p)
-        }
-        None => {
-            let shown = Path::new("(built-in) scenes/baselines.ron");
-            let set = parse_ron(SHIPPED).map_err(|p| FileError::single(shown, p))?;
-            (set, SHIPPED.to_string(), shown)
-        }
-    };
+    let (set, text, shown): (BaselineSet, _, _) =
+        read_ron_or_built_in(path, SHIPPED, "(built-in) scenes/baselines.ron")?;
     let baselines = set.all();
     let problems: Vec<Problem> = baselines
         .iter()
         .flat_map(|b| {
-            b.problems().into_iter().map(|p| {
-                let field = format!("{}.{}", b.name(), p.field);
-                let (line, column) = locate_field(&text, &field).unwrap_or((0, 0));
-                Problem {
-                    line,
-                    column,
-                    field: Some(field),
-                    message: p.message,
-                }
-            })
+            b.problems()
+                .into_iter()
+                .map(|p| Problem::located(&text, format!("{}.{}", b.name(), p.field), p.message))
         })
         .collect();
-    if problems.is_empty() {
-        Ok(baselines)
-    } else {
-        Err(FileError {
-            path: shown.to_path_buf(),
-            problems,
-        })
-    }
+    FileError::unless(&shown, problems, baselines)
 }
 
 /// The baseline called `name`, from `path` or the shipped file.

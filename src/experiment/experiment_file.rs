@@ -1,7 +1,7 @@
 //! Experiment and study files (RON): what to evolve, on which scene, with which settings.
 //! Scene paths are relative to the file that names them.
 
-use super::ron_file::{FileError, Problem, locate_field, read_ron};
+use super::ron_file::{FileError, Problem, read_ron};
 use super::scene_file::load_scene;
 use crate::evo::{Algorithm, Settings};
 use crate::sim::Scene;
@@ -93,16 +93,7 @@ fn settings_problems(settings: &Settings, prefix: &str, text: &str) -> Vec<Probl
     settings
         .problems()
         .into_iter()
-        .map(|(field, message)| {
-            let field = format!("{prefix}{field}");
-            let (line, column) = locate_field(text, &field).unwrap_or((0, 0));
-            Problem {
-                line,
-                column,
-                field: Some(field),
-                message,
-            }
-        })
+        .map(|(field, message)| Problem::located(text, format!("{prefix}{field}"), message))
         .collect()
 }
 
@@ -112,13 +103,11 @@ fn check_name(name: &str, field: &str, text: &str) -> Option<Problem> {
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
     (!ok).then(|| {
-        let (line, column) = locate_field(text, field).unwrap_or((0, 0));
-        Problem {
-            line,
-            column,
-            field: Some(field.to_string()),
-            message: format!("`{name}` names a directory: use letters, digits, - and _"),
-        }
+        Problem::located(
+            text,
+            field,
+            format!("`{name}` names a directory: use letters, digits, - and _"),
+        )
     })
 }
 
@@ -154,24 +143,16 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
     let (file, text): (StudyFile, String) = read_ron(path)?;
     let mut problems = settings_problems(&file.settings, "settings.", &text);
     if file.runs == 0 {
-        let (line, column) = locate_field(&text, "runs").unwrap_or((0, 0));
-        problems.push(Problem {
-            line,
-            column,
-            field: Some("runs".into()),
-            message: "must be at least 1".into(),
-        });
+        problems.push(Problem::located(&text, "runs", "must be at least 1"));
     }
     if let Some(r) = &file.robustness
         && r.trials == 0
     {
-        let (line, column) = locate_field(&text, "robustness.trials").unwrap_or((0, 0));
-        problems.push(Problem {
-            line,
-            column,
-            field: Some("robustness.trials".into()),
-            message: "must be at least 1".into(),
-        });
+        problems.push(Problem::located(
+            &text,
+            "robustness.trials",
+            "must be at least 1",
+        ));
     }
     for (k, e) in file.experiments.iter().enumerate() {
         problems.extend(check_name(&e.name, "name", &text).map(|mut p| {

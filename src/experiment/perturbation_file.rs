@@ -1,7 +1,7 @@
 //! Perturbation files (`scenes/perturbations.ron`, docs/MODEL.md §14): read, checked
 //! against the scenes they will change, and refused with every problem named.
 
-use super::ron_file::{FileError, Problem, locate_field, parse_ron, read_ron};
+use super::ron_file::{FileError, Problem, read_ron_or_built_in};
 use crate::sim::Scene;
 use crate::sim::perturbation::Perturbation;
 use serde::{Deserialize, Serialize};
@@ -23,38 +23,16 @@ pub fn load_perturbations(
     path: Option<&Path>,
     scenes: &[&Scene],
 ) -> Result<Vec<Perturbation>, FileError> {
-    let (set, text, shown): (PerturbationSet, String, &Path) = match path {
-        Some(p) => {
-            let (set, text) = read_ron(p)?;
-            (set, text, p)
-        }
-        None => {
-            let shown = Path::new("(built-in) scenes/perturbations.ron");
-            let set = parse_ron(SHIPPED).map_err(|p| FileError::single(shown, p))?;
-            (set, SHIPPED.to_string(), shown)
-        }
-    };
+    let (set, text, shown): (PerturbationSet, _, _) =
+        read_ron_or_built_in(path, SHIPPED, "(built-in) scenes/perturbations.ron")?;
     let problems = problems(&set, &text, scenes);
-    if problems.is_empty() {
-        Ok(set.perturbations)
-    } else {
-        Err(FileError {
-            path: shown.to_path_buf(),
-            problems,
-        })
-    }
+    FileError::unless(&shown, problems, set.perturbations)
 }
 
 fn problems(set: &PerturbationSet, text: &str, scenes: &[&Scene]) -> Vec<Problem> {
     let mut list = Vec::new();
     let mut add = |field: String, message: String| {
-        let (line, column) = locate_field(text, &field).unwrap_or((0, 0));
-        let problem = Problem {
-            line,
-            column,
-            field: Some(field),
-            message,
-        };
+        let problem = Problem::located(text, field, message);
         if !list.contains(&problem) {
             list.push(problem);
         }
@@ -98,6 +76,7 @@ fn problems(set: &PerturbationSet, text: &str, scenes: &[&Scene]) -> Vec<Problem
 
 #[cfg(test)]
 mod tests {
+    use super::super::ron_file::parse_ron;
     use super::*;
 
     fn scene(name: &str) -> Scene {

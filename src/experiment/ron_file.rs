@@ -44,7 +44,34 @@ impl fmt::Display for FileError {
 
 impl std::error::Error for FileError {}
 
+impl Problem {
+    /// A problem with the field at the dotted `field`, placed where `text` writes it (or
+    /// nowhere in particular when it does not).
+    pub fn located(text: &str, field: impl Into<String>, message: impl Into<String>) -> Self {
+        let field = field.into();
+        let (line, column) = locate_field(text, &field).unwrap_or((0, 0));
+        Problem {
+            line,
+            column,
+            field: Some(field),
+            message: message.into(),
+        }
+    }
+}
+
 impl FileError {
+    /// `value` when `problems` is empty; else everything wrong with `path`.
+    pub fn unless<T>(path: &Path, problems: Vec<Problem>, value: T) -> Result<T, FileError> {
+        if problems.is_empty() {
+            Ok(value)
+        } else {
+            Err(FileError {
+                path: path.to_path_buf(),
+                problems,
+            })
+        }
+    }
+
     pub fn single(path: &Path, problem: Problem) -> Self {
         FileError {
             path: path.to_path_buf(),
@@ -72,6 +99,26 @@ pub fn read_ron<T: DeserializeOwned>(path: &Path) -> Result<(T, String), FileErr
         .map_err(|e| FileError::whole(path, format!("cannot read the file: {e}")))?;
     let value = parse_ron(&text).map_err(|p| FileError::single(path, p))?;
     Ok((value, text))
+}
+
+/// Reads `path` as RON, or, when it is None, the copy `built_in` built into the binary
+/// (shown as `shown`). Returns the value, the text, and the path problems are reported at.
+pub fn read_ron_or_built_in<T: DeserializeOwned>(
+    path: Option<&Path>,
+    built_in: &str,
+    shown: &str,
+) -> Result<(T, String, PathBuf), FileError> {
+    match path {
+        Some(p) => {
+            let (value, text) = read_ron(p)?;
+            Ok((value, text, p.to_path_buf()))
+        }
+        None => {
+            let shown = Path::new(shown);
+            let value = parse_ron(built_in).map_err(|p| FileError::single(shown, p))?;
+            Ok((value, built_in.to_string(), shown.to_path_buf()))
+        }
+    }
 }
 
 /// Parses RON text, naming the field where it fails.

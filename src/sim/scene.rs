@@ -210,35 +210,43 @@ impl Scene {
     }
 }
 
+/// The impossible values found so far, each with its field: the checks a scene's and a
+/// baseline's numbers share.
 #[derive(Default)]
-struct Problems {
-    list: Vec<FieldProblem>,
+pub(crate) struct Problems {
+    pub(crate) list: Vec<FieldProblem>,
 }
 
 impl Problems {
-    fn add(&mut self, field: &str, message: String) {
+    pub(crate) fn add(&mut self, field: &str, message: String) {
         self.list.push(FieldProblem {
             field: field.to_string(),
             message,
         });
     }
 
-    fn finite(&mut self, field: &str, v: f64) -> bool {
+    pub(crate) fn finite(&mut self, field: &str, v: f64) -> bool {
         if !v.is_finite() {
             self.add(field, format!("{v} is not a finite number"));
         }
         v.is_finite()
     }
 
-    fn positive(&mut self, field: &str, v: f64) {
+    pub(crate) fn positive(&mut self, field: &str, v: f64) {
         if self.finite(field, v) && v <= 0.0 {
             self.add(field, format!("{v} must be greater than 0"));
         }
     }
 
-    fn non_negative(&mut self, field: &str, v: f64) {
+    pub(crate) fn non_negative(&mut self, field: &str, v: f64) {
         if self.finite(field, v) && v < 0.0 {
             self.add(field, format!("{v} must not be negative"));
+        }
+    }
+
+    pub(crate) fn within(&mut self, field: &str, v: f64, lo: f64, hi: f64) {
+        if self.finite(field, v) && !(lo..=hi).contains(&v) {
+            self.add(field, format!("{v} must be in [{lo}, {hi}]"));
         }
     }
 

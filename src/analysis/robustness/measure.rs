@@ -10,11 +10,11 @@ use crate::evo::genome::{Decoder, team};
 use crate::evo::{Algorithm, Genome};
 use crate::experiment::Experiment;
 use crate::experiment::run_dir::{EXPERIMENT, RunDir, RunStatus, reference_controllers};
-use crate::sim::Descriptors;
 use crate::sim::baseline::Baseline;
 use crate::sim::network::Weights;
 use crate::sim::perturbation::{Perturbation, PerturbedScene};
 use crate::sim::rng::{derive_seed, mix};
+use crate::sim::{Descriptors, Team};
 use anyhow::{Context, Result};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -179,13 +179,18 @@ impl MeasuredRun {
     /// Candidate `c`'s mean score over `seeds` under `perturbed`, its trials in parallel.
     pub fn fitness(&self, c: usize, perturbed: &PerturbedScene, seeds: &[u64]) -> f64 {
         let controllers = self.decoder().controllers(&self.candidates[c].genome);
-        let swarm = team(&controllers);
-        let scores: Vec<f64> = seeds
-            .par_iter()
-            .map(|&s| perturbed.run_trial(swarm, s).score)
-            .collect();
-        scores.iter().sum::<f64>() / scores.len().max(1) as f64
+        mean_score(team(&controllers), perturbed, seeds)
     }
+}
+
+/// `team`'s mean score over `seeds` in `scene` as perturbed, its trials in parallel and
+/// summed in trial order.
+pub fn mean_score(team: Team, scene: &PerturbedScene, seeds: &[u64]) -> f64 {
+    let scores: Vec<f64> = seeds
+        .par_iter()
+        .map(|&s| scene.run_trial(team, s).score)
+        .collect();
+    scores.iter().sum::<f64>() / scores.len().max(1) as f64
 }
 
 /// How to measure.

@@ -5,7 +5,7 @@
 
 use crate::sim::dog::DogAction;
 use crate::sim::network::INPUTS;
-use crate::sim::scene::FieldProblem;
+use crate::sim::scene::{FieldProblem, Problems};
 use crate::sim::simulator::Simulator;
 use serde::{Deserialize, Serialize};
 
@@ -46,22 +46,13 @@ impl Herder {
     }
 
     pub fn problems(&self) -> Vec<FieldProblem> {
-        let mut list = Vec::new();
-        let mut check = |field: &str, v: f64, ok: bool, range: &str| {
-            if !v.is_finite() || !ok {
-                list.push(FieldProblem {
-                    field: field.into(),
-                    message: format!("{v} must be a finite number {range}"),
-                });
-            }
-        };
-        check("speed", self.speed, self.speed.abs() <= 1.0, "in [−1, 1]");
-        check("gain", self.gain, self.gain >= 0.0, "of at least 0");
-        check("sheep_weight", self.sheep_weight, true, "");
-        check("pen_weight", self.pen_weight, true, "");
-        let t = self.search_turn;
-        check("search_turn", t, t.abs() <= 1.0, "in [−1, 1]");
-        list
+        let mut p = Problems::default();
+        p.within("speed", self.speed, -1.0, 1.0);
+        p.non_negative("gain", self.gain);
+        p.finite("sheep_weight", self.sheep_weight);
+        p.finite("pen_weight", self.pen_weight);
+        p.within("search_turn", self.search_turn, -1.0, 1.0);
+        p.list
     }
 }
 

@@ -11,7 +11,7 @@
 use crate::sim::dog::DogAction;
 use crate::sim::geometry::{Vec2, bearing};
 use crate::sim::kernels::math::sin_cos;
-use crate::sim::scene::FieldProblem;
+use crate::sim::scene::{FieldProblem, Problems};
 use crate::sim::simulator::Simulator;
 use crate::sim::world::World;
 use serde::{Deserialize, Serialize};
@@ -128,37 +128,14 @@ impl Strombom {
     }
 
     pub fn problems(&self) -> Vec<FieldProblem> {
-        let mut list = Vec::new();
-        let mut check = |field: &str, v: f64, ok: bool, range: &str| {
-            if !v.is_finite() || !ok {
-                list.push(FieldProblem {
-                    field: field.into(),
-                    message: format!("{v} must be a finite number {range}"),
-                });
-            }
-        };
-        check(
-            "agent_distance",
-            self.agent_distance,
-            self.agent_distance > 0.0,
-            "greater than 0",
-        );
-        for (field, v) in [
-            ("switch_exponent", self.switch_exponent),
-            ("drive_exponent", self.drive_exponent),
-            ("collect_behind", self.collect_behind),
-            ("stand_off", self.stand_off),
-        ] {
-            check(field, v, v >= 0.0, "of at least 0");
-        }
-        let arc = self.drive_arc_deg;
-        check(
-            "drive_arc_deg",
-            arc,
-            (0.0..=360.0).contains(&arc),
-            "in [0, 360]",
-        );
-        list
+        let mut p = Problems::default();
+        p.positive("agent_distance", self.agent_distance);
+        p.non_negative("switch_exponent", self.switch_exponent);
+        p.non_negative("drive_exponent", self.drive_exponent);
+        p.non_negative("collect_behind", self.collect_behind);
+        p.non_negative("stand_off", self.stand_off);
+        p.within("drive_arc_deg", self.drive_arc_deg, 0.0, 360.0);
+        p.list
     }
 }
 

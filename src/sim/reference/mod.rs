@@ -295,18 +295,18 @@ pub fn dog_step(scene: &Scene, world: &World, i: usize, team: Team) -> DogStep {
 /// inputs are `step.inputs`.
 fn decide(scene: &Scene, world: &World, i: usize, team: Team, step: &mut DogStep) {
     let (max_speed, max_turn) = (scene.dogs.max_speed, scene.dogs.max_turn_deg.to_radians());
-    match team.weights(i) {
-        Some(weights) => {
+    match team {
+        Team::Baseline(b) => {
+            (step.speed, step.turn) = baseline_action(scene, world, i, b, &step.inputs);
+            step.outputs = [step.speed / max_speed, step.turn / max_turn];
+        }
+        networks => {
+            let weights = networks
+                .weights(i)
+                .expect("a team of networks has every dog's");
             step.outputs = network(weights, &step.inputs);
             step.speed = step.outputs[0] * max_speed;
             step.turn = step.outputs[1] * max_turn;
-        }
-        None => {
-            let Team::Baseline(b) = team else {
-                unreachable!("a team without weights is a baseline")
-            };
-            (step.speed, step.turn) = baseline_action(scene, world, i, b, &step.inputs);
-            step.outputs = [step.speed / max_speed, step.turn / max_turn];
         }
     }
 }
