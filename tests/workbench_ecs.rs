@@ -5,7 +5,9 @@
 
 use bevy::prelude::*;
 use sheepdog::app::headless::perturbed_trial_app;
-use sheepdog::app::simulation::{Playback, SimulationPlugin, Trial, insert_trial, read_agents};
+use sheepdog::app::simulation::{
+    Pace, Playback, SimulationPlugin, Trial, insert_trial, read_agents,
+};
 use sheepdog::experiment::baseline_file::load_baseline;
 use sheepdog::experiment::load_scene;
 use sheepdog::sim::descriptors::DescriptorMeans;
@@ -143,8 +145,7 @@ fn pausing_and_single_steps_advance_exactly_as_asked() {
         .add_plugins(SimulationPlugin);
     app.insert_resource(Playback {
         playing: false,
-        steps_per_frame: 8,
-        pending: 0,
+        ..Playback::per_frame(8)
     });
     insert_trial(
         app.world_mut(),
@@ -167,5 +168,31 @@ fn pausing_and_single_steps_advance_exactly_as_asked() {
         app.world().resource::<Trial>().step,
         9,
         "eight steps per frame"
+    );
+}
+
+/// At a pace in steps per second, a trial takes as long whatever the frame rate: the
+/// fractions of a step that frames owe add up, and no frame takes more than its cap.
+#[test]
+fn a_pace_in_steps_per_second_does_not_depend_on_the_frame_rate() {
+    for fps in [9.0, 60.0, 144.0] {
+        let mut playback = Playback::default();
+        let steps: u32 = (0..(fps as usize) * 4)
+            .map(|_| playback.due(1.0 / fps))
+            .sum();
+        let want = 4.0 * Playback::DEFAULT_STEPS_PER_SECOND;
+        assert!(
+            (steps as f64 - want).abs() <= 1.0,
+            "{fps} frames per second: {steps} steps in 4 s, not {want}"
+        );
+    }
+    let mut playback = Playback::default();
+    assert_eq!(playback.due(60.0), 400, "a frame of a minute is capped");
+    playback.change_speed(1e9);
+    assert_eq!(playback.pace, Pace::StepsPerSecond(*Playback::SPEEDS.end()));
+    playback.change_speed(1e-9);
+    assert_eq!(
+        playback.pace,
+        Pace::StepsPerSecond(*Playback::SPEEDS.start())
     );
 }

@@ -24,11 +24,7 @@ pub fn perturbed_trial_app(
     let mut app = App::new();
     app.add_plugins(MinimalPlugins)
         .add_plugins(SimulationPlugin);
-    app.insert_resource(Playback {
-        playing: true,
-        steps_per_frame: 1,
-        pending: 0,
-    });
+    app.insert_resource(Playback::per_frame(1));
     let trial = Trial::new(sim.clone(), swarm, vec![0; dogs], seed, String::new())
         .perturbed_by(perturbation);
     insert_trial(app.world_mut(), trial);

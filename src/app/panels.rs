@@ -1,10 +1,10 @@
 //! The workbench's panels (egui): controls on the left, curves and the archive's heatmaps
 //! on the right, a status line at the bottom; the arena takes the space left in the middle.
 
-use super::arena::{ArenaRect, ArenaStyle};
+use super::arena::{ArenaRect, ArenaStyle, DOG, FAULT, PEN, SHEEP, WALL};
 use super::evolution::{EvolutionLink, EvolutionView, start_run, watch_run};
 use super::showing::{ShowMode, Showing};
-use super::simulation::{Playback, Trial};
+use super::simulation::{Pace, Playback, Trial};
 use crate::evo::archive::PLANES;
 use crate::evo::{Algorithm, Archive};
 use crate::experiment::Experiment;
@@ -128,6 +128,7 @@ pub fn panels(
     trial: Option<Res<Trial>>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
+    keyboard(ctx, &mut playback, &mut showing);
     let mut root = egui::Ui::new(
         ctx.clone(),
         "workbench".into(),
@@ -187,7 +188,7 @@ fn evolution_controls(
     egui::Grid::new("evolution-settings")
         .num_columns(2)
         .show(ui, |ui| {
-            ui.label("Scene");
+            ui.label("Scene").on_hover_text("One of the study's three difficulties (docs/MODEL.md §2)");
             egui::ComboBox::from_id_salt("scene")
                 .selected_text(controls.scene.clone())
                 .show_ui(ui, |ui| {
@@ -201,7 +202,8 @@ fn evolution_controls(
                 egui::TextEdit::singleline(&mut controls.scene_file)
                     .desired_width(150.0)
                     .hint_text("path/to/scene.ron"),
-            );
+            )
+            .on_hover_text("A scene file (RON) to evolve on instead; it wins when given");
             ui.end_row();
             ui.label("Algorithm");
             egui::ComboBox::from_id_salt("algorithm")
@@ -210,16 +212,21 @@ fn evolution_controls(
                     for a in Algorithm::ALL {
                         ui.selectable_value(&mut controls.algorithm, a, a.to_string());
                     }
-                });
+                })
+                .response
+                .on_hover_text("SSGA or MAP-Elites, homogeneous or heterogeneous swarms, or allocations of a reference archive's controllers to dogs (docs/MODEL.md §9–11)");
             ui.end_row();
             ui.label("Population");
-            ui.add(egui::DragValue::new(&mut controls.population).range(2..=10_000));
+            ui.add(egui::DragValue::new(&mut controls.population).range(2..=10_000))
+                .on_hover_text("Individuals evaluated per generation (the initial population too); drag or type");
             ui.end_row();
             ui.label("Generations");
-            ui.add(egui::DragValue::new(&mut controls.generations).range(1..=100_000));
+            ui.add(egui::DragValue::new(&mut controls.generations).range(1..=100_000))
+                .on_hover_text("Generations the run evolves for");
             ui.end_row();
             ui.label("Seed");
-            ui.add(egui::DragValue::new(&mut controls.seed));
+            ui.add(egui::DragValue::new(&mut controls.seed))
+                .on_hover_text("The run's master seed: every random draw derives from it, so a seed gives the same run on any machine");
             ui.end_row();
             if controls.algorithm.reference_source().is_some() {
                 ui.label("Reference");
@@ -227,7 +234,8 @@ fn evolution_controls(
                     egui::TextEdit::singleline(&mut controls.reference)
                         .desired_width(150.0)
                         .hint_text("reference.ron"),
-                );
+                )
+                .on_hover_text("The reference archive whose controllers are allocated to dogs (written by `sheepdog reference`)");
                 ui.end_row();
             }
         });
@@ -242,15 +250,23 @@ fn evolution_controls(
         let running = view.running && link.is_some_and(|l| !l.watching);
         if let Some(link) = link.filter(|_| running) {
             if view.paused {
-                if ui.button("Resume").clicked() {
+                if ui.button("Resume").on_hover_text("Resume the evolution").clicked() {
                     link.pause(false);
                     view.paused = false;
                 }
-            } else if ui.button("Pause").clicked() {
+            } else if ui
+                .button("Pause")
+                .on_hover_text("Pause the evolution after the generation it is evaluating")
+                .clicked()
+            {
                 link.pause(true);
                 view.paused = true;
             }
-            if ui.button("■ Stop").clicked() {
+            if ui
+                .button("■ Stop")
+                .on_hover_text("Stop the run; its last checkpoint stays, and `sheepdog evolve --resume` continues it")
+                .clicked()
+            {
                 link.stop();
             }
         }
@@ -260,6 +276,9 @@ fn evolution_controls(
             egui::TextEdit::singleline(&mut controls.open)
                 .desired_width(170.0)
                 .hint_text("run directory"),
+        )
+        .on_hover_text(
+            "A directory holding experiment.ron, written by `sheepdog evolve` or `batch`",
         );
         if ui
             .button("Open")
@@ -300,30 +319,34 @@ fn arena_controls(
         } else {
             "▶ Play"
         };
-        if ui.button(label).clicked() {
+        if ui
+            .button(label)
+            .on_hover_text("Play or pause the trial (key: space)")
+            .clicked()
+        {
             playback.playing = !playback.playing;
         }
         if ui
             .button("Step")
-            .on_hover_text("One simulation step")
+            .on_hover_text("One simulation step (key: →)")
             .clicked()
         {
             playback.pending += 1;
         }
         if ui
             .button("⟲ Restart")
-            .on_hover_text("Start the next trial now")
+            .on_hover_text("Start the next trial now (key: R)")
             .clicked()
         {
             showing.restart = true;
         }
     });
-    ui.add(
-        egui::Slider::new(&mut playback.steps_per_frame, 1..=64)
-            .logarithmic(true)
-            .text("steps per frame"),
-    );
-    ui.checkbox(&mut style.show_rays, "Show the dogs' radar rays");
+    speed_control(ui, playback);
+    ui.checkbox(&mut style.show_rays, "Show the dogs' radar rays")
+        .on_hover_text(
+            "Draw each dog's radar rays faintly, and its nearest wall, dog and sheep hits brightly",
+        );
+    legend(ui, style);
     swarm_choice(ui, showing);
     let names: Vec<String> = showing
         .perturbations
@@ -354,12 +377,19 @@ fn arena_controls(
     if let Some(problem) = &showing.perturbation_problem {
         ui.colored_label(egui::Color32::from_rgb(240, 120, 100), problem);
     }
-    if matches!(showing.mode, ShowMode::Elite(_)) && ui.button("Follow the best swarm").clicked() {
+    if matches!(showing.mode, ShowMode::Elite(_))
+        && ui
+            .button("Follow the best swarm")
+            .on_hover_text(
+                "Show the running evolution's best swarm again, and each fitter one as it appears",
+            )
+            .clicked()
+    {
         showing.mode = ShowMode::FollowBest;
         showing.restart = true;
     }
     if let Some(t) = trial {
-        ui.label(egui::RichText::new(&t.label).small());
+        ui.add(egui::Label::new(egui::RichText::new(&t.label).small()).wrap());
         let scene = &t.sim.scene;
         ui.label(format!("step {} / {}", t.step, scene.steps_per_trial));
         ui.label(format!(
@@ -514,11 +544,26 @@ fn curves(ui: &mut egui::Ui, view: &EvolutionView) {
             .filter_map(|r| Some([r.metrics.generation as f64, f(&r.metrics)?]))
             .collect()
     };
+    // The x axis spans the whole run from the start, so the curves grow into it and its
+    // generation ticks are readable from the first generation on.
+    let planned = view
+        .experiment
+        .as_ref()
+        .map_or(1, |e| e.settings.generations.max(1));
     let plot = |id: &str, y: &str| {
         Plot::new(id.to_string())
             .height(110.0)
             .x_axis_label("generation")
             .y_axis_label(y.to_string())
+            .include_x(0.0)
+            .include_x(planned as f64)
+            .x_axis_formatter(|mark, _| {
+                if mark.value.fract() == 0.0 && mark.value >= 0.0 {
+                    format!("{}", mark.value)
+                } else {
+                    String::new()
+                }
+            })
             .legend(Legend::default())
             .allow_scroll(false)
     };
@@ -691,4 +736,118 @@ fn heatmap(
             controls.picked = Some((plane, x, y));
         }
     }
+}
+
+/// The pace of the arena, in simulation steps per second of wall time.
+fn speed_control(ui: &mut egui::Ui, playback: &mut Playback) {
+    if let Pace::StepsPerSecond(rate) = &mut playback.pace {
+        ui.add(
+            egui::Slider::new(rate, Playback::SPEEDS)
+                .logarithmic(true)
+                .integer()
+                .suffix(" steps/s")
+                .text("speed"),
+        )
+        .on_hover_text(
+            "Simulation steps per second of wall time (keys: + and −). A trial of the \
+             shipped scenes is 800 steps: 8 s at 100 steps/s. The choice is kept from trial \
+             to trial.",
+        );
+    }
+}
+
+/// What the arena's marks mean, drawn as the arena draws them.
+fn legend(ui: &mut egui::Ui, style: &ArenaStyle) {
+    #[derive(Clone, Copy)]
+    enum Mark {
+        /// A body with a heading line.
+        Agent,
+        Ring,
+        Ray,
+    }
+    let row = |ui: &mut egui::Ui, colour: Color, mark: Mark, text: &str| {
+        ui.horizontal(|ui| {
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(16.0, 14.0), egui::Sense::hover());
+            let c = colour.to_srgba();
+            let colour = egui::Color32::from_rgb(
+                (c.red * 255.0) as u8,
+                (c.green * 255.0) as u8,
+                (c.blue * 255.0) as u8,
+            );
+            let stroke = egui::Stroke::new(1.5, colour);
+            let p = ui.painter();
+            let centre = rect.center();
+            match mark {
+                Mark::Agent => {
+                    p.circle_stroke(centre - egui::vec2(2.0, 0.0), 3.5, stroke);
+                    p.line_segment([centre, centre + egui::vec2(7.0, 0.0)], stroke);
+                }
+                Mark::Ring => {
+                    p.circle_stroke(centre, 6.0, stroke);
+                }
+                Mark::Ray => {
+                    p.line_segment(
+                        [
+                            centre - egui::vec2(7.0, -4.0),
+                            centre + egui::vec2(7.0, -4.0),
+                        ],
+                        stroke,
+                    );
+                }
+            }
+            ui.add(egui::Label::new(egui::RichText::new(text).small()).wrap());
+        });
+    };
+    egui::CollapsingHeader::new("Legend")
+        .default_open(true)
+        .show(ui, |ui| {
+            row(
+                ui,
+                DOG,
+                Mark::Agent,
+                "dog and its heading (a colour per controller when they differ)",
+            );
+            row(ui, SHEEP, Mark::Agent, "sheep; a captured sheep vanishes");
+            row(ui, PEN, Mark::Ring, "pen: a sheep inside it is captured");
+            row(ui, WALL, Mark::Ring, "walls");
+            row(
+                ui,
+                FAULT,
+                Mark::Ring,
+                "faulty dog: grey stopped, magenta at random, blue blind",
+            );
+            if style.show_rays {
+                row(
+                    ui,
+                    SHEEP,
+                    Mark::Ray,
+                    "a ray to the nearest wall, dog or sheep it sees",
+                );
+            }
+        });
+}
+
+/// Space plays or pauses, → steps, + and − change the speed, R restarts the trial; not
+/// while a text field has the keyboard.
+fn keyboard(ctx: &egui::Context, playback: &mut Playback, showing: &mut Showing) {
+    if ctx.egui_wants_keyboard_input() {
+        return;
+    }
+    ctx.input(|i| {
+        if i.key_pressed(egui::Key::Space) {
+            playback.playing = !playback.playing;
+        }
+        if i.key_pressed(egui::Key::ArrowRight) {
+            playback.pending += 1;
+        }
+        if i.key_pressed(egui::Key::Plus) || i.key_pressed(egui::Key::Equals) {
+            playback.change_speed(2.0);
+        }
+        if i.key_pressed(egui::Key::Minus) {
+            playback.change_speed(0.5);
+        }
+        if i.key_pressed(egui::Key::R) {
+            showing.restart = true;
+        }
+    });
 }

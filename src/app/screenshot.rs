@@ -3,6 +3,7 @@
 //! figures, and to check the workbench on machines without a display (under Xvfb).
 
 use super::arena::ArenaCamera;
+use super::evolution::EvolutionView;
 use super::simulation::{Body, Dog, Playback, Sheep, Trial};
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
@@ -23,6 +24,7 @@ pub fn screenshot_after_frames(
     mut exit: MessageWriter<AppExit>,
     mut playback: ResMut<Playback>,
     trial: Option<Res<Trial>>,
+    view: Res<EvolutionView>,
     window: Single<&Window, With<PrimaryWindow>>,
     camera: Single<&Camera, With<ArenaCamera>>,
     dogs: Query<(&Dog, &Body)>,
@@ -57,6 +59,9 @@ pub fn screenshot_after_frames(
             "arena": trial.as_ref().map(|t| [t.sim.scene.arena.width, t.sim.scene.arena.height]),
             "pen": trial.as_ref().map(|t| [t.sim.scene.pen.x, t.sim.scene.pen.y, t.sim.scene.pen.radius]),
             "step": trial.as_ref().map(|t| t.step),
+            "frame": *frame,
+            "shown": trial.as_ref().map(|t| t.label.clone()),
+            "generation": view.history.last().map(|r| r.metrics.generation),
             "dogs": d.iter().map(|x| x.1).collect::<Vec<_>>(),
             "sheep": s.iter().map(|x| x.1).collect::<Vec<_>>(),
         });

@@ -43,6 +43,9 @@ pub struct Showing {
     pub perturbation_problem: Option<String>,
     /// The hand-designed baselines the arena can show instead (the shipped parameters).
     pub baselines: Vec<Baseline>,
+    /// While following the best: the fitness of the elite shown (None: random dogs, shown
+    /// before the first generation). A fitter elite takes its place at once.
+    pub shown_best: Option<f64>,
 }
 
 impl Showing {
@@ -57,6 +60,7 @@ impl Showing {
             perturbation: None,
             perturbation_problem: None,
             baselines: load_baselines(None).expect("the shipped scenes/baselines.ron is valid"),
+            shown_best: None,
         }
     }
 }
@@ -117,7 +121,13 @@ pub fn keep_showing(
         }
         Some(_) => false,
     };
-    if !(due || showing.restart) {
+    // Following the best, a fitter swarm is shown as soon as it is known: the first
+    // generation's best replaces the random dogs, and every improvement replaces the last.
+    let better = matches!(showing.mode, ShowMode::FollowBest)
+        && view
+            .best()
+            .is_some_and(|b| showing.shown_best.is_none_or(|shown| b.fitness > shown));
+    if !(due || showing.restart || better) {
         return;
     }
     showing.restart = false;
@@ -136,6 +146,11 @@ pub fn keep_showing(
         ShowMode::FollowBest => view.best().map(|e| (e.clone(), false)),
         ShowMode::Baseline(_) => None,
     };
+    showing.shown_best = match (&showing.mode, &picked) {
+        (ShowMode::FollowBest, Some((e, _))) => Some(e.fitness),
+        _ => None,
+    };
+    let generation = view.history.last().map(|r| r.metrics.generation);
     let baseline = match showing.mode {
         ShowMode::Baseline(k) => showing.baselines.get(k).map(|b| {
             let label = format!(
@@ -164,10 +179,10 @@ pub fn keep_showing(
                 } else {
                     (fresh, "a new trial".to_string())
                 };
-                let who = if recorded {
-                    "elite of cell"
-                } else {
-                    "the best elite, cell"
+                let who = match generation {
+                    _ if recorded => "elite of cell".to_string(),
+                    Some(g) => format!("the best so far (generation {g}), cell"),
+                    None => "the best elite, cell".to_string(),
                 };
                 let label = format!(
                     "{who} ({}, {}, {}), fitness {:.3}: {what}, seed {seed}",

@@ -131,21 +131,80 @@ impl Trial {
 #[derive(Resource, Default)]
 pub struct Snapshot(pub World);
 
-/// How the trial advances: steps per frame, paused or not.
+/// How fast the trial advances.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Pace {
+    /// A fixed number of steps every frame: what tests and replays that must not depend on
+    /// the frame rate use.
+    StepsPerFrame(u32),
+    /// Steps per second of wall time, whatever the frame rate: what the workbench uses, so
+    /// a trial takes as long on a slow software renderer as on a fast display (as long as
+    /// the machine keeps up).
+    StepsPerSecond(f64),
+}
+
+/// How the trial advances: its pace, paused or not.
 #[derive(Resource, Clone, Debug)]
 pub struct Playback {
     pub playing: bool,
-    pub steps_per_frame: u32,
+    pub pace: Pace,
     /// Steps to take even while paused (the "step" button).
     pub pending: u32,
+    /// The fraction of a step the last frames at `StepsPerSecond` owe.
+    pub carry: f64,
+}
+
+impl Playback {
+    /// The workbench's pace: an 800-step trial in 8 s.
+    pub const DEFAULT_STEPS_PER_SECOND: f64 = 100.0;
+    /// The slowest and fastest pace the workbench offers.
+    pub const SPEEDS: std::ops::RangeInclusive<f64> = 5.0..=3200.0;
+    /// Steps one frame may take at most, so that a long frame never stalls the window.
+    const MAX_STEPS_PER_FRAME: u32 = 400;
+
+    /// A fixed number of steps per frame.
+    pub fn per_frame(steps: u32) -> Self {
+        Playback {
+            pace: Pace::StepsPerFrame(steps),
+            ..Playback::default()
+        }
+    }
+
+    /// The steps due this frame, `dt` seconds after the last, while playing.
+    pub fn due(&mut self, dt: f64) -> u32 {
+        let due = match self.pace {
+            Pace::StepsPerFrame(n) => n,
+            Pace::StepsPerSecond(rate) => {
+                let owed = self.carry + rate * dt;
+                let whole = owed.floor().min(Self::MAX_STEPS_PER_FRAME as f64);
+                self.carry = (owed - whole).min(1.0);
+                whole as u32
+            }
+        };
+        due.min(Self::MAX_STEPS_PER_FRAME)
+    }
+
+    /// Faster (`factor` > 1) or slower, within `SPEEDS`; a per-frame pace changes by whole
+    /// steps.
+    pub fn change_speed(&mut self, factor: f64) {
+        self.pace = match self.pace {
+            Pace::StepsPerSecond(r) => {
+                Pace::StepsPerSecond((r * factor).clamp(*Self::SPEEDS.start(), *Self::SPEEDS.end()))
+            }
+            Pace::StepsPerFrame(n) => {
+                Pace::StepsPerFrame(((n as f64 * factor).round() as u32).clamp(1, 64))
+            }
+        };
+    }
 }
 
 impl Default for Playback {
     fn default() -> Self {
         Playback {
             playing: true,
-            steps_per_frame: 1,
+            pace: Pace::StepsPerSecond(Self::DEFAULT_STEPS_PER_SECOND),
             pending: 0,
+            carry: 0.0,
         }
     }
 }
@@ -215,9 +274,12 @@ fn advance(world: &mut bevy::prelude::World) {
         return;
     };
     let remaining = trial.sim.scene.steps_per_trial.saturating_sub(trial.step);
+    let dt = world
+        .get_resource::<Time>()
+        .map_or(0.0, |t| t.delta_secs_f64());
     let mut playback = world.resource_mut::<Playback>();
     let wanted = if playback.playing {
-        playback.steps_per_frame
+        playback.due(dt)
     } else {
         0
     } + playback.pending;
