@@ -33,6 +33,8 @@ enum Command {
     Batch(commands::batch::Args),
     /// Figures and tables of the study from batch results, in one REPORT.md.
     Report(commands::report::Args),
+    /// An archive or a population as CSV, one row per elite, for pandas, R and the rest.
+    Export(commands::export::Args),
     /// Replay an archived elite exactly as it was evaluated.
     Replay(commands::replay::Args),
     /// Score finished runs under perturbations, and what a search of each run recovers.
@@ -51,6 +53,7 @@ fn main() -> ExitCode {
         Command::Reference(args) => commands::reference::run(args),
         Command::Batch(args) => commands::batch::run(args),
         Command::Report(args) => commands::report::run(args),
+        Command::Export(args) => commands::export::run(args),
         Command::Replay(args) => commands::replay::run(args),
         Command::Robustness(args) => commands::robustness::run(args),
     };

@@ -3,6 +3,7 @@
 
 use sheepdog::evo::{Algorithm, Genome, Individual, evaluate, genome::team};
 use sheepdog::experiment::experiment_file::default_settings;
+use sheepdog::experiment::metrics_file::read_metrics;
 use sheepdog::experiment::run_dir::{ARCHIVE, METRICS, merge_runs, reference_controllers};
 use sheepdog::experiment::{
     Experiment, RunDir, RunOptions, RunOutcome, RunStatus, load_experiment, load_scene,
@@ -357,16 +358,8 @@ fn an_allocation_run_evaluates_swarms_of_the_reference_archives_controllers() {
         assert_eq!(again.fitness, ind.fitness);
         assert_eq!(again.descriptors, ind.descriptors);
     }
-    let metrics = read(&alloc, METRICS);
-    let unique: f64 = metrics
-        .lines()
-        .nth(2)
-        .unwrap()
-        .split(',')
-        .nth(6)
-        .unwrap()
-        .parse()
-        .unwrap();
+    let metrics = read_metrics(&alloc.join(METRICS)).unwrap();
+    let unique = metrics[1].unique_behaviours.unwrap();
     assert!((1.0..=20.0).contains(&unique));
     assert_eq!(
         RunDir::new(&alloc).reference().unwrap(),

@@ -29,20 +29,12 @@ fn small_batch(out: &Path, names: &[&str]) {
     run_batch(&plan(&study, out, &options).unwrap(), &mut Silent).unwrap();
 }
 
-fn final_mean(dir: &Path, experiment: &str, column: usize) -> f64 {
+fn final_mean(dir: &Path, experiment: &str, column: Metric) -> f64 {
     let values: Vec<f64> = (0..2)
         .map(|k| {
-            let text =
-                std::fs::read_to_string(dir.join(experiment).join(format!("run-{k}/metrics.csv")))
-                    .unwrap();
-            text.lines()
-                .last()
-                .unwrap()
-                .split(',')
-                .nth(column)
-                .unwrap()
-                .parse()
-                .unwrap()
+            let rows =
+                read_metrics(&dir.join(experiment).join(format!("run-{k}/metrics.csv"))).unwrap();
+            column.of(rows.last().unwrap()).unwrap()
         })
         .collect();
     values.iter().sum::<f64>() / 2.0
@@ -76,12 +68,12 @@ fn a_report_over_a_small_batch_writes_every_file_from_the_runs_numbers() {
     }
     assert_eq!(report.figures.len(), 8);
     // The ranking names each algorithm with the mean of its runs' last rows.
-    let mhom_size = final_mean(&runs, "mhom-easy", 4);
+    let mhom_size = final_mean(&runs, "mhom-easy", Metric::ArchiveSize);
     assert!(
         md.contains(&format!("MHOM {mhom_size:.2} (")),
         "ranking holds MHOM's archive size {mhom_size:.2}"
     );
-    let shom_fitness = final_mean(&runs, "shom-easy", 2);
+    let shom_fitness = final_mean(&runs, "shom-easy", Metric::MaxFitness);
     assert!(
         md.contains(&format!("SHOM {shom_fitness:.2} (")),
         "ranking holds SHOM's max fitness"
@@ -92,7 +84,7 @@ fn a_report_over_a_small_batch_writes_every_file_from_the_runs_numbers() {
         .find(|l| l.starts_with("| Archive size | SHOM vs MHOM | easy | 2/2 |"))
         .expect("a 5.1 row");
     assert!(row.contains(&format!("{mhom_size:.3}")), "{row}");
-    let expected_higher = if mhom_size > final_mean(&runs, "shom-easy", 4) {
+    let expected_higher = if mhom_size > final_mean(&runs, "shom-easy", Metric::ArchiveSize) {
         "MHOM"
     } else {
         "SHOM"

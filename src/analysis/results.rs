@@ -2,23 +2,12 @@
 //! whatever subset exists, with what is missing said rather than guessed.
 
 use crate::evo::{Algorithm, Archive};
-use crate::experiment::run_dir::{ARCHIVE, EXPERIMENT, METRICS, METRICS_HEADER, RunDir};
+use crate::experiment::run_dir::{ARCHIVE, EXPERIMENT, METRICS, RunDir};
 use crate::sim::Scene;
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 
-/// One row of a run's metrics.csv.
-#[derive(Clone, Debug, PartialEq)]
-pub struct MetricsRecord {
-    pub generation: u32,
-    pub evaluations: u64,
-    pub max_fitness: f64,
-    pub mean_fitness: f64,
-    pub archive_size: f64,
-    pub qd_score: f64,
-    pub unique_behaviours: Option<f64>,
-    pub elapsed_s: f64,
-}
+pub use crate::experiment::metrics_file::{MetricsRecord, read_metrics};
 
 #[derive(Clone, Debug)]
 pub struct RunResults {
@@ -101,7 +90,7 @@ impl Metric {
 
     pub fn of(self, r: &MetricsRecord) -> Option<f64> {
         match self {
-            Metric::ArchiveSize => Some(r.archive_size),
+            Metric::ArchiveSize => Some(r.archive_size as f64),
             Metric::MaxFitness => Some(r.max_fitness),
             Metric::QdScore => Some(r.qd_score),
             Metric::UniqueBehaviours => r.unique_behaviours,
@@ -268,78 +257,4 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
         experiments,
         empty_runs,
     })
-}
-
-/// Reads a metrics.csv, refusing anything malformed with the file, line and column.
-pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRecord>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let mut lines = text.lines();
-    let header = lines.next().unwrap_or_default();
-    if header.trim() != METRICS_HEADER {
-        bail!(
-            "{}:1: not a sheepdog metrics file: the header must be `{METRICS_HEADER}`",
-            path.display()
-        );
-    }
-    let columns: Vec<&str> = METRICS_HEADER.split(',').collect();
-    let mut records = Vec::new();
-    for (k, line) in lines.enumerate() {
-        let line_no = k + 2;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let cells: Vec<&str> = line.split(',').collect();
-        if cells.len() != columns.len() {
-            bail!(
-                "{}:{line_no}: {} values where the header has {}",
-                path.display(),
-                cells.len(),
-                columns.len()
-            );
-        }
-        let number = |i: usize| -> Result<f64> {
-            let v: f64 = cells[i].trim().parse().map_err(|_| {
-                anyhow::anyhow!(
-                    "{}:{line_no}: column `{}`: `{}` is not a number",
-                    path.display(),
-                    columns[i],
-                    cells[i]
-                )
-            })?;
-            if !v.is_finite() {
-                bail!(
-                    "{}:{line_no}: column `{}`: {v} is not finite",
-                    path.display(),
-                    columns[i]
-                );
-            }
-            Ok(v)
-        };
-        let record = MetricsRecord {
-            generation: number(0)? as u32,
-            evaluations: number(1)? as u64,
-            max_fitness: number(2)?,
-            mean_fitness: number(3)?,
-            archive_size: number(4)?,
-            qd_score: number(5)?,
-            unique_behaviours: if cells[6].trim().is_empty() {
-                None
-            } else {
-                Some(number(6)?)
-            },
-            elapsed_s: number(7)?,
-        };
-        if let Some(prev) = records.last().map(|r: &MetricsRecord| r.generation)
-            && record.generation != prev + 1
-        {
-            bail!(
-                "{}:{line_no}: generation {} follows generation {prev}",
-                path.display(),
-                record.generation
-            );
-        }
-        records.push(record);
-    }
-    Ok(records)
 }

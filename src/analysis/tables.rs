@@ -5,6 +5,7 @@ use super::baselines::Yardstick;
 use super::results::{BatchResults, Metric};
 use super::stats::{self, MannWhitney, TTest};
 use crate::evo::Algorithm;
+use crate::experiment::csv_file::parse_rows;
 use std::fmt::Write;
 
 /// One pairing of a table, e.g. "Homogeneous: SHOM vs MHOM".
@@ -341,23 +342,34 @@ pub struct PublishedMean {
 /// The thesis' table 5.6, from `data/thesis-table-5.6.csv`.
 pub fn thesis_means() -> Vec<PublishedMean> {
     const TEXT: &str = include_str!("../../data/thesis-table-5.6.csv");
-    TEXT.lines()
-        .skip(1)
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| {
-            let c: Vec<&str> = l.split(',').collect();
-            PublishedMean {
-                metric: c[0].to_string(),
-                difficulty: c[1].to_string(),
-                algorithm: c[2]
-                    .parse()
-                    .expect("data/thesis-table-5.6.csv names known algorithms"),
-                mean: c[3]
-                    .parse()
-                    .expect("data/thesis-table-5.6.csv holds numbers"),
-            }
-        })
-        .collect()
+    #[derive(serde::Deserialize)]
+    struct Row {
+        metric: String,
+        difficulty: String,
+        algorithm: String,
+        mean: f64,
+    }
+    let path = std::path::Path::new("data/thesis-table-5.6.csv");
+    let known = |r: &Row| {
+        let metric = Metric::ALL.iter().any(|m| m.key() == r.metric);
+        let algorithm = r.algorithm.parse::<Algorithm>().is_ok();
+        (!(metric && algorithm)).then(|| format!("unknown metric or algorithm in {}", r.metric))
+    };
+    parse_rows(
+        path,
+        TEXT.as_bytes(),
+        Some(&["metric", "difficulty", "algorithm", "mean"]),
+        known,
+    )
+    .expect("data/thesis-table-5.6.csv is built in and valid")
+    .into_iter()
+    .map(|r| PublishedMean {
+        algorithm: r.algorithm.parse().expect("checked above"),
+        metric: r.metric,
+        difficulty: r.difficulty,
+        mean: r.mean,
+    })
+    .collect()
 }
 
 /// This implementation's final means beside the thesis' published ones.

@@ -6,8 +6,11 @@
 pub mod atomic;
 pub mod baseline_file;
 pub mod batch;
+pub mod csv_file;
 pub mod experiment_file;
+pub mod export;
 pub mod genome_file;
+pub mod metrics_file;
 pub mod perturbation_file;
 pub mod replay;
 pub mod ron_file;

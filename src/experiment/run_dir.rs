@@ -15,6 +15,7 @@
 
 use super::atomic::{write_atomic, write_ron_atomic};
 use super::experiment_file::Experiment;
+use super::metrics_file::metrics_csv;
 use super::ron_file::{FileError, read_ron};
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::{Archive, Evolution, GenerationMetrics, Genome, Individual, Setup};
@@ -151,7 +152,7 @@ impl RunDir {
 
     fn write_metrics(&self, history: &[MetricsRow]) -> Result<()> {
         let path = self.file(METRICS);
-        write_atomic(&path, metrics_csv(history).as_bytes())
+        write_atomic(&path, &metrics_csv(history)?)
             .with_context(|| format!("cannot write {}", path.display()))
     }
 
@@ -311,32 +312,6 @@ fn difference(a: &Experiment, b: &Experiment) -> Option<String> {
         parts.push("scene");
     }
     (!parts.is_empty()).then(|| parts.join(", "))
-}
-
-pub const METRICS_HEADER: &str = "generation,evaluations,max_fitness,mean_fitness,archive_size,qd_score,unique_behaviours,elapsed_s";
-
-pub fn metrics_csv(history: &[MetricsRow]) -> String {
-    let mut out = String::from(METRICS_HEADER);
-    out.push('\n');
-    for r in history {
-        let m = &r.metrics;
-        let unique = m
-            .unique_behaviours
-            .map(|u| u.to_string())
-            .unwrap_or_default();
-        out.push_str(&format!(
-            "{},{},{},{},{},{},{},{:.3}\n",
-            m.generation,
-            m.evaluations,
-            m.max_fitness,
-            m.mean_fitness,
-            m.archive_size,
-            m.qd_score,
-            unique,
-            r.elapsed_s
-        ));
-    }
-    out
 }
 
 /// Reads and checks an archive file.

@@ -3,11 +3,11 @@
 //! were measured with), written after every run so that a stopped measurement resumes.
 
 use crate::evo::Algorithm;
-use crate::experiment::atomic::write_atomic;
+use crate::experiment::csv_file::read_rows_checked;
 use crate::experiment::ron_file::{FileError, read_ron};
 use crate::sim::baseline::Baseline;
 use crate::sim::perturbation::Perturbation;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -113,18 +113,7 @@ pub fn read_settings(dir: &Path) -> Result<Option<MeasureSettings>, FileError> {
     Ok(Some(read_ron(&path)?.0))
 }
 
-/// Writes every row, atomically.
-pub fn write_rows<R: Serialize>(path: &Path, rows: &[R]) -> Result<()> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in rows {
-        w.serialize(r)
-            .with_context(|| format!("cannot write a row of {}", path.display()))?;
-    }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
-    write_atomic(path, &bytes).with_context(|| format!("cannot write {}", path.display()))
-}
+pub use crate::experiment::csv_file::write_rows;
 
 /// Reads `robustness.csv`, refusing a row that is not one (naming its line).
 pub fn read_rows(path: &Path) -> Result<Vec<Row>, FileError> {
@@ -138,41 +127,16 @@ pub fn read_baseline_rows(path: &Path) -> Result<Vec<BaselineRow>, FileError> {
     read_checked(path, |r: &BaselineRow| [r.nominal, r.perturbed])
 }
 
-/// The rows of a CSV file, each refused (naming its line) when it does not parse or a
-/// fitness `fitnesses` gives of it is not in [0, 1].
+/// The rows of a CSV file of `R`, each refused (naming its line) when it does not parse or
+/// a fitness `fitnesses` gives of it is not in [0, 1].
 fn read_checked<R: DeserializeOwned, const N: usize>(
     path: &Path,
     fitnesses: impl Fn(&R) -> [f64; N],
 ) -> Result<Vec<R>, FileError> {
-    let name = path
-        .file_name()
-        .map_or_else(String::new, |n| n.to_string_lossy().to_string());
-    let problem = |line: usize, message: String| {
-        FileError::single(
-            path,
-            crate::experiment::ron_file::Problem {
-                line,
-                column: 1,
-                field: None,
-                message,
-            },
-        )
-    };
-    let mut reader = csv::Reader::from_path(path)
-        .map_err(|e| FileError::whole(path, format!("cannot read the file: {e}")))?;
-    let mut rows = Vec::new();
-    for (k, record) in reader.deserialize::<R>().enumerate() {
-        let row = record.map_err(|e| {
-            let line = e.position().map_or(k + 2, |p| p.line() as usize);
-            problem(line, format!("not a row of {name}: {e}"))
-        })?;
-        let valid = fitnesses(&row)
+    read_rows_checked(path, None, |row: &R| {
+        let valid = fitnesses(row)
             .iter()
             .all(|v| v.is_finite() && (0.0..=1.0).contains(v));
-        if !valid {
-            return Err(problem(k + 2, "a fitness outside [0, 1]".into()));
-        }
-        rows.push(row);
-    }
-    Ok(rows)
+        (!valid).then(|| "a fitness outside [0, 1]".to_string())
+    })
 }

@@ -1,0 +1,145 @@
+//! Archives and populations as CSV, for pandas, R and every other tool: one row per elite
+//! (or individual), its genome spread over columns.
+//!
+//! Columns: `cell_d, cell_s, cell_p` (an archive's cell; a population has `individual`, its
+//! place in the population, instead), `fitness`, the descriptors `dog_dog, dog_sheep,
+//! dog_pen`, the trial seeds `seed_0…`, then the genome: `w0…w109` for one controller every
+//! dog runs, `dog<i>_w<j>` for one controller per dog, `dog<i>` (the reference archive's
+//! elite the dog runs) for an allocation.
+
+use super::csv_file::csv_bytes_with_header;
+use super::ron_file::{FileError, read_ron};
+use super::run_dir::load_archive;
+use crate::evo::{Archive, Genome, Individual};
+use crate::sim::network::GENES;
+use anyhow::{Result, bail};
+use serde::Serialize;
+use std::path::Path;
+
+/// What an exported file held.
+pub enum Exported {
+    Archive(Archive),
+    Population(Vec<Individual>),
+}
+
+impl Exported {
+    /// Reads an archive (`archive.ron`, a reference archive) or a population
+    /// (`population.ron`), told apart by their shape: a population is a RON list.
+    pub fn load(path: &Path) -> Result<Self, FileError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| FileError::whole(path, format!("cannot read the file: {e}")))?;
+        if first_token(&text) == Some('[') {
+            let (population, _): (Vec<Individual>, String) = read_ron(path)?;
+            Ok(Exported::Population(population))
+        } else {
+            Ok(Exported::Archive(load_archive(path)?))
+        }
+    }
+
+    /// The CSV of every elite, in cell order, or every individual, in population order.
+    pub fn csv(&self) -> Result<Vec<u8>> {
+        match self {
+            Exported::Archive(a) => {
+                let individuals: Vec<Individual> =
+                    a.elites().iter().map(|e| e.individual()).collect();
+                let cells: Vec<Vec<u32>> = a.elites().iter().map(|e| e.cell.to_vec()).collect();
+                table(&["cell_d", "cell_s", "cell_p"], &cells, &individuals)
+            }
+            Exported::Population(p) => {
+                let places: Vec<Vec<u32>> = (0..p.len() as u32).map(|k| vec![k]).collect();
+                table(&["individual"], &places, p)
+            }
+        }
+    }
+}
+
+/// The first character that is neither white space nor in a comment.
+fn first_token(text: &str) -> Option<char> {
+    let mut rest = text;
+    loop {
+        rest = rest.trim_start();
+        if let Some(after) = rest.strip_prefix("//") {
+            rest = after.split_once('\n').map_or("", |(_, r)| r);
+        } else if let Some(after) = rest.strip_prefix("/*") {
+            rest = after.split_once("*/").map_or("", |(_, r)| r);
+        } else {
+            return rest.chars().next();
+        }
+    }
+}
+
+/// One row: where it sits, fitness, descriptors, seeds, genome.
+#[derive(Serialize)]
+struct Row<'a> {
+    place: &'a [u32],
+    fitness: f64,
+    dog_dog: f64,
+    dog_sheep: f64,
+    dog_pen: f64,
+    seeds: &'a [u64],
+    genome: Genes<'a>,
+}
+
+#[derive(Serialize)]
+#[serde(untagged)]
+enum Genes<'a> {
+    Weights(&'a [f64]),
+    Allocation(&'a [u32]),
+}
+
+fn table(place_columns: &[&str], places: &[Vec<u32>], rows: &[Individual]) -> Result<Vec<u8>> {
+    let Some(first) = rows.first() else {
+        let mut header: Vec<String> = place_columns.iter().map(|c| c.to_string()).collect();
+        header.extend(["fitness", "dog_dog", "dog_sheep", "dog_pen"].map(String::from));
+        return csv_bytes_with_header(&header, &Vec::<Row>::new());
+    };
+    let trials = first.seeds.len();
+    let genome_columns = genome_columns(&first.genome)?;
+    for (k, r) in rows.iter().enumerate() {
+        if r.seeds.len() != trials {
+            bail!(
+                "row {k} has {} trial seeds where the first has {trials}",
+                r.seeds.len()
+            );
+        }
+        if genome_columns != self::genome_columns(&r.genome)? {
+            bail!("row {k}'s genome is not of the same kind and length as the first's");
+        }
+    }
+    let mut header: Vec<String> = place_columns.iter().map(|c| c.to_string()).collect();
+    header.extend(["fitness", "dog_dog", "dog_sheep", "dog_pen"].map(String::from));
+    header.extend((0..trials).map(|t| format!("seed_{t}")));
+    header.extend(genome_columns);
+    let records: Vec<Row> = rows
+        .iter()
+        .zip(places)
+        .map(|(r, place)| Row {
+            place,
+            fitness: r.fitness,
+            dog_dog: r.descriptors.dog_dog,
+            dog_sheep: r.descriptors.dog_sheep,
+            dog_pen: r.descriptors.dog_pen,
+            seeds: &r.seeds,
+            genome: match &r.genome {
+                Genome::Weights(w) => Genes::Weights(w),
+                Genome::Allocation(a) => Genes::Allocation(a),
+            },
+        })
+        .collect();
+    csv_bytes_with_header(&header, &records)
+}
+
+/// The genome's column names.
+pub fn genome_columns(genome: &Genome) -> Result<Vec<String>> {
+    Ok(match genome {
+        Genome::Weights(w) if w.len() == GENES => (0..GENES).map(|j| format!("w{j}")).collect(),
+        Genome::Weights(w) if !w.is_empty() && w.len() % GENES == 0 => (0..w.len() / GENES)
+            .flat_map(|i| (0..GENES).map(move |j| format!("dog{i}_w{j}")))
+            .collect(),
+        Genome::Weights(w) => bail!(
+            "a genome of {} weights is not one controller ({GENES}) nor one per dog",
+            w.len()
+        ),
+        Genome::Allocation(a) => (0..a.len()).map(|i| format!("dog{i}")).collect(),
+    })
+}
