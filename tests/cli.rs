@@ -270,3 +270,70 @@ fn evaluate_runs_the_hand_designed_baselines_as_the_library_does() {
     );
     assert!(!both.status.success());
 }
+
+/// Every argument of every command says in `--help` what it does, and every option that
+/// takes a value says its default (or that it is required).
+#[test]
+fn every_option_in_help_says_what_it_does_and_its_default() {
+    let commands = [
+        "",
+        "evaluate",
+        "bench",
+        "evolve",
+        "reference",
+        "batch",
+        "report",
+        "export",
+        "replay",
+        "robustness",
+    ];
+    let mut undocumented = Vec::new();
+    for command in commands {
+        let mut args: Vec<&str> = command.split_whitespace().collect();
+        args.push("--help");
+        let out = sheepdog(&args, None);
+        assert!(out.status.success(), "sheepdog {command} --help");
+        let text = String::from_utf8(out.stdout).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        let mut in_arguments = false;
+        for (k, line) in lines.iter().enumerate() {
+            if line.ends_with(':') && !line.starts_with(' ') {
+                in_arguments = *line == "Arguments:" || *line == "Options:";
+                continue;
+            }
+            let trimmed = line.trim_start();
+            let indent = line.len() - trimmed.len();
+            // An argument's line: `  -x, --name <VALUE>   help`, `      --name`, `  <DIR>`.
+            let is_argument = in_arguments
+                && (2..=6).contains(&indent)
+                && (trimmed.starts_with('-') || trimmed.starts_with('<'));
+            if !is_argument || trimmed.starts_with("-h, --help") || trimmed.starts_with("-V") {
+                continue;
+            }
+            let (name, same_line) = match trimmed.find("  ") {
+                Some(at) => (&trimmed[..at], trimmed[at..].trim()),
+                None => (trimmed, ""),
+            };
+            // The help is on the same line, or on the indented lines below.
+            let mut help = same_line.to_string();
+            for next in &lines[k + 1..] {
+                let t = next.trim_start();
+                if t.is_empty() || next.len() - t.len() <= 6 {
+                    break;
+                }
+                help.push(' ');
+                help.push_str(t);
+            }
+            let takes_value = name.starts_with('-') && name.contains('<');
+            let says_default = help.contains("[default") || help.contains("required");
+            if help.trim().is_empty() || (takes_value && !says_default) {
+                undocumented.push(format!("sheepdog {command}: {name}: `{}`", help.trim()));
+            }
+        }
+    }
+    assert!(
+        undocumented.is_empty(),
+        "arguments whose help does not say what they do and their default:\n{}",
+        undocumented.join("\n")
+    );
+}

@@ -178,3 +178,48 @@ fn an_empty_directory_is_refused_clearly() {
         .to_string();
     assert!(err.contains("no runs under"), "{err}");
 }
+
+/// One run from `evolve`, or one experiment's runs, is a report too: of what applies.
+#[test]
+fn a_single_run_and_a_single_experiment_get_reports_of_their_own() {
+    let tmp = tempfile::tempdir().unwrap();
+    let runs = tmp.path().join("runs");
+    small_batch(&runs, &["mhom-easy"]);
+    for (dir, what, count) in [
+        (runs.join("mhom-easy/run-1"), "one run", 1),
+        (runs.join("mhom-easy"), "one experiment's runs", 2),
+    ] {
+        let out = tmp.path().join(format!("report-{count}"));
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_sheepdog"))
+            .args([
+                "report",
+                dir.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        let md = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
+        assert!(md.contains(what), "{md}");
+        assert!(
+            md.contains(&format!(
+                "| mhom-easy | MHOM | easy | {count} | {count} | 3 of 3 |"
+            )),
+            "{md}"
+        );
+        assert!(md.contains("archive-mhom-easy.png"));
+        assert!(md.contains("need the runs of two or more"), "{md}");
+        assert!(
+            !md.contains("Missing from the study's 18 experiments"),
+            "a run is not a study with 17 experiments missing"
+        );
+        // The thesis comparison keeps the rows of this experiment only.
+        assert!(md.contains("| Max fitness | easy | MHOM |"), "{md}");
+        assert!(!md.contains("| Max fitness | easy | SHOM |"), "{md}");
+    }
+}

@@ -124,3 +124,23 @@ fn a_syntax_error_and_a_missing_file_are_reported() {
         "{err}"
     );
 }
+
+/// The quick study is the study, smaller: the same experiments, seed and operators, fewer
+/// and shorter runs, a cheaper robustness phase.
+#[test]
+fn the_quick_study_is_the_study_shrunk() {
+    use sheepdog::experiment::load_study;
+    let full = load_study(&shipped("study")).unwrap();
+    let quick = load_study(&shipped("study-quick")).unwrap();
+    assert_eq!(quick.experiments, full.experiments);
+    assert_eq!(quick.seed, full.seed);
+    assert_eq!((quick.runs, full.runs), (3, 20));
+    let mut settings = quick.settings.clone();
+    assert_eq!((settings.population, settings.generations), (20, 20));
+    settings.population = full.settings.population;
+    settings.generations = full.settings.generations;
+    assert_eq!(settings, full.settings, "the same operators and trials");
+    let (q, f) = (quick.robustness.unwrap(), full.robustness.unwrap());
+    assert_eq!((q.trials, q.budget), (10, 4));
+    assert_eq!((q.perturbations, q.seed), (f.perturbations, f.seed));
+}

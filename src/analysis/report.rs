@@ -3,7 +3,7 @@
 
 use super::baselines::{SEED, TRIALS, Yardstick, yardsticks};
 use super::plots::{archive_figure, trend_figure};
-use super::results::{BatchResults, Metric, read_batch};
+use super::results::{BatchResults, Metric, Scope, read_batch};
 use super::tables::{
     comparison_markdown, comparison_tables, ranking_markdown, table_rows,
     thesis_comparison_markdown,
@@ -36,13 +36,23 @@ pub fn write_report_with(results_dir: &Path, out: &Path, baselines: &[Baseline])
     let results = read_batch(results_dir)?;
     if results.experiments.is_empty() {
         bail!(
-            "no runs under {}: expected <experiment>/run-<k>/ directories written by `sheepdog evolve` or `sheepdog batch`",
+            "no runs under {}: expected a run directory written by `sheepdog evolve` (experiment.ron, metrics.csv), an experiment's run-<k>/ directories, or a study's <experiment>/run-<k>/ directories written by `sheepdog batch`",
             results_dir.display()
         );
     }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut md = String::from("# Behavioural diversity in swarm evolution: results\n\n");
-    let _ = writeln!(md, "Results read from `{}`.\n", results_dir.display());
+    let what = match results.scope {
+        Scope::Run => "one run",
+        Scope::Experiment if results.experiments.len() == 1 => "one experiment's runs",
+        Scope::Experiment => "runs side by side",
+        Scope::Study => "a study",
+    };
+    let _ = writeln!(
+        md,
+        "Results read from `{}`: {what}.\n",
+        results_dir.display()
+    );
     let missing = coverage(&results, &mut md);
 
     let yardsticks = yardsticks(baselines, &results.scenes(), SEED, TRIALS);
@@ -98,17 +108,24 @@ pub fn write_report_with(results_dir: &Path, out: &Path, baselines: &[Baseline])
         figures.push(path);
     }
 
-    md.push_str("## Statistical tests at the final generation\n\n");
-    let difficulties = results.difficulties();
-    for spec in comparison_tables() {
-        let rows = table_rows(&spec, &results);
-        md.push_str(&comparison_markdown(&spec, &rows, &difficulties));
-        md.push('\n');
+    if results.scope == Scope::Study || results.experiments.len() >= 2 {
+        md.push_str("## Statistical tests at the final generation\n\n");
+        let difficulties = results.difficulties();
+        for spec in comparison_tables() {
+            let rows = table_rows(&spec, &results);
+            md.push_str(&comparison_markdown(&spec, &rows, &difficulties));
+            md.push('\n');
+        }
+    } else {
+        md.push_str("## Statistical tests at the final generation\n\nOne experiment: the pairwise tests of tables 5.1–5.5 compare algorithms, and need the runs of two or more. Its final values are in the ranking below, beside the baselines.\n\n");
     }
     md.push_str("## Ranking\n\n");
     md.push_str(&ranking_markdown(&results, &yardsticks));
     md.push('\n');
-    md.push_str(&thesis_comparison_markdown(&results));
+    md.push_str(&thesis_comparison_markdown(
+        &results,
+        results.scope == Scope::Study,
+    ));
     md.push('\n');
     md.push_str(&robustness_section(results_dir, out, &mut figures)?);
 
@@ -174,7 +191,7 @@ fn coverage(results: &BatchResults, md: &mut String) -> Vec<String> {
             }
         }
     }
-    if !missing.is_empty() {
+    if !missing.is_empty() && results.scope == Scope::Study {
         notes.push(format!(
             "Missing from the study's 18 experiments: {}. Tables show \"no runs\" there.",
             missing.join(", ")

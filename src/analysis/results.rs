@@ -147,6 +147,8 @@ pub fn difficulty_rank(name: &str) -> (usize, String) {
 
 #[derive(Clone, Debug)]
 pub struct BatchResults {
+    /// What the directory read was.
+    pub scope: Scope,
     pub experiments: Vec<ExperimentResults>,
     /// Directories that looked like runs but held nothing readable yet.
     pub empty_runs: Vec<PathBuf>,
@@ -180,72 +182,126 @@ impl BatchResults {
     }
 }
 
-/// Reads every `<experiment>/run-<k>/` under `dir`.
-pub fn read_batch(dir: &Path) -> Result<BatchResults> {
-    let entries = std::fs::read_dir(dir)
-        .with_context(|| format!("cannot read the results directory {}", dir.display()))?;
-    let mut experiment_dirs: Vec<PathBuf> = entries
+/// What a results directory holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scope {
+    /// One run (`sheepdog evolve --out DIR`).
+    Run,
+    /// The runs of one experiment (`DIR/run-<k>/`), or runs side by side (`DIR/<run>/`).
+    Experiment,
+    /// A study's runs (`DIR/<experiment>/run-<k>/`, as `batch` writes them).
+    Study,
+}
+
+/// A run directory: it holds an experiment, or is named `run-<k>` (a run not started yet).
+fn is_run(dir: &Path) -> bool {
+    dir.join(EXPERIMENT).exists() || run_number(dir).is_some()
+}
+
+fn run_number(dir: &Path) -> Option<u64> {
+    dir.file_name()?
+        .to_str()?
+        .strip_prefix("run-")?
+        .parse()
+        .ok()
+}
+
+/// The directories in `dir`, in name order, `run-<k>` by k.
+fn subdirectories(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read the results directory {}", dir.display()))?
         .filter_map(|e| e.ok())
         .map(|e| e.path())
         .filter(|p| p.is_dir())
         .collect();
-    experiment_dirs.sort();
-    let mut experiments = Vec::new();
-    let mut empty_runs = Vec::new();
-    for edir in experiment_dirs {
-        let mut run_dirs: Vec<(u32, PathBuf)> = std::fs::read_dir(&edir)
-            .with_context(|| format!("cannot read {}", edir.display()))?
-            .filter_map(|e| e.ok())
-            .filter_map(|e| {
-                let name = e.file_name().to_string_lossy().to_string();
-                let k = name.strip_prefix("run-")?.parse().ok()?;
-                e.path().is_dir().then(|| (k, e.path()))
-            })
-            .collect();
-        run_dirs.sort();
-        let mut found: Option<ExperimentResults> = None;
-        for (_, rdir) in run_dirs {
-            if !rdir.join(EXPERIMENT).exists() || !rdir.join(METRICS).exists() {
-                empty_runs.push(rdir);
-                continue;
-            }
-            let run = RunDir::new(&rdir);
-            let e = run.experiment()?;
-            let metrics = read_metrics(&rdir.join(METRICS))?;
-            if metrics.is_empty() {
-                empty_runs.push(rdir);
-                continue;
-            }
-            let archive = if rdir.join(ARCHIVE).exists() {
-                Some(run.archive()?)
-            } else {
-                None
-            };
-            let results = found.get_or_insert_with(|| ExperimentResults {
-                name: e.name.clone(),
-                algorithm: e.algorithm,
-                difficulty: e.scene.name.clone(),
-                scene: e.scene.clone(),
-                generations: e.settings.generations,
-                runs: Vec::new(),
-            });
-            if results.algorithm != e.algorithm || results.difficulty != e.scene.name {
-                bail!(
-                    "{} mixes runs of {} on {} and {} on {}",
-                    edir.display(),
-                    results.algorithm,
-                    results.difficulty,
-                    e.algorithm,
-                    e.scene.name
-                );
-            }
-            results.runs.push(RunResults {
-                dir: rdir,
-                metrics,
-                archive,
-            });
+    v.sort_by_key(|p| (run_number(p).is_none(), run_number(p), p.clone()));
+    Ok(v)
+}
+
+/// The run directories under `dir`: `dir` itself when it is one, else its subdirectories
+/// that are runs (an experiment's, or runs side by side), else theirs (a study).
+pub fn run_dirs(dir: &Path) -> Result<Vec<PathBuf>> {
+    Ok(layout(dir)?.1)
+}
+
+/// What `dir` is, and the run directories under it (`run_dirs`).
+fn layout(dir: &Path) -> Result<(Scope, Vec<PathBuf>)> {
+    if is_run(dir) {
+        return Ok((Scope::Run, vec![dir.to_path_buf()]));
+    }
+    let mut runs = Vec::new();
+    let mut nested = false;
+    for sub in subdirectories(dir)? {
+        if is_run(&sub) {
+            runs.push(sub);
+        } else {
+            nested = true;
+            runs.extend(subdirectories(&sub)?.into_iter().filter(|r| is_run(r)));
         }
-        experiments.extend(found);
+    }
+    let scope = if nested {
+        Scope::Study
+    } else {
+        Scope::Experiment
+    };
+    Ok((scope, runs))
+}
+
+/// Reads every run under `dir` (`run_dirs`), grouped into experiments by name: one run
+/// from `evolve`, one experiment's `run-<k>/` directories, or a study from `batch`.
+pub fn read_batch(dir: &Path) -> Result<BatchResults> {
+    let mut experiments: Vec<ExperimentResults> = Vec::new();
+    let mut empty_runs = Vec::new();
+    let (scope, runs) = layout(dir)?;
+    for rdir in runs {
+        if !rdir.join(EXPERIMENT).exists() || !rdir.join(METRICS).exists() {
+            empty_runs.push(rdir);
+            continue;
+        }
+        let run = RunDir::new(&rdir);
+        let e = run.experiment()?;
+        let metrics = read_metrics(&rdir.join(METRICS))?;
+        if metrics.is_empty() {
+            empty_runs.push(rdir);
+            continue;
+        }
+        let archive = if rdir.join(ARCHIVE).exists() {
+            Some(run.archive()?)
+        } else {
+            None
+        };
+        let k = match experiments.iter().position(|x| x.name == e.name) {
+            Some(k) => k,
+            None => {
+                experiments.push(ExperimentResults {
+                    name: e.name.clone(),
+                    algorithm: e.algorithm,
+                    difficulty: e.scene.name.clone(),
+                    scene: e.scene.clone(),
+                    generations: e.settings.generations,
+                    runs: Vec::new(),
+                });
+                experiments.len() - 1
+            }
+        };
+        let results = &mut experiments[k];
+        if results.algorithm != e.algorithm || results.difficulty != e.scene.name {
+            bail!(
+                "{}: experiment `{}` is {} on {} here but {} on {} in {}",
+                rdir.display(),
+                e.name,
+                e.algorithm,
+                e.scene.name,
+                results.algorithm,
+                results.difficulty,
+                results.runs[0].dir.display()
+            );
+        }
+        results.runs.push(RunResults {
+            dir: rdir,
+            metrics,
+            archive,
+        });
     }
     experiments.sort_by_key(|e| {
         (
@@ -254,6 +310,7 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
         )
     });
     Ok(BatchResults {
+        scope,
         experiments,
         empty_runs,
     })

@@ -372,8 +372,9 @@ pub fn thesis_means() -> Vec<PublishedMean> {
     .collect()
 }
 
-/// This implementation's final means beside the thesis' published ones.
-pub fn thesis_comparison_markdown(results: &BatchResults) -> String {
+/// This implementation's final means beside the thesis' published ones: every published
+/// mean (those without runs marked so) or, unless `all`, only those with runs.
+pub fn thesis_comparison_markdown(results: &BatchResults, all: bool) -> String {
     let mut md = String::from(
         "### This implementation against the thesis (table 5.6)\n\nThe thesis' numbers come from its own code, with the defects docs/MODEL.md §12 lists and fixes: they are a neighbourhood to land in, not digits to match.\n\n| Metric | Difficulty | Algorithm | Thesis | This implementation | Runs | Difference |\n|---|---|---|---|---|---|---|\n",
     );
@@ -385,6 +386,9 @@ pub fn thesis_comparison_markdown(results: &BatchResults) -> String {
         let ours = results
             .get(p.algorithm, &p.difficulty)
             .map(|e| e.finals(metric));
+        if ours.is_none() && !all {
+            continue;
+        }
         let (value, n, diff) = match ours
             .as_deref()
             .and_then(|v| stats::mean(v).map(|m| (m, v.len())))

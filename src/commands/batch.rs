@@ -1,6 +1,6 @@
 //! `sheepdog batch`: the whole study, run after run, resumable.
 
-use super::progress::RunBar;
+use super::progress::{RunBar, StudyBar};
 use anyhow::Result;
 use sheepdog::analysis::robustness::measure::Measure;
 use sheepdog::analysis::robustness::recovery::SearchSettings;
@@ -14,20 +14,22 @@ use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Study file (RON), e.g. scenes/study.ron.
+    /// Study file (RON), e.g. scenes/study.ron or scenes/study-quick.ron (required).
     #[arg(long)]
     study: PathBuf,
-    /// Where the runs go: OUT/<experiment>/run-<k>/.
+    /// Where the runs go: OUT/<experiment>/run-<k>/ (required).
     #[arg(long)]
     out: PathBuf,
     /// Runs per experiment [default: the study's].
     #[arg(long)]
     runs: Option<u32>,
+    /// Generations of every run [default: the study's].
     #[arg(long)]
     generations: Option<u32>,
+    /// Individuals per generation of every run [default: the study's].
     #[arg(long)]
     population: Option<u32>,
-    /// Only these experiments, by name (comma-separated).
+    /// Only these experiments, by name (comma-separated) [default: all the study's].
     #[arg(long, value_delimiter = ',')]
     only: Option<Vec<String>>,
     /// Skip the robustness phase the study file asks for.
@@ -40,50 +42,63 @@ pub struct Args {
 
 struct Progress {
     quiet: bool,
+    study: StudyBar,
     bar: Option<RunBar>,
     start: Instant,
 }
 
 impl BatchObserver for Progress {
     fn run_started(&mut self, index: usize, total: usize, run: &PlannedRun, status: &RunStatus) {
-        let state = match status {
-            RunStatus::Finished => "finished, skipped".to_string(),
-            RunStatus::InProgress { generation, .. } => {
-                format!("resuming after generation {generation}")
-            }
-            RunStatus::Empty => "starting".to_string(),
+        let generations = run.experiment.settings.generations;
+        let (state, already) = match status {
+            RunStatus::Finished => ("finished, skipped".to_string(), generations),
+            RunStatus::InProgress { generation, .. } => (
+                format!("resuming after generation {generation}"),
+                *generation,
+            ),
+            RunStatus::Empty => ("starting".to_string(), 0),
         };
-        if !self.quiet {
-            eprintln!(
-                "[{}/{total}] {} run {}: {state}",
-                index + 1,
-                run.experiment.name,
-                run.run
-            );
-        }
+        self.study.println(&format!(
+            "[{}/{total}] {} run {}: {state}",
+            index + 1,
+            run.experiment.name,
+            run.run
+        ));
+        self.study.run_started(already as u64);
         let label = format!("{} run {}", run.experiment.name, run.run);
         self.bar = Some(RunBar::new(
             self.quiet,
-            run.experiment.settings.generations,
+            generations,
             &label,
+            Some(self.study.multi()),
         ));
     }
 
-    fn generation(&mut self, row: &MetricsRow, _: &Evolution, _: &PlannedRun) {
+    fn generation(&mut self, row: &MetricsRow, _: &Evolution, run: &PlannedRun) {
         if let Some(bar) = &mut self.bar {
             bar.update(row);
         }
+        let label = format!("{} run {}", run.experiment.name, run.run);
+        self.study.generation(
+            &label,
+            row.metrics.generation,
+            run.experiment.settings.generations,
+        );
     }
 
     fn run_ended(&mut self, index: usize, total: usize, _: &PlannedRun, _skipped: bool) {
         if let Some(bar) = self.bar.take() {
             bar.finish();
         }
-        if !self.quiet && index + 1 == total {
-            eprintln!(
-                "batch done: {total} runs, {:.0} s",
-                self.start.elapsed().as_secs_f64()
-            );
+        self.study.run_ended();
+        if index + 1 == total {
+            self.study.finish();
+            if !self.quiet {
+                eprintln!(
+                    "batch done: {total} runs, {:.0} s",
+                    self.start.elapsed().as_secs_f64()
+                );
+            }
         }
     }
 }
@@ -97,8 +112,13 @@ pub fn run(args: Args) -> Result<()> {
         only: args.only,
     };
     let planned = plan(&study, &args.out, &options)?;
+    let generations: u64 = planned
+        .iter()
+        .map(|r| r.experiment.settings.generations as u64)
+        .sum();
     let mut progress = Progress {
         quiet: args.quiet,
+        study: StudyBar::new(args.quiet, planned.len(), generations),
         bar: None,
         start: Instant::now(),
     };

@@ -17,17 +17,19 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 #[command(group = clap::ArgGroup::new("swarm").required(true).args(["genome", "random", "controller"]))]
 pub struct Args {
-    /// Scene file (RON), or easy, medium, difficult.
+    /// Scene file (RON), or easy, medium, difficult (required).
     #[arg(long)]
     scene: PathBuf,
-    /// Genome file: a RON list of 110 weights in [-1, 1] (or 110 × dogs, one controller per dog).
+    /// Genome file: a RON list of 110 weights in [-1, 1] (or 110 × dogs, one controller
+    /// per dog). One of --genome, --random and --controller is required.
     #[arg(long)]
     genome: Option<PathBuf>,
     /// Use random weights, uniform in [-1, 1], drawn from the seed.
     #[arg(long)]
     random: bool,
     /// Use a hand-designed baseline instead of a network (docs/MODEL.md §16): `herder`
-    /// (a rule on the nine network inputs) or `strombom` (collect and drive, an oracle).
+    /// (a rule on the nine network inputs) or `strombom` (collect and drive, an oracle);
+    /// the alternative to --genome and --random, one of which is required.
     #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(Baseline::NAMES))]
     controller: Option<String>,
     /// Baselines file (RON) with the baselines' parameters [default: the shipped

@@ -12,27 +12,32 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Experiment file (RON): algorithm, scene, settings and seed.
+    /// Experiment file (RON): algorithm, scene, settings and seed. It, or --scene with
+    /// --algorithm, is required to start a run [default: the one --out holds, to resume].
     #[arg(long, conflicts_with_all = ["scene", "algorithm"])]
     experiment: Option<PathBuf>,
     /// Scene file (or easy, medium, difficult), with --algorithm, for the study's default
-    /// settings.
+    /// settings (scenes/evolution.ron) [default: none].
     #[arg(long, requires = "algorithm")]
     scene: Option<PathBuf>,
-    /// shom, shet, mhom, mhet, ashet or amhet.
+    /// Algorithm, with --scene: shom, shet, mhom, mhet, ashet or amhet [default: none].
     #[arg(long, requires = "scene")]
     algorithm: Option<Algorithm>,
+    /// Individuals per generation [default: the experiment's, or 100].
     #[arg(long)]
     population: Option<u32>,
+    /// Generations to evolve for [default: the experiment's, or 200].
     #[arg(long)]
     generations: Option<u32>,
     /// Master seed [default: the experiment's, or 1].
     #[arg(long)]
     seed: Option<u64>,
-    /// Reference archive for ashet/amhet (made by `sheepdog reference`).
+    /// Reference archive for ashet/amhet (made by `sheepdog reference`) [default: none;
+    /// required by those two, and kept in the run for --resume].
     #[arg(long)]
     reference: Option<PathBuf>,
-    /// The run's directory.
+    /// The run's directory (required): experiment.ron, checkpoint.ron, metrics.csv, and
+    /// when finished archive.ron and population.ron.
     #[arg(long)]
     out: PathBuf,
     /// Continue the run in --out from its last checkpoint.
@@ -77,7 +82,7 @@ pub fn run(args: Args) -> Result<()> {
         None => dir.experiment()?.settings.generations,
     };
     let label = args.out.display().to_string();
-    let mut bar = RunBar::new(args.quiet, generations, &label);
+    let mut bar = RunBar::new(args.quiet, generations, &label, None);
     let options = RunOptions {
         resume: args.resume,
         force: args.force,

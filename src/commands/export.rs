@@ -8,10 +8,10 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 pub struct Args {
     /// An archive (archive.ron of a run, a reference archive) or a population
-    /// (population.ron of a run).
+    /// (population.ron of a run) (required).
     file: PathBuf,
     /// Write CSV: one row per elite (or individual) with its cell, fitness, descriptors,
-    /// trial seeds and genome. The only format, asked for by name so that others can follow.
+    /// trial seeds and genome (required: the only format, named so that others can follow).
     #[arg(long, required = true)]
     csv: bool,
     /// Write the CSV here (atomically) [default: standard output].

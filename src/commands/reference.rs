@@ -7,10 +7,10 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Where to write the merged archive (RON).
+    /// Where to write the merged archive (RON) (required).
     #[arg(long)]
     out: PathBuf,
-    /// Finished SHOM or MHOM run directories.
+    /// Finished SHOM or MHOM run directories (at least one).
     #[arg(required = true)]
     runs: Vec<PathBuf>,
 }

@@ -7,19 +7,20 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 #[command(group = clap::ArgGroup::new("which").required(true).args(["cell", "best"]))]
 pub struct Args {
-    /// An archive file (archive.ron of a run, or a reference archive).
+    /// An archive file (archive.ron of a run, or a reference archive) (required).
     #[arg(long)]
     archive: PathBuf,
-    /// The elite of this cell: bin indices D,S,P, e.g. 3,4,1.
+    /// The elite of this cell: bin indices D,S,P, e.g. 3,4,1. It or --best is required.
     #[arg(long)]
     cell: Option<Pick>,
     /// The fittest elite.
     #[arg(long)]
     best: bool,
-    /// Replay one trial from this seed instead of the elite's recorded trial seeds.
+    /// Replay one trial from this seed [default: the elite's recorded trial seeds].
     #[arg(long)]
     seed: Option<u64>,
-    /// The scene, where the archive has no experiment.ron beside it.
+    /// The scene, where the archive has no experiment.ron beside it [default: the
+    /// experiment.ron beside the archive].
     #[arg(long)]
     scene: Option<PathBuf>,
     /// Print the result instead of opening the workbench.

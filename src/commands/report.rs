@@ -7,7 +7,8 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// A directory of runs, as `sheepdog batch` writes it.
+    /// A study (`sheepdog batch --out`), one experiment's run-<k>/ directories, or one run
+    /// (`sheepdog evolve --out`).
     dir: PathBuf,
     /// Where to write REPORT.md and the figures [default: DIR/report].
     #[arg(long)]

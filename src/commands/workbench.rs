@@ -6,28 +6,35 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Scene to evolve on: a file, or easy, medium, difficult.
+    /// Scene to evolve on: a scene file, or easy, medium, difficult.
     #[arg(long, default_value = "easy")]
     scene: String,
-    /// Algorithm to evolve with.
+    /// Algorithm to evolve with: shom, shet, mhom, mhet, ashet or amhet.
     #[arg(long, default_value = "mhom")]
     algorithm: Algorithm,
+    /// Individuals per generation [default: 100, the study's].
     #[arg(long)]
     population: Option<u32>,
+    /// Generations to evolve for [default: 200, the study's].
     #[arg(long)]
     generations: Option<u32>,
+    /// Master seed of the run: every random draw derives from it.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Reference archive, for ashet and amhet.
+    /// Reference archive, for ashet and amhet (written by `sheepdog reference`)
+    /// [default: none; required by those two].
     #[arg(long)]
     reference: Option<PathBuf>,
-    /// Show a run directory (finished or running) instead of starting a run.
+    /// Show a run directory (finished or running) instead of starting a run [default:
+    /// start one].
     #[arg(long)]
     open: Option<PathBuf>,
-    /// Save a PNG of the whole window after --exit-after-frames frames, then exit.
+    /// Save a PNG of the whole window (and FILE.json: what it shows) after
+    /// --exit-after-frames frames, then exit [default: no screenshot].
     #[arg(long)]
     screenshot: Option<PathBuf>,
-    /// Exit after this many frames.
+    /// Exit after this many frames [default: run until the window is closed; 120 with
+    /// --screenshot].
     #[arg(long)]
     exit_after_frames: Option<u32>,
 }

@@ -9,7 +9,7 @@ use crate::evo::algorithm::{GenomeKind, Search};
 use crate::evo::genome::{Decoder, team};
 use crate::evo::{Algorithm, Genome};
 use crate::experiment::Experiment;
-use crate::experiment::run_dir::{EXPERIMENT, RunDir, RunStatus, reference_controllers};
+use crate::experiment::run_dir::{RunDir, RunStatus, reference_controllers};
 use crate::sim::baseline::Baseline;
 use crate::sim::network::Weights;
 use crate::sim::perturbation::{Perturbation, PerturbedScene};
@@ -264,35 +264,10 @@ pub struct Found {
     pub unfinished: Vec<(PathBuf, String)>,
 }
 
-/// The runs under `dir`: `dir` itself when it is a run directory, else every
-/// `<experiment>/run-<k>/` under it (a study) or `run-<k>/` (an experiment).
+/// The runs under `dir` (`results::run_dirs`): `dir` itself when it is a run directory,
+/// else every `<experiment>/run-<k>/` under it (a study) or `run-<k>/` (an experiment).
 pub fn find_runs(dir: &Path) -> Result<Found> {
-    let mut candidates = Vec::new();
-    if dir.join(EXPERIMENT).exists() {
-        candidates.push(dir.to_path_buf());
-    } else {
-        let listed = |d: &Path| -> Result<Vec<PathBuf>> {
-            let mut v: Vec<PathBuf> = std::fs::read_dir(d)
-                .with_context(|| format!("cannot read {}", d.display()))?
-                .filter_map(|e| e.ok())
-                .map(|e| e.path())
-                .filter(|p| p.is_dir())
-                .collect();
-            v.sort_by_key(|p| run_order(p));
-            Ok(v)
-        };
-        for sub in listed(dir)? {
-            if sub.join(EXPERIMENT).exists() {
-                candidates.push(sub);
-            } else {
-                for run in listed(&sub)? {
-                    if run.join(EXPERIMENT).exists() {
-                        candidates.push(run);
-                    }
-                }
-            }
-        }
-    }
+    let candidates = crate::analysis::results::run_dirs(dir)?;
     let mut found = Found {
         finished: Vec::new(),
         unfinished: Vec::new(),
@@ -311,18 +286,6 @@ pub fn find_runs(dir: &Path) -> Result<Found> {
         }
     }
     Ok(found)
-}
-
-/// Directories in name order, `run-<k>` by k.
-fn run_order(p: &Path) -> (String, u64) {
-    let name = p
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    match name.strip_prefix("run-").and_then(|k| k.parse().ok()) {
-        Some(k) => (String::from("run-"), k),
-        None => (name, 0),
-    }
 }
 
 /// The algorithms' order in tables and figures.
