@@ -161,3 +161,24 @@ fn what_is_not_an_archive_or_a_population_is_refused_by_name() {
     assert_eq!(out.status.code(), Some(2), "no format asked for");
     assert!(String::from_utf8_lossy(&out.stderr).contains("--csv"));
 }
+
+#[test]
+fn an_empty_archive_exports_a_header_and_no_rows() {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("empty.ron");
+    write_ron_atomic(&path, &Archive::new(9)).unwrap();
+    let (header, rows) = export(&path);
+    assert_eq!(
+        header,
+        [
+            "cell_d",
+            "cell_s",
+            "cell_p",
+            "fitness",
+            "dog_dog",
+            "dog_sheep",
+            "dog_pen"
+        ]
+    );
+    assert!(rows.is_empty());
+}

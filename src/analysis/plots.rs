@@ -135,6 +135,14 @@ pub fn trend_figure(
         chart
             .configure_mesh()
             .x_desc("generation")
+            // Generations are whole: a tick between two is left unlabelled.
+            .x_label_formatter(&|x| {
+                if x.fract() == 0.0 {
+                    format!("{x:.0}")
+                } else {
+                    String::new()
+                }
+            })
             .y_desc(metric.axis())
             .label_style((FONT, 12))
             .axis_desc_style((FONT, 13))

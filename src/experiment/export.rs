@@ -88,28 +88,25 @@ enum Genes<'a> {
 }
 
 fn table(place_columns: &[&str], places: &[Vec<u32>], rows: &[Individual]) -> Result<Vec<u8>> {
-    let Some(first) = rows.first() else {
-        let mut header: Vec<String> = place_columns.iter().map(|c| c.to_string()).collect();
-        header.extend(["fitness", "dog_dog", "dog_sheep", "dog_pen"].map(String::from));
-        return csv_bytes_with_header(&header, &Vec::<Row>::new());
-    };
-    let trials = first.seeds.len();
-    let genome_columns = genome_columns(&first.genome)?;
-    for (k, r) in rows.iter().enumerate() {
-        if r.seeds.len() != trials {
-            bail!(
-                "row {k} has {} trial seeds where the first has {trials}",
-                r.seeds.len()
-            );
-        }
-        if genome_columns != self::genome_columns(&r.genome)? {
-            bail!("row {k}'s genome is not of the same kind and length as the first's");
-        }
-    }
     let mut header: Vec<String> = place_columns.iter().map(|c| c.to_string()).collect();
     header.extend(["fitness", "dog_dog", "dog_sheep", "dog_pen"].map(String::from));
-    header.extend((0..trials).map(|t| format!("seed_{t}")));
-    header.extend(genome_columns);
+    if let Some(first) = rows.first() {
+        let trials = first.seeds.len();
+        let genes = genome_columns(&first.genome)?;
+        for (k, r) in rows.iter().enumerate() {
+            if r.seeds.len() != trials {
+                bail!(
+                    "row {k} has {} trial seeds where the first has {trials}",
+                    r.seeds.len()
+                );
+            }
+            if genes != genome_columns(&r.genome)? {
+                bail!("row {k}'s genome is not of the same kind and length as the first's");
+            }
+        }
+        header.extend((0..trials).map(|t| format!("seed_{t}")));
+        header.extend(genes);
+    }
     let records: Vec<Row> = rows
         .iter()
         .zip(places)
