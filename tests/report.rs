@@ -185,11 +185,13 @@ fn a_single_run_and_a_single_experiment_get_reports_of_their_own() {
     let tmp = tempfile::tempdir().unwrap();
     let runs = tmp.path().join("runs");
     small_batch(&runs, &["mhom-easy"]);
+    // The experiment twice: its first report, written inside it, does not make it a study.
     for (dir, what, count) in [
         (runs.join("mhom-easy/run-1"), "one run", 1),
         (runs.join("mhom-easy"), "one experiment's runs", 2),
+        (runs.join("mhom-easy"), "one experiment's runs", 2),
     ] {
-        let out = tmp.path().join(format!("report-{count}"));
+        let out = dir.join("report");
         let status = std::process::Command::new(env!("CARGO_BIN_EXE_sheepdog"))
             .args([
                 "report",

@@ -235,8 +235,13 @@ fn layout(dir: &Path) -> Result<(Scope, Vec<PathBuf>)> {
         if is_run(&sub) {
             runs.push(sub);
         } else {
-            nested = true;
-            runs.extend(subdirectories(&sub)?.into_iter().filter(|r| is_run(r)));
+            // An experiment's directory, or one of no runs (a report written here).
+            let inner: Vec<PathBuf> = subdirectories(&sub)?
+                .into_iter()
+                .filter(|r| is_run(r))
+                .collect();
+            nested |= !inner.is_empty();
+            runs.extend(inner);
         }
     }
     let scope = if nested {
