@@ -52,6 +52,7 @@ impl RunBar {
 /// A bar over a whole study: its runs' generations, done of all, with the runs finished,
 /// the current run and an estimate of the time left from this session's pace.
 pub struct StudyBar {
+    quiet: bool,
     multi: MultiProgress,
     bar: ProgressBar,
     total_runs: usize,
@@ -75,6 +76,7 @@ impl StudyBar {
                 .progress_chars("=> "),
         );
         StudyBar {
+            quiet,
             multi,
             bar,
             total_runs,
@@ -89,12 +91,13 @@ impl StudyBar {
         &self.multi
     }
 
-    /// A line above the bars.
+    /// A line above the bars, or on its own where no bars are drawn (standard error is
+    /// not a terminal); nothing when quiet.
     pub fn println(&self, line: &str) {
-        if self.bar.is_hidden() {
+        if self.quiet {
             return;
         }
-        if self.multi.println(line).is_err() {
+        if self.bar.is_hidden() || self.multi.println(line).is_err() {
             eprintln!("{line}");
         }
     }
