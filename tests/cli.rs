@@ -1,5 +1,8 @@
 //! The command line, run as a user runs it.
 
+mod common;
+
+use common::Bounded;
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -9,7 +12,7 @@ fn sheepdog(args: &[&str], threads: Option<&str>) -> Output {
     if let Some(t) = threads {
         cmd.env("RAYON_NUM_THREADS", t);
     }
-    cmd.output().unwrap()
+    cmd.bounded_output().unwrap()
 }
 
 fn json(out: &Output) -> serde_json::Value {
@@ -179,7 +182,7 @@ fn the_shipped_scenes_are_found_by_name_from_any_directory() {
         .args([
             "evaluate", "--scene", "medium", "--random", "--trials", "1", "--json",
         ])
-        .output()
+        .bounded_output()
         .unwrap();
     let v = json(&out);
     assert_eq!(v["scene"], "medium");
@@ -187,7 +190,7 @@ fn the_shipped_scenes_are_found_by_name_from_any_directory() {
     let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
         .current_dir(elsewhere.path())
         .args(["evaluate", "--scene", "no-such-scene", "--random"])
-        .output()
+        .bounded_output()
         .unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-scene"));
 }

@@ -1,6 +1,9 @@
 //! Runs of the six algorithms: reproducible on any number of threads, resumable to the same
 //! result, refusing to lose finished work, and actually evolving.
 
+mod common;
+
+use common::Bounded;
 use sheepdog::evo::{Algorithm, Genome, Individual, evaluate, genome::team};
 use sheepdog::experiment::experiment_file::default_settings;
 use sheepdog::experiment::metrics_file::read_metrics;
@@ -164,7 +167,7 @@ fn sheepdog(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_sheepdog"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .args(args)
-        .output()
+        .bounded_output()
         .unwrap()
 }
 

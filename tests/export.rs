@@ -1,6 +1,9 @@
 //! `sheepdog export FILE --csv`: archives and populations of every genome kind as CSV,
 //! read back with the csv crate and checked number by number against the file.
 
+mod common;
+
+use common::Bounded;
 use sheepdog::evo::{Archive, Genome, Individual};
 use sheepdog::experiment::atomic::write_ron_atomic;
 use sheepdog::sim::Descriptors;
@@ -33,7 +36,7 @@ fn weights(n: usize) -> impl Fn(&mut Rng) -> Genome {
 fn export(file: &Path) -> (Vec<String>, Vec<csv::StringRecord>) {
     let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
         .args(["export", file.to_str().unwrap(), "--csv"])
-        .output()
+        .bounded_output()
         .unwrap();
     assert!(
         out.status.success(),
@@ -147,7 +150,7 @@ fn what_is_not_an_archive_or_a_population_is_refused_by_name() {
     std::fs::copy("scenes/easy.ron", &path).unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
         .args(["export", path.to_str().unwrap(), "--csv"])
-        .output()
+        .bounded_output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
@@ -156,7 +159,7 @@ fn what_is_not_an_archive_or_a_population_is_refused_by_name() {
 
     let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
         .args(["export", path.to_str().unwrap()])
-        .output()
+        .bounded_output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2), "no format asked for");
     assert!(String::from_utf8_lossy(&out.stderr).contains("--csv"));

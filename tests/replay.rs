@@ -1,6 +1,9 @@
 //! `sheepdog replay --headless`: an archived elite replayed from its recorded seeds gives
 //! exactly its recorded fitness and descriptors.
 
+mod common;
+
+use common::Bounded;
 use sheepdog::evo::Algorithm;
 use sheepdog::experiment::experiment_file::default_settings;
 use sheepdog::experiment::run_dir::merge_runs;
@@ -29,7 +32,7 @@ fn replay(args: &[&str]) -> (bool, serde_json::Value, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
         .args(["replay", "--headless", "--json"])
         .args(args)
-        .output()
+        .bounded_output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr).to_string();
     let json = serde_json::from_slice(&out.stdout).unwrap_or(serde_json::Value::Null);

@@ -1,6 +1,9 @@
 //! `sheepdog report` over real (small) batches: every file written, tables built from the
 //! runs' own numbers, incomplete results reported as such, corrupt files refused by name.
 
+mod common;
+
+use common::Bounded;
 use sheepdog::analysis::results::{Metric, read_batch, read_metrics};
 use sheepdog::analysis::stats;
 use sheepdog::analysis::write_report;
@@ -164,7 +167,7 @@ fn a_corrupt_metrics_file_is_refused_by_name_and_line() {
 
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_sheepdog"))
         .args(["report", runs.to_str().unwrap()])
-        .output()
+        .bounded_output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("metrics.csv"));
@@ -199,7 +202,7 @@ fn a_single_run_and_a_single_experiment_get_reports_of_their_own() {
                 "--out",
                 out.to_str().unwrap(),
             ])
-            .output()
+            .bounded_output()
             .unwrap();
         assert!(
             status.status.success(),

@@ -2,16 +2,23 @@
 //! not its record; a measurement resumes and refuses to mix settings; the same bits on any
 //! number of threads; bad perturbation files are refused where they are wrong.
 
+mod common;
+
+use common::Bounded;
 use sheepdog::analysis::robustness::measure::{Measure, MeasuredRun, test_seed};
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::{
     BASELINES_CSV, CSV, Row, read_baseline_rows, read_rows,
 };
 use sheepdog::analysis::robustness::{Observer, measure};
-use sheepdog::evo::{Algorithm, Genome, Individual};
+use sheepdog::evo::algorithm::Search;
+use sheepdog::evo::{Algorithm, Archive, Genome, Individual, trial_seed};
+use sheepdog::experiment::atomic::write_ron_atomic;
 use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::experiment::experiment_file::default_settings;
-use sheepdog::experiment::{Experiment, RunDir, RunOptions, load_scene};
+use sheepdog::experiment::metrics_file::metrics_csv;
+use sheepdog::experiment::run_dir::{ARCHIVE, CHECKPOINT, METRICS, POPULATION};
+use sheepdog::experiment::{Experiment, RunDir, RunOptions, RunStatus, load_scene};
 use sheepdog::sim::baseline::Baseline;
 use sheepdog::sim::network::GENES;
 use sheepdog::sim::{Descriptors, Simulator, Team};
@@ -32,6 +39,23 @@ fn evolve(dir: &Path, seed: u64) {
     RunDir::new(dir)
         .run(Some(&e), None, &RunOptions::default(), |_, _| {})
         .unwrap();
+}
+
+/// Makes `population` the final population of the SSGA run in `dir` in every file that
+/// holds it (checkpoint, history, metrics.csv, population.ron, archive.ron), as a run that
+/// ended with it would have written them, so that the run still reads as whole.
+fn forge_final_population(dir: &Path, population: Vec<Individual>) {
+    let run = RunDir::new(dir);
+    let e = run.experiment().unwrap();
+    let mut c = run.checkpoint().unwrap();
+    c.evolution.archive = Archive::projection(e.settings.bins, &population);
+    c.evolution.population = population;
+    c.history.last_mut().unwrap().metrics = c.evolution.metrics_of(Search::Ssga);
+    write_ron_atomic(&run.file(CHECKPOINT), &c).unwrap();
+    write_ron_atomic(&run.file(POPULATION), &c.evolution.population).unwrap();
+    write_ron_atomic(&run.file(ARCHIVE), &c.evolution.archive).unwrap();
+    std::fs::write(run.file(METRICS), metrics_csv(&c.history).unwrap()).unwrap();
+    assert_eq!(run.status().unwrap(), RunStatus::Finished);
 }
 
 fn perturbation_file(dir: &Path) -> PathBuf {
@@ -80,7 +104,7 @@ fn a_swarm_that_never_moves_is_scored_by_fresh_trials_not_by_its_record() {
     evolve(&run, 4);
     // Its population claims perfect fitness for dogs whose networks are all zero: their
     // speed and turn are 0 whatever they sense, so they never move.
-    let still: Vec<Individual> = (0..4)
+    let still: Vec<Individual> = (0..6)
         .map(|k| Individual {
             genome: Genome::Weights(vec![0.0; GENES]),
             fitness: 1.0,
@@ -89,10 +113,10 @@ fn a_swarm_that_never_moves_is_scored_by_fresh_trials_not_by_its_record() {
                 dog_sheep: 0.5,
                 dog_pen: 0.5,
             },
-            seeds: vec![1, 2, 3],
+            seeds: (0..3).map(|t| trial_seed(4, 2, k, t)).collect(),
         })
         .collect();
-    std::fs::write(run.join("population.ron"), ron::to_string(&still).unwrap()).unwrap();
+    forge_final_population(&run, still);
     let out = dir.path().join("out");
     let pfile = perturbation_file(dir.path());
     measure(
@@ -293,7 +317,7 @@ fn a_bad_perturbation_file_is_refused_with_its_place_and_nothing_is_written() {
         .args(["robustness", "--quiet", "--perturbations"])
         .arg(&pfile)
         .arg(&run)
-        .output()
+        .bounded_output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());

@@ -1,8 +1,12 @@
 //! The workbench as a user sees it: run under Xvfb (software Vulkan), a screenshot after a
 //! few hundred frames, checked against where the simulation says things are. Needs
 //! `xvfb-run` and Mesa's Vulkan driver (`.ci/run` installs them; see README.md).
+
 #![cfg(feature = "gui")]
 
+mod common;
+
+use common::Bounded;
 use std::path::Path;
 use std::process::Command;
 
@@ -72,7 +76,7 @@ fn the_workbench_draws_the_arena_where_the_simulation_says_and_its_panels() {
         .args(["--scene", scene.to_str().unwrap(), "--population", "10", "--generations", "3"])
         .args(["--screenshot", shot.to_str().unwrap(), "--exit-after-frames", "200"])
         .current_dir(tmp.path())
-        .output()
+        .bounded_output()
         .expect("xvfb-run runs (install the packages .ci/run installs: xvfb mesa-vulkan-drivers libvulkan1)");
     let log = format!(
         "{}{}",

@@ -264,6 +264,8 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
             continue;
         }
         let run = RunDir::new(&rdir);
+        // Every file checked on its own and against the others before any is used.
+        run.status()?;
         let e = run.experiment()?;
         let metrics = read_metrics(&rdir.join(METRICS))?;
         if metrics.is_empty() {

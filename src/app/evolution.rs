@@ -67,6 +67,9 @@ pub struct EvolutionView {
     pub history: Vec<MetricsRow>,
     pub archive: Option<Arc<Archive>>,
     pub status: String,
+    /// What went wrong with the run shown (a file that cannot be read, a run that failed),
+    /// shown in the controls until another run starts.
+    pub error: Option<String>,
     pub running: bool,
     pub paused: bool,
 }
@@ -236,6 +239,7 @@ pub fn poll_evolution(link: Option<Res<EvolutionLink>>, mut view: ResMut<Evoluti
                     experiment.algorithm, experiment.scene.name
                 );
                 view.experiment = Some(*experiment);
+                view.error = None;
                 view.reference = reference;
                 view.dir = Some(dir);
                 view.history.clear();
@@ -266,8 +270,9 @@ pub fn poll_evolution(link: Option<Res<EvolutionLink>>, mut view: ResMut<Evoluti
             }
             EvolutionMessage::Failed(e) => {
                 view.running = false;
-                view.status = format!("error: {e}");
+                view.status = "error: see the controls".into();
                 warn!("{e}");
+                view.error = Some(e);
             }
         }
     }

@@ -34,6 +34,14 @@ pub enum Start {
     },
     /// Show a run directory written by `evolve` or `batch`, following it while it runs.
     Open(PathBuf),
+    /// Open on this experiment's controls without running it, showing why (a reference
+    /// archive that cannot be used, say).
+    Idle {
+        experiment: Box<Experiment>,
+        message: String,
+        /// The reference archive asked for, filled into its field to edit.
+        reference: Option<PathBuf>,
+    },
     /// Replay an archived elite, with its archive in the heatmaps.
     Replay {
         source: Box<ReplaySource>,
@@ -47,8 +55,21 @@ pub struct WorkbenchOptions {
     pub exit_after_frames: Option<u32>,
 }
 
+/// The study's easy scene with the default settings: what the window shows when what it
+/// was asked to show cannot be read.
+fn placeholder_experiment() -> Experiment {
+    Experiment {
+        name: "none".into(),
+        algorithm: Algorithm::Mhom,
+        seed: 1,
+        settings: crate::experiment::experiment_file::default_settings(),
+        scene: crate::experiment::scene_file::shipped_scene("easy"),
+    }
+}
+
 pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
     let mut view = EvolutionView::default();
+    let mut reference_field = None;
     let (experiment, link, mode) = match options.start {
         Start::Evolve {
             experiment,
@@ -70,8 +91,22 @@ pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
             )
         }
         Start::Open(dir) => {
-            let e = crate::experiment::RunDir::new(&dir).experiment()?;
+            // A run that cannot be opened is said so in the window (the watcher reports
+            // why); meanwhile the window shows the easy scene.
+            let e = crate::experiment::RunDir::new(&dir)
+                .experiment()
+                .unwrap_or_else(|_| placeholder_experiment());
             (e, Some(evolution::watch_run(dir)), ShowMode::FollowBest)
+        }
+        Start::Idle {
+            experiment,
+            message,
+            reference,
+        } => {
+            view.status = "not running: see the controls".into();
+            view.error = Some(message);
+            reference_field = reference.map(|p| p.display().to_string());
+            (*experiment, None, ShowMode::FollowBest)
         }
         Start::Replay { source, elite } => {
             view.status = format!("archive {}", source.archive_path.display());
@@ -87,7 +122,10 @@ pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
             (e, None, ShowMode::Elite(elite))
         }
     };
-    let controls = Controls::new(&experiment);
+    let mut controls = Controls::new(&experiment);
+    if let Some(path) = reference_field {
+        controls.reference = path;
+    }
     let scene = experiment.scene.clone();
     let mut app = App::new();
     app.insert_resource(ClearColor(BACKGROUND))

@@ -9,7 +9,7 @@ use crate::evo::archive::PLANES;
 use crate::evo::{Algorithm, Archive};
 use crate::experiment::Experiment;
 use crate::experiment::experiment_file::default_settings;
-use crate::experiment::run_dir::load_archive;
+use crate::experiment::run_dir::load_reference;
 use crate::experiment::scene_file::load_named_scene;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
@@ -97,7 +97,7 @@ pub fn start_from_controls(
                 "{} needs a reference archive (made by `sheepdog reference`)",
                 e.algorithm
             ),
-            Some(_) => Some(load_archive(std::path::Path::new(
+            Some(_) => Some(load_reference(std::path::Path::new(
                 controls.reference.trim(),
             ))?),
             None => None,
@@ -300,7 +300,7 @@ fn evolution_controls(
             }
         }
     });
-    if let Some(m) = &controls.message {
+    for m in [&controls.message, &view.error].into_iter().flatten() {
         ui.colored_label(egui::Color32::from_rgb(240, 120, 100), m);
     }
 }

@@ -47,14 +47,17 @@ pub fn run(args: Args) -> Result<()> {
             "agent_steps_per_second": last.agent_steps_per_second,
             "runs": runs,
         });
-        println!("{out}");
+        outln!("{out}");
     } else {
-        println!(
+        outln!(
             "scene {}: {} dogs, {} sheep, {} steps per trial",
-            scene.name, scene.dogs.count, scene.sheep.count, scene.steps_per_trial
+            scene.name,
+            scene.dogs.count,
+            scene.sheep.count,
+            scene.steps_per_trial
         );
         for r in &runs {
-            println!(
+            outln!(
                 "  {} thread{}: {:>8.1} trials/s  {:>6.2} M agent-steps/s  ({} trials in {:.1} s)",
                 r.threads,
                 if r.threads == 1 { " " } else { "s" },

@@ -123,31 +123,37 @@ pub fn run(args: Args) -> Result<()> {
             "trial_seeds": seeds,
             "descriptors": e.descriptors,
         });
-        println!("{out}");
+        outln!("{out}");
     } else {
         let source = match (&args.genome, &baseline) {
             (Some(p), _) => format!("genome {}", p.display()),
             (None, Some(b)) => format!("baseline {}", b.name()),
             (None, None) => format!("random genome from seed {}", args.seed),
         };
-        println!(
+        outln!(
             "scene {} ({} dogs, {} sheep), {source}{label}",
-            scene.name, dogs, sheep
+            scene.name,
+            dogs,
+            sheep
         );
-        println!(
+        outln!(
             "fitness {:.4}  (mean captured fraction over {trials} trials)",
             e.fitness
         );
         for (k, t) in e.trials.iter().enumerate() {
-            println!(
+            outln!(
                 "  trial {k}: captured {}/{}  seed {}",
-                t.captured, sheep, t.seed
+                t.captured,
+                sheep,
+                t.seed
             );
         }
         let d = e.descriptors;
-        println!(
+        outln!(
             "descriptors  D dog-dog {:.4}  S dog-sheep {:.4}  P dog-pen {:.4}",
-            d.dog_dog, d.dog_sheep, d.dog_pen
+            d.dog_dog,
+            d.dog_sheep,
+            d.dog_pen
         );
     }
     Ok(())

@@ -5,7 +5,7 @@ use anyhow::{Result, bail};
 use sheepdog::evo::Algorithm;
 use sheepdog::evo::algorithm::GenomeKind;
 use sheepdog::experiment::experiment_file::default_settings;
-use sheepdog::experiment::run_dir::{RunDir, load_archive};
+use sheepdog::experiment::run_dir::{RunDir, load_reference};
 use sheepdog::experiment::scene_file::load_named_scene;
 use sheepdog::experiment::{Experiment, RunOptions, RunOutcome, load_experiment};
 use std::path::PathBuf;
@@ -58,7 +58,7 @@ pub fn run(args: Args) -> Result<()> {
     let experiment = experiment(&args)?;
     let dir = RunDir::new(&args.out);
     let reference = match &args.reference {
-        Some(path) => Some(load_archive(path)?),
+        Some(path) => Some(load_reference(path)?),
         None => None,
     };
     if let Some(e) = &experiment {
@@ -79,7 +79,8 @@ pub fn run(args: Args) -> Result<()> {
     }
     let generations = match &experiment {
         Some(e) => e.settings.generations,
-        None => dir.experiment()?.settings.generations,
+        // A damaged experiment.ron is reported by the run, with how to recover.
+        None => dir.experiment().map_or(1, |e| e.settings.generations),
     };
     let label = args.out.display().to_string();
     let mut bar = RunBar::new(args.quiet, generations, &label, None);

@@ -1,5 +1,13 @@
 //! One module per subcommand: its arguments and what it prints.
 
+/// `println!` for what a command prints as its result: through `write_stdout`, so that a
+/// reader that stops early (`| head`) ends the output instead of panicking.
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::commands::write_stdout(format!("{}\n", format_args!($($arg)*)).as_bytes())?
+    };
+}
+
 pub mod batch;
 pub mod bench;
 pub mod evaluate;

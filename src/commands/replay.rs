@@ -56,10 +56,10 @@ pub fn run(args: Args) -> Result<()> {
             "matches_record": recorded.then_some(matches),
             "driver": driver,
         });
-        println!("{out}");
+        outln!("{out}");
         return Ok(());
     }
-    println!(
+    outln!(
         "elite in cell {},{},{} of {} (scene {})",
         elite.cell[0],
         elite.cell[1],
@@ -67,29 +67,35 @@ pub fn run(args: Args) -> Result<()> {
         args.archive.display(),
         source.scene.name
     );
-    println!("replayed by the {driver}");
+    outln!("replayed by the {driver}");
     for t in &e.trials {
-        println!(
+        outln!(
             "  trial seed {}: captured {}/{}",
-            t.seed, t.captured, source.scene.sheep.count
+            t.seed,
+            t.captured,
+            source.scene.sheep.count
         );
     }
     let d = e.descriptors;
-    println!(
+    outln!(
         "fitness {:.4}  descriptors D {:.4}  S {:.4}  P {:.4}",
-        e.fitness, d.dog_dog, d.dog_sheep, d.dog_pen
+        e.fitness,
+        d.dog_dog,
+        d.dog_sheep,
+        d.dog_pen
     );
     if recorded {
         if matches {
-            println!(
+            outln!(
                 "matches the archive's record (fitness {:.4}, same descriptors)",
                 elite.fitness
             );
         } else {
             bail!(
-                "does not match the archive's record: fitness {} recorded, {} replayed",
+                "does not match the archive's record: fitness {} recorded, {} replayed. The elite was evaluated on another scene, or by another simulation, than {} and this build give",
                 elite.fitness,
-                e.fitness
+                e.fitness,
+                source.scene_path.display()
             );
         }
     }
@@ -103,14 +109,8 @@ fn workbench(source: &ReplaySource, elite: &sheepdog::evo::Elite, seed: Option<u
     if let Some(s) = seed {
         elite.seeds = vec![s];
     }
-    let source = ReplaySource {
-        archive_path: source.archive_path.clone(),
-        archive: source.archive.clone(),
-        scene: source.scene.clone(),
-        reference: source.reference.clone(),
-    };
     let start = Start::Replay {
-        source: Box::new(source),
+        source: Box::new(source.clone()),
         elite: Box::new(elite),
     };
     sheepdog::app::run(WorkbenchOptions {

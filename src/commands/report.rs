@@ -23,7 +23,7 @@ pub fn run(args: Args) -> Result<()> {
     let out = args.out.unwrap_or_else(|| args.dir.join("report"));
     let baselines = load_baselines(args.baselines.as_deref())?;
     let report = write_report_with(&args.dir, &out, &baselines)?;
-    println!(
+    outln!(
         "{} ({} figures)",
         report.markdown.display(),
         report.figures.len()

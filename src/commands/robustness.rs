@@ -151,7 +151,7 @@ pub fn measure_dir(
     for (d, why) in &summary.unfinished {
         eprintln!("left out {}: {why}", d.display());
     }
-    println!(
+    outln!(
         "{} ({} runs, {} measured now, {:.0} s)",
         summary.csv.display(),
         summary.runs,

@@ -44,7 +44,7 @@ pub fn run(args: Args) -> Result<()> {
     use sheepdog::app::{Start, WorkbenchOptions};
     use sheepdog::experiment::Experiment;
     use sheepdog::experiment::experiment_file::default_settings;
-    use sheepdog::experiment::run_dir::load_archive;
+    use sheepdog::experiment::run_dir::load_reference;
     use sheepdog::experiment::scene_file::load_named_scene;
 
     let start = match args.open {
@@ -62,7 +62,18 @@ pub fn run(args: Args) -> Result<()> {
                 anyhow::bail!("--{}: {message}", field.replace('_', "-"));
             }
             let reference = match (&args.reference, args.algorithm.reference_source()) {
-                (Some(path), Some(_)) => Some(load_archive(path)?),
+                (Some(path), Some(_)) => match load_reference(path) {
+                    Ok(r) => Some(r),
+                    // Said in the window, where another archive can be given.
+                    Err(e) => {
+                        return open_idle(
+                            args,
+                            scene,
+                            settings,
+                            format!("{e}\nGive another reference archive and press Start."),
+                        );
+                    }
+                },
                 (None, Some(_)) => anyhow::bail!(
                     "{} allocates archived controllers: give --reference ARCHIVE",
                     args.algorithm
@@ -85,6 +96,33 @@ pub fn run(args: Args) -> Result<()> {
     };
     sheepdog::app::run(WorkbenchOptions {
         start,
+        screenshot: args.screenshot,
+        exit_after_frames: args.exit_after_frames,
+    })
+}
+
+/// The workbench on these settings, not running, showing `message`.
+#[cfg(feature = "gui")]
+fn open_idle(
+    args: Args,
+    scene: sheepdog::sim::Scene,
+    settings: sheepdog::evo::Settings,
+    message: String,
+) -> Result<()> {
+    use sheepdog::app::{Start, WorkbenchOptions};
+    let experiment = sheepdog::experiment::Experiment {
+        name: format!("{}-{}", args.algorithm.name(), scene.name),
+        algorithm: args.algorithm,
+        seed: args.seed,
+        settings,
+        scene,
+    };
+    sheepdog::app::run(WorkbenchOptions {
+        start: Start::Idle {
+            experiment: Box::new(experiment),
+            message,
+            reference: args.reference.clone(),
+        },
         screenshot: args.screenshot,
         exit_after_frames: args.exit_after_frames,
     })

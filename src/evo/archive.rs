@@ -158,34 +158,6 @@ impl Archive {
         }
         grid
     }
-
-    /// Checks what deserialisation cannot: cells in range, sorted and unique, each elite in
-    /// the cell its descriptors fall in.
-    pub fn problems(&self) -> Vec<String> {
-        let mut p = Vec::new();
-        if self.bins == 0 {
-            p.push("bins must be at least 1".to_string());
-            return p;
-        }
-        for (k, e) in self.elites.iter().enumerate() {
-            if e.cell.iter().any(|&c| c >= self.bins) {
-                p.push(format!(
-                    "elite {k}: cell {:?} is outside a grid of {} bins",
-                    e.cell, self.bins
-                ));
-            } else if self.cell_of(&e.descriptors) != e.cell {
-                p.push(format!(
-                    "elite {k}: its descriptors belong in cell {:?}, not {:?}",
-                    self.cell_of(&e.descriptors),
-                    e.cell
-                ));
-            }
-            if k > 0 && self.elites[k - 1].cell >= e.cell {
-                p.push(format!("elite {k}: cells must be unique and in order"));
-            }
-        }
-        p
-    }
 }
 
 #[cfg(test)]
@@ -250,7 +222,6 @@ mod tests {
         }
         let cells: Vec<_> = a.elites().iter().map(|e| e.cell).collect();
         assert_eq!(cells, vec![[0, 0, 2], [0, 2, 0], [1, 1, 1], [2, 0, 0]]);
-        assert!(a.problems().is_empty());
     }
 
     #[test]
@@ -301,12 +272,5 @@ mod tests {
         assert_eq!(pd[0][0].unwrap().fitness, 0.2);
         assert_eq!(pd[2][0].unwrap().fitness, 0.7);
         assert_eq!(pd[0][2].unwrap().fitness, 0.4);
-    }
-
-    #[test]
-    fn problems_catch_a_misplaced_elite() {
-        let mut a = Archive::projection(9, &[ind(0.5, [0.1, 0.1, 0.1])]);
-        a.elites[0].cell = [5, 5, 5];
-        assert_eq!(a.problems().len(), 1);
     }
 }

@@ -144,7 +144,13 @@ impl Evolution {
     }
 
     pub fn metrics(&self, setup: &Setup) -> GenerationMetrics {
-        let fitness: Vec<f64> = match setup.algorithm.search() {
+        self.metrics_of(setup.algorithm.search())
+    }
+
+    /// The metrics of this state under `search`'s rules (max and mean over the population
+    /// or over the archive).
+    pub fn metrics_of(&self, search: Search) -> GenerationMetrics {
+        let fitness: Vec<f64> = match search {
             Search::Ssga => self.population.iter().map(|i| i.fitness).collect(),
             Search::MapElites => self.archive.elites().iter().map(|e| e.fitness).collect(),
         };

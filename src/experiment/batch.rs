@@ -118,7 +118,13 @@ pub fn run_batch(plan: &[PlannedRun], observer: &mut dyn BatchObserver) -> Resul
     let mut references: Vec<(Vec<PathBuf>, crate::evo::Archive)> = Vec::new();
     for (index, p) in plan.iter().enumerate() {
         let dir = RunDir::new(&p.dir);
-        let status = dir.status()?;
+        let status = dir.status().map_err(|e| {
+            anyhow::anyhow!(
+                "{} holds a damaged run, and nothing in it was changed.\n{e}\nTo recover, put back an intact copy of the file named above, or delete {} to run it again from the start",
+                p.dir.display(),
+                p.dir.display()
+            )
+        })?;
         if status != RunStatus::Empty {
             let stored = dir.experiment()?;
             if stored != p.experiment {

@@ -95,15 +95,32 @@ pub fn parse_rows<R: DeserializeOwned>(
         ));
     }
     let mut rows = Vec::new();
+    let mut problems = Vec::new();
+    let at = |line: usize, column: usize, message: String| Problem {
+        line,
+        column,
+        field: None,
+        message,
+    };
     for record in reader.records() {
-        let record = record.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line() as usize);
-            problem(line, 1, format!("not a row: {e}"))
-        })?;
+        let record = match record {
+            Ok(r) => r,
+            Err(e) => {
+                let line = e.position().map_or(0, |p| p.line() as usize);
+                problems.push(at(line, 1, format!("not a row: {e}")));
+                // A row the reader cannot split leaves it nowhere sure to go on from.
+                break;
+            }
+        };
         let line = record.position().map_or(0, |p| p.line() as usize);
-        let row: R = record
-            .deserialize(Some(&found))
-            .map_err(|e| match e.kind() {
+        match record.deserialize::<R>(Some(&found)) {
+            Ok(row) => {
+                if let Some(message) = check(&row) {
+                    problems.push(at(line, 1, message));
+                }
+                rows.push(row);
+            }
+            Err(e) => problems.push(match e.kind() {
                 csv::ErrorKind::Deserialize { err, .. } => {
                     let k = err.field().map(|k| k as usize);
                     let column = k.map_or(1, |k| k + 1);
@@ -113,17 +130,21 @@ pub fn parse_rows<R: DeserializeOwned>(
                     let value = k
                         .and_then(|k| record.get(k))
                         .map_or(String::new(), |v| format!("`{v}` "));
-                    problem(line, column, format!("{name}{value}{}", cannot_be(err)))
+                    at(line, column, format!("{name}{value}{}", cannot_be(err)))
                 }
-                _ => problem(line, 1, format!("not a row: {e}")),
-            })?;
-        if let Some(message) = check(&row) {
-            return Err(problem(line, 1, message));
+                _ => at(line, 1, format!("not a row: {e}")),
+            }),
         }
-        rows.push(row);
+        if problems.len() >= MAX_PROBLEMS {
+            problems.push(at(0, 0, "… and possibly more problems after these".into()));
+            break;
+        }
     }
-    Ok(rows)
+    FileError::unless(path, problems, rows)
 }
+
+/// Problems reported of one file before the rest are left unread.
+const MAX_PROBLEMS: usize = 25;
 
 /// Why a value did not deserialize, in words.
 fn cannot_be(err: &csv::DeserializeError) -> String {

@@ -97,18 +97,17 @@ fn settings_problems(settings: &Settings, prefix: &str, text: &str) -> Vec<Probl
         .collect()
 }
 
-fn check_name(name: &str, field: &str, text: &str) -> Option<Problem> {
+/// Why `name` cannot name a run's directory, if it cannot.
+pub fn name_problem(name: &str) -> Option<String> {
     let ok = !name.is_empty()
         && name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
-    (!ok).then(|| {
-        Problem::located(
-            text,
-            field,
-            format!("`{name}` names a directory: use letters, digits, - and _"),
-        )
-    })
+    (!ok).then(|| format!("`{name}` names a directory: use letters, digits, - and _"))
+}
+
+fn check_name(name: &str, field: &str, text: &str) -> Option<Problem> {
+    name_problem(name).map(|message| Problem::located(text, field, message))
 }
 
 fn resolve(base: &Path, scene: &Path) -> PathBuf {

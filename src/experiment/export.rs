@@ -9,7 +9,8 @@
 
 use super::csv_file::csv_bytes_with_header;
 use super::ron_file::{FileError, read_ron};
-use super::run_dir::load_archive;
+use super::run_checks::{located, loose_population_problems};
+use super::run_dir::{ARCHIVE, EXPERIMENT, POPULATION, RunDir, load_archive};
 use crate::evo::{Archive, Genome, Individual};
 use crate::sim::network::GENES;
 use anyhow::{Result, bail};
@@ -28,9 +29,22 @@ impl Exported {
     pub fn load(path: &Path) -> Result<Self, FileError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| FileError::whole(path, format!("cannot read the file: {e}")))?;
+        // A run's own final files are held to their run; other files to what they are.
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let run = RunDir::new(dir);
+        let own =
+            |name: &str| path.file_name() == Some(name.as_ref()) && run.file(EXPERIMENT).exists();
         if first_token(&text) == Some('[') {
-            let (population, _): (Vec<Individual>, String) = read_ron(path)?;
-            Ok(Exported::Population(population))
+            if own(POPULATION) {
+                return Ok(Exported::Population(run.population()?));
+            }
+            let (population, text): (Vec<Individual>, String) = read_ron(path)?;
+            let found = loose_population_problems(&population);
+            Ok(Exported::Population(located(
+                path, &text, found, population,
+            )?))
+        } else if own(ARCHIVE) {
+            Ok(Exported::Archive(run.archive()?))
         } else {
             Ok(Exported::Archive(load_archive(path)?))
         }

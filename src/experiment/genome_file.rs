@@ -2,15 +2,17 @@
 //! one controller per dog, one after the other (110 × dogs numbers).
 
 use super::ron_file::{FileError, read_ron};
+use super::run_checks::{Found, located};
 use crate::sim::network::{GENES, Weights};
 use std::path::Path;
 
 /// The controllers in a genome file: one (homogeneous) or one per dog.
 pub fn load_genome(path: &Path, dogs: usize) -> Result<Vec<Weights>, FileError> {
-    let (genes, _): (Vec<f64>, String) = read_ron(path)?;
+    let (genes, text): (Vec<f64>, String) = read_ron(path)?;
+    let mut found: Vec<Found> = Vec::new();
     if genes.len() != GENES && genes.len() != GENES * dogs {
-        return Err(FileError::whole(
-            path,
+        found.push((
+            String::new(),
             format!(
                 "a genome has {GENES} weights (one controller for every dog) or {} ({dogs} dogs × {GENES}); this file has {}",
                 GENES * dogs,
@@ -18,16 +20,15 @@ pub fn load_genome(path: &Path, dogs: usize) -> Result<Vec<Weights>, FileError> 
             ),
         ));
     }
-    if let Some((k, g)) = genes
-        .iter()
-        .enumerate()
-        .find(|(_, g)| !(-1.0..=1.0).contains(*g))
-    {
-        return Err(FileError::whole(
-            path,
-            format!("weight {k} is {g}; every weight must be a number in [-1, 1]"),
-        ));
+    for (k, g) in genes.iter().enumerate() {
+        if !(-1.0..=1.0).contains(g) {
+            found.push((
+                format!("[{k}]"),
+                format!("weight {k} is {g}; every weight must be a number in [-1, 1]"),
+            ));
+        }
     }
+    let genes = located(path, &text, found, genes)?;
     let (chunks, _) = genes.as_chunks::<GENES>();
     Ok(chunks.to_vec())
 }

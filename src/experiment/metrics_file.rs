@@ -83,11 +83,19 @@ pub fn metrics_csv(history: &[MetricsRow]) -> Result<Vec<u8>> {
 pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRecord>, FileError> {
     let rows: Vec<MetricsRecord> =
         read_rows_checked(path, Some(&METRICS_COLUMNS), MetricsRecord::problem)?;
-    for (k, pair) in rows.windows(2).enumerate() {
-        if pair[1].generation != pair[0].generation + 1 {
-            return Err(FileError::single(
-                path,
-                Problem {
+    let first = rows.first().filter(|r| r.generation != 1).map(|r| Problem {
+        line: 2,
+        column: 1,
+        field: None,
+        message: format!("generation {} comes first; a run starts at 1", r.generation),
+    });
+    let problems: Vec<Problem> = first
+        .into_iter()
+        .chain(
+            rows.windows(2)
+                .enumerate()
+                .filter(|(_, pair)| pair[1].generation != pair[0].generation + 1)
+                .map(|(k, pair)| Problem {
                     line: k + 3,
                     column: 1,
                     field: None,
@@ -95,9 +103,8 @@ pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRecord>, FileError> {
                         "generation {} follows generation {}",
                         pair[1].generation, pair[0].generation
                     ),
-                },
-            ));
-        }
-    }
-    Ok(rows)
+                }),
+        )
+        .collect();
+    FileError::unless(path, problems, rows)
 }

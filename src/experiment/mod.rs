@@ -14,6 +14,7 @@ pub mod metrics_file;
 pub mod perturbation_file;
 pub mod replay;
 pub mod ron_file;
+pub mod run_checks;
 pub mod run_dir;
 pub mod scene_file;
 

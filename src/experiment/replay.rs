@@ -2,9 +2,9 @@
 //! for allocations the reference archive its genome indexes — found beside the archive in
 //! its run directory, or given.
 
-use super::experiment_file::Experiment;
-use super::ron_file::read_ron;
-use super::run_dir::{EXPERIMENT, REFERENCE, load_archive, reference_controllers};
+use super::run_dir::{
+    ARCHIVE, EXPERIMENT, REFERENCE, RunDir, load_archive, load_reference, reference_controllers,
+};
 use super::scene_file::load_scene;
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::genome::{Decoder, team};
@@ -37,10 +37,13 @@ impl std::str::FromStr for Pick {
 }
 
 /// An archive with what it takes to run its elites.
+#[derive(Clone)]
 pub struct ReplaySource {
     pub archive_path: PathBuf,
     pub archive: Archive,
     pub scene: Scene,
+    /// The file the scene was read from: a scene file, or the run's experiment.ron.
+    pub scene_path: PathBuf,
     /// The reference controllers, for an archive of allocations.
     pub reference: Vec<Weights>,
 }
@@ -48,20 +51,27 @@ pub struct ReplaySource {
 impl ReplaySource {
     /// `scene` overrides the scene of the run directory the archive is in.
     pub fn open(archive_path: &Path, scene: Option<&Path>) -> Result<Self> {
-        let archive = load_archive(archive_path)?;
         let dir = archive_path.parent().unwrap_or(Path::new("."));
-        let scene = match scene {
-            Some(p) => load_scene(p)?,
+        let run = RunDir::new(dir);
+        // A run's own archive is held to its run (grid, genomes, seeds); any other archive
+        // to what an archive is.
+        let own_archive =
+            archive_path.file_name() == Some(ARCHIVE.as_ref()) && run.file(EXPERIMENT).exists();
+        let archive = if own_archive {
+            run.archive()?
+        } else {
+            load_archive(archive_path)?
+        };
+        let (scene, scene_path) = match scene {
+            Some(p) => (load_scene(p)?, p.to_path_buf()),
             None => {
-                let experiment = dir.join(EXPERIMENT);
-                if !experiment.exists() {
+                if !run.file(EXPERIMENT).exists() {
                     bail!(
                         "{} has no {EXPERIMENT} beside it to say which scene its elites were evaluated on: give --scene",
                         archive_path.display()
                     );
                 }
-                let (e, _): (Experiment, String) = read_ron(&experiment)?;
-                e.scene
+                (run.experiment()?.scene, run.file(EXPERIMENT))
             }
         };
         let allocations = archive
@@ -70,7 +80,7 @@ impl ReplaySource {
             .any(|e| matches!(e.genome, Genome::Allocation(_)));
         let reference = if allocations {
             let path = dir.join(REFERENCE);
-            let r = load_archive(&path).with_context(|| {
+            let r = load_reference(&path).with_context(|| {
                 format!(
                     "{} holds allocations: the reference archive they index must be beside it",
                     archive_path.display()
@@ -84,6 +94,7 @@ impl ReplaySource {
             archive_path: archive_path.to_path_buf(),
             archive,
             scene,
+            scene_path,
             reference,
         };
         for e in source.archive.elites() {

@@ -16,12 +16,17 @@
 use super::atomic::{write_atomic, write_ron_atomic};
 use super::experiment_file::Experiment;
 use super::metrics_file::metrics_csv;
+use super::metrics_file::read_metrics;
 use super::ron_file::{FileError, read_ron};
+use super::run_checks::{
+    RunShape, SeedIndex, archive_problems, checkpoint_problems, experiment_problems, located,
+    metrics_agreement, population_problems, reference_problems,
+};
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::{Archive, Evolution, GenerationMetrics, Genome, Individual, Setup};
 use crate::sim::network::{GENES, Weights};
 use crate::sim::{SIMULATION_VERSION, Simulator};
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result, anyhow, bail};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -95,6 +100,18 @@ pub struct RunDir {
     pub path: PathBuf,
 }
 
+/// What a run directory holds, every file checked on its own and against the others.
+struct Stored {
+    experiment: Experiment,
+    reference: Option<Archive>,
+    checkpoint: Checkpoint,
+    /// Generations the checkpoint holds that `metrics.csv` does not yet (0, or 1 where a
+    /// run stopped between writing the two).
+    metrics_behind: usize,
+    /// `archive.ron` is written (and agrees with the checkpoint).
+    finished: bool,
+}
+
 impl RunDir {
     pub fn new(path: &Path) -> Self {
         RunDir {
@@ -106,44 +123,148 @@ impl RunDir {
         self.path.join(name)
     }
 
-    pub fn status(&self) -> Result<RunStatus> {
-        if !self.file(CHECKPOINT).exists() {
-            return Ok(RunStatus::Empty);
-        }
-        let experiment = self.experiment()?;
-        let checkpoint = self.checkpoint()?;
-        let (g, total) = (
-            checkpoint.evolution.generation,
-            experiment.settings.generations,
-        );
-        Ok(if g >= total && self.file(ARCHIVE).exists() {
-            RunStatus::Finished
-        } else {
-            RunStatus::InProgress {
-                generation: g,
-                generations: total,
-            }
+    /// What the run is at. Every file is checked on its own and against the others: a
+    /// damaged file is an error, not a status.
+    pub fn status(&self) -> Result<RunStatus, FileError> {
+        Ok(match self.stored()? {
+            None => RunStatus::Empty,
+            Some(s) if s.finished => RunStatus::Finished,
+            Some(s) => RunStatus::InProgress {
+                generation: s.checkpoint.evolution.generation,
+                generations: s.experiment.settings.generations,
+            },
         })
     }
 
+    /// Everything the directory holds, every file checked; None when it holds no
+    /// checkpoint (no run, or one killed before its first generation was saved).
+    fn stored(&self) -> Result<Option<Stored>, FileError> {
+        if !self.file(CHECKPOINT).exists() {
+            return Ok(None);
+        }
+        let experiment = self.experiment()?;
+        let reference = match experiment.algorithm.genome_kind() {
+            GenomeKind::Allocation => Some(self.reference()?),
+            _ => None,
+        };
+        let shape = RunShape {
+            experiment: &experiment,
+            reference_size: reference.as_ref().map_or(0, Archive::size),
+        };
+        let checkpoint = read_checkpoint(&self.file(CHECKPOINT), &shape)?;
+        let evolution = &checkpoint.evolution;
+        let at_end = evolution.generation >= experiment.settings.generations;
+        let finished = self.file(ARCHIVE).exists();
+        if finished {
+            let archive = self.checked_archive(&shape)?;
+            let path = self.file(ARCHIVE);
+            if !at_end {
+                return Err(FileError::whole(
+                    &path,
+                    format!(
+                        "a finished run's archive, but the checkpoint is at generation {} of {}",
+                        evolution.generation, experiment.settings.generations
+                    ),
+                ));
+            }
+            if archive != evolution.archive {
+                return Err(FileError::whole(
+                    &path,
+                    "is not the final archive that checkpoint.ron holds",
+                ));
+            }
+            let path = self.file(POPULATION);
+            if !path.exists() {
+                return Err(FileError::whole(
+                    &path,
+                    "is missing: a finished run writes it before archive.ron",
+                ));
+            }
+            if self.checked_population(&shape)? != evolution.population {
+                return Err(FileError::whole(
+                    &path,
+                    "is not the final population that checkpoint.ron holds",
+                ));
+            }
+        }
+        let path = self.file(METRICS);
+        let rows = if path.exists() {
+            read_metrics(&path)?
+        } else {
+            Vec::new()
+        };
+        let problems = metrics_agreement(&rows, &checkpoint.history, finished);
+        if !problems.is_empty() {
+            return Err(FileError { path, problems });
+        }
+        let metrics_behind = checkpoint.history.len() - rows.len();
+        Ok(Some(Stored {
+            experiment,
+            reference,
+            checkpoint,
+            metrics_behind,
+            finished,
+        }))
+    }
+
     pub fn experiment(&self) -> Result<Experiment, FileError> {
-        Ok(read_ron(&self.file(EXPERIMENT))?.0)
+        load_run_experiment(&self.file(EXPERIMENT))
     }
 
+    /// The checkpoint, checked against the run's experiment and reference archive.
     pub fn checkpoint(&self) -> Result<Checkpoint, FileError> {
-        Ok(read_ron(&self.file(CHECKPOINT))?.0)
+        let experiment = self.experiment()?;
+        let reference_size = match experiment.algorithm.genome_kind() {
+            GenomeKind::Allocation => self.reference()?.size(),
+            _ => 0,
+        };
+        let shape = RunShape {
+            experiment: &experiment,
+            reference_size,
+        };
+        read_checkpoint(&self.file(CHECKPOINT), &shape)
     }
 
+    /// The final archive, checked against the run's experiment and reference archive.
     pub fn archive(&self) -> Result<Archive, FileError> {
-        load_archive(&self.file(ARCHIVE))
+        let experiment = self.experiment()?;
+        let reference_size = match experiment.algorithm.genome_kind() {
+            GenomeKind::Allocation => self.reference()?.size(),
+            _ => 0,
+        };
+        self.checked_archive(&RunShape {
+            experiment: &experiment,
+            reference_size,
+        })
     }
 
+    /// The final population, checked against the run's experiment and reference archive.
     pub fn population(&self) -> Result<Vec<Individual>, FileError> {
-        Ok(read_ron(&self.file(POPULATION))?.0)
+        let experiment = self.experiment()?;
+        let reference_size = match experiment.algorithm.genome_kind() {
+            GenomeKind::Allocation => self.reference()?.size(),
+            _ => 0,
+        };
+        self.checked_population(&RunShape {
+            experiment: &experiment,
+            reference_size,
+        })
     }
 
     pub fn reference(&self) -> Result<Archive, FileError> {
-        load_archive(&self.file(REFERENCE))
+        load_reference(&self.file(REFERENCE))
+    }
+
+    fn checked_archive(&self, shape: &RunShape) -> Result<Archive, FileError> {
+        load_run_archive(&self.file(ARCHIVE), shape)
+    }
+
+    fn checked_population(&self, shape: &RunShape) -> Result<Vec<Individual>, FileError> {
+        let path = self.file(POPULATION);
+        let (population, text): (Vec<Individual>, String) = read_ron(&path)?;
+        let generation = shape.experiment.settings.generations;
+        let found = population_problems(&population, "", shape, generation);
+        located(&path, &text, found, population)
     }
 
     fn write_ron<T: Serialize>(&self, name: &str, value: &T) -> Result<()> {
@@ -167,52 +288,66 @@ impl RunDir {
         let shown = self.path.display();
         let existing = self.file(CHECKPOINT).exists();
         if existing && !options.resume && !options.force {
-            let state = match self.status()? {
-                RunStatus::Finished => "a finished run".to_string(),
-                RunStatus::InProgress {
+            let state = match self.status() {
+                Ok(RunStatus::Finished) => "a finished run".to_string(),
+                Ok(RunStatus::InProgress {
                     generation,
                     generations,
-                } => format!("a run at generation {generation} of {generations}"),
-                RunStatus::Empty => "a run".to_string(),
+                }) => format!("a run at generation {generation} of {generations}"),
+                Ok(RunStatus::Empty) => "a run".to_string(),
+                Err(e) => format!("a damaged run ({e})"),
             };
             bail!(
                 "{shown} already holds {state}: pass --resume to continue it or --force to replace it"
             );
         }
         let resuming = existing && options.resume && !options.force;
-        let (experiment, reference) = if resuming {
-            let version = self.checkpoint()?.simulation_version;
+        let stored = if resuming {
+            let stored = self
+                .stored()
+                .map_err(|e| {
+                    anyhow!(
+                        "cannot resume {shown}: it holds a damaged run, and nothing in it was changed.\n{e}\nTo recover, put back an intact copy of the file named above, or pass --force to start the run again from generation 1 (which deletes what {shown} holds)"
+                    )
+                })?
+                .with_context(|| format!("{shown} holds no checkpoint to resume"))?;
+            let version = stored.checkpoint.simulation_version;
             if version != SIMULATION_VERSION {
                 bail!(
                     "{shown} holds a run of simulation version {version}, and this build simulates version {SIMULATION_VERSION}, whose trials come out differently: resuming would mix the two in one run. Finish it with the build that started it, or pass --force to start it again"
                 );
             }
-            let stored = self.experiment()?;
-            if let Some(diff) = experiment.and_then(|given| difference(&stored, given)) {
+            if let Some(diff) = experiment.and_then(|given| difference(&stored.experiment, given)) {
                 bail!(
                     "{shown} holds a run of a different experiment ({diff} differ); resume it without changing it, or pass --force to replace it"
                 );
             }
-            let reference = match stored.algorithm.genome_kind() {
-                GenomeKind::Allocation => Some(self.reference()?),
-                _ => None,
-            };
-            (stored, reference)
+            Some(stored)
         } else {
-            let experiment = experiment
-                .with_context(|| format!("{shown} holds no run to resume: give an experiment"))?
-                .clone();
-            std::fs::create_dir_all(&self.path)
-                .with_context(|| format!("cannot create {shown}"))?;
-            for stale in [CHECKPOINT, METRICS, ARCHIVE, POPULATION, REFERENCE] {
-                let _ = std::fs::remove_file(self.file(stale));
-            }
-            self.write_ron(EXPERIMENT, &experiment)?;
-            if let Some(r) = reference {
-                self.write_ron(REFERENCE, r)?;
-            }
-            (experiment, reference.cloned())
+            None
         };
+        let (experiment, reference) = match &stored {
+            Some(s) => (s.experiment.clone(), s.reference.clone()),
+            None => {
+                let given = experiment.with_context(|| {
+                    format!("{shown} holds no run to resume: give an experiment")
+                })?;
+                if let Some(r) = reference
+                    && let Some((field, message)) = reference_problems(r).first()
+                {
+                    bail!("the reference archive cannot be used: `{field}`: {message}");
+                }
+                (given.clone(), reference.cloned())
+            }
+        };
+        let shape = RunShape {
+            experiment: &experiment,
+            reference_size: reference.as_ref().map_or(0, Archive::size),
+        };
+        let found = experiment_problems(&experiment);
+        if let Some((field, message)) = found.first() {
+            bail!("the experiment cannot be run: `{field}`: {message}");
+        }
         let controllers = match &reference {
             Some(r) => reference_controllers(r)
                 .with_context(|| format!("the reference archive of {shown}"))?,
@@ -231,20 +366,36 @@ impl RunDir {
         }
 
         let clock = Instant::now();
-        let (mut evolution, mut history, base_elapsed) = if resuming {
-            let c = self.checkpoint()?;
-            let base = c.history.last().map_or(0.0, |r| r.elapsed_s);
-            (c.evolution, c.history, base)
-        } else {
-            let evolution = Evolution::start(&setup);
-            let row = MetricsRow {
-                metrics: evolution.metrics(&setup),
-                elapsed_s: clock.elapsed().as_secs_f64(),
-            };
-            observe(&row, &evolution);
-            let history = vec![row];
-            self.save(&evolution, &history)?;
-            (evolution, history, 0.0)
+        let (mut evolution, mut history, base_elapsed) = match stored {
+            Some(s) => {
+                let c = s.checkpoint;
+                if s.metrics_behind > 0 {
+                    // Stopped between the checkpoint and metrics.csv: catch the file up.
+                    self.write_metrics(&c.history)?;
+                }
+                let base = c.history.last().map_or(0.0, |r| r.elapsed_s);
+                (c.evolution, c.history, base)
+            }
+            None => {
+                std::fs::create_dir_all(&self.path)
+                    .with_context(|| format!("cannot create {shown}"))?;
+                for stale in [CHECKPOINT, METRICS, ARCHIVE, POPULATION, REFERENCE] {
+                    let _ = std::fs::remove_file(self.file(stale));
+                }
+                self.write_ron(EXPERIMENT, &experiment)?;
+                if let Some(r) = &reference {
+                    self.write_ron(REFERENCE, r)?;
+                }
+                let evolution = Evolution::start(&setup);
+                let row = MetricsRow {
+                    metrics: evolution.metrics(&setup),
+                    elapsed_s: clock.elapsed().as_secs_f64(),
+                };
+                observe(&row, &evolution);
+                let history = vec![row];
+                self.save(&evolution, &history, &shape)?;
+                (evolution, history, 0.0)
+            }
         };
         while !evolution.finished(&setup) {
             let stop_here = options
@@ -262,7 +413,7 @@ impl RunDir {
             };
             observe(&row, &evolution);
             history.push(row);
-            self.save(&evolution, &history)?;
+            self.save(&evolution, &history, &shape)?;
         }
         if !self.file(ARCHIVE).exists() || !self.file(POPULATION).exists() {
             self.write_ron(POPULATION, &evolution.population)?;
@@ -271,12 +422,21 @@ impl RunDir {
         Ok(RunOutcome::Finished)
     }
 
-    fn save(&self, evolution: &Evolution, history: &[MetricsRow]) -> Result<()> {
+    fn save(&self, evolution: &Evolution, history: &[MetricsRow], shape: &RunShape) -> Result<()> {
         let checkpoint = Checkpoint {
             simulation_version: SIMULATION_VERSION,
             evolution: evolution.clone(),
             history: history.to_vec(),
         };
+        let found = checkpoint_problems(&checkpoint, shape);
+        if !found.is_empty() {
+            let listed: Vec<String> = found.iter().map(|(f, m)| format!("`{f}`: {m}")).collect();
+            bail!(
+                "a bug: the state after generation {} is not a valid checkpoint, so it was not written ({})",
+                evolution.generation,
+                listed.join("; ")
+            );
+        }
         self.write_ron(CHECKPOINT, &checkpoint)?;
         self.write_metrics(history)
     }
@@ -314,15 +474,41 @@ fn difference(a: &Experiment, b: &Experiment) -> Option<String> {
     (!parts.is_empty()).then(|| parts.join(", "))
 }
 
-/// Reads and checks an archive file.
+/// Reads and checks an archive file that may belong to no run (an export, a replay of an
+/// archive given by path): its grid, cells and elites.
 pub fn load_archive(path: &Path) -> Result<Archive, FileError> {
-    let (archive, _): (Archive, String) = read_ron(path)?;
-    let problems = archive.problems();
-    if problems.is_empty() {
-        Ok(archive)
-    } else {
-        Err(FileError::whole(path, problems.join("; ")))
-    }
+    let (archive, text): (Archive, String) = read_ron(path)?;
+    let found = archive_problems(&archive, "", None);
+    located(path, &text, found, archive)
+}
+
+/// Reads and checks a reference archive: an archive of single controllers.
+pub fn load_reference(path: &Path) -> Result<Archive, FileError> {
+    let (archive, text): (Archive, String) = read_ron(path)?;
+    let found = reference_problems(&archive);
+    located(path, &text, found, archive)
+}
+
+/// Reads and checks a run's final archive against the run.
+fn load_run_archive(path: &Path, shape: &RunShape) -> Result<Archive, FileError> {
+    let (archive, text): (Archive, String) = read_ron(path)?;
+    let index = SeedIndex::new(shape.experiment, shape.experiment.settings.generations);
+    let found = archive_problems(&archive, "", Some((shape, &index)));
+    located(path, &text, found, archive)
+}
+
+/// Reads and checks a checkpoint against its run.
+fn read_checkpoint(path: &Path, shape: &RunShape) -> Result<Checkpoint, FileError> {
+    let (checkpoint, text): (Checkpoint, String) = read_ron(path)?;
+    let found = checkpoint_problems(&checkpoint, shape);
+    located(path, &text, found, checkpoint)
+}
+
+/// Reads and checks the experiment a run directory stores, its scene included.
+pub fn load_run_experiment(path: &Path) -> Result<Experiment, FileError> {
+    let (experiment, text): (Experiment, String) = read_ron(path)?;
+    let found = experiment_problems(&experiment);
+    located(path, &text, found, experiment)
 }
 
 /// The controllers of a reference archive, in cell order: every elite must be one
@@ -365,5 +551,11 @@ pub fn merge_runs(dirs: &[PathBuf]) -> Result<Archive> {
                 .with_context(|| format!("{}", dir.display()))?,
         }
     }
-    merged.context("no run directories given")
+    let merged = merged.context("no run directories given")?;
+    if let Some((field, message)) = reference_problems(&merged).first() {
+        bail!(
+            "a bug: the merged reference archive is not valid, so it was not written: `{field}`: {message}"
+        );
+    }
+    Ok(merged)
 }

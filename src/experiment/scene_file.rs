@@ -26,6 +26,15 @@ pub fn load_named_scene(choice: &str) -> Result<Scene, FileError> {
         .map_err(|p| FileError::single(Path::new(&format!("(built-in) scenes/{name}.ron")), p))
 }
 
+/// One of the study's scenes as built into the binary: `easy`, `medium` or `difficult`.
+pub fn shipped_scene(name: &str) -> Scene {
+    let (_, text) = SHIPPED
+        .iter()
+        .find(|(n, _)| *n == name)
+        .unwrap_or_else(|| panic!("`{name}` is not a shipped scene"));
+    super::ron_file::parse_ron(text).expect("the shipped scenes are valid")
+}
+
 /// Reads and checks a scene file.
 pub fn load_scene(path: &Path) -> Result<Scene, FileError> {
     let (scene, text): (Scene, String) = read_ron(path)?;

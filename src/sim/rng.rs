@@ -37,6 +37,12 @@ impl Rng {
         }
     }
 
+    /// Whether the state is all zeros: xoshiro never reaches it from a seed, and once
+    /// there draws only zeros.
+    pub fn is_degenerate(&self) -> bool {
+        self.s == [0; 4]
+    }
+
     pub fn next_u64(&mut self) -> u64 {
         let s = &mut self.s;
         let result = (s[0].wrapping_add(s[3])).rotate_left(23).wrapping_add(s[0]);

@@ -333,7 +333,12 @@ mod tests {
         // build to the same bits).
         #[cfg(target_arch = "x86_64")]
         if !std::arch::is_x86_feature_detected!("avx2") {
-            eprintln!("skipped: this processor has no AVX2, so there is no AVX2 build to compare");
+            // Straight to standard error, so that `cargo test` shows it uncaptured.
+            use std::io::Write;
+            let _ = writeln!(
+                std::io::stderr(),
+                "SKIPPED the AVX2 comparison: this processor has no AVX2, so there is no AVX2 build to compare"
+            );
             return;
         }
         let sim = Simulator::new(&easy_scene());
