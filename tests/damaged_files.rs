@@ -542,7 +542,7 @@ fn fuzz(kind: Kind) {
                 outcome.log
             );
             assert!(
-                same_results(&outcome, &clean),
+                same_results(&outcome, &clean, target.file),
                 "{context}: an unchanged file gave another result than the original"
             );
         }
@@ -555,12 +555,14 @@ fn fuzz(kind: Kind) {
     );
 }
 
-/// Two outcomes wrote the same results (wall times and reports' timestamps aside).
-fn same_results(a: &Outcome, b: &Outcome) -> bool {
+/// Two outcomes wrote the same results: the same final archive and population (wall times
+/// aside), the damaged file itself left out, since its bytes were the input.
+fn same_results(a: &Outcome, b: &Outcome, damaged: &str) -> bool {
     let strip = |files: &[(String, Vec<u8>)]| -> Vec<(String, Vec<u8>)> {
         files
             .iter()
             .filter(|(name, _)| name.ends_with("archive.ron") || name.ends_with("population.ron"))
+            .filter(|(name, _)| name != damaged)
             .cloned()
             .collect()
     };

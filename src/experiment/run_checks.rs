@@ -17,6 +17,7 @@ use crate::evo::algorithm::{GenomeKind, Search};
 use crate::evo::{Archive, Genome, Individual, trial_seed};
 use crate::sim::Descriptors;
 use crate::sim::network::GENES;
+use crate::sim::rng::mix;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -56,15 +57,20 @@ pub fn located<T>(path: &Path, text: &str, found: Vec<Found>, value: T) -> Resul
     FileError::unless(path, problems, value)
 }
 
-/// What a run's genomes and results must fit: its experiment and, for allocation runs, the
-/// number of elites in its reference archive.
+/// What a run's genomes and results must fit: its experiment and, for allocation runs, its
+/// reference archive.
 #[derive(Clone, Copy, Debug)]
 pub struct RunShape<'a> {
     pub experiment: &'a Experiment,
-    pub reference_size: usize,
+    pub reference: Option<&'a Archive>,
 }
 
 impl RunShape<'_> {
+    /// The elites an allocation may index.
+    pub fn reference_size(&self) -> usize {
+        self.reference.map_or(0, Archive::size)
+    }
+
     fn kind(&self) -> GenomeKind {
         self.experiment.algorithm.genome_kind()
     }
@@ -200,12 +206,12 @@ pub fn genome_problems(genome: &Genome, field: &str, shape: Option<&RunShape>) -
                     ));
                 }
                 for (k, &i) in a.iter().enumerate() {
-                    if i as usize >= s.reference_size {
+                    if i as usize >= s.reference_size() {
                         found.push((
                             format!("{field}[{k}]"),
                             format!(
                                 "index {i} is past the reference archive, whose {} elites are numbered from 0",
-                                s.reference_size
+                                s.reference_size()
                             ),
                         ));
                     }
@@ -517,6 +523,34 @@ pub fn checkpoint_problems(c: &Checkpoint, shape: &RunShape) -> Vec<Found> {
         ));
     }
     found
+}
+
+/// A digest of everything an archive holds, from the numbers' bits (not from any file
+/// format): two archives with the same digest hold the same elites, as sure as 64 bits
+/// make it.
+pub fn archive_digest(archive: &Archive) -> u64 {
+    let mut h = mix(archive.bins as u64);
+    let mut add = |word: u64| h = mix(h ^ word);
+    for e in archive.elites() {
+        e.cell.iter().for_each(|&c| add(c as u64));
+        match &e.genome {
+            Genome::Weights(w) => {
+                add(0);
+                w.iter().for_each(|g| add(g.to_bits()));
+            }
+            Genome::Allocation(a) => {
+                add(1);
+                a.iter().for_each(|&i| add(i as u64));
+            }
+        }
+        add(e.fitness.to_bits());
+        e.descriptors
+            .as_array()
+            .iter()
+            .for_each(|d| add(d.to_bits()));
+        e.seeds.iter().for_each(|&s| add(s));
+    }
+    h
 }
 
 /// Problems with a run's history of `generations` generations of `population`.

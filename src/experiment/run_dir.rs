@@ -19,8 +19,8 @@ use super::metrics_file::metrics_csv;
 use super::metrics_file::read_metrics;
 use super::ron_file::{FileError, read_ron};
 use super::run_checks::{
-    RunShape, SeedIndex, archive_problems, checkpoint_problems, experiment_problems, located,
-    metrics_agreement, population_problems, reference_problems,
+    RunShape, SeedIndex, archive_digest, archive_problems, checkpoint_problems,
+    experiment_problems, located, metrics_agreement, population_problems, reference_problems,
 };
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::{Archive, Evolution, GenerationMetrics, Genome, Individual, Setup};
@@ -52,8 +52,20 @@ pub struct Checkpoint {
     /// The `SIMULATION_VERSION` of the build that wrote it (1 where none is recorded).
     #[serde(default = "unrecorded_version")]
     pub simulation_version: u32,
+    /// What the run was started on: its experiment and the digest of its reference archive
+    /// (`archive_digest`), so that an `experiment.ron` or `reference.ron` edited since is
+    /// told. None in checkpoints written before they were recorded.
+    #[serde(default)]
+    pub started: Option<Started>,
     pub evolution: Evolution,
     pub history: Vec<MetricsRow>,
+}
+
+/// What a run was started on, as its checkpoints record it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Started {
+    pub experiment: Experiment,
+    pub reference_digest: Option<u64>,
 }
 
 /// The version of checkpoints written before versions were recorded.
@@ -149,9 +161,25 @@ impl RunDir {
         };
         let shape = RunShape {
             experiment: &experiment,
-            reference_size: reference.as_ref().map_or(0, Archive::size),
+            reference: reference.as_ref(),
         };
         let checkpoint = read_checkpoint(&self.file(CHECKPOINT), &shape)?;
+        if let Some(started) = &checkpoint.started {
+            if let Some(parts) = difference(&started.experiment, &experiment) {
+                return Err(FileError::whole(
+                    &self.file(EXPERIMENT),
+                    format!(
+                        "is not the experiment the run was started on ({parts} differ from what checkpoint.ron records): it was edited since"
+                    ),
+                ));
+            }
+            if started.reference_digest != reference.as_ref().map(archive_digest) {
+                return Err(FileError::whole(
+                    &self.file(REFERENCE),
+                    "is not the reference archive the run was started on (its digest differs from what checkpoint.ron records): it was edited since",
+                ));
+            }
+        }
         let evolution = &checkpoint.evolution;
         let at_end = evolution.generation >= experiment.settings.generations;
         let finished = self.file(ARCHIVE).exists();
@@ -213,41 +241,33 @@ impl RunDir {
 
     /// The checkpoint, checked against the run's experiment and reference archive.
     pub fn checkpoint(&self) -> Result<Checkpoint, FileError> {
-        let experiment = self.experiment()?;
-        let reference_size = match experiment.algorithm.genome_kind() {
-            GenomeKind::Allocation => self.reference()?.size(),
-            _ => 0,
-        };
-        let shape = RunShape {
-            experiment: &experiment,
-            reference_size,
-        };
-        read_checkpoint(&self.file(CHECKPOINT), &shape)
+        self.with_shape(|shape| read_checkpoint(&self.file(CHECKPOINT), shape))
     }
 
     /// The final archive, checked against the run's experiment and reference archive.
     pub fn archive(&self) -> Result<Archive, FileError> {
-        let experiment = self.experiment()?;
-        let reference_size = match experiment.algorithm.genome_kind() {
-            GenomeKind::Allocation => self.reference()?.size(),
-            _ => 0,
-        };
-        self.checked_archive(&RunShape {
-            experiment: &experiment,
-            reference_size,
-        })
+        self.with_shape(|shape| self.checked_archive(shape))
     }
 
     /// The final population, checked against the run's experiment and reference archive.
     pub fn population(&self) -> Result<Vec<Individual>, FileError> {
+        self.with_shape(|shape| self.checked_population(shape))
+    }
+
+    /// `read` given what the run's files must fit: its experiment, and the size of its
+    /// reference archive (allocation runs).
+    fn with_shape<T>(
+        &self,
+        read: impl FnOnce(&RunShape) -> Result<T, FileError>,
+    ) -> Result<T, FileError> {
         let experiment = self.experiment()?;
-        let reference_size = match experiment.algorithm.genome_kind() {
-            GenomeKind::Allocation => self.reference()?.size(),
-            _ => 0,
+        let reference = match experiment.algorithm.genome_kind() {
+            GenomeKind::Allocation => Some(self.reference()?),
+            _ => None,
         };
-        self.checked_population(&RunShape {
+        read(&RunShape {
             experiment: &experiment,
-            reference_size,
+            reference: reference.as_ref(),
         })
     }
 
@@ -342,7 +362,7 @@ impl RunDir {
         };
         let shape = RunShape {
             experiment: &experiment,
-            reference_size: reference.as_ref().map_or(0, Archive::size),
+            reference: reference.as_ref(),
         };
         let found = experiment_problems(&experiment);
         if let Some((field, message)) = found.first() {
@@ -425,6 +445,10 @@ impl RunDir {
     fn save(&self, evolution: &Evolution, history: &[MetricsRow], shape: &RunShape) -> Result<()> {
         let checkpoint = Checkpoint {
             simulation_version: SIMULATION_VERSION,
+            started: Some(Started {
+                experiment: shape.experiment.clone(),
+                reference_digest: shape.reference.map(archive_digest),
+            }),
             evolution: evolution.clone(),
             history: history.to_vec(),
         };
