@@ -9,7 +9,8 @@
 //! unchanged when it reads back as the same value, and then the command must give the
 //! same result as on the original. Every command is bounded in time.
 //!
-//! The mutations are drawn from `SHEEPDOG_FUZZ_SEED` (default 1), which the test prints.
+//! The mutations are drawn from `SHEEPDOG_FUZZ_SEED` (default 1), which the test prints;
+//! with `SHEEPDOG_FUZZ_VERBOSE` set, every case says what it did and what the command said.
 
 mod common;
 
@@ -545,6 +546,19 @@ fn fuzz(kind: Kind) {
                 same_results(&outcome, &clean, target.file),
                 "{context}: an unchanged file gave another result than the original"
             );
+        }
+        if std::env::var_os("SHEEPDOG_FUZZ_VERBOSE").is_some() {
+            let said = outcome
+                .log
+                .lines()
+                .find(|l| l.contains(target.file))
+                .unwrap_or("");
+            let verdict = if outcome.accepted {
+                "accepted"
+            } else {
+                "refused"
+            };
+            eprintln!("{context}: {verdict}: {said}");
         }
         refused += usize::from(!outcome.accepted);
     }

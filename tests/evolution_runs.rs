@@ -494,3 +494,48 @@ fn a_bad_experiment_file_names_the_field() {
         "{err}"
     );
 }
+
+#[test]
+fn a_run_read_while_another_process_runs_it_is_read_but_not_resumed() {
+    // Between reading a running run's checkpoint and its metrics.csv, the run may write
+    // both again: metrics.csv is then one generation ahead, and agrees on the rest.
+    let tmp = tempfile::tempdir().unwrap();
+    let (read_at, ran_on) = (tmp.path().join("read"), tmp.path().join("ran"));
+    let e = experiment(Algorithm::Mhom, 6, 5, 2);
+    let stop = |k| RunOptions {
+        stop_after: Some(k),
+        ..Default::default()
+    };
+    run(&ran_on, &e, None, stop(2));
+    std::fs::create_dir_all(&read_at).unwrap();
+    for entry in std::fs::read_dir(&ran_on).unwrap() {
+        let entry = entry.unwrap();
+        std::fs::copy(entry.path(), read_at.join(entry.file_name())).unwrap();
+    }
+    let resume = RunOptions {
+        resume: true,
+        ..stop(3)
+    };
+    run(&ran_on, &e, None, resume);
+    std::fs::copy(ran_on.join(METRICS), read_at.join(METRICS)).unwrap();
+    assert_eq!(
+        RunDir::new(&read_at).status().unwrap(),
+        RunStatus::InProgress {
+            generation: 2,
+            generations: 5
+        },
+        "a run read mid-write is read"
+    );
+    let before = common::snapshot(&read_at);
+    let out = sheepdog(&[
+        "evolve",
+        "--out",
+        read_at.to_str().unwrap(),
+        "--resume",
+        "--quiet",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(err.contains("running elsewhere"), "{err}");
+    assert_eq!(common::snapshot(&read_at), before, "nothing was changed");
+}

@@ -620,21 +620,19 @@ fn history_problems(history: &[MetricsRow], generations: u32, population: u32) -
     found
 }
 
-/// Problems with a run's `metrics.csv` against its checkpoint's history: the file is the
-/// history's first rows, all of them or, where a run was stopped between writing the two
-/// files, all but the last. A finished run's (`complete`) holds them all.
+/// Problems with a run's `metrics.csv` against its checkpoint's history. The two are
+/// written one after the other (the checkpoint first), so a run stopped between them has a
+/// file one generation behind, and a run read while it runs may have moved on between the
+/// reads, one generation ahead; their common rows must agree. A finished run's
+/// (`complete`) file holds the history exactly.
 pub fn metrics_agreement(
     rows: &[MetricsRecord],
     history: &[MetricsRow],
     complete: bool,
 ) -> Vec<Problem> {
     let mut problems = Vec::new();
-    let least = if complete {
-        history.len()
-    } else {
-        history.len().saturating_sub(1)
-    };
-    if rows.len() > history.len() || rows.len() < least {
+    let slack = usize::from(!complete);
+    if rows.len() > history.len() + slack || rows.len() + slack < history.len() {
         problems.push(Problem {
             line: 0,
             column: 0,

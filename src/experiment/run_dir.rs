@@ -117,9 +117,9 @@ struct Stored {
     experiment: Experiment,
     reference: Option<Archive>,
     checkpoint: Checkpoint,
-    /// Generations the checkpoint holds that `metrics.csv` does not yet (0, or 1 where a
-    /// run stopped between writing the two).
-    metrics_behind: usize,
+    /// Rows of `metrics.csv`: the checkpoint's generations, one fewer where a run stopped
+    /// between writing the two, one more where another process is running the run.
+    metrics_rows: usize,
     /// `archive.ron` is written (and agrees with the checkpoint).
     finished: bool,
 }
@@ -225,12 +225,12 @@ impl RunDir {
         if !problems.is_empty() {
             return Err(FileError { path, problems });
         }
-        let metrics_behind = checkpoint.history.len() - rows.len();
+        let metrics_rows = rows.len();
         Ok(Some(Stored {
             experiment,
             reference,
             checkpoint,
-            metrics_behind,
+            metrics_rows,
             finished,
         }))
     }
@@ -389,7 +389,12 @@ impl RunDir {
         let (mut evolution, mut history, base_elapsed) = match stored {
             Some(s) => {
                 let c = s.checkpoint;
-                if s.metrics_behind > 0 {
+                if s.metrics_rows > c.history.len() {
+                    bail!(
+                        "{shown} is running elsewhere: its metrics.csv is a generation ahead of its checkpoint.ron. Stop the other process (or wait for it to finish) before resuming"
+                    );
+                }
+                if s.metrics_rows < c.history.len() {
                     // Stopped between the checkpoint and metrics.csv: catch the file up.
                     self.write_metrics(&c.history)?;
                 }
