@@ -2,7 +2,7 @@
 //! one controller per dog, one after the other (110 × dogs numbers).
 
 use super::ron_file::{FileError, read_ron};
-use super::run_checks::{Found, located};
+use super::run_checks::{Found, located, shown};
 use crate::sim::network::{GENES, Weights};
 use std::path::Path;
 
@@ -24,7 +24,10 @@ pub fn load_genome(path: &Path, dogs: usize) -> Result<Vec<Weights>, FileError> 
         if !(-1.0..=1.0).contains(g) {
             found.push((
                 format!("[{k}]"),
-                format!("weight {k} is {g}; every weight must be a number in [-1, 1]"),
+                format!(
+                    "weight {k} is {}; every weight must be a number in [-1, 1]",
+                    shown(*g)
+                ),
             ));
         }
     }

@@ -3,6 +3,7 @@
 
 use super::csv_file::{csv_bytes, read_rows_checked};
 use super::ron_file::{FileError, Problem};
+use super::run_checks::shown;
 use super::run_dir::MetricsRow;
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
@@ -62,10 +63,13 @@ impl MetricsRecord {
             ("elapsed_s", self.elapsed_s),
         ];
         if let Some((name, v)) = numbers.iter().find(|(_, v)| !v.is_finite()) {
-            return Some(format!("column `{name}`: {v} is not finite"));
+            return Some(format!("column `{name}`: {} is not finite", shown(*v)));
         }
         if let Some((name, v)) = numbers[..2].iter().find(|(_, v)| !(0.0..=1.0).contains(v)) {
-            return Some(format!("column `{name}`: {v} is not a fitness in [0, 1]"));
+            return Some(format!(
+                "column `{name}`: {} is not a fitness in [0, 1]",
+                shown(*v)
+            ));
         }
         None
     }

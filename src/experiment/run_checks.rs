@@ -110,6 +110,16 @@ impl SeedIndex {
     }
 }
 
+/// A number as a message shows it: as written, unless so large or small that it would run
+/// to hundreds of digits (1e300 is shown so, not in full).
+pub fn shown(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-6..1e15).contains(&v.abs()) {
+        v.to_string()
+    } else {
+        format!("{v:e}")
+    }
+}
+
 fn join(prefix: &str, name: &str) -> String {
     if prefix.is_empty() {
         name.to_string()
@@ -181,7 +191,10 @@ pub fn genome_problems(genome: &Genome, field: &str, shape: Option<&RunShape>) -
                 if !(-1.0..=1.0).contains(v) {
                     found.push((
                         format!("{field}[{k}]"),
-                        format!("{v} is not a weight: weights are numbers in [-1, 1]"),
+                        format!(
+                            "{} is not a weight: weights are numbers in [-1, 1]",
+                            shown(*v)
+                        ),
                     ));
                 }
             }
@@ -241,7 +254,10 @@ fn scored_problems(
     if !(0.0..=1.0).contains(&fitness) {
         found.push((
             join(field, "fitness"),
-            format!("{fitness} is not a fitness: a fitness is a number in [0, 1]"),
+            format!(
+                "{} is not a fitness: a fitness is a number in [0, 1]",
+                shown(fitness)
+            ),
         ));
     }
     for (name, v) in [
@@ -252,7 +268,10 @@ fn scored_problems(
         if !(0.0..=1.0).contains(&v) {
             found.push((
                 join(field, &format!("descriptors.{name}")),
-                format!("{v} is not a descriptor: descriptors are numbers in [0, 1]"),
+                format!(
+                    "{} is not a descriptor: descriptors are numbers in [0, 1]",
+                    shown(v)
+                ),
             ));
         }
     }
@@ -592,7 +611,7 @@ fn history_problems(history: &[MetricsRow], generations: u32, population: u32) -
             if !(0.0..=1.0).contains(&v) {
                 found.push((
                     format!("{at}.metrics.{name}"),
-                    format!("{v} is not a fitness in [0, 1]"),
+                    format!("{} is not a fitness in [0, 1]", shown(v)),
                 ));
             }
         }
@@ -729,6 +748,9 @@ mod tests {
                 "p.seeds"
             ]
         );
+        assert_eq!(shown(1e300), "1e300");
+        assert_eq!(shown(-0.25), "-0.25");
+        assert_eq!(shown(4294967296.0), "4294967296");
         let short = Genome::Weights(vec![0.0; GENES - 1]);
         assert_eq!(fields(&genome_problems(&short, "g", None)), ["g"]);
     }
