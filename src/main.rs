@@ -31,6 +31,10 @@ enum Command {
     Reference(commands::reference::Args),
     /// Run a whole study: every experiment's runs, resumable.
     Batch(commands::batch::Args),
+    /// Run a whole study on a Slurm cluster: job arrays, chained, resumable.
+    Slurm(commands::slurm::Args),
+    /// Per experiment of a study: finished, started and missing runs.
+    Status(commands::status::Args),
     /// Figures and tables of the study from batch results, in one REPORT.md.
     Report(commands::report::Args),
     /// An archive or a population as CSV, one row per elite, for pandas, R and the rest.
@@ -52,6 +56,8 @@ fn main() -> ExitCode {
         Command::Evolve(args) => commands::evolve::run(args),
         Command::Reference(args) => commands::reference::run(args),
         Command::Batch(args) => commands::batch::run(args),
+        Command::Slurm(args) => commands::slurm::run(args),
+        Command::Status(args) => commands::status::run(args),
         Command::Report(args) => commands::report::run(args),
         Command::Export(args) => commands::export::run(args),
         Command::Replay(args) => commands::replay::run(args),

@@ -289,6 +289,8 @@ fn every_option_in_help_says_what_it_does_and_its_default() {
         "export",
         "replay",
         "robustness",
+        "slurm",
+        "status",
     ];
     let mut undocumented = Vec::new();
     for command in commands {

@@ -28,8 +28,9 @@ fn small_batch(out: &Path, names: &[&str]) {
         generations: Some(3),
         population: Some(6),
         only: Some(names.iter().map(|s| s.to_string()).collect()),
+        run: None,
     };
-    run_batch(&plan(&study, out, &options).unwrap(), &mut Silent).unwrap();
+    run_batch(&plan(&study, out, &options).unwrap(), &mut Silent, None).unwrap();
 }
 
 fn final_mean(dir: &Path, experiment: &str, column: Metric) -> f64 {

@@ -1,13 +1,16 @@
 //! `sheepdog batch`: the whole study, run after run, resumable.
 
 use super::progress::{RunBar, StudyBar};
-use anyhow::Result;
+use anyhow::{Result, bail};
 use sheepdog::analysis::robustness::measure::Measure;
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::evo::Evolution;
 use sheepdog::experiment::baseline_file::load_baselines;
-use sheepdog::experiment::batch::{BatchObserver, BatchOptions, PlannedRun, plan, run_batch};
+use sheepdog::experiment::batch::{
+    BatchObserver, BatchOptions, BatchOutcome, PlannedRun, effective_study, plan, run_batch,
+};
 use sheepdog::experiment::run_dir::MetricsRow;
+use sheepdog::experiment::study_plan::write_plan;
 use sheepdog::experiment::{RunStatus, load_study};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -32,6 +35,10 @@ pub struct Args {
     /// Only these experiments, by name (comma-separated) [default: all the study's].
     #[arg(long, value_delimiter = ',')]
     only: Option<Vec<String>>,
+    /// Only run K (0-based) of each experiment, as a cluster's array task does [default:
+    /// every run].
+    #[arg(long, value_name = "K")]
+    run: Option<u32>,
     /// Skip the robustness phase the study file asks for.
     #[arg(long)]
     no_robustness: bool,
@@ -110,8 +117,10 @@ pub fn run(args: Args) -> Result<()> {
         generations: args.generations,
         population: args.population,
         only: args.only,
+        run: args.run,
     };
     let planned = plan(&study, &args.out, &options)?;
+    write_plan(&effective_study(&study, &options)?, &args.out)?;
     let generations: u64 = planned
         .iter()
         .map(|r| r.experiment.settings.generations as u64)
@@ -122,7 +131,15 @@ pub fn run(args: Args) -> Result<()> {
         bar: None,
         start: Instant::now(),
     };
-    run_batch(&planned, &mut progress)?;
+    let control = super::signals::stop_on_signal()?;
+    if let BatchOutcome::Stopped { run, generation } =
+        run_batch(&planned, &mut progress, Some(control))?
+    {
+        bail!(
+            "stopped by a signal after generation {generation} of {}: its checkpoint is written; the same command again resumes it",
+            run.display()
+        );
+    }
     if let Some(phase) = study.robustness.as_ref().filter(|_| !args.no_robustness) {
         if !args.quiet {
             eprintln!(

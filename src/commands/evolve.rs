@@ -84,11 +84,12 @@ pub fn run(args: Args) -> Result<()> {
     };
     let label = args.out.display().to_string();
     let mut bar = RunBar::new(args.quiet, generations, &label, None);
+    let control = super::signals::stop_on_signal()?;
     let options = RunOptions {
         resume: args.resume,
         force: args.force,
         stop_after: args.stop_after,
-        control: None,
+        control: Some(control.clone()),
     };
     let mut last = None;
     let outcome = dir.run(
@@ -102,6 +103,13 @@ pub fn run(args: Args) -> Result<()> {
     );
     bar.finish();
     let outcome = outcome?;
+    if let RunOutcome::Stopped { generation } = outcome
+        && super::signals::stopped(&control)
+    {
+        bail!(
+            "stopped by a signal after generation {generation}: its checkpoint is written; resume with `sheepdog evolve --resume --out {label}`"
+        );
+    }
     let summary = match &last {
         Some(r) => format!(
             "generation {}: max fitness {:.3}, archive {} cells, QD score {:.2}, {:.1} s",

@@ -18,6 +18,9 @@ pub mod reference;
 pub mod replay;
 pub mod report;
 pub mod robustness;
+pub mod signals;
+pub mod slurm;
+pub mod status;
 pub mod workbench;
 
 /// Writes `bytes` to standard output. A reader that stopped early (`| head`) is not an

@@ -1,6 +1,6 @@
 //! `sheepdog reference`: the reference archive for allocation runs, merged from runs.
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use sheepdog::experiment::atomic::write_ron_atomic;
 use sheepdog::experiment::run_dir::merge_runs;
 use std::path::PathBuf;
@@ -17,6 +17,9 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let merged = merge_runs(&args.runs)?;
+    if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
     write_ron_atomic(&args.out, &merged)?;
     eprintln!(
         "{}: {} elites from {} runs (best fitness {:.3})",

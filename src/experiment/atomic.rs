@@ -8,10 +8,29 @@ use std::path::Path;
 
 /// Writes `value` as pretty RON (number lists on one line), atomically.
 pub fn write_ron_atomic<T: Serialize>(path: &Path, value: &T) -> anyhow::Result<()> {
-    let config = ron::ser::PrettyConfig::default().compact_arrays(true);
-    let text = ron::ser::to_string_pretty(value, config)
-        .with_context(|| format!("cannot encode {}", path.display()))?;
+    let text = ron_text(path, value)?;
     write_atomic(path, text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// As `write_ron_atomic`, but a file that already holds exactly this text is not touched:
+/// for files that several jobs of a cluster study would write alike. True when written.
+pub fn write_ron_if_changed<T: Serialize>(path: &Path, value: &T) -> anyhow::Result<bool> {
+    write_if_changed(path, ron_text(path, value)?.as_bytes())
+}
+
+/// Writes `contents` atomically unless the file already holds exactly them.
+pub fn write_if_changed(path: &Path, contents: &[u8]) -> anyhow::Result<bool> {
+    if std::fs::read(path).is_ok_and(|held| held == contents) {
+        return Ok(false);
+    }
+    write_atomic(path, contents).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(true)
+}
+
+fn ron_text<T: Serialize>(path: &Path, value: &T) -> anyhow::Result<String> {
+    let config = ron::ser::PrettyConfig::default().compact_arrays(true);
+    ron::ser::to_string_pretty(value, config)
+        .with_context(|| format!("cannot encode {}", path.display()))
 }
 
 pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
@@ -48,5 +67,15 @@ mod tests {
         write_atomic(&path, b"two").unwrap();
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "two");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn writes_only_what_changed() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.txt");
+        assert!(write_if_changed(&path, b"one").unwrap());
+        assert!(!write_if_changed(&path, b"one").unwrap());
+        assert!(write_if_changed(&path, b"two").unwrap());
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "two");
     }
 }

@@ -2,15 +2,16 @@
 //! allocation experiments of a scene after the runs their reference archive is merged from.
 //! A batch started again skips finished runs and resumes unfinished ones.
 
-use super::atomic::write_ron_atomic;
+use super::atomic::write_ron_if_changed;
 use super::experiment_file::{Experiment, Study, StudyExperiment};
 use super::run_dir::{
-    MetricsRow, REFERENCE, RunDir, RunOptions, RunOutcome, RunStatus, merge_runs,
+    MetricsRow, REFERENCE, RunControl, RunDir, RunOptions, RunOutcome, RunStatus, merge_runs,
 };
 use crate::evo::Evolution;
 use crate::evo::algorithm::GenomeKind;
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 #[derive(Clone, Debug, Default)]
 pub struct BatchOptions {
@@ -19,6 +20,8 @@ pub struct BatchOptions {
     pub population: Option<u32>,
     /// Only these experiments (by name).
     pub only: Option<Vec<String>>,
+    /// Only run k of each experiment (a cluster's array task runs one).
+    pub run: Option<u32>,
 }
 
 /// One run of the batch, in the order they are done.
@@ -31,9 +34,8 @@ pub struct PlannedRun {
     pub reference_runs: Vec<PathBuf>,
 }
 
-/// Applies the overrides and orders the runs: per phase (evolved controllers, then
-/// allocations), in the study's order of experiments, run 0 first.
-pub fn plan(study: &Study, out: &Path, options: &BatchOptions) -> Result<Vec<PlannedRun>> {
+/// The study with the options' overrides (runs, generations, population) applied.
+pub fn effective_study(study: &Study, options: &BatchOptions) -> Result<Study> {
     let mut study = study.clone();
     if let Some(r) = options.runs {
         study.runs = r;
@@ -50,6 +52,21 @@ pub fn plan(study: &Study, out: &Path, options: &BatchOptions) -> Result<Vec<Pla
     if study.runs == 0 {
         bail!("--runs must be at least 1");
     }
+    if let Some(k) = options.run
+        && k >= study.runs
+    {
+        bail!(
+            "--run {k}: the study has runs 0 to {} of each experiment",
+            study.runs - 1
+        );
+    }
+    Ok(study)
+}
+
+/// Applies the overrides and orders the runs: per phase (evolved controllers, then
+/// allocations), in the study's order of experiments, run 0 first.
+pub fn plan(study: &Study, out: &Path, options: &BatchOptions) -> Result<Vec<PlannedRun>> {
+    let study = effective_study(study, options)?;
     let selected: Vec<&StudyExperiment> = match &options.only {
         None => study.experiments.iter().collect(),
         Some(names) => {
@@ -93,6 +110,9 @@ pub fn plan(study: &Study, out: &Path, options: &BatchOptions) -> Result<Vec<Pla
                 }
             };
             for (k, dir) in runs_of(e).into_iter().enumerate() {
+                if options.run.is_some_and(|only| only != k as u32) {
+                    continue;
+                }
                 planned.push(PlannedRun {
                     experiment: study.run_experiment(e, k as u32),
                     dir,
@@ -112,28 +132,49 @@ pub trait BatchObserver {
     fn run_ended(&mut self, index: usize, total: usize, run: &PlannedRun, skipped: bool);
 }
 
-/// Runs the plan; finished runs of the same experiment are skipped, others resumed.
-pub fn run_batch(plan: &[PlannedRun], observer: &mut dyn BatchObserver) -> Result<()> {
+/// What the planned run's directory holds: an error when it is damaged or holds a run of
+/// another experiment.
+pub fn checked_status(p: &PlannedRun) -> Result<RunStatus> {
+    let dir = RunDir::new(&p.dir);
+    let status = dir.status().map_err(|e| {
+        anyhow::anyhow!(
+            "{} holds a damaged run, and nothing in it was changed.\n{e}\nTo recover, put back an intact copy of the file named above, or delete {} to run it again from the start",
+            p.dir.display(),
+            p.dir.display()
+        )
+    })?;
+    if status != RunStatus::Empty && dir.experiment()? != p.experiment {
+        bail!(
+            "{} holds a run of a different experiment than this batch asks for (other settings, seed or scene): use another --out, or remove it",
+            p.dir.display()
+        );
+    }
+    Ok(status)
+}
+
+/// How a batch ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BatchOutcome {
+    Finished,
+    /// Stopped through the control (a signal) after a generation's checkpoint.
+    Stopped {
+        run: PathBuf,
+        generation: u32,
+    },
+}
+
+/// Runs the plan; finished runs of the same experiment are skipped, others resumed. The
+/// control, when given, can stop it between two generations.
+pub fn run_batch(
+    plan: &[PlannedRun],
+    observer: &mut dyn BatchObserver,
+    control: Option<Arc<RunControl>>,
+) -> Result<BatchOutcome> {
     let total = plan.len();
     let mut references: Vec<(Vec<PathBuf>, crate::evo::Archive)> = Vec::new();
     for (index, p) in plan.iter().enumerate() {
         let dir = RunDir::new(&p.dir);
-        let status = dir.status().map_err(|e| {
-            anyhow::anyhow!(
-                "{} holds a damaged run, and nothing in it was changed.\n{e}\nTo recover, put back an intact copy of the file named above, or delete {} to run it again from the start",
-                p.dir.display(),
-                p.dir.display()
-            )
-        })?;
-        if status != RunStatus::Empty {
-            let stored = dir.experiment()?;
-            if stored != p.experiment {
-                bail!(
-                    "{} holds a run of a different experiment than this batch asks for (other settings, seed or scene): use another --out, or remove it",
-                    p.dir.display()
-                );
-            }
-        }
+        let status = checked_status(p)?;
         observer.run_started(index, total, p, &status);
         if status == RunStatus::Finished {
             observer.run_ended(index, total, p, true);
@@ -153,7 +194,9 @@ pub fn run_batch(plan: &[PlannedRun], observer: &mut dyn BatchObserver) -> Resul
                 let experiment_dir = p.dir.parent().unwrap_or(Path::new("."));
                 std::fs::create_dir_all(experiment_dir)
                     .with_context(|| format!("cannot create {}", experiment_dir.display()))?;
-                write_ron_atomic(&experiment_dir.join(REFERENCE), &merged)?;
+                // The same for every run allocating from it: written only if it changed, so
+                // that the tasks of a cluster study never write the same file.
+                write_ron_if_changed(&experiment_dir.join(REFERENCE), &merged)?;
                 references.push((p.reference_runs.clone(), merged));
             }
             references
@@ -163,13 +206,19 @@ pub fn run_batch(plan: &[PlannedRun], observer: &mut dyn BatchObserver) -> Resul
         };
         let options = RunOptions {
             resume: true,
+            control: control.clone(),
             ..Default::default()
         };
         let outcome = dir.run(Some(&p.experiment), reference, &options, |row, evo| {
             observer.generation(row, evo, p)
         })?;
-        debug_assert_eq!(outcome, RunOutcome::Finished);
+        if let RunOutcome::Stopped { generation } = outcome {
+            return Ok(BatchOutcome::Stopped {
+                run: p.dir.clone(),
+                generation,
+            });
+        }
         observer.run_ended(index, total, p, false);
     }
-    Ok(())
+    Ok(BatchOutcome::Finished)
 }

@@ -17,6 +17,9 @@ pub mod ron_file;
 pub mod run_checks;
 pub mod run_dir;
 pub mod scene_file;
+pub mod slurm;
+pub mod study_plan;
+pub mod study_status;
 
 pub use experiment_file::{Experiment, Study, load_experiment, load_study};
 pub use ron_file::FileError;

@@ -1,0 +1,134 @@
+//! The study as a batch runs it, kept in `OUT/plan/`: the study file with the command
+//! line's overrides applied, and copies of its scenes and perturbations beside it. The jobs
+//! of a cluster study all read it, so none depends on the files the study was submitted
+//! from; `sheepdog status` knows from it which runs are missing.
+
+use super::atomic::{write_if_changed, write_ron_if_changed};
+use super::experiment_file::{RobustnessPhase, Study, StudyEntry, StudyFile, load_study};
+use super::ron_file::FileError;
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+
+/// The plan's directory under a study's output directory.
+pub const PLAN_DIR: &str = "plan";
+const STUDY: &str = "study.ron";
+const PERTURBATIONS: &str = "perturbations.ron";
+
+/// Where the plan's study file of the study in `out` is.
+pub fn plan_path(out: &Path) -> PathBuf {
+    out.join(PLAN_DIR).join(STUDY)
+}
+
+/// Writes the plan of `study` into `out/plan/`. A file that already holds what would be
+/// written is left alone, so the many jobs of a cluster study, each writing the plan it
+/// read, change no file.
+pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
+    let dir = out.join(PLAN_DIR);
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    // Scenes keep their file names; two different scenes of the same name are told apart
+    // by a suffix.
+    let mut scenes: Vec<(String, &crate::sim::Scene)> = Vec::new();
+    let mut experiments = Vec::new();
+    for e in &study.experiments {
+        let name = match scenes.iter().find(|(_, s)| **s == e.scene) {
+            Some((name, _)) => name.clone(),
+            None => {
+                let stem = e
+                    .scene_path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| "scene".to_string());
+                let taken = |n: &str| {
+                    n == STUDY || n == PERTURBATIONS || scenes.iter().any(|(t, _)| t == n)
+                };
+                let mut name = format!("{stem}.ron");
+                let mut k = 2;
+                while taken(&name) {
+                    name = format!("{stem}-{k}.ron");
+                    k += 1;
+                }
+                write_ron_if_changed(&dir.join(&name), &e.scene)?;
+                scenes.push((name.clone(), &e.scene));
+                name
+            }
+        };
+        experiments.push(StudyEntry {
+            name: e.name.clone(),
+            algorithm: e.algorithm,
+            scene: PathBuf::from(name),
+        });
+    }
+    let robustness = match &study.robustness {
+        None => None,
+        Some(phase) => {
+            let perturbations = match &phase.perturbations {
+                None => None,
+                Some(path) => {
+                    let bytes = std::fs::read(path)
+                        .with_context(|| format!("cannot read {}", path.display()))?;
+                    let copy = dir.join(PERTURBATIONS);
+                    write_if_changed(&copy, &bytes)?;
+                    Some(PathBuf::from(PERTURBATIONS))
+                }
+            };
+            Some(RobustnessPhase {
+                perturbations,
+                ..phase.clone()
+            })
+        }
+    };
+    let file = StudyFile {
+        runs: study.runs,
+        seed: study.seed,
+        settings: study.settings.clone(),
+        experiments,
+        robustness,
+    };
+    let path = dir.join(STUDY);
+    write_ron_if_changed(&path, &file)?;
+    Ok(path)
+}
+
+/// The plan of the study in `out`, if a batch or a cluster submission wrote one.
+pub fn load_plan(out: &Path) -> Result<Option<Study>, FileError> {
+    let path = plan_path(out);
+    if !path.exists() {
+        return Ok(None);
+    }
+    load_study(&path).map(Some)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::load_study;
+
+    #[test]
+    fn the_plan_reads_back_as_the_study_and_writing_it_again_changes_nothing() {
+        let study = load_study(Path::new("scenes/study-quick.ron")).unwrap();
+        let out = tempfile::tempdir().unwrap();
+        let path = write_plan(&study, out.path()).unwrap();
+        let back = load_plan(out.path()).unwrap().unwrap();
+        assert_eq!(back.runs, study.runs);
+        assert_eq!(back.settings, study.settings);
+        assert_eq!(back.robustness.as_ref().map(|r| r.trials), Some(10));
+        for (a, b) in back.experiments.iter().zip(&study.experiments) {
+            assert_eq!(
+                (&a.name, a.algorithm, &a.scene),
+                (&b.name, b.algorithm, &b.scene)
+            );
+        }
+        // Three scenes, the perturbations and the study.
+        assert_eq!(
+            std::fs::read_dir(path.parent().unwrap()).unwrap().count(),
+            5
+        );
+        let modified = |p: &Path| std::fs::metadata(p).unwrap().modified().unwrap();
+        let before = modified(&path);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        // Written again from its own copy, as every job of a cluster study does.
+        write_plan(&back, out.path()).unwrap();
+        assert_eq!(modified(&path), before);
+        assert_eq!(load_plan(out.path()).unwrap().unwrap(), back);
+    }
+}
