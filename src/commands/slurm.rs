@@ -5,14 +5,13 @@ use sheepdog::experiment::atomic::write_atomic;
 use sheepdog::experiment::batch::{BatchOptions, checked_status, effective_study, plan};
 use sheepdog::experiment::load_study;
 use sheepdog::experiment::run_dir::RunStatus;
-use sheepdog::experiment::slurm::{Dependency, JobOptions, Submission, slurm_dir, submission};
+use sheepdog::experiment::slurm::{
+    Dependency, JOBS_FILE, JobOptions, Submission, recorded_jobs, slurm_dir, submission,
+};
 use sheepdog::experiment::study_plan::write_plan;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-/// The jobs of the latest submission, one `ID NAME` per line, in OUT/slurm/.
-pub const JOBS_FILE: &str = "jobs.txt";
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -199,27 +198,6 @@ fn make_executable(path: &Path) -> Result<()> {
 #[cfg(not(unix))]
 fn make_executable(_: &Path) -> Result<()> {
     Ok(())
-}
-
-/// The job IDs the jobs file records, with its line numbers.
-fn recorded_jobs(dir: &Path) -> Result<Vec<String>> {
-    let path = dir.join(JOBS_FILE);
-    let Ok(text) = std::fs::read_to_string(&path) else {
-        return Ok(Vec::new());
-    };
-    let mut ids = Vec::new();
-    for (k, line) in text.lines().enumerate() {
-        let id = line.split_whitespace().next().unwrap_or("");
-        if id.is_empty() || !id.chars().all(|c| c.is_ascii_digit()) {
-            bail!(
-                "{}:{}: `{line}` is not `JOB-ID NAME` (sheepdog slurm writes this file: delete it if you know no job of the study is queued)",
-                path.display(),
-                k + 1
-            );
-        }
-        ids.push(id.to_string());
-    }
-    Ok(ids)
 }
 
 fn tool(name: &str) -> Command {

@@ -1,7 +1,7 @@
 //! `sheepdog status`: per experiment of a study, finished, started and missing runs.
 
 use anyhow::Result;
-use sheepdog::experiment::slurm::slurm_dir;
+use sheepdog::experiment::slurm::{recorded_jobs, slurm_dir};
 use sheepdog::experiment::study_status::{RunState, study_status};
 use std::path::PathBuf;
 
@@ -85,19 +85,13 @@ pub fn run(args: Args) -> Result<()> {
             outln!("{d}");
         }
     }
-    let jobs = slurm_dir(&args.dir).join(super::slurm::JOBS_FILE);
-    if let Ok(text) = std::fs::read_to_string(&jobs) {
-        let ids: Vec<&str> = text
-            .lines()
-            .filter_map(|l| l.split_whitespace().next())
-            .collect();
-        if !ids.is_empty() {
-            outln!(
-                "submitted to Slurm: jobs {} (`squeue -j {}` shows those queued or running)",
-                ids.join(", "),
-                ids.join(",")
-            );
-        }
+    let ids = recorded_jobs(&slurm_dir(&args.dir))?;
+    if !ids.is_empty() {
+        outln!(
+            "submitted to Slurm: jobs {} (`squeue -j {}` shows those queued or running)",
+            ids.join(", "),
+            ids.join(",")
+        );
     }
     if !damaged.is_empty() {
         outln!("damaged (a command reading them refuses them, and says how to recover):");

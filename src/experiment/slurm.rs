@@ -18,8 +18,9 @@
 //! is the same run in every submission, so a resubmission lists only the unfinished IDs.
 
 use super::batch::PlannedRun;
-use super::experiment_file::Study;
-use super::study_plan::plan_path;
+use super::experiment_file::{Study, StudyExperiment};
+use super::run_dir::{REFERENCE, RunDir, RunStatus};
+use super::study_plan::{PLAN_DIR, PLAN_PERTURBATIONS, plan_path};
 use crate::evo::algorithm::GenomeKind;
 use anyhow::{Result, bail};
 use std::fmt::Write;
@@ -230,10 +231,84 @@ impl Writer<'_> {
         );
         s
     }
+    /// The reference archive of each allocation experiment of `runs`, merged from its
+    /// source experiment's runs.
+    fn merge_script(&self, scene: &str, runs: &[&PlannedRun]) -> String {
+        let name = format!("merge-{}", file_safe(scene));
+        let mut s = self.header(
+            &name,
+            &format!(
+                "the reference archives of the allocation runs on {scene}, merged from finished runs"
+            ),
+            None,
+        );
+        s.push('\n');
+        let mut merged: Vec<&str> = Vec::new();
+        for p in runs {
+            if merged.contains(&p.experiment.name.as_str()) {
+                continue;
+            }
+            merged.push(&p.experiment.name);
+            let target = self.out.join(&p.experiment.name).join(REFERENCE);
+            let sources: Vec<String> = p.reference_runs.iter().map(|d| path_arg(d)).collect();
+            let _ = writeln!(
+                s,
+                "{} reference --out {} {}",
+                path_arg(self.sheepdog),
+                path_arg(&target),
+                sources.join(" ")
+            );
+        }
+        s
+    }
+
+    /// The robustness phase the study asks for (unless told not to), then the report.
+    fn report_script(&self, study: &Study) -> String {
+        let mut s = self.header(
+            "report",
+            "the study's robustness phase and its report, once every other job has ended",
+            None,
+        );
+        s.push('\n');
+        let (sheepdog, out) = (path_arg(self.sheepdog), path_arg(self.out));
+        match study
+            .robustness
+            .as_ref()
+            .filter(|_| !self.options.no_robustness)
+        {
+            Some(phase) => {
+                let perturbations = match &phase.perturbations {
+                    Some(_) => format!(
+                        " --perturbations {}",
+                        path_arg(&self.out.join(PLAN_DIR).join(PLAN_PERTURBATIONS))
+                    ),
+                    None => String::new(),
+                };
+                s.push_str(
+                    "# Measured on the runs that finished; the report says what is missing.\nstatus=0\n",
+                );
+                let _ = writeln!(
+                    s,
+                    "{sheepdog} robustness {out} --trials {} --budget {} --seed {}{perturbations} || status=$?",
+                    phase.trials, phase.budget, phase.seed
+                );
+                let _ = writeln!(s, "{sheepdog} report {out}");
+                s.push_str("exit \"$status\"\n");
+            }
+            None => {
+                let _ = writeln!(s, "exec {sheepdog} report {out}");
+            }
+        }
+        s
+    }
 }
 
 /// Which runs of the plan are done: the submission leaves those out.
 pub type IsFinished<'a> = &'a dyn Fn(&PlannedRun) -> bool;
+
+fn is_allocation(e: &StudyExperiment) -> bool {
+    e.algorithm.genome_kind() == GenomeKind::Allocation
+}
 
 /// The jobs that finish the study: `planned` is every run of the selected experiments
 /// (`batch::plan`), `study` the plan they come from, `finished` says which are done.
@@ -260,9 +335,6 @@ pub fn submission(
         out,
         sheepdog,
     };
-    let is_allocation = |e: &super::experiment_file::StudyExperiment| {
-        e.algorithm.genome_kind() == GenomeKind::Allocation
-    };
     let behaviour = ArrayList {
         experiments: study
             .experiments
@@ -274,16 +346,13 @@ pub fn submission(
     };
     let todo: Vec<&PlannedRun> = planned.iter().filter(|p| !finished(p)).collect();
     let mut jobs = Vec::new();
-    let behaviour_tasks: Vec<u32> = {
-        let mut t: Vec<u32> = todo
-            .iter()
-            .filter(|p| p.reference_runs.is_empty())
-            .map(|p| behaviour.task(&p.experiment.name, p.run))
-            .collect();
-        t.sort_unstable();
-        t
-    };
-    let behaviour_job = (!behaviour_tasks.is_empty()).then(|| {
+    let mut behaviour_tasks: Vec<u32> = todo
+        .iter()
+        .filter(|p| p.reference_runs.is_empty())
+        .map(|p| behaviour.task(&p.experiment.name, p.run))
+        .collect();
+    behaviour_tasks.sort_unstable();
+    if !behaviour_tasks.is_empty() {
         jobs.push(Job {
             name: "behaviour".to_string(),
             script: writer.array_script(
@@ -292,11 +361,10 @@ pub fn submission(
                 &behaviour,
                 &behaviour_tasks,
             ),
-            tasks: Some(behaviour_tasks.clone()),
+            tasks: Some(behaviour_tasks),
             dependency: None,
         });
-        0
-    });
+    }
     // Scenes in the order the study first names them.
     let mut scenes: Vec<&str> = Vec::new();
     for e in study.experiments.iter().filter(|e| is_allocation(e)) {
@@ -305,6 +373,24 @@ pub fn submission(
         }
     }
     for scene in scenes {
+        let runs: Vec<&PlannedRun> = todo
+            .iter()
+            .copied()
+            .filter(|p| !p.reference_runs.is_empty() && p.experiment.scene.name == scene)
+            .collect();
+        if runs.is_empty() {
+            continue;
+        }
+        let waits_for = source_tasks(&runs, planned, finished, &behaviour)?;
+        let merge = Job {
+            name: format!("merge-{}", file_safe(scene)),
+            script: writer.merge_script(scene, &runs),
+            tasks: None,
+            // Waiting for tasks implies the behaviour array is there, and is job 0.
+            dependency: (!waits_for.is_empty()).then_some(Dependency::AfterOkTasks(0, waits_for)),
+        };
+        jobs.push(merge);
+        let merge_job = jobs.len() - 1;
         let list = ArrayList {
             experiments: study
                 .experiments
@@ -314,77 +400,12 @@ pub fn submission(
                 .collect(),
             runs: study.runs,
         };
-        let runs: Vec<&&PlannedRun> = todo
-            .iter()
-            .filter(|p| !p.reference_runs.is_empty() && p.experiment.scene.name == scene)
-            .collect();
-        if runs.is_empty() {
-            continue;
-        }
-        let scene_name = file_safe(scene);
-        // The reference archive of each allocation experiment with runs to do.
-        let mut merges = String::new();
-        let mut waits_for: Vec<u32> = Vec::new();
-        let mut merged: Vec<&str> = Vec::new();
-        for p in &runs {
-            if merged.contains(&p.experiment.name.as_str()) {
-                continue;
-            }
-            merged.push(&p.experiment.name);
-            for source in &p.reference_runs {
-                match planned.iter().find(|q| &q.dir == source) {
-                    Some(q) if !finished(q) => {
-                        let task = behaviour.task(&q.experiment.name, q.run);
-                        if !waits_for.contains(&task) {
-                            waits_for.push(task);
-                        }
-                    }
-                    Some(_) => {}
-                    // A source experiment left out of the selection must be done already.
-                    None if is_finished_on_disk(source) => {}
-                    None => bail!(
-                        "{} merges its reference archive from {}, which is not finished and not part of this submission: add its experiment to --only",
-                        p.experiment.name,
-                        source.display()
-                    ),
-                }
-            }
-            let target = out.join(&p.experiment.name).join(super::run_dir::REFERENCE);
-            let sources: Vec<String> = p.reference_runs.iter().map(|d| path_arg(d)).collect();
-            let _ = writeln!(
-                merges,
-                "{} reference --out {} {}",
-                path_arg(sheepdog),
-                path_arg(&target),
-                sources.join(" ")
-            );
-        }
-        waits_for.sort_unstable();
-        let merge_name = format!("merge-{scene_name}");
-        let mut script = writer.header(
-            &merge_name,
-            &format!("the reference archives of the allocation runs on {scene}, merged from finished runs"),
-            None,
-        );
-        script.push('\n');
-        script.push_str(&merges);
-        let dependency = match (behaviour_job, waits_for.is_empty()) {
-            (Some(b), false) => Some(Dependency::AfterOkTasks(b, waits_for)),
-            _ => None,
-        };
-        jobs.push(Job {
-            name: merge_name,
-            script,
-            tasks: None,
-            dependency,
-        });
-        let merge_job = jobs.len() - 1;
         let mut tasks: Vec<u32> = runs
             .iter()
             .map(|p| list.task(&p.experiment.name, p.run))
             .collect();
         tasks.sort_unstable();
-        let name = format!("allocation-{scene_name}");
+        let name = format!("allocation-{}", file_safe(scene));
         jobs.push(Job {
             script: writer.array_script(
                 &name,
@@ -397,61 +418,51 @@ pub fn submission(
             dependency: Some(Dependency::AfterOk(merge_job)),
         });
     }
-    if jobs.is_empty() {
-        return Ok(Submission { jobs });
+    if !jobs.is_empty() {
+        let others: Vec<usize> = (0..jobs.len()).collect();
+        jobs.push(Job {
+            name: "report".to_string(),
+            script: writer.report_script(study),
+            tasks: None,
+            dependency: Some(Dependency::AfterAny(others)),
+        });
     }
-    let mut script = writer.header(
-        "report",
-        "the study's robustness phase and its report, once every other job has ended",
-        None,
-    );
-    script.push('\n');
-    if let Some(phase) = study.robustness.as_ref().filter(|_| !options.no_robustness) {
-        let perturbations = match &phase.perturbations {
-            Some(_) => format!(
-                " --perturbations {}",
-                path_arg(
-                    &out.join(super::study_plan::PLAN_DIR)
-                        .join("perturbations.ron")
-                )
-            ),
-            None => String::new(),
-        };
-        script.push_str("# Measured on the runs that finished; the report says what is missing.\n");
-        script.push_str("status=0\n");
-        let _ = writeln!(
-            script,
-            "{} robustness {} --trials {} --budget {} --seed {}{perturbations} || status=$?",
-            path_arg(sheepdog),
-            path_arg(out),
-            phase.trials,
-            phase.budget,
-            phase.seed
-        );
-        let _ = writeln!(script, "{} report {}", path_arg(sheepdog), path_arg(out));
-        script.push_str("exit \"$status\"\n");
-    } else {
-        let _ = writeln!(
-            script,
-            "exec {} report {}",
-            path_arg(sheepdog),
-            path_arg(out)
-        );
-    }
-    let others: Vec<usize> = (0..jobs.len()).collect();
-    jobs.push(Job {
-        name: "report".to_string(),
-        script,
-        tasks: None,
-        dependency: Some(Dependency::AfterAny(others)),
-    });
     Ok(Submission { jobs })
 }
 
+/// The behaviour tasks whose runs the reference archives of allocation runs `runs` are
+/// merged from and that are still to do: the merge waits for exactly those.
+fn source_tasks(
+    runs: &[&PlannedRun],
+    planned: &[PlannedRun],
+    finished: IsFinished,
+    behaviour: &ArrayList,
+) -> Result<Vec<u32>> {
+    let mut tasks: Vec<u32> = Vec::new();
+    for p in runs {
+        for source in &p.reference_runs {
+            match planned.iter().find(|q| &q.dir == source) {
+                Some(q) if !finished(q) => tasks.push(behaviour.task(&q.experiment.name, q.run)),
+                Some(_) => {}
+                // A source experiment left out of the selection must be done already.
+                None if is_finished_on_disk(source) => {}
+                None => bail!(
+                    "{} merges its reference archive from {}, which is not finished and not part of this submission: add its experiment to --only",
+                    p.experiment.name,
+                    source.display()
+                ),
+            }
+        }
+    }
+    tasks.sort_unstable();
+    tasks.dedup();
+    Ok(tasks)
+}
+
 fn is_finished_on_disk(source: &Path) -> bool {
-    super::run_dir::RunDir::new(source)
+    RunDir::new(source)
         .status()
-        .is_ok_and(|s| s == super::run_dir::RunStatus::Finished)
+        .is_ok_and(|s| s == RunStatus::Finished)
 }
 
 impl Submission {
@@ -499,6 +510,30 @@ impl Submission {
 /// Where a study's Slurm files go.
 pub fn slurm_dir(out: &Path) -> PathBuf {
     out.join("slurm")
+}
+
+/// The jobs of a study's latest submission, one `ID NAME` per line, in its Slurm directory.
+pub const JOBS_FILE: &str = "jobs.txt";
+
+/// The job IDs of the latest submission recorded in `slurm_dir`, none if there was none.
+pub fn recorded_jobs(slurm_dir: &Path) -> Result<Vec<String>> {
+    let path = slurm_dir.join(JOBS_FILE);
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(Vec::new());
+    };
+    let mut ids = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let id = line.split_whitespace().next().unwrap_or("");
+        if id.is_empty() || !id.chars().all(|c| c.is_ascii_digit()) {
+            bail!(
+                "{}:{}: `{line}` is not `JOB-ID NAME` (sheepdog slurm writes this file: delete it if you know no job of the study is queued)",
+                path.display(),
+                k + 1
+            );
+        }
+        ids.push(id.to_string());
+    }
+    Ok(ids)
 }
 
 #[cfg(test)]

@@ -12,7 +12,8 @@ use std::path::{Path, PathBuf};
 /// The plan's directory under a study's output directory.
 pub const PLAN_DIR: &str = "plan";
 const STUDY: &str = "study.ron";
-const PERTURBATIONS: &str = "perturbations.ron";
+/// The copy of the study's perturbation file in the plan.
+pub const PLAN_PERTURBATIONS: &str = "perturbations.ron";
 
 /// Where the plan's study file of the study in `out` is.
 pub fn plan_path(out: &Path) -> PathBuf {
@@ -39,7 +40,7 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
                     .map(|s| s.to_string_lossy().into_owned())
                     .unwrap_or_else(|| "scene".to_string());
                 let taken = |n: &str| {
-                    n == STUDY || n == PERTURBATIONS || scenes.iter().any(|(t, _)| t == n)
+                    n == STUDY || n == PLAN_PERTURBATIONS || scenes.iter().any(|(t, _)| t == n)
                 };
                 let mut name = format!("{stem}.ron");
                 let mut k = 2;
@@ -66,9 +67,9 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
                 Some(path) => {
                     let bytes = std::fs::read(path)
                         .with_context(|| format!("cannot read {}", path.display()))?;
-                    let copy = dir.join(PERTURBATIONS);
+                    let copy = dir.join(PLAN_PERTURBATIONS);
                     write_if_changed(&copy, &bytes)?;
-                    Some(PathBuf::from(PERTURBATIONS))
+                    Some(PathBuf::from(PLAN_PERTURBATIONS))
                 }
             };
             Some(RobustnessPhase {
