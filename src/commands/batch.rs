@@ -7,7 +7,7 @@ use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::evo::Evolution;
 use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::experiment::batch::{
-    BatchObserver, BatchOptions, BatchOutcome, PlannedRun, effective_study, plan, run_batch,
+    BatchObserver, BatchOutcome, PlannedRun, effective_study, plan, run_batch,
 };
 use sheepdog::experiment::run_dir::MetricsRow;
 use sheepdog::experiment::study_plan::write_plan;
@@ -23,18 +23,8 @@ pub struct Args {
     /// Where the runs go: OUT/<experiment>/run-<k>/ (required).
     #[arg(long)]
     out: PathBuf,
-    /// Runs per experiment [default: the study's].
-    #[arg(long)]
-    runs: Option<u32>,
-    /// Generations of every run [default: the study's].
-    #[arg(long)]
-    generations: Option<u32>,
-    /// Individuals per generation of every run [default: the study's].
-    #[arg(long)]
-    population: Option<u32>,
-    /// Only these experiments, by name (comma-separated) [default: all the study's].
-    #[arg(long, value_delimiter = ',')]
-    only: Option<Vec<String>>,
+    #[command(flatten)]
+    overrides: super::study_overrides::StudyOverrides,
     /// Only run K (0-based) of each experiment, as a cluster's array task does [default:
     /// every run].
     #[arg(long, value_name = "K")]
@@ -112,13 +102,7 @@ impl BatchObserver for Progress {
 
 pub fn run(args: Args) -> Result<()> {
     let study = load_study(&args.study)?;
-    let options = BatchOptions {
-        runs: args.runs,
-        generations: args.generations,
-        population: args.population,
-        only: args.only,
-        run: args.run,
-    };
+    let options = args.overrides.options(args.run);
     let planned = plan(&study, &args.out, &options)?;
     write_plan(&effective_study(&study, &options)?, &args.out)?;
     let generations: u64 = planned

@@ -21,6 +21,7 @@ pub mod robustness;
 pub mod signals;
 pub mod slurm;
 pub mod status;
+pub mod study_overrides;
 pub mod workbench;
 
 /// Writes `bytes` to standard output. A reader that stopped early (`| head`) is not an

@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result, bail};
 use sheepdog::experiment::atomic::write_atomic;
-use sheepdog::experiment::batch::{BatchOptions, checked_status, effective_study, plan};
+use sheepdog::experiment::batch::{checked_status, effective_study, plan};
 use sheepdog::experiment::load_study;
 use sheepdog::experiment::run_dir::RunStatus;
 use sheepdog::experiment::slurm::{
@@ -22,18 +22,8 @@ pub struct Args {
     /// the plan in OUT/plan/, the job scripts and their logs in OUT/slurm/ (required).
     #[arg(long)]
     out: PathBuf,
-    /// Runs per experiment [default: the study's].
-    #[arg(long)]
-    runs: Option<u32>,
-    /// Generations of every run [default: the study's].
-    #[arg(long)]
-    generations: Option<u32>,
-    /// Individuals per generation of every run [default: the study's].
-    #[arg(long)]
-    population: Option<u32>,
-    /// Only these experiments, by name (comma-separated) [default: all the study's].
-    #[arg(long, value_delimiter = ',')]
-    only: Option<Vec<String>>,
+    #[command(flatten)]
+    overrides: super::study_overrides::StudyOverrides,
     /// Slurm partition of every job [default: the cluster's].
     #[arg(long)]
     partition: Option<String>,
@@ -59,13 +49,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let study = load_study(&args.study)?;
-    let options = BatchOptions {
-        runs: args.runs,
-        generations: args.generations,
-        population: args.population,
-        only: args.only.clone(),
-        run: None,
-    };
+    let options = args.overrides.options(None);
     // The jobs run elsewhere: every path they are given is absolute.
     let out = std::path::absolute(&args.out)
         .with_context(|| format!("cannot resolve {}", args.out.display()))?;

@@ -187,15 +187,11 @@ impl Writer<'_> {
         // A task requeued after a node failure or preemption resumes its checkpoint.
         let _ = writeln!(s, "#SBATCH --requeue");
         let _ = writeln!(s, "#SBATCH --open-mode=append");
-        let log = self
-            .out
-            .join("slurm")
-            .join("logs")
-            .join(if tasks.is_some() {
-                format!("{name}-%a.out")
-            } else {
-                format!("{name}.out")
-            });
+        let log = slurm_dir(self.out).join("logs").join(if tasks.is_some() {
+            format!("{name}-%a.out")
+        } else {
+            format!("{name}.out")
+        });
         let _ = writeln!(s, "#SBATCH --output={}", log.display());
         s.push_str("set -euo pipefail\n");
         s.push_str("export RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n");
@@ -231,6 +227,7 @@ impl Writer<'_> {
         );
         s
     }
+
     /// The reference archive of each allocation experiment of `runs`, merged from its
     /// source experiment's runs.
     fn merge_script(&self, scene: &str, runs: &[&PlannedRun]) -> String {
