@@ -43,6 +43,8 @@ enum Command {
     Replay(commands::replay::Args),
     /// Score finished runs under perturbations, and what a search of each run recovers.
     Robustness(commands::robustness::Args),
+    /// Re-evaluate finished runs' final elites on fresh trials: the corrected metrics.
+    Corrected(commands::corrected::Args),
     #[command(skip)]
     Workbench,
 }
@@ -62,6 +64,7 @@ fn main() -> ExitCode {
         Command::Export(args) => commands::export::run(args),
         Command::Replay(args) => commands::replay::run(args),
         Command::Robustness(args) => commands::robustness::run(args),
+        Command::Corrected(args) => commands::corrected::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -26,6 +26,7 @@ fn experiment(algorithm: Algorithm, population: u32, generations: u32, seed: u64
     Experiment {
         name: format!("{}-easy", algorithm.name()),
         algorithm,
+        resampling: Default::default(),
         seed,
         settings,
         scene: load_scene(&scene_path("easy")).unwrap(),

@@ -18,6 +18,7 @@ fn evolve(dir: &Path, algorithm: Algorithm, reference: Option<&sheepdog::evo::Ar
     let e = Experiment {
         name: "r".into(),
         algorithm,
+        resampling: Default::default(),
         seed: 8,
         settings,
         scene: load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/medium.ron"))

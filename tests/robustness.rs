@@ -32,6 +32,7 @@ fn evolve(dir: &Path, seed: u64) {
     let e = Experiment {
         name: "shom-easy".into(),
         algorithm: Algorithm::Shom,
+        resampling: Default::default(),
         seed,
         settings,
         scene: load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron")).unwrap(),

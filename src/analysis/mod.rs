@@ -1,8 +1,10 @@
 //! The study's analysis (docs/MODEL.md §11): results read back from run directories, the
 //! statistics, the thesis' tables as Markdown and its figures as PNG, the report,
-//! robustness under perturbations, and the hand-designed baselines as yardsticks.
+//! corrected (re-evaluated) archive metrics, robustness under perturbations, and the
+//! hand-designed baselines as yardsticks.
 
 pub mod baselines;
+pub mod corrected;
 pub mod plots;
 pub mod report;
 pub mod results;

@@ -5,7 +5,7 @@ use super::baselines::Yardstick;
 use super::results::{BatchResults, ExperimentResults, Metric};
 use super::stats;
 use crate::evo::archive::PLANES;
-use crate::evo::{Algorithm, Archive};
+use crate::evo::{Archive, Variant};
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
@@ -77,7 +77,7 @@ pub fn trend_figure(
     path: &Path,
     results: &BatchResults,
     metric: Metric,
-    algorithms: &[Algorithm],
+    algorithms: &[Variant],
     yardsticks: &[Yardstick],
 ) -> Result<()> {
     fonts()?;

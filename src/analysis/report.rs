@@ -5,11 +5,11 @@ use super::baselines::{SEED, TRIALS, Yardstick, yardsticks};
 use super::plots::{archive_figure, trend_figure};
 use super::results::{BatchResults, Metric, Scope, read_batch};
 use super::tables::{
-    comparison_markdown, comparison_tables, ranking_markdown, table_rows,
+    comparison_markdown, comparison_tables, ranking_markdown, resampling_table, table_rows,
     thesis_comparison_markdown,
 };
-use crate::evo::Algorithm;
 use crate::evo::algorithm::GenomeKind;
+use crate::evo::{Algorithm, Resampling, Variant};
 use crate::experiment::atomic::write_atomic;
 use crate::experiment::baseline_file::load_baselines;
 use crate::sim::baseline::Baseline;
@@ -58,20 +58,16 @@ pub fn write_report_with(results_dir: &Path, out: &Path, baselines: &[Baseline])
     let yardsticks = yardsticks(baselines, &results.scenes(), SEED, TRIALS);
     let mut figures = Vec::new();
     md.push_str("## Metric trends\n\n");
-    let allocation: Vec<Algorithm> = Algorithm::ALL
-        .into_iter()
-        .filter(|a| a.genome_kind() == GenomeKind::Allocation)
-        .collect();
     for metric in Metric::ALL {
-        let algorithms: Vec<Algorithm> = if metric == Metric::UniqueBehaviours {
-            allocation.clone()
-        } else {
-            Algorithm::ALL.to_vec()
-        };
-        if !algorithms
-            .iter()
-            .any(|&a| results.experiments.iter().any(|e| e.algorithm == a))
-        {
+        let algorithms: Vec<Variant> = results
+            .variants()
+            .into_iter()
+            .filter(|v| {
+                metric != Metric::UniqueBehaviours
+                    || v.algorithm.genome_kind() == GenomeKind::Allocation
+            })
+            .collect();
+        if algorithms.is_empty() {
             continue;
         }
         let file = format!("trend-{}.png", metric.key().replace('_', "-"));
@@ -97,7 +93,7 @@ pub fn write_report_with(results_dir: &Path, out: &Path, baselines: &[Baseline])
         let title = format!(
             "{} ({}, {}): {} runs merged, {} cells filled, QD score {:.2}",
             e.name,
-            e.algorithm,
+            e.variant(),
             e.difficulty,
             e.runs.iter().filter(|r| r.archive.is_some()).count(),
             archive.size(),
@@ -111,7 +107,10 @@ pub fn write_report_with(results_dir: &Path, out: &Path, baselines: &[Baseline])
     if results.scope == Scope::Study || results.experiments.len() >= 2 {
         md.push_str("## Statistical tests at the final generation\n\n");
         let difficulties = results.difficulties();
-        for spec in comparison_tables() {
+        for spec in comparison_tables()
+            .into_iter()
+            .chain(resampling_table(&results))
+        {
             let rows = table_rows(&spec, &results);
             md.push_str(&comparison_markdown(&spec, &rows, &difficulties));
             md.push('\n');
@@ -127,7 +126,25 @@ pub fn write_report_with(results_dir: &Path, out: &Path, baselines: &[Baseline])
         results.scope == Scope::Study,
     ));
     md.push('\n');
-    md.push_str(&robustness_section(results_dir, out, &mut figures)?);
+    match super::corrected::report::section(&results, out)? {
+        Some((section, mut written)) => {
+            md.push_str(&section);
+            figures.append(&mut written);
+        }
+        None => {
+            let _ = writeln!(
+                md,
+                "## Corrected metrics (beyond the thesis)\n\nNot measured: `sheepdog corrected {}` re-evaluates every finished run's final elites on fresh trials (`sheepdog batch` does so after each run), which the next report includes.\n",
+                results_dir.display()
+            );
+        }
+    }
+    md.push_str(&robustness_section(
+        results_dir,
+        &results,
+        out,
+        &mut figures,
+    )?);
 
     let markdown = out.join("REPORT.md");
     write_atomic(&markdown, md.as_bytes())
@@ -157,7 +174,7 @@ fn coverage(results: &BatchResults, md: &mut String) -> Vec<String> {
             md,
             "| {} | {} | {} | {} | {} | {span} |",
             e.name,
-            e.algorithm,
+            e.variant(),
             e.difficulty,
             e.runs.len(),
             e.finished_runs()
@@ -211,6 +228,7 @@ fn coverage(results: &BatchResults, md: &mut String) -> Vec<String> {
 /// directory when `sheepdog robustness` has written them; else a line saying how.
 fn robustness_section(
     results_dir: &Path,
+    results: &BatchResults,
     out: &Path,
     figures: &mut Vec<PathBuf>,
 ) -> Result<String> {
@@ -237,7 +255,15 @@ fn robustness_section(
     } else {
         Vec::new()
     };
-    let (md, mut written) = super::robustness::report::section(&rows, &baselines, &settings, out)?;
+    let resampling_of = |name: &str| {
+        results
+            .experiments
+            .iter()
+            .find(|e| e.name == name)
+            .map_or(Resampling::Never, |e| e.resampling)
+    };
+    let (md, mut written) =
+        super::robustness::report::section(&rows, &baselines, &settings, out, &resampling_of)?;
     figures.append(&mut written);
     Ok(md)
 }

@@ -1,7 +1,8 @@
 //! Reading what `sheepdog batch` wrote: every experiment and run under a directory,
 //! whatever subset exists, with what is missing said rather than guessed.
 
-use crate::evo::{Algorithm, Archive};
+use crate::analysis::corrected::CorrectedMetrics;
+use crate::evo::{Algorithm, Archive, Resampling, Variant};
 use crate::experiment::run_dir::{ARCHIVE, EXPERIMENT, METRICS, RunDir};
 use crate::sim::Scene;
 use anyhow::{Context, Result, bail};
@@ -15,6 +16,8 @@ pub struct RunResults {
     pub metrics: Vec<MetricsRecord>,
     /// The final archive, for finished runs.
     pub archive: Option<Archive>,
+    /// The corrected metrics (docs/MODEL.md §18), once measured.
+    pub corrected: Option<CorrectedMetrics>,
 }
 
 impl RunResults {
@@ -29,6 +32,7 @@ impl RunResults {
 pub struct ExperimentResults {
     pub name: String,
     pub algorithm: Algorithm,
+    pub resampling: Resampling,
     pub difficulty: String,
     /// The scene its runs evolved in (named `difficulty`).
     pub scene: Scene,
@@ -38,18 +42,27 @@ pub struct ExperimentResults {
 }
 
 impl ExperimentResults {
-    pub fn finished_runs(&self) -> usize {
-        self.runs
-            .iter()
-            .filter(|r| r.last().generation >= self.generations && r.archive.is_some())
-            .count()
+    pub fn variant(&self) -> Variant {
+        Variant {
+            algorithm: self.algorithm,
+            resampling: self.resampling,
+        }
     }
 
-    /// Each run's value of a metric at its last generation.
+    /// Runs with a final archive (which only a finished run writes).
+    pub fn finished_runs(&self) -> usize {
+        self.runs.iter().filter(|r| r.archive.is_some()).count()
+    }
+
+    /// Each run's value of a metric at its last generation (a corrected metric: of each
+    /// run that has it).
     pub fn finals(&self, metric: Metric) -> Vec<f64> {
         self.runs
             .iter()
-            .filter_map(|r| metric.of(r.last()))
+            .filter_map(|r| match &r.corrected {
+                Some(c) if metric.is_corrected() => metric.of_corrected(c),
+                _ => metric.of(r.last()),
+            })
             .collect()
     }
 
@@ -78,6 +91,11 @@ pub enum Metric {
     FaultImpact,
     /// Per run, the median over perturbations of the recovered fitness.
     RecoveredFitness,
+    /// The three archive metrics of the final candidates re-evaluated on fresh trials and
+    /// re-inserted into an empty grid (docs/MODEL.md §18), from corrected.ron.
+    CorrectedArchiveSize,
+    CorrectedMaxFitness,
+    CorrectedQdScore,
 }
 
 impl Metric {
@@ -94,7 +112,33 @@ impl Metric {
             Metric::MaxFitness => Some(r.max_fitness),
             Metric::QdScore => Some(r.qd_score),
             Metric::UniqueBehaviours => r.unique_behaviours,
-            Metric::ReevaluatedFitness | Metric::FaultImpact | Metric::RecoveredFitness => None,
+            _ => None,
+        }
+    }
+
+    /// The corrected counterpart of an archive metric.
+    pub fn corrected(self) -> Option<Metric> {
+        match self {
+            Metric::ArchiveSize => Some(Metric::CorrectedArchiveSize),
+            Metric::MaxFitness => Some(Metric::CorrectedMaxFitness),
+            Metric::QdScore => Some(Metric::CorrectedQdScore),
+            _ => None,
+        }
+    }
+
+    pub fn is_corrected(self) -> bool {
+        matches!(
+            self,
+            Metric::CorrectedArchiveSize | Metric::CorrectedMaxFitness | Metric::CorrectedQdScore
+        )
+    }
+
+    pub fn of_corrected(self, c: &CorrectedMetrics) -> Option<f64> {
+        match self {
+            Metric::CorrectedArchiveSize => Some(c.archive_size as f64),
+            Metric::CorrectedMaxFitness => Some(c.max_fitness),
+            Metric::CorrectedQdScore => Some(c.qd_score),
+            _ => None,
         }
     }
 
@@ -107,6 +151,9 @@ impl Metric {
             Metric::ReevaluatedFitness => "Re-evaluated max fitness",
             Metric::FaultImpact => "Fault impact (median)",
             Metric::RecoveredFitness => "Recovered fitness (median)",
+            Metric::CorrectedArchiveSize => "Corrected archive size",
+            Metric::CorrectedMaxFitness => "Corrected max fitness",
+            Metric::CorrectedQdScore => "Corrected QD score",
         }
     }
 
@@ -120,6 +167,9 @@ impl Metric {
             Metric::ReevaluatedFitness => "champion's fitness on fresh trials",
             Metric::FaultImpact => "fault impact (nominal − perturbed fitness)",
             Metric::RecoveredFitness => "recovered fitness (fraction of sheep penned)",
+            Metric::CorrectedArchiveSize => "corrected archive size (filled cells)",
+            Metric::CorrectedMaxFitness => "corrected max fitness (fresh trials)",
+            Metric::CorrectedQdScore => "corrected QD score (fresh trials)",
         }
     }
 
@@ -132,6 +182,9 @@ impl Metric {
             Metric::ReevaluatedFitness => "reevaluated_fitness",
             Metric::FaultImpact => "fault_impact",
             Metric::RecoveredFitness => "recovered_fitness",
+            Metric::CorrectedArchiveSize => "corrected_archive_size",
+            Metric::CorrectedMaxFitness => "corrected_max_fitness",
+            Metric::CorrectedQdScore => "corrected_qd_score",
         }
     }
 }
@@ -155,10 +208,19 @@ pub struct BatchResults {
 }
 
 impl BatchResults {
-    pub fn get(&self, algorithm: Algorithm, difficulty: &str) -> Option<&ExperimentResults> {
+    pub fn get(&self, variant: impl Into<Variant>, difficulty: &str) -> Option<&ExperimentResults> {
+        let variant = variant.into();
         self.experiments
             .iter()
-            .find(|e| e.algorithm == algorithm && e.difficulty == difficulty)
+            .find(|e| e.variant() == variant && e.difficulty == difficulty)
+    }
+
+    /// The algorithms (with their re-sampling) that have runs, in the study's order.
+    pub fn variants(&self) -> Vec<Variant> {
+        let mut v: Vec<Variant> = self.experiments.iter().map(|e| e.variant()).collect();
+        v.sort_by_key(|v| v.rank());
+        v.dedup();
+        v
     }
 
     /// One scene per difficulty, in the order of `difficulties`.
@@ -283,6 +345,7 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
                 experiments.push(ExperimentResults {
                     name: e.name.clone(),
                     algorithm: e.algorithm,
+                    resampling: e.resampling,
                     difficulty: e.scene.name.clone(),
                     scene: e.scene.clone(),
                     generations: e.settings.generations,
@@ -292,30 +355,35 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
             }
         };
         let results = &mut experiments[k];
-        if results.algorithm != e.algorithm || results.difficulty != e.scene.name {
+        let variant = Variant {
+            algorithm: e.algorithm,
+            resampling: e.resampling,
+        };
+        if results.variant() != variant || results.difficulty != e.scene.name {
             bail!(
                 "{}: experiment `{}` is {} on {} here but {} on {} in {}",
                 rdir.display(),
                 e.name,
-                e.algorithm,
+                variant,
                 e.scene.name,
-                results.algorithm,
+                results.variant(),
                 results.difficulty,
                 results.runs[0].dir.display()
             );
         }
+        let corrected = if archive.is_some() {
+            crate::analysis::corrected::read(&rdir)?
+        } else {
+            None
+        };
         results.runs.push(RunResults {
             dir: rdir,
             metrics,
             archive,
+            corrected,
         });
     }
-    experiments.sort_by_key(|e| {
-        (
-            difficulty_rank(&e.difficulty),
-            Algorithm::ALL.iter().position(|a| *a == e.algorithm),
-        )
-    });
+    experiments.sort_by_key(|e| (difficulty_rank(&e.difficulty), e.variant().rank()));
     Ok(BatchResults {
         scope,
         experiments,

@@ -4,7 +4,7 @@
 use super::baselines::Yardstick;
 use super::results::{BatchResults, Metric};
 use super::stats::{self, MannWhitney, TTest};
-use crate::evo::Algorithm;
+use crate::evo::{Algorithm, Resampling, Variant};
 use crate::experiment::csv_file::parse_rows;
 use std::fmt::Write;
 
@@ -12,8 +12,8 @@ use std::fmt::Write;
 #[derive(Clone, Copy, Debug)]
 pub struct Pairing {
     pub label: &'static str,
-    pub a: Algorithm,
-    pub b: Algorithm,
+    pub a: Variant,
+    pub b: Variant,
 }
 
 #[derive(Clone, Debug)]
@@ -28,7 +28,11 @@ pub struct TableSpec {
 pub fn comparison_tables() -> Vec<TableSpec> {
     use Algorithm::*;
     let core = vec![Metric::ArchiveSize, Metric::MaxFitness, Metric::QdScore];
-    let p = |label, a, b| Pairing { label, a, b };
+    let p = |label, a: Algorithm, b: Algorithm| Pairing {
+        label,
+        a: a.into(),
+        b: b.into(),
+    };
     vec![
         TableSpec {
             number: "5.1",
@@ -63,6 +67,37 @@ pub fn comparison_tables() -> Vec<TableSpec> {
     ]
 }
 
+/// The table beyond the thesis that compares MAP-Elites with its noise-aware variants
+/// (docs/MODEL.md §9), with the pairings that `results` has runs for; None without any.
+pub fn resampling_table(results: &BatchResults) -> Option<TableSpec> {
+    let variants = results.variants();
+    let mut pairings = Vec::new();
+    for (algorithm, label) in [
+        (Algorithm::Mhom, "Homogeneous"),
+        (Algorithm::Mhet, "Heterogeneous"),
+    ] {
+        for resampling in [Resampling::Archive, Resampling::Adaptive] {
+            let b = Variant {
+                algorithm,
+                resampling,
+            };
+            if variants.contains(&b) {
+                pairings.push(Pairing {
+                    label,
+                    a: algorithm.into(),
+                    b,
+                });
+            }
+        }
+    }
+    (!pairings.is_empty()).then(|| TableSpec {
+        number: "5.7",
+        title: "MAP-Elites vs noise-aware MAP-Elites (beyond the thesis)",
+        pairings,
+        metrics: vec![Metric::ArchiveSize, Metric::MaxFitness, Metric::QdScore],
+    })
+}
+
 /// One test of a table: a metric, a pairing, a difficulty.
 #[derive(Clone, Debug)]
 pub struct TestRow {
@@ -80,7 +115,7 @@ pub struct TestRow {
 
 impl TestRow {
     /// The algorithm with the higher mean (None when a side has no runs or they tie).
-    pub fn higher(&self) -> Option<Algorithm> {
+    pub fn higher(&self) -> Option<Variant> {
         let (ma, mb) = (stats::mean(&self.a)?, stats::mean(&self.b)?);
         if ma > mb {
             Some(self.pairing.a)
@@ -108,7 +143,7 @@ pub fn table_rows(spec: &TableSpec, results: &BatchResults) -> Vec<TestRow> {
 pub fn table_rows_of(
     spec: &TableSpec,
     difficulties: &[String],
-    values: &dyn Fn(Metric, Algorithm, &str) -> Vec<f64>,
+    values: &dyn Fn(Metric, Variant, &str) -> Vec<f64>,
 ) -> Vec<TestRow> {
     let mut rows = Vec::new();
     for &metric in &spec.metrics {
@@ -284,9 +319,10 @@ pub fn ranking_markdown(results: &BatchResults, yardsticks: &[Yardstick]) -> Str
         .iter()
         .flat_map(|&m| difficulties.iter().map(move |d| (m, d.clone())))
         .map(|(m, d)| {
-            let mut ranked: Vec<(Algorithm, f64, f64, f64)> = Algorithm::ALL
-                .iter()
-                .filter_map(|&a| {
+            let mut ranked: Vec<(Variant, f64, f64, f64)> = results
+                .variants()
+                .into_iter()
+                .filter_map(|a| {
                     let v = results.get(a, &d)?.finals(m);
                     Some((a, stats::mean(&v)?, stats::median(&v)?, stats::iqr(&v)?))
                 })

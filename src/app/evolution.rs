@@ -177,7 +177,9 @@ pub fn watch_run(dir: PathBuf) -> EvolutionLink {
                 seen = modified;
                 match run.checkpoint() {
                     Ok(c) => {
-                        let done = c.evolution.generation >= experiment.settings.generations;
+                        let done = experiment
+                            .settings
+                            .finished_after(c.evolution.generation, c.evolution.evaluations);
                         let sent = tx.send(EvolutionMessage::Generation {
                             rows: c.history,
                             archive: Arc::new(c.evolution.archive),

@@ -61,6 +61,7 @@ fn placeholder_experiment() -> Experiment {
     Experiment {
         name: "none".into(),
         algorithm: Algorithm::Mhom,
+        resampling: Default::default(),
         seed: 1,
         settings: crate::experiment::experiment_file::default_settings(),
         scene: crate::experiment::scene_file::shipped_scene("easy"),
@@ -115,6 +116,7 @@ pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
             let e = Experiment {
                 name: "replay".into(),
                 algorithm: Algorithm::Mhom,
+                resampling: Default::default(),
                 seed: 1,
                 settings: crate::experiment::experiment_file::default_settings(),
                 scene: source.scene.clone(),

@@ -5,8 +5,9 @@ use super::arena::{ArenaRect, ArenaStyle, DOG, FAULT, PEN, SHEEP, WALL};
 use super::evolution::{EvolutionLink, EvolutionView, start_run, watch_run};
 use super::showing::{ShowMode, Showing};
 use super::simulation::{Pace, Playback, Trial};
+use crate::evo::algorithm::Search;
 use crate::evo::archive::PLANES;
-use crate::evo::{Algorithm, Archive};
+use crate::evo::{Algorithm, Archive, Resampling};
 use crate::experiment::Experiment;
 use crate::experiment::experiment_file::default_settings;
 use crate::experiment::run_dir::load_reference;
@@ -24,6 +25,7 @@ pub struct Controls {
     /// …or a scene file, which wins when given.
     pub scene_file: String,
     pub algorithm: Algorithm,
+    pub resampling: Resampling,
     pub population: u32,
     pub generations: u32,
     pub seed: u64,
@@ -46,6 +48,7 @@ impl Controls {
             },
             scene_file: String::new(),
             algorithm: e.algorithm,
+            resampling: e.resampling,
             population: e.settings.population,
             generations: e.settings.generations,
             seed: e.seed,
@@ -66,9 +69,19 @@ impl Controls {
         if let Some((field, message)) = settings.problems().first() {
             anyhow::bail!("{field}: {message}");
         }
+        let resampling = match self.algorithm.search() {
+            Search::MapElites => self.resampling,
+            Search::Ssga => Resampling::Never,
+        };
         Ok(Experiment {
-            name: format!("{}-{}", self.algorithm.name(), scene.name),
+            name: format!(
+                "{}{}-{}",
+                self.algorithm.name(),
+                resampling.suffix().to_lowercase(),
+                scene.name
+            ),
             algorithm: self.algorithm,
+            resampling,
             seed: self.seed,
             settings,
             scene,
@@ -216,6 +229,19 @@ fn evolution_controls(
                 .response
                 .on_hover_text("SSGA or MAP-Elites, homogeneous or heterogeneous swarms, or allocations of a reference archive's controllers to dogs (docs/MODEL.md §9–11)");
             ui.end_row();
+            if controls.algorithm.search() == Search::MapElites {
+                ui.label("Re-sampling");
+                egui::ComboBox::from_id_salt("resampling")
+                    .selected_text(controls.resampling.to_string())
+                    .show_ui(ui, |ui| {
+                        for r in Resampling::ALL {
+                            ui.selectable_value(&mut controls.resampling, r, r.to_string());
+                        }
+                    })
+                    .response
+                    .on_hover_text("Never: the thesis' MAP-Elites, an elite is evaluated once. Archive: every elite re-evaluated each generation. Adaptive: an elite re-evaluated when an offspring challenges it (docs/MODEL.md §9)");
+                ui.end_row();
+            }
             ui.label("Population");
             ui.add(egui::DragValue::new(&mut controls.population).range(2..=10_000))
                 .on_hover_text("Individuals evaluated per generation (the initial population too); drag or type");

@@ -11,7 +11,7 @@ use sheepdog::experiment::batch::{
 };
 use sheepdog::experiment::run_dir::MetricsRow;
 use sheepdog::experiment::study_plan::write_plan;
-use sheepdog::experiment::{RunStatus, load_study};
+use sheepdog::experiment::{RunDir, RunStatus, load_study};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -32,6 +32,10 @@ pub struct Args {
     /// Skip the robustness phase the study file asks for.
     #[arg(long)]
     no_robustness: bool,
+    /// Skip the corrected metrics of each finished run (its final elites re-evaluated on
+    /// the study's `corrected_trials` fresh trials).
+    #[arg(long)]
+    no_corrected: bool,
     /// No progress output.
     #[arg(long)]
     quiet: bool,
@@ -123,6 +127,20 @@ pub fn run(args: Args) -> Result<()> {
             "stopped by a signal after generation {generation} of {}: its checkpoint is written; the same command again resumes it",
             run.display()
         );
+    }
+    if study.corrected_trials > 0 && !args.no_corrected {
+        let finished: Vec<PathBuf> = planned
+            .iter()
+            .filter(|r| matches!(RunDir::new(&r.dir).status(), Ok(RunStatus::Finished)))
+            .map(|r| r.dir.clone())
+            .collect();
+        if !args.quiet {
+            eprintln!(
+                "corrected metrics: each finished run's final elites on {} fresh trials",
+                study.corrected_trials
+            );
+        }
+        super::corrected::measure_runs(&finished, study.corrected_trials, false, args.quiet)?;
     }
     if let Some(phase) = study.robustness.as_ref().filter(|_| !args.no_robustness) {
         if !args.quiet {

@@ -2,8 +2,8 @@
 
 use super::progress::RunBar;
 use anyhow::{Result, bail};
-use sheepdog::evo::Algorithm;
 use sheepdog::evo::algorithm::GenomeKind;
+use sheepdog::evo::{Algorithm, Resampling};
 use sheepdog::experiment::experiment_file::default_settings;
 use sheepdog::experiment::run_dir::{RunDir, load_reference};
 use sheepdog::experiment::scene_file::load_named_scene;
@@ -29,6 +29,15 @@ pub struct Args {
     /// Generations to evolve for [default: the experiment's, or 200].
     #[arg(long)]
     generations: Option<u32>,
+    /// A budget of evaluations: the run also ends with the first generation that reaches
+    /// it [default: the experiment's, or none].
+    #[arg(long)]
+    evaluations: Option<u64>,
+    /// MAP-Elites re-sampling of elites: never (the thesis), archive (every elite each
+    /// generation) or adaptive (an elite an offspring challenges) [default: the
+    /// experiment's, or never].
+    #[arg(long)]
+    resampling: Option<Resampling>,
     /// Master seed [default: the experiment's, or 1].
     #[arg(long)]
     seed: Option<u64>,
@@ -141,15 +150,21 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
             Experiment {
                 name: format!("{}-{}", algorithm.name(), scene.name),
                 algorithm,
+                resampling: Resampling::Never,
                 seed: 1,
                 settings: default_settings(),
                 scene,
             }
         }
         _ if args.resume => {
-            if args.population.is_some() || args.generations.is_some() || args.seed.is_some() {
+            if args.population.is_some()
+                || args.generations.is_some()
+                || args.evaluations.is_some()
+                || args.resampling.is_some()
+                || args.seed.is_some()
+            {
                 bail!(
-                    "--population, --generations and --seed change an experiment: give it with --experiment or --scene and --algorithm"
+                    "--population, --generations, --evaluations, --resampling and --seed change an experiment: give it with --experiment or --scene and --algorithm"
                 );
             }
             return Ok(None);
@@ -162,8 +177,25 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
     if let Some(g) = args.generations {
         e.settings.generations = g;
     }
+    if let Some(b) = args.evaluations {
+        e.settings.evaluations = Some(b);
+    }
+    if let Some(r) = args.resampling {
+        e.resampling = r;
+        if args.scene.is_some() {
+            e.name = format!(
+                "{}{}-{}",
+                e.algorithm.name(),
+                r.suffix().to_lowercase(),
+                e.scene.name
+            );
+        }
+    }
     if let Some(s) = args.seed {
         e.seed = s;
+    }
+    if let Some(message) = e.resampling.problem_for(e.algorithm) {
+        bail!("--resampling: {message}");
     }
     if let Some((field, message)) = e.settings.problems().first() {
         bail!("--{}: {message}", field.replace('_', "-"));

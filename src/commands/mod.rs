@@ -10,6 +10,7 @@ macro_rules! outln {
 
 pub mod batch;
 pub mod bench;
+pub mod corrected;
 pub mod evaluate;
 pub mod evolve;
 pub mod export;

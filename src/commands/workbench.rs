@@ -84,6 +84,7 @@ pub fn run(args: Args) -> Result<()> {
             let experiment = Experiment {
                 name: format!("{}-{}", args.algorithm.name(), scene.name),
                 algorithm: args.algorithm,
+                resampling: Default::default(),
                 seed: args.seed,
                 settings,
                 scene,
@@ -113,6 +114,7 @@ fn open_idle(
     let experiment = sheepdog::experiment::Experiment {
         name: format!("{}-{}", args.algorithm.name(), scene.name),
         algorithm: args.algorithm,
+        resampling: Default::default(),
         seed: args.seed,
         settings,
         scene,

@@ -69,16 +69,21 @@ impl Archive {
     /// Puts the individual in its cell if the cell is empty or its elite is strictly worse.
     /// Returns whether it went in.
     pub fn insert(&mut self, ind: &Individual) -> bool {
-        let cell = self.cell_of(&ind.descriptors);
-        let elite = Elite {
-            cell,
+        self.insert_elite(Elite {
+            cell: [0; 3],
             genome: ind.genome.clone(),
             fitness: ind.fitness,
             descriptors: ind.descriptors,
             seeds: ind.seeds.clone(),
-        };
+        })
+    }
+
+    /// `insert` for an elite (of this grid or another), placed by its descriptors.
+    pub fn insert_elite(&mut self, mut elite: Elite) -> bool {
+        let cell = self.cell_of(&elite.descriptors);
+        elite.cell = cell;
         match self.position(cell) {
-            Ok(k) if ind.fitness > self.elites[k].fitness => {
+            Ok(k) if elite.fitness > self.elites[k].fitness => {
                 self.elites[k] = elite;
                 true
             }

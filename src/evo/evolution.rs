@@ -8,6 +8,7 @@ use super::evaluation::{evaluate_all, trial_seed};
 use super::genome::{Decoder, Genome, team};
 use super::metrics::GenerationMetrics;
 use super::operators::{Variation, tournament, vary};
+use super::resampling::{Resampling, resample};
 use super::settings::Settings;
 use crate::sim::network::Weights;
 use crate::sim::rng::{Rng, derive_seed};
@@ -22,6 +23,8 @@ pub struct Setup<'a> {
     pub algorithm: Algorithm,
     pub settings: &'a Settings,
     pub seed: u64,
+    /// MAP-Elites only: whether and which elites are re-evaluated.
+    pub resampling: Resampling,
     pub sim: &'a Simulator,
     /// For allocation algorithms, the reference archive's controllers in cell order.
     pub reference: &'a [Weights],
@@ -51,7 +54,7 @@ impl Setup<'_> {
                 self.algorithm
             ));
         }
-        None
+        self.resampling.problem_for(self.algorithm)
     }
 
     fn variation(&self) -> Variation {
@@ -99,7 +102,9 @@ impl Evolution {
     }
 
     pub fn finished(&self, setup: &Setup) -> bool {
-        self.generation >= setup.settings.generations
+        setup
+            .settings
+            .finished_after(self.generation, self.evaluations)
     }
 
     /// One more generation: select parents by tournament, vary, evaluate, keep.
@@ -135,6 +140,7 @@ impl Evolution {
                 self.archive = Archive::projection(s.bins, &offspring);
             }
             Search::MapElites => {
+                self.evaluations += resample(setup, &mut self.archive, &offspring);
                 for ind in &offspring {
                     self.archive.insert(ind);
                 }

@@ -9,6 +9,7 @@ pub mod evolution;
 pub mod genome;
 pub mod metrics;
 pub mod operators;
+pub mod resampling;
 pub mod settings;
 pub mod throughput;
 
@@ -18,4 +19,5 @@ pub use evaluation::{Evaluation, evaluate, evaluate_all, trial_seed};
 pub use evolution::{Evolution, Setup};
 pub use genome::Genome;
 pub use metrics::GenerationMetrics;
+pub use resampling::{Resampling, Variant};
 pub use settings::Settings;

@@ -21,9 +21,19 @@ pub struct Settings {
     pub allocation_gene_probability: f64,
     /// Bins per descriptor of the grid archive.
     pub bins: u32,
+    /// A budget of evaluations: when given, a run also ends with the first generation that
+    /// brings its evaluations to at least this many (runs that re-sample spend more per
+    /// generation, so equal budgets compare them fairly).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evaluations: Option<u64>,
 }
 
 impl Settings {
+    /// Whether a run ends after `generation` generations and `evaluations` evaluations.
+    pub fn finished_after(&self, generation: u32, evaluations: u64) -> bool {
+        generation >= self.generations || self.evaluations.is_some_and(|b| evaluations >= b)
+    }
+
     /// Every impossible value, as (field, message).
     pub fn problems(&self) -> Vec<(String, String)> {
         let mut p = Vec::new();
@@ -57,6 +67,12 @@ impl Settings {
             p.push((
                 "weight_sigma".into(),
                 format!("{} must be a non-negative number", self.weight_sigma),
+            ));
+        }
+        if self.evaluations == Some(0) {
+            p.push((
+                "evaluations".into(),
+                "a budget of 0 evaluations: at least 1, or leave it out".into(),
             ));
         }
         if self.bins > 1000 {

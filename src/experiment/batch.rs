@@ -104,7 +104,10 @@ pub fn plan(study: &Study, out: &Path, options: &BatchOptions) -> Result<Vec<Pla
                     let s = study
                         .experiments
                         .iter()
-                        .find(|o| o.algorithm == source && o.scene == e.scene)
+                        // The thesis' source: plain MAP-Elites, not a re-sampling variant.
+                        .find(|o| {
+                            o.algorithm == source && o.resampling.is_never() && o.scene == e.scene
+                        })
                         .with_context(|| format!("{} allocates {source} controllers, but the study has no {source} experiment on its scene", e.name))?;
                     runs_of(s)
                 }

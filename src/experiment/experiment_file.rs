@@ -3,7 +3,7 @@
 
 use super::ron_file::{FileError, Problem, read_ron};
 use super::scene_file::load_scene;
-use crate::evo::{Algorithm, Settings};
+use crate::evo::{Algorithm, Resampling, Settings};
 use crate::sim::Scene;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -15,6 +15,10 @@ pub struct ExperimentFile {
     pub name: String,
     pub algorithm: Algorithm,
     pub scene: PathBuf,
+    /// MAP-Elites only: re-sampling of elites (docs/MODEL.md §9) [default: never, as the
+    /// thesis].
+    #[serde(default, skip_serializing_if = "Resampling::is_never")]
+    pub resampling: Resampling,
     pub seed: u64,
     pub settings: Settings,
 }
@@ -26,6 +30,10 @@ pub struct ExperimentFile {
 pub struct Experiment {
     pub name: String,
     pub algorithm: Algorithm,
+    /// MAP-Elites only: re-sampling of elites (docs/MODEL.md §9) [default: never, as the
+    /// thesis].
+    #[serde(default, skip_serializing_if = "Resampling::is_never")]
+    pub resampling: Resampling,
     pub seed: u64,
     pub settings: Settings,
     pub scene: Scene,
@@ -42,6 +50,17 @@ pub struct StudyFile {
     /// When given, `sheepdog batch` ends with `sheepdog robustness` over the study.
     #[serde(default)]
     pub robustness: Option<RobustnessPhase>,
+    /// Fresh trials on which `sheepdog batch` re-evaluates each finished run's final
+    /// elites for its corrected metrics (docs/MODEL.md §18); 0 skips them [default: 30].
+    #[serde(default = "default_corrected_trials")]
+    pub corrected_trials: u32,
+}
+
+/// Re-evaluation trials per final elite for the corrected metrics, unless a study says.
+pub const DEFAULT_CORRECTED_TRIALS: u32 = 30;
+
+fn default_corrected_trials() -> u32 {
+    DEFAULT_CORRECTED_TRIALS
 }
 
 /// The robustness measurement a study asks for as its last phase (docs/MODEL.md §15).
@@ -62,6 +81,10 @@ pub struct StudyEntry {
     pub name: String,
     pub algorithm: Algorithm,
     pub scene: PathBuf,
+    /// MAP-Elites only: re-sampling of elites (docs/MODEL.md §9) [default: never, as the
+    /// thesis].
+    #[serde(default, skip_serializing_if = "Resampling::is_never")]
+    pub resampling: Resampling,
 }
 
 /// A study with its scenes read in.
@@ -73,12 +96,14 @@ pub struct Study {
     pub experiments: Vec<StudyExperiment>,
     /// Its perturbation file's path resolved against the study file's directory.
     pub robustness: Option<RobustnessPhase>,
+    pub corrected_trials: u32,
 }
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct StudyExperiment {
     pub name: String,
     pub algorithm: Algorithm,
+    pub resampling: Resampling,
     pub scene: Scene,
     pub scene_path: PathBuf,
 }
@@ -122,6 +147,9 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, FileError> {
     let (file, text): (ExperimentFile, String) = read_ron(path)?;
     let mut problems = settings_problems(&file.settings, "settings.", &text);
     problems.extend(check_name(&file.name, "name", &text));
+    if let Some(message) = file.resampling.problem_for(file.algorithm) {
+        problems.push(Problem::located(&text, "resampling", message));
+    }
     if !problems.is_empty() {
         return Err(FileError {
             path: path.to_path_buf(),
@@ -132,6 +160,7 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, FileError> {
     Ok(Experiment {
         name: file.name,
         algorithm: file.algorithm,
+        resampling: file.resampling,
         seed: file.seed,
         settings: file.settings,
         scene,
@@ -158,6 +187,14 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
             p.field = Some(format!("experiments[{k}].name"));
             p
         }));
+        if let Some(message) = e.resampling.problem_for(e.algorithm) {
+            problems.push(Problem {
+                line: 0,
+                column: 0,
+                field: Some(format!("experiments[{k}].resampling")),
+                message,
+            });
+        }
         if file.experiments[..k].iter().any(|o| o.name == e.name) {
             problems.push(Problem {
                 line: 0,
@@ -180,6 +217,7 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
         experiments.push(StudyExperiment {
             name: e.name,
             algorithm: e.algorithm,
+            resampling: e.resampling,
             scene,
             scene_path,
         });
@@ -194,6 +232,7 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
         settings: file.settings,
         experiments,
         robustness,
+        corrected_trials: file.corrected_trials,
     })
 }
 
@@ -203,6 +242,7 @@ impl Study {
         Experiment {
             name: e.name.clone(),
             algorithm: e.algorithm,
+            resampling: e.resampling,
             seed: self.seed + k as u64,
             settings: self.settings.clone(),
             scene: e.scene.clone(),

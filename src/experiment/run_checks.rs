@@ -14,6 +14,7 @@ use super::metrics_file::MetricsRecord;
 use super::ron_file::{FileError, Problem};
 use super::run_dir::{Checkpoint, MetricsRow};
 use crate::evo::algorithm::{GenomeKind, Search};
+use crate::evo::resampling::resample_seed;
 use crate::evo::{Archive, Genome, Individual, trial_seed};
 use crate::sim::Descriptors;
 use crate::sim::network::GENES;
@@ -94,6 +95,8 @@ enum SeedRule<'a> {
 /// The first trial seed of every individual a run has evaluated, and whose it is.
 pub struct SeedIndex {
     first: HashMap<u64, (u32, u32)>,
+    /// The last generation indexed.
+    last: u32,
 }
 
 impl SeedIndex {
@@ -106,7 +109,10 @@ impl SeedIndex {
                 first.insert(trial_seed(experiment.seed, g as u64, i as u64, 0), (g, i));
             }
         }
-        SeedIndex { first }
+        SeedIndex {
+            first,
+            last: generations,
+        }
     }
 }
 
@@ -135,6 +141,9 @@ pub fn experiment_problems(e: &Experiment) -> Vec<Found> {
     let mut found: Vec<Found> = Vec::new();
     if let Some(message) = name_problem(&e.name) {
         found.push(("name".into(), message));
+    }
+    if let Some(message) = e.resampling.problem_for(e.algorithm) {
+        found.push(("resampling".into(), message));
     }
     for (field, message) in e.settings.problems() {
         found.push((join("settings", &field), message));
@@ -283,13 +292,22 @@ fn scored_problems(
         return found;
     };
     let trials = s.experiment.settings.trials as usize;
-    if seeds.len() != trials {
+    // An archive's elite in a run that re-samples holds every evaluation's seeds.
+    let resampled = matches!(rule, SeedRule::Some(_)) && !s.experiment.resampling.is_never();
+    let evaluations_ok = if resampled {
+        !seeds.is_empty() && seeds.len().is_multiple_of(trials)
+    } else {
+        seeds.len() == trials
+    };
+    if !evaluations_ok {
+        let expected = if resampled {
+            format!("a re-sampled elite has {trials} per evaluation")
+        } else {
+            format!("the run evaluates every swarm on {trials}")
+        };
         found.push((
             seeds_field,
-            format!(
-                "{} trial seeds; the run evaluates every swarm on {trials}",
-                seeds.len()
-            ),
+            format!("{} trial seeds; {expected}", seeds.len()),
         ));
         return found;
     }
@@ -313,6 +331,38 @@ fn scored_problems(
             seeds_field,
             format!("these are not the trial seeds of {whose} (seed {master})"),
         ));
+        return found;
+    }
+    if let (SeedRule::Some(index), Some((born, _))) = (rule, owner) {
+        let rounds = seeds.len() / trials - 1;
+        let generations = index.last - born;
+        if rounds > generations as usize {
+            found.push((
+                seeds_field,
+                format!(
+                    "{rounds} re-evaluations of an elite of generation {born}: at most one a generation, {generations} by generation {}",
+                    index.last
+                ),
+            ));
+            return found;
+        }
+        let first = seeds[0];
+        for round in 1..=rounds {
+            let block = &seeds[round * trials..(round + 1) * trials];
+            let expected =
+                (0..trials).map(|t| resample_seed(master, first, round as u64, t as u64));
+            if !block.iter().copied().eq(expected) {
+                found.push((
+                    seeds_field.clone(),
+                    format!(
+                        "seeds {}–{} are not those of re-evaluation {round} (seed {master})",
+                        round * trials,
+                        (round + 1) * trials - 1
+                    ),
+                ));
+                break;
+            }
+        }
     }
     found
 }
@@ -491,15 +541,9 @@ pub fn checkpoint_problems(c: &Checkpoint, shape: &RunShape) -> Vec<Found> {
         // Nothing else can be held to a generation the run never reaches.
         return found;
     }
-    let evaluations = g as u64 * settings.population as u64;
-    if evolution.evaluations != evaluations {
-        found.push((
-            "evolution.evaluations".into(),
-            format!(
-                "{} evaluations after {g} generations of {}: there are {evaluations}",
-                evolution.evaluations, settings.population
-            ),
-        ));
+    let budget = EvaluationBudget::of(shape.experiment);
+    if let Some(message) = budget.problem(g, evolution.evaluations) {
+        found.push(("evolution.evaluations".into(), message));
     }
     if evolution.rng.is_degenerate() {
         found.push((
@@ -531,7 +575,7 @@ pub fn checkpoint_problems(c: &Checkpoint, shape: &RunShape) -> Vec<Found> {
             "an SSGA run's archive is its population's projection, and this is not".into(),
         ));
     }
-    found.extend(history_problems(&c.history, g, settings.population));
+    found.extend(history_problems(&c.history, g, &budget));
     if found.is_empty()
         && let Some(last) = c.history.last()
         && last.metrics != evolution.metrics_of(search)
@@ -572,8 +616,80 @@ pub fn archive_digest(archive: &Archive) -> u64 {
     h
 }
 
-/// Problems with a run's history of `generations` generations of `population`.
-fn history_problems(history: &[MetricsRow], generations: u32, population: u32) -> Vec<Found> {
+/// What a run's evaluations after each generation may be (docs/MODEL.md §9–10).
+pub struct EvaluationBudget {
+    population: u64,
+    /// At most this many re-evaluations a generation: none, or one per cell.
+    resamples: u64,
+    budget: Option<u64>,
+}
+
+impl EvaluationBudget {
+    pub fn of(e: &Experiment) -> Self {
+        let s = &e.settings;
+        EvaluationBudget {
+            population: s.population as u64,
+            resamples: if e.resampling.is_never() {
+                0
+            } else {
+                (s.bins as u64).pow(3)
+            },
+            budget: s.evaluations,
+        }
+    }
+
+    /// Why `evaluations` cannot be the count after generation `g`, if it cannot: each
+    /// generation evaluates `population` and re-evaluates at most one elite per cell from
+    /// generation 2.
+    pub fn problem(&self, g: u32, evaluations: u64) -> Option<String> {
+        let least = g as u64 * self.population;
+        let most = least + (g as u64 - 1) * self.resamples;
+        if self.resamples == 0 && evaluations != least {
+            Some(format!(
+                "{evaluations} evaluations after {g} generations of {}: there are {least}",
+                self.population
+            ))
+        } else if !(least..=most).contains(&evaluations) {
+            Some(format!(
+                "{evaluations} evaluations after {g} generations of {} with re-sampling: from {least} to {most}",
+                self.population
+            ))
+        } else {
+            None
+        }
+    }
+
+    /// Why a generation cannot take a run from `before` to `after` evaluations, if it
+    /// cannot.
+    fn step_problem(&self, before: u64, after: u64) -> Option<String> {
+        let (least, most) = (
+            before + self.population,
+            before + self.population + self.resamples,
+        );
+        (!(least..=most).contains(&after)).then(|| {
+            format!(
+                "{after} evaluations after {before}: a generation spends from {} to {}",
+                self.population,
+                self.population + self.resamples
+            )
+        })
+    }
+
+    /// Why a run at `evaluations` could not have gone on past this generation, if it could
+    /// not: a budget reached ends the run.
+    fn exhausted(&self, evaluations: u64) -> Option<String> {
+        let b = self.budget?;
+        (evaluations >= b)
+            .then(|| format!("{evaluations} evaluations reach the budget of {b}, which ends the run, yet it went on"))
+    }
+}
+
+/// Problems with a run's history of `generations` generations.
+fn history_problems(
+    history: &[MetricsRow],
+    generations: u32,
+    budget: &EvaluationBudget,
+) -> Vec<Found> {
     let mut found = Vec::new();
     if history.len() != generations as usize {
         found.push((
@@ -585,6 +701,7 @@ fn history_problems(history: &[MetricsRow], generations: u32, population: u32) -
         ));
     }
     let mut elapsed = 0.0;
+    let mut before = 0;
     for (k, row) in history.iter().enumerate() {
         let at = format!("history[{k}]");
         let m = &row.metrics;
@@ -595,15 +712,19 @@ fn history_problems(history: &[MetricsRow], generations: u32, population: u32) -
                 format!("generation {} where generation {g} belongs", m.generation),
             ));
         }
-        if m.evaluations != g as u64 * population as u64 {
-            found.push((
-                format!("{at}.metrics.evaluations"),
-                format!(
-                    "{} evaluations after {g} generations of {population}",
-                    m.evaluations
-                ),
-            ));
+        let problem = budget.problem(g, m.evaluations).or_else(|| {
+            (k > 0)
+                .then(|| {
+                    budget
+                        .step_problem(before, m.evaluations)
+                        .or(budget.exhausted(before))
+                })
+                .flatten()
+        });
+        if let Some(message) = problem {
+            found.push((format!("{at}.metrics.evaluations"), message));
         }
+        before = m.evaluations;
         for (name, v) in [
             ("max_fitness", m.max_fitness),
             ("mean_fitness", m.mean_fitness),

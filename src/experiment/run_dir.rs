@@ -23,7 +23,7 @@ use super::run_checks::{
     experiment_problems, located, metrics_agreement, population_problems, reference_problems,
 };
 use crate::evo::algorithm::GenomeKind;
-use crate::evo::{Archive, Evolution, GenerationMetrics, Genome, Individual, Setup};
+use crate::evo::{Archive, Evolution, GenerationMetrics, Genome, Individual, Setup, trial_seed};
 use crate::sim::network::{GENES, Weights};
 use crate::sim::{SIMULATION_VERSION, Simulator};
 use anyhow::{Context, Result, anyhow, bail};
@@ -181,7 +181,9 @@ impl RunDir {
             }
         }
         let evolution = &checkpoint.evolution;
-        let at_end = evolution.generation >= experiment.settings.generations;
+        let at_end = experiment
+            .settings
+            .finished_after(evolution.generation, evolution.evaluations);
         let finished = self.file(ARCHIVE).exists();
         if finished {
             let archive = self.checked_archive(&shape)?;
@@ -190,8 +192,10 @@ impl RunDir {
                 return Err(FileError::whole(
                     &path,
                     format!(
-                        "a finished run's archive, but the checkpoint is at generation {} of {}",
-                        evolution.generation, experiment.settings.generations
+                        "a finished run's archive, but the checkpoint is at generation {} of {} ({} evaluations)",
+                        evolution.generation,
+                        experiment.settings.generations,
+                        evolution.evaluations
                     ),
                 ));
             }
@@ -282,8 +286,8 @@ impl RunDir {
     fn checked_population(&self, shape: &RunShape) -> Result<Vec<Individual>, FileError> {
         let path = self.file(POPULATION);
         let (population, text): (Vec<Individual>, String) = read_ron(&path)?;
-        let generation = shape.experiment.settings.generations;
-        let found = population_problems(&population, "", shape, generation);
+        let found =
+            population_problems(&population, "", shape, final_generation(shape, &population));
         located(&path, &text, found, population)
     }
 
@@ -378,6 +382,7 @@ impl RunDir {
             algorithm: experiment.algorithm,
             settings: &experiment.settings,
             seed: experiment.seed,
+            resampling: experiment.resampling,
             sim: &sim,
             reference: &controllers,
         };
@@ -509,6 +514,21 @@ pub fn load_archive(path: &Path) -> Result<Archive, FileError> {
     let (archive, text): (Archive, String) = read_ron(path)?;
     let found = archive_problems(&archive, "", None);
     located(path, &text, found, archive)
+}
+
+/// The generation a run's final population is of: the last, unless a budget of
+/// evaluations ended the run before it; then the one whose trial seeds its first
+/// individual has (the last when none has, for the check to name).
+fn final_generation(shape: &RunShape, population: &[Individual]) -> u32 {
+    let e = shape.experiment;
+    let last = e.settings.generations;
+    let first_seed = population.first().and_then(|i| i.seeds.first());
+    match (e.settings.evaluations, first_seed) {
+        (Some(_), Some(&seed)) => (1..=last)
+            .find(|&g| trial_seed(e.seed, g as u64, 0, 0) == seed)
+            .unwrap_or(last),
+        _ => last,
+    }
 }
 
 /// Reads and checks a reference archive: an archive of single controllers.

@@ -9,8 +9,9 @@
 //! 3. `allocation-<scene>.sh`: the scene's allocation runs (ASHET, AMHET) as an array,
 //!    after the scene's merge (Slurm's dependencies hold for a whole array, so one array
 //!    per scene lets each start as soon as its own references are merged);
-//! 4. `report.sh`: the robustness phase the study asks for and the report, after every
-//!    other job has ended however it ended, so a partial study still gets a report.
+//! 4. `report.sh`: any corrected metrics the tasks left, the robustness phase the study
+//!    asks for and the report, after every other job has ended however it ended, so a
+//!    partial study still gets a report.
 //!
 //! Array task IDs follow one fixed rule, stated in each script: in a list of experiments
 //! (the study's behaviour experiments, or a scene's allocation experiments, in the order
@@ -259,7 +260,8 @@ impl Writer<'_> {
         s
     }
 
-    /// The robustness phase the study asks for (unless told not to), then the report.
+    /// Corrected metrics the tasks could not write, the robustness phase the study asks
+    /// for (unless told not to), then the report.
     fn report_script(&self, study: &Study) -> String {
         let mut s = self.header(
             "report",
@@ -268,34 +270,41 @@ impl Writer<'_> {
         );
         s.push('\n');
         let (sheepdog, out) = (path_arg(self.sheepdog), path_arg(self.out));
-        match study
+        let robustness = study
             .robustness
             .as_ref()
-            .filter(|_| !self.options.no_robustness)
-        {
-            Some(phase) => {
-                let perturbations = match &phase.perturbations {
-                    Some(_) => format!(
-                        " --perturbations {}",
-                        path_arg(&self.out.join(PLAN_DIR).join(PLAN_PERTURBATIONS))
-                    ),
-                    None => String::new(),
-                };
-                s.push_str(
-                    "# Measured on the runs that finished; the report says what is missing.\nstatus=0\n",
-                );
-                let _ = writeln!(
-                    s,
-                    "{sheepdog} robustness {out} --trials {} --budget {} --seed {}{perturbations} || status=$?",
-                    phase.trials, phase.budget, phase.seed
-                );
-                let _ = writeln!(s, "{sheepdog} report {out}");
-                s.push_str("exit \"$status\"\n");
-            }
-            None => {
-                let _ = writeln!(s, "exec {sheepdog} report {out}");
-            }
+            .filter(|_| !self.options.no_robustness);
+        if study.corrected_trials == 0 && robustness.is_none() {
+            let _ = writeln!(s, "exec {sheepdog} report {out}");
+            return s;
         }
+        s.push_str(
+            "# Measured on the runs that finished; the report says what is missing.\nstatus=0\n",
+        );
+        if study.corrected_trials > 0 {
+            s.push_str("# Each task measured its run's corrected metrics; this catches up on any it could not.\n");
+            let _ = writeln!(
+                s,
+                "{sheepdog} corrected {out} --trials {} --quiet || status=$?",
+                study.corrected_trials
+            );
+        }
+        if let Some(phase) = robustness {
+            let perturbations = match &phase.perturbations {
+                Some(_) => format!(
+                    " --perturbations {}",
+                    path_arg(&self.out.join(PLAN_DIR).join(PLAN_PERTURBATIONS))
+                ),
+                None => String::new(),
+            };
+            let _ = writeln!(
+                s,
+                "{sheepdog} robustness {out} --trials {} --budget {} --seed {}{perturbations} || status=$?",
+                phase.trials, phase.budget, phase.seed
+            );
+        }
+        let _ = writeln!(s, "{sheepdog} report {out}");
+        s.push_str("exit \"$status\"\n");
         s
     }
 }

@@ -57,6 +57,7 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
             name: e.name.clone(),
             algorithm: e.algorithm,
             scene: PathBuf::from(name),
+            resampling: e.resampling,
         });
     }
     let robustness = match &study.robustness {
@@ -84,6 +85,7 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
         settings: study.settings.clone(),
         experiments,
         robustness,
+        corrected_trials: study.corrected_trials,
     };
     let path = dir.join(STUDY);
     write_ron_if_changed(&path, &file)?;

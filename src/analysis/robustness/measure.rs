@@ -157,7 +157,7 @@ impl MeasuredRun {
         Ok(measured)
     }
 
-    fn decoder(&self) -> Decoder<'_> {
+    pub fn decoder(&self) -> Decoder<'_> {
         Decoder {
             kind: self.experiment.algorithm.genome_kind(),
             dogs: self.experiment.scene.dogs.count as usize,

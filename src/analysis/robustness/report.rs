@@ -3,7 +3,6 @@
 //! as box plots, per-perturbation means, the same pairwise tests as the rest of the
 //! report, and what the numbers say about diversity and robustness.
 
-use super::measure::algorithm_rank;
 use super::table::{BaselineRow, MeasureSettings, Row};
 use crate::analysis::plots::{BoxPanel, box_figure};
 use crate::analysis::results::{Metric, difficulty_rank};
@@ -11,14 +10,14 @@ use crate::analysis::stats;
 use crate::analysis::tables::{
     Pairing, TableSpec, TestRow, comparison_markdown, comparison_tables, table_rows_of,
 };
-use crate::evo::Algorithm;
+use crate::evo::{Algorithm, Resampling, Variant};
 use anyhow::Result;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 /// One run's values, from its rows.
 struct RunValues {
-    algorithm: Algorithm,
+    algorithm: Variant,
     difficulty: String,
     archive: f64,
     nominal: f64,
@@ -27,7 +26,11 @@ struct RunValues {
     recovered: Option<f64>,
 }
 
-fn run_values(rows: &[Row], settings: &MeasureSettings) -> Vec<RunValues> {
+fn run_values(
+    rows: &[Row],
+    settings: &MeasureSettings,
+    resampling_of: &dyn Fn(&str) -> Resampling,
+) -> Vec<RunValues> {
     let unperturbed: Vec<&str> = settings
         .perturbations
         .iter()
@@ -53,7 +56,10 @@ fn run_values(rows: &[Row], settings: &MeasureSettings) -> Vec<RunValues> {
             let impacts: Vec<f64> = perturbed.iter().map(|r| r.fault_impact()).collect();
             let recovered: Vec<f64> = perturbed.iter().map(|r| r.recovered).collect();
             RunValues {
-                algorithm: mine[0].algorithm,
+                algorithm: Variant {
+                    algorithm: mine[0].algorithm,
+                    resampling: resampling_of(e),
+                },
                 difficulty: mine[0].difficulty.clone(),
                 archive: mine[0].archive_fitness,
                 nominal: mine[0].nominal,
@@ -64,7 +70,7 @@ fn run_values(rows: &[Row], settings: &MeasureSettings) -> Vec<RunValues> {
         .collect()
 }
 
-fn values(runs: &[RunValues], metric: Metric, a: Algorithm, d: &str) -> Vec<f64> {
+fn values(runs: &[RunValues], metric: Metric, a: Variant, d: &str) -> Vec<f64> {
     runs.iter()
         .filter(|r| r.algorithm == a && r.difficulty == d)
         .filter_map(|r| match metric {
@@ -92,21 +98,23 @@ fn mean_text(v: &[f64]) -> String {
     stats::mean(v).map_or("—".into(), |m| format!("{m:.3}"))
 }
 
-/// The section, its figures written into `out`.
+/// The section, its figures written into `out`; `resampling_of` says how each experiment
+/// (by name) re-sampled, which robustness.csv does not record.
 pub fn section(
     rows: &[Row],
     baselines: &[BaselineRow],
     settings: &MeasureSettings,
     out: &Path,
+    resampling_of: &dyn Fn(&str) -> Resampling,
 ) -> Result<(String, Vec<PathBuf>)> {
     let mut md = String::from("## Robustness\n\n");
     let mut figures = Vec::new();
-    let runs = run_values(rows, settings);
+    let runs = run_values(rows, settings, resampling_of);
     let mut difficulties: Vec<String> = runs.iter().map(|r| r.difficulty.clone()).collect();
     difficulties.sort_by_key(|d| difficulty_rank(d));
     difficulties.dedup();
-    let mut algorithms: Vec<Algorithm> = runs.iter().map(|r| r.algorithm).collect();
-    algorithms.sort_by_key(|&a| algorithm_rank(a));
+    let mut algorithms: Vec<Variant> = runs.iter().map(|r| r.algorithm).collect();
+    algorithms.sort_by_key(|a| a.rank());
     algorithms.dedup();
     let _ = writeln!(
         md,
@@ -155,7 +163,7 @@ pub fn section(
         }
         by_archive.sort_by(|x, y| y.1.total_cmp(&x.1));
         by_fresh.sort_by(|x, y| y.1.total_cmp(&x.1));
-        let order = |v: &[(Algorithm, f64)]| {
+        let order = |v: &[(Variant, f64)]| {
             v.iter()
                 .map(|x| x.0.to_string())
                 .collect::<Vec<_>>()
@@ -235,7 +243,12 @@ pub fn section(
             for &a in &algorithms {
                 let mine: Vec<&Row> = rows
                     .iter()
-                    .filter(|r| r.algorithm == a && &r.difficulty == d && r.perturbation == p.name)
+                    .filter(|r| {
+                        r.algorithm == a.algorithm
+                            && resampling_of(&r.experiment) == a.resampling
+                            && &r.difficulty == d
+                            && r.perturbation == p.name
+                    })
                     .collect();
                 let perturbed: Vec<f64> = mine.iter().map(|r| r.perturbed).collect();
                 let recovered: Vec<f64> = mine.iter().map(|r| r.recovered).collect();
@@ -273,7 +286,7 @@ pub fn section(
         Metric::FaultImpact,
         Metric::RecoveredFitness,
     ];
-    let lookup = |m: Metric, a: Algorithm, d: &str| values(&runs, m, a, d);
+    let lookup = |m: Metric, a: Variant, d: &str| values(&runs, m, a, d);
     let mut all_rows: Vec<TestRow> = Vec::new();
     for spec in comparison_tables() {
         let spec = TableSpec {
@@ -300,9 +313,12 @@ pub fn section(
 
 /// Which side a pairing's diversity is on: MAP-Elites against SSGA, heterogeneous
 /// against homogeneous, allocations of archived controllers against evolved ones.
-fn diverse_side(p: &Pairing) -> Option<Algorithm> {
+fn diverse_side(p: &Pairing) -> Option<Variant> {
     use Algorithm::*;
-    match (p.a, p.b) {
+    if !(p.a.resampling.is_never() && p.b.resampling.is_never()) {
+        return None;
+    }
+    match (p.a.algorithm, p.b.algorithm) {
         (Shom, Mhom) | (Shet, Mhet) => Some(p.b),
         (Shom, Shet) | (Mhom, Mhet) => Some(p.b),
         (Shet, Ashet) | (Mhet, Amhet) | (Shom, Ashet) | (Mhom, Amhet) => Some(p.b),

@@ -1,0 +1,298 @@
+//! Noise-aware MAP-Elites (docs/MODEL.md §9, "Re-sampling"): a trial's outcome depends on
+//! its random start, so an elite's fitness is a noisy estimate. Off by default (the thesis'
+//! MAP-Elites evaluates every individual once); Archive-sampling re-evaluates every elite
+//! each generation, Adaptive sampling only an incumbent that an offspring challenges. An
+//! elite's value is then the mean of all its evaluations, and its seeds are all its trials'
+//! seeds, so the archive itself is the evaluation history a resumed run needs.
+
+use super::algorithm::{Algorithm, Search};
+use super::archive::{Archive, Elite, Individual};
+use super::evaluation::evaluate_all;
+use super::evolution::Setup;
+use super::genome::team;
+use crate::sim::Team;
+use crate::sim::network::Weights;
+use crate::sim::rng::derive_seed;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// Distinguishes re-evaluation seeds from the other streams derived from a master seed.
+const RESAMPLE_STREAM: u64 = 0x7265_7361_6d70_6c65; // "resample"
+
+/// How a MAP-Elites run treats noisy evaluations.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Resampling {
+    /// The thesis' MAP-Elites: every individual evaluated once, an elite never again.
+    #[default]
+    Never,
+    /// Every elite re-evaluated once per generation (Flageat and Cully's Archive-sampling).
+    Archive,
+    /// An elite re-evaluated once in a generation where an offspring of higher fitness
+    /// falls in its cell, before the offspring may replace it.
+    Adaptive,
+}
+
+impl Resampling {
+    pub const ALL: [Resampling; 3] = [Resampling::Never, Resampling::Archive, Resampling::Adaptive];
+
+    pub fn is_never(&self) -> bool {
+        *self == Resampling::Never
+    }
+
+    /// Why an experiment of `algorithm` cannot re-sample so, if it cannot: SSGA already
+    /// re-evaluates its whole population every generation.
+    pub fn problem_for(self, algorithm: Algorithm) -> Option<String> {
+        (!self.is_never() && algorithm.search() != Search::MapElites).then(|| {
+            format!(
+                "{algorithm} is SSGA, which evaluates a fresh population every generation: re-sampling ({self}) applies to MAP-Elites (Mhom, Mhet)"
+            )
+        })
+    }
+
+    /// The short name an experiment's label carries ("MHOM-AS"); empty for the default.
+    pub fn suffix(self) -> &'static str {
+        match self {
+            Resampling::Never => "",
+            Resampling::Archive => "-AS",
+            Resampling::Adaptive => "-AD",
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Resampling::Never => "never",
+            Resampling::Archive => "archive",
+            Resampling::Adaptive => "adaptive",
+        }
+    }
+}
+
+impl fmt::Display for Resampling {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Resampling {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Resampling::ALL
+            .into_iter()
+            .find(|r| r.name().eq_ignore_ascii_case(s))
+            .ok_or_else(|| {
+                format!("unknown re-sampling `{s}`: expected one of never, archive, adaptive")
+            })
+    }
+}
+
+/// The seed of trial `trial` of the `round`-th re-evaluation (from 1) of the individual
+/// whose first trial had the seed `first`: a trial seed (§8) names the individual and its
+/// generation, so no two individuals share a re-evaluation.
+pub fn resample_seed(master: u64, first: u64, round: u64, trial: u64) -> u64 {
+    derive_seed(master, &[RESAMPLE_STREAM, first, round, trial])
+}
+
+/// The elites of `archive` a generation re-evaluates under `resampling`, by index, given
+/// that generation's evaluated offspring.
+pub fn chosen(resampling: Resampling, archive: &Archive, offspring: &[Individual]) -> Vec<usize> {
+    let elites = archive.elites();
+    match resampling {
+        Resampling::Never => Vec::new(),
+        Resampling::Archive => (0..elites.len()).collect(),
+        Resampling::Adaptive => (0..elites.len())
+            .filter(|&k| {
+                offspring.iter().any(|o| {
+                    archive.cell_of(&o.descriptors) == elites[k].cell
+                        && o.fitness > elites[k].fitness
+                })
+            })
+            .collect(),
+    }
+}
+
+/// Re-evaluates the elites `resampling` chooses once each, every trial in parallel, folds
+/// each evaluation into its elite and rebuilds the archive. Returns the evaluations spent.
+pub fn resample(setup: &Setup, archive: &mut Archive, offspring: &[Individual]) -> u64 {
+    let chosen = chosen(setup.resampling, archive, offspring);
+    if chosen.is_empty() {
+        return 0;
+    }
+    let trials = setup.settings.trials as usize;
+    let mut elites = archive.elites().to_vec();
+    let decoder = setup.decoder();
+    let controllers: Vec<Vec<Weights>> = chosen
+        .iter()
+        .map(|&k| decoder.controllers(&elites[k].genome))
+        .collect();
+    let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
+    let seeds = |j: usize| {
+        let e = &elites[chosen[j]];
+        let round = evaluations_of(e, trials) as u64;
+        (0..trials as u64)
+            .map(|t| resample_seed(setup.seed, e.seeds[0], round, t))
+            .collect()
+    };
+    let evaluations = evaluate_all(setup.sim, &teams, seeds);
+    for (&k, e) in chosen.iter().zip(&evaluations) {
+        fold_evaluation(
+            &mut elites[k],
+            trials,
+            e.fitness,
+            e.descriptors.as_array(),
+            &e.seeds(),
+        );
+    }
+    *archive = rebuilt(archive.bins, elites);
+    chosen.len() as u64
+}
+
+/// How many evaluations an elite's seeds record, at `trials` seeds per evaluation.
+pub fn evaluations_of(elite: &Elite, trials: usize) -> usize {
+    elite.seeds.len() / trials.max(1)
+}
+
+/// Folds one more evaluation into an elite: fitness and each descriptor become the running
+/// mean over its evaluations, v ← v + (x − v) / n with n counting the new one, and the
+/// evaluation's seeds are appended.
+pub fn fold_evaluation(
+    elite: &mut Elite,
+    trials: usize,
+    fitness: f64,
+    descriptors: [f64; 3],
+    seeds: &[u64],
+) {
+    let n = (evaluations_of(elite, trials) + 1) as f64;
+    let mean = |v: f64, x: f64| (v + (x - v) / n).clamp(0.0, 1.0);
+    elite.fitness = mean(elite.fitness, fitness);
+    let d = elite.descriptors.as_array();
+    elite.descriptors.dog_dog = mean(d[0], descriptors[0]);
+    elite.descriptors.dog_sheep = mean(d[1], descriptors[1]);
+    elite.descriptors.dog_pen = mean(d[2], descriptors[2]);
+    elite.seeds.extend_from_slice(seeds);
+}
+
+/// The archive rebuilt after its elites' values changed: each re-inserted, in its old cell
+/// order, into an empty grid by the usual rule, so an elite whose mean descriptors left its
+/// cell moves, and of two that meet the strictly fitter stays (of equals, the first).
+pub fn rebuilt(bins: u32, elites: Vec<Elite>) -> Archive {
+    let mut archive = Archive::new(bins);
+    for e in elites {
+        archive.insert_elite(e);
+    }
+    archive
+}
+
+/// An algorithm with its re-sampling: what the report compares side by side ("MHOM",
+/// "MHOM-AS").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Variant {
+    pub algorithm: Algorithm,
+    pub resampling: Resampling,
+}
+
+impl Variant {
+    /// The study's order: by algorithm, each followed by its re-sampling variants.
+    pub fn rank(self) -> usize {
+        let a = Algorithm::ALL
+            .iter()
+            .position(|&x| x == self.algorithm)
+            .unwrap_or(Algorithm::ALL.len());
+        let r = Resampling::ALL
+            .iter()
+            .position(|&x| x == self.resampling)
+            .unwrap_or(0);
+        a * Resampling::ALL.len() + r
+    }
+}
+
+impl From<Algorithm> for Variant {
+    fn from(algorithm: Algorithm) -> Self {
+        Variant {
+            algorithm,
+            resampling: Resampling::Never,
+        }
+    }
+}
+
+impl fmt::Display for Variant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}{}", self.algorithm, self.resampling.suffix())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::evo::Genome;
+    use crate::sim::Descriptors;
+
+    fn elite(fitness: f64, d: [f64; 3], seeds: Vec<u64>) -> Elite {
+        Elite {
+            cell: [0; 3],
+            genome: Genome::Weights(vec![0.0]),
+            fitness,
+            descriptors: Descriptors {
+                dog_dog: d[0],
+                dog_sheep: d[1],
+                dog_pen: d[2],
+            },
+            seeds,
+        }
+    }
+
+    #[test]
+    fn an_elite_keeps_the_mean_of_all_its_evaluations() {
+        let mut e = elite(0.9, [0.2, 0.4, 0.6], vec![1, 2]);
+        fold_evaluation(&mut e, 2, 0.3, [0.4, 0.4, 0.0], &[3, 4]);
+        assert!((e.fitness - 0.6).abs() < 1e-15);
+        assert!((e.descriptors.dog_dog - 0.3).abs() < 1e-15);
+        assert!((e.descriptors.dog_pen - 0.3).abs() < 1e-15);
+        fold_evaluation(&mut e, 2, 0.0, [0.0, 0.1, 0.3], &[5, 6]);
+        assert!((e.fitness - 0.4).abs() < 1e-15, "(0.9 + 0.3 + 0) / 3");
+        assert!((e.descriptors.dog_sheep - 0.3).abs() < 1e-15);
+        assert_eq!(e.seeds, vec![1, 2, 3, 4, 5, 6]);
+        assert_eq!(evaluations_of(&e, 2), 3);
+    }
+
+    #[test]
+    fn adaptive_sampling_chooses_only_incumbents_an_offspring_beats() {
+        let mut archive = Archive::new(2);
+        for (f, d) in [(0.5, [0.1, 0.1, 0.1]), (0.5, [0.9, 0.9, 0.9])] {
+            archive.insert_elite(elite(f, d, vec![1]));
+        }
+        let child = |f: f64, d: [f64; 3]| elite(f, d, vec![2]).individual();
+        let offspring = [
+            child(0.5, [0.2, 0.2, 0.2]), // ties the first: no challenge
+            child(0.7, [0.8, 0.8, 0.8]), // beats the second
+            child(0.9, [0.1, 0.9, 0.1]), // an empty cell
+        ];
+        assert_eq!(chosen(Resampling::Adaptive, &archive, &offspring), vec![1]);
+        assert_eq!(
+            chosen(Resampling::Archive, &archive, &offspring),
+            vec![0, 1]
+        );
+        assert!(chosen(Resampling::Never, &archive, &offspring).is_empty());
+    }
+
+    #[test]
+    fn a_rebuilt_archive_moves_an_elite_whose_mean_left_its_cell() {
+        let a = elite(0.6, [0.1, 0.1, 0.1], vec![1]);
+        let mut b = elite(0.4, [0.9, 0.9, 0.9], vec![2]);
+        b.cell = [1, 1, 1];
+        let mut moved = b.clone();
+        moved.descriptors.dog_dog = 0.2; // now in a's column, cell [0, 1, 1]
+        let archive = rebuilt(2, vec![a.clone(), moved]);
+        let cells: Vec<[u32; 3]> = archive.elites().iter().map(|e| e.cell).collect();
+        assert_eq!(cells, vec![[0, 0, 0], [0, 1, 1]]);
+        let mut onto_a = b;
+        onto_a.descriptors = a.descriptors;
+        let archive = rebuilt(2, vec![a, onto_a]);
+        assert_eq!(archive.size(), 1);
+        assert_eq!(
+            archive.elites()[0].fitness,
+            0.6,
+            "the fitter keeps the cell"
+        );
+    }
+}
