@@ -6,6 +6,7 @@ use sheepdog::analysis::robustness::measure::MeasuredRun;
 use sheepdog::evo::resampling::resample_seed;
 use sheepdog::evo::{Algorithm, Archive, Resampling, trial_seed};
 use sheepdog::experiment::experiment_file::default_settings;
+use sheepdog::experiment::export::Exported;
 use sheepdog::experiment::metrics_file::read_metrics;
 use sheepdog::experiment::run_dir::{ARCHIVE, CHECKPOINT, METRICS};
 use sheepdog::experiment::{Experiment, RunDir, RunOptions, RunOutcome, RunStatus, load_scene};
@@ -105,6 +106,21 @@ fn archive_sampling_re_evaluates_every_elite_each_generation_and_counts_it() {
     }
     assert!(resampled > 0, "some elite outlived a generation");
     assert_eq!(RunDir::new(&dir).status().unwrap(), RunStatus::Finished);
+
+    // Exported, every row has the columns of the most-evaluated elite.
+    let csv = Exported::load(&dir.join(ARCHIVE)).unwrap().csv().unwrap();
+    let text = String::from_utf8(csv).unwrap();
+    let most = archive
+        .elites()
+        .iter()
+        .map(|x| x.seeds.len())
+        .max()
+        .unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(header.contains(&format!("seed_{}", most - 1)));
+    assert!(!header.contains(&format!("seed_{most}")));
+    let fields = header.split(',').count();
+    assert!(text.lines().all(|l| l.split(',').count() == fields));
 }
 
 #[test]

@@ -328,6 +328,9 @@ pub struct BoxPanel {
     pub title: String,
     pub axis: String,
     pub boxes: Vec<(String, Vec<f64>)>,
+    /// Boxes come in pairs (a quantity, then its counterpart): the second of each pair is
+    /// drawn in another colour and labelled only with its own label's last character.
+    pub paired: bool,
 }
 
 /// Panels of box plots side by side: each box from the first to the third quartile with
@@ -335,19 +338,35 @@ pub struct BoxPanel {
 pub fn box_figure(path: &Path, title: &str, panels: &[BoxPanel]) -> Result<()> {
     fonts()?;
     let err = draw_err(path);
-    let cols = panels.len().max(1);
-    let root = BitMapBackend::new(path, (520 * cols as u32, 400)).into_drawing_area();
+    // Many boxes get a wider panel each, and the panels one above the other.
+    let most = panels.iter().map(|p| p.boxes.len()).max().unwrap_or(1);
+    let (rows, cols) = if most > 10 {
+        (panels.len().max(1), 1)
+    } else {
+        (1, panels.len().max(1))
+    };
+    let width = 520.max(46 * most as u32);
+    let root =
+        BitMapBackend::new(path, (width * cols as u32, 46 + 354 * rows as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(&err)?;
     let (top, body) = root.split_vertically(46);
     top.draw_text(title, &(FONT, 20).into_font().color(&BLACK), (20, 12))
         .map_err(&err)?;
-    for (area, panel) in body.split_evenly((1, cols)).iter().zip(panels) {
+    for (area, panel) in body.split_evenly((rows, cols)).iter().zip(panels) {
         let all = panel.boxes.iter().flat_map(|(_, v)| v.iter().copied());
         let (lo, hi) = all.fold((0f64, 0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
         let pad = ((hi - lo) * 0.08).max(0.02);
         let (y0, y1) = (lo - pad, hi + pad);
         let n = panel.boxes.len().max(1);
-        let names: Vec<String> = panel.boxes.iter().map(|(l, _)| l.clone()).collect();
+        let names: Vec<String> = panel
+            .boxes
+            .iter()
+            .enumerate()
+            .map(|(k, (l, _))| match (panel.paired, k % 2) {
+                (true, 1) => l.chars().last().map(String::from).unwrap_or_default(),
+                _ => l.clone(),
+            })
+            .collect();
         let mut chart = ChartBuilder::on(area)
             .caption(&panel.title, (FONT, 16))
             .margin(12)
@@ -372,9 +391,13 @@ pub fn box_figure(path: &Path, title: &str, panels: &[BoxPanel]) -> Result<()> {
             .light_line_style(WHITE.mix(0.0))
             .draw()
             .map_err(&err)?;
-        let colour = RGBColor(31, 119, 180);
         for (k, (_, values)) in panel.boxes.iter().enumerate() {
             let x = k as f64;
+            let colour = if panel.paired && k % 2 == 1 {
+                RGBColor(255, 127, 14)
+            } else {
+                RGBColor(31, 119, 180)
+            };
             let (Some(q1), Some(med), Some(q3)) = (
                 stats::quantile(values, 0.25),
                 stats::median(values),

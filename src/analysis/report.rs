@@ -165,11 +165,14 @@ fn coverage(results: &BatchResults, md: &mut String) -> Vec<String> {
             reached.iter().min().copied().unwrap_or(0),
             reached.iter().max().copied().unwrap_or(0),
         );
-        let span = if lo == hi {
+        let mut span = if lo == hi {
             format!("{hi} of {}", e.generations)
         } else {
             format!("{lo}–{hi} of {}", e.generations)
         };
+        if let Some(b) = e.budget {
+            let _ = write!(span, ", or {b} evaluations");
+        }
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | {span} |",
@@ -184,8 +187,10 @@ fn coverage(results: &BatchResults, md: &mut String) -> Vec<String> {
     let mut notes = Vec::new();
     for e in &results.experiments {
         for r in &e.runs {
+            // A run is finished when it has a final archive (the last generation or its
+            // budget of evaluations reached).
             let g = r.last().generation;
-            if g < e.generations {
+            if r.archive.is_none() {
                 notes.push(format!(
                     "{} has {g} of {} generations: its last row stands in for the final generation",
                     r.dir.display(),

@@ -38,6 +38,8 @@ pub struct ExperimentResults {
     pub scene: Scene,
     /// Generations the experiment asks for.
     pub generations: u32,
+    /// The budget of evaluations that may end its runs sooner.
+    pub budget: Option<u64>,
     pub runs: Vec<RunResults>,
 }
 
@@ -349,6 +351,7 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
                     difficulty: e.scene.name.clone(),
                     scene: e.scene.clone(),
                     generations: e.settings.generations,
+                    budget: e.settings.evaluations,
                     runs: Vec::new(),
                 });
                 experiments.len() - 1

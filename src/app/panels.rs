@@ -575,7 +575,7 @@ fn curves(ui: &mut egui::Ui, view: &EvolutionView) {
     let planned = view
         .experiment
         .as_ref()
-        .map_or(1, |e| e.settings.generations.max(1));
+        .map_or(1, |e| e.settings.expected_generations().max(1));
     let plot = |id: &str, y: &str| {
         Plot::new(id.to_string())
             .height(110.0)

@@ -50,7 +50,7 @@ struct Progress {
 
 impl BatchObserver for Progress {
     fn run_started(&mut self, index: usize, total: usize, run: &PlannedRun, status: &RunStatus) {
-        let generations = run.experiment.settings.generations;
+        let generations = run.experiment.settings.expected_generations();
         let (state, already) = match status {
             RunStatus::Finished => ("finished, skipped".to_string(), generations),
             RunStatus::InProgress { generation, .. } => (
@@ -83,7 +83,7 @@ impl BatchObserver for Progress {
         self.study.generation(
             &label,
             row.metrics.generation,
-            run.experiment.settings.generations,
+            run.experiment.settings.expected_generations(),
         );
     }
 
@@ -111,7 +111,7 @@ pub fn run(args: Args) -> Result<()> {
     write_plan(&effective_study(&study, &options)?, &args.out)?;
     let generations: u64 = planned
         .iter()
-        .map(|r| r.experiment.settings.generations as u64)
+        .map(|r| r.experiment.settings.expected_generations() as u64)
         .sum();
     let mut progress = Progress {
         quiet: args.quiet,

@@ -58,7 +58,7 @@ pub fn measure_runs(runs: &[PathBuf], trials: u32, force: bool, quiet: bool) -> 
         };
         if !quiet {
             eprintln!(
-                "[{}/{}] {}: {what}, {}",
+                "corrected metrics {}/{}, {}: {what}, {}",
                 k + 1,
                 runs.len(),
                 dir.display(),

@@ -87,9 +87,11 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     let generations = match &experiment {
-        Some(e) => e.settings.generations,
+        Some(e) => e.settings.expected_generations(),
         // A damaged experiment.ron is reported by the run, with how to recover.
-        None => dir.experiment().map_or(1, |e| e.settings.generations),
+        None => dir
+            .experiment()
+            .map_or(1, |e| e.settings.expected_generations()),
     };
     let label = args.out.display().to_string();
     let mut bar = RunBar::new(args.quiet, generations, &label, None);

@@ -29,6 +29,18 @@ pub struct Settings {
 }
 
 impl Settings {
+    /// The generations a run is expected to take, for progress bars: `generations`, or
+    /// fewer when the budget of evaluations ends it first without re-sampling (a run that
+    /// re-samples spends more per generation and ends sooner still).
+    pub fn expected_generations(&self) -> u32 {
+        match self.evaluations {
+            Some(b) => b
+                .div_ceil(self.population.max(1) as u64)
+                .min(self.generations as u64) as u32,
+            None => self.generations,
+        }
+    }
+
     /// Whether a run ends after `generation` generations and `evaluations` evaluations.
     pub fn finished_after(&self, generation: u32, evaluations: u64) -> bool {
         generation >= self.generations || self.evaluations.is_some_and(|b| evaluations >= b)

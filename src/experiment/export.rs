@@ -90,7 +90,9 @@ struct Row<'a> {
     dog_dog: f64,
     dog_sheep: f64,
     dog_pen: f64,
-    seeds: &'a [u64],
+    /// Padded with empty cells to the most seeds of any row (an elite re-evaluated by a
+    /// re-sampling run holds every evaluation's).
+    seeds: Vec<Option<u64>>,
     genome: Genes<'a>,
 }
 
@@ -104,16 +106,10 @@ enum Genes<'a> {
 fn table(place_columns: &[&str], places: &[Vec<u32>], rows: &[Individual]) -> Result<Vec<u8>> {
     let mut header: Vec<String> = place_columns.iter().map(|c| c.to_string()).collect();
     header.extend(["fitness", "dog_dog", "dog_sheep", "dog_pen"].map(String::from));
+    let trials = rows.iter().map(|r| r.seeds.len()).max().unwrap_or(0);
     if let Some(first) = rows.first() {
-        let trials = first.seeds.len();
         let genes = genome_columns(&first.genome)?;
         for (k, r) in rows.iter().enumerate() {
-            if r.seeds.len() != trials {
-                bail!(
-                    "row {k} has {} trial seeds where the first has {trials}",
-                    r.seeds.len()
-                );
-            }
             if genes != genome_columns(&r.genome)? {
                 bail!("row {k}'s genome is not of the same kind and length as the first's");
             }
@@ -130,7 +126,7 @@ fn table(place_columns: &[&str], places: &[Vec<u32>], rows: &[Individual]) -> Re
             dog_dog: r.descriptors.dog_dog,
             dog_sheep: r.descriptors.dog_sheep,
             dog_pen: r.descriptors.dog_pen,
-            seeds: &r.seeds,
+            seeds: (0..trials).map(|t| r.seeds.get(t).copied()).collect(),
             genome: match &r.genome {
                 Genome::Weights(w) => Genes::Weights(w),
                 Genome::Allocation(a) => Genes::Allocation(a),

@@ -120,7 +120,8 @@ pub fn section(results: &BatchResults, out: &Path) -> Result<Option<(String, Vec
             .map(|&metric| {
                 let corrected = metric.corrected().expect("an archive metric");
                 BoxPanel {
-                    title: format!("{}: raw, then corrected (*)", metric.title()),
+                    paired: true,
+                    title: format!("{}: raw (blue), then corrected (*, orange)", metric.title()),
                     axis: metric.axis().to_string(),
                     boxes: variants
                         .iter()
@@ -193,7 +194,7 @@ fn significant(r: &TestRow) -> Option<bool> {
 fn named(r: &TestRow) -> String {
     format!(
         "{} {} vs {} on {}",
-        r.metric.title().to_lowercase(),
+        r.metric.title(),
         r.pairing.a,
         r.pairing.b,
         r.difficulty

@@ -195,6 +195,7 @@ pub fn section(
     // Figures.
     for d in &difficulties {
         let panel = |metric: Metric, title: &str| BoxPanel {
+            paired: false,
             title: title.to_string(),
             axis: metric.axis().to_string(),
             boxes: algorithms
