@@ -8,6 +8,7 @@ use sheepdog::evo::{Algorithm, Archive, Resampling, trial_seed};
 use sheepdog::experiment::experiment_file::default_settings;
 use sheepdog::experiment::export::Exported;
 use sheepdog::experiment::metrics_file::read_metrics;
+use sheepdog::experiment::replay::ReplaySource;
 use sheepdog::experiment::run_dir::{ARCHIVE, CHECKPOINT, METRICS};
 use sheepdog::experiment::{Experiment, RunDir, RunOptions, RunOutcome, RunStatus, load_scene};
 use std::collections::HashSet;
@@ -106,6 +107,16 @@ fn archive_sampling_re_evaluates_every_elite_each_generation_and_counts_it() {
     }
     assert!(resampled > 0, "some elite outlived a generation");
     assert_eq!(RunDir::new(&dir).status().unwrap(), RunStatus::Finished);
+
+    // Replayed on all its seeds, a re-evaluated elite gives back its record exactly.
+    let source = ReplaySource::open(&dir.join(ARCHIVE), None).unwrap();
+    for elite in archive.elites().iter().filter(|x| x.seeds.len() > trials) {
+        let replayed = source.replay(elite, &elite.seeds);
+        assert_eq!(
+            source.as_recorded(&replayed),
+            (elite.fitness, elite.descriptors)
+        );
+    }
 
     // Exported, every row has the columns of the most-evaluated elite.
     let csv = Exported::load(&dir.join(ARCHIVE)).unwrap().csv().unwrap();

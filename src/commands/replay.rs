@@ -43,7 +43,8 @@ pub fn run(args: Args) -> Result<()> {
     };
     let (e, driver) = replay_trials(&source, elite, &seeds);
     let recorded = args.seed.is_none();
-    let matches = e.fitness == elite.fitness && e.descriptors == elite.descriptors;
+    let (fitness, descriptors) = source.as_recorded(&e);
+    let matches = fitness == elite.fitness && descriptors == elite.descriptors;
     if args.json {
         let out = serde_json::json!({
             "cell": elite.cell,
@@ -94,7 +95,7 @@ pub fn run(args: Args) -> Result<()> {
             bail!(
                 "does not match the archive's record: fitness {} recorded, {} replayed. The elite was evaluated on another scene, or by another simulation, than {} and this build give",
                 elite.fitness,
-                e.fitness,
+                fitness,
                 source.scene_path.display()
             );
         }

@@ -7,12 +7,12 @@
 
 use super::algorithm::{Algorithm, Search};
 use super::archive::{Archive, Elite, Individual};
-use super::evaluation::evaluate_all;
+use super::evaluation::{Evaluation, evaluate_all};
 use super::evolution::Setup;
 use super::genome::team;
-use crate::sim::Team;
 use crate::sim::network::Weights;
 use crate::sim::rng::derive_seed;
+use crate::sim::{Descriptors, Team};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -162,14 +162,38 @@ pub fn fold_evaluation(
     descriptors: [f64; 3],
     seeds: &[u64],
 ) {
-    let n = (evaluations_of(elite, trials) + 1) as f64;
-    let mean = |v: f64, x: f64| (v + (x - v) / n).clamp(0.0, 1.0);
-    elite.fitness = mean(elite.fitness, fitness);
-    let d = elite.descriptors.as_array();
-    elite.descriptors.dog_dog = mean(d[0], descriptors[0]);
-    elite.descriptors.dog_sheep = mean(d[1], descriptors[1]);
-    elite.descriptors.dog_pen = mean(d[2], descriptors[2]);
+    let n = evaluations_of(elite, trials) + 1;
+    (elite.fitness, elite.descriptors) =
+        folded(elite.fitness, elite.descriptors, fitness, descriptors, n);
     elite.seeds.extend_from_slice(seeds);
+}
+
+/// A running mean (fitness, descriptors) with its `n`-th evaluation folded in.
+fn folded(v: f64, d: Descriptors, fitness: f64, x: [f64; 3], n: usize) -> (f64, Descriptors) {
+    let n = n as f64;
+    let mean = |v: f64, x: f64| (v + (x - v) / n).clamp(0.0, 1.0);
+    let d = d.as_array();
+    (
+        mean(v, fitness),
+        Descriptors {
+            dog_dog: mean(d[0], x[0]),
+            dog_sheep: mean(d[1], x[1]),
+            dog_pen: mean(d[2], x[2]),
+        },
+    )
+}
+
+/// The fitness and descriptors a re-sampling run records for an elite evaluated as
+/// `evaluations`, in order: the first evaluation's, then each later one folded in.
+pub fn mean_of_evaluations(evaluations: &[Evaluation]) -> (f64, Descriptors) {
+    let Some(first) = evaluations.first() else {
+        return (0.0, Descriptors::default());
+    };
+    let mut value = (first.fitness, first.descriptors);
+    for (k, e) in evaluations.iter().enumerate().skip(1) {
+        value = folded(value.0, value.1, e.fitness, e.descriptors.as_array(), k + 1);
+    }
+    value
 }
 
 /// The archive rebuilt after its elites' values changed: each re-inserted, in its old cell
@@ -225,7 +249,6 @@ impl fmt::Display for Variant {
 mod tests {
     use super::*;
     use crate::evo::Genome;
-    use crate::sim::Descriptors;
 
     fn elite(fitness: f64, d: [f64; 3], seeds: Vec<u64>) -> Elite {
         Elite {

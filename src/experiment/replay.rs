@@ -8,9 +8,10 @@ use super::run_dir::{
 use super::scene_file::load_scene;
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::genome::{Decoder, team};
+use crate::evo::resampling::mean_of_evaluations;
 use crate::evo::{Archive, Elite, Evaluation, Genome, evaluate};
 use crate::sim::network::{GENES, Weights};
-use crate::sim::{Scene, Simulator, TrialOutcome};
+use crate::sim::{Descriptors, Scene, Simulator, TrialOutcome};
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 
@@ -46,6 +47,8 @@ pub struct ReplaySource {
     pub scene_path: PathBuf,
     /// The reference controllers, for an archive of allocations.
     pub reference: Vec<Weights>,
+    /// Trials per evaluation of the run the archive is from, when it is a run's own.
+    pub trials_per_evaluation: Option<usize>,
 }
 
 impl ReplaySource {
@@ -57,10 +60,11 @@ impl ReplaySource {
         // to what an archive is.
         let own_archive =
             archive_path.file_name() == Some(ARCHIVE.as_ref()) && run.file(EXPERIMENT).exists();
-        let archive = if own_archive {
-            run.archive()?
+        let (archive, trials_per_evaluation) = if own_archive {
+            let trials = run.experiment()?.settings.trials as usize;
+            (run.archive()?, Some(trials))
         } else {
-            load_archive(archive_path)?
+            (load_archive(archive_path)?, None)
         };
         let (scene, scene_path) = match scene {
             Some(p) => (load_scene(p)?, p.to_path_buf()),
@@ -96,6 +100,7 @@ impl ReplaySource {
             scene,
             scene_path,
             reference,
+            trials_per_evaluation,
         };
         for e in source.archive.elites() {
             source.check(e)?;
@@ -156,6 +161,24 @@ impl ReplaySource {
             reference: &self.reference,
         }
         .controllers(&elite.genome)
+    }
+
+    /// What a replay of an elite's recorded seeds gives for its record: an elite that a
+    /// re-sampling run re-evaluated holds one block of seeds per evaluation, and its record
+    /// is the running mean over those evaluations (docs/MODEL.md §9), which rounds apart
+    /// from the mean over all its trials.
+    pub fn as_recorded(&self, replayed: &Evaluation) -> (f64, Descriptors) {
+        match self.trials_per_evaluation {
+            Some(t) if replayed.trials.len() > t && replayed.trials.len().is_multiple_of(t) => {
+                let evaluations: Vec<Evaluation> = replayed
+                    .trials
+                    .chunks(t)
+                    .map(|c| Evaluation::from_trials(c.to_vec()))
+                    .collect();
+                mean_of_evaluations(&evaluations)
+            }
+            _ => (replayed.fitness, replayed.descriptors),
+        }
     }
 
     /// The elite's trials again, on the given seeds, by the evaluator.
