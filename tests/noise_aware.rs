@@ -242,6 +242,20 @@ fn a_checkpoint_whose_re_evaluation_seeds_were_edited_is_refused_by_field() {
         err.contains("seeds") && err.contains("re-evaluation 1"),
         "{err}"
     );
+    std::fs::write(&checkpoint, &text).unwrap();
+    assert!(RunDir::new(&dir).status().is_ok());
+
+    // Its experiment.ron edited to another scheme is not resumed on.
+    let experiment = dir.join("experiment.ron");
+    let original = read(&dir, "experiment.ron");
+    assert!(original.contains("resampling: Archive"), "{original}");
+    std::fs::write(
+        &experiment,
+        original.replace("resampling: Archive", "resampling: Adaptive"),
+    )
+    .unwrap();
+    let err = RunDir::new(&dir).status().unwrap_err().to_string();
+    assert!(err.contains("resampling differ"), "{err}");
 }
 
 /// Every trial seed a run of `e` could have used, re-evaluations included (those its

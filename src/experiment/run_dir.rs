@@ -489,22 +489,26 @@ fn wait_while_paused(options: &RunOptions) -> bool {
 
 /// Which parts of two experiments differ, if any.
 fn difference(a: &Experiment, b: &Experiment) -> Option<String> {
-    let mut parts = Vec::new();
-    if a.name != b.name {
-        parts.push("name");
-    }
-    if a.algorithm != b.algorithm {
-        parts.push("algorithm");
-    }
-    if a.seed != b.seed {
-        parts.push("seed");
-    }
-    if a.settings != b.settings {
-        parts.push("settings");
-    }
-    if a.scene != b.scene {
-        parts.push("scene");
-    }
+    // Destructured, so that a field added to experiments cannot be left out here.
+    let Experiment {
+        name,
+        algorithm,
+        resampling,
+        seed,
+        settings,
+        scene,
+    } = a;
+    let parts: Vec<&str> = [
+        (name != &b.name, "name"),
+        (algorithm != &b.algorithm, "algorithm"),
+        (resampling != &b.resampling, "resampling"),
+        (seed != &b.seed, "seed"),
+        (settings != &b.settings, "settings"),
+        (scene != &b.scene, "scene"),
+    ]
+    .into_iter()
+    .filter_map(|(differs, part)| differs.then_some(part))
+    .collect();
     (!parts.is_empty()).then(|| parts.join(", "))
 }
 
