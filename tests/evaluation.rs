@@ -1,5 +1,9 @@
 //! Evaluation: reproducible from its seed, whatever the number of threads.
 
+mod common;
+
+use common::in_pool;
+
 use sheepdog::evo::{evaluate, evaluate_all, trial_seed};
 use sheepdog::experiment::load_scene;
 use sheepdog::sim::network;
@@ -14,14 +18,6 @@ fn simulator(name: &str) -> Simulator {
 
 fn weights_from(seed: u64) -> Weights {
     network::random_weights(&mut Rng::new(seed))
-}
-
-fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(f)
 }
 
 #[test]

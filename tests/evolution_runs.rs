@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::Bounded;
+use common::{Bounded, in_pool, metrics_without_time};
 use sheepdog::evo::{Algorithm, Genome, Individual, evaluate, genome::team};
 use sheepdog::experiment::experiment_file::default_settings;
 use sheepdog::experiment::metrics_file::read_metrics;
@@ -44,25 +44,8 @@ fn run(
         .unwrap()
 }
 
-/// metrics.csv without its last column (wall time, which no two runs share).
-fn metrics_without_time(dir: &Path) -> String {
-    let text = std::fs::read_to_string(dir.join(METRICS)).unwrap();
-    text.lines()
-        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
 fn read(dir: &Path, name: &str) -> String {
     std::fs::read_to_string(dir.join(name)).unwrap()
-}
-
-fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(f)
 }
 
 #[test]

@@ -1,6 +1,9 @@
 //! Noise-aware MAP-Elites (re-sampling of elites, a budget of evaluations) and the
 //! corrected metrics (docs/MODEL.md §9, §17, §18), on real runs of the easy scene.
 
+mod common;
+
+use common::{in_pool, metrics_without_time};
 use sheepdog::analysis::corrected::{self, Outcome, corrected_seeds};
 use sheepdog::analysis::robustness::measure::MeasuredRun;
 use sheepdog::evo::resampling::resample_seed;
@@ -44,23 +47,6 @@ fn read(dir: &Path, name: &str) -> String {
 
 fn final_archive(dir: &Path) -> Archive {
     RunDir::new(dir).archive().unwrap()
-}
-
-fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(f)
-}
-
-/// metrics.csv without its last column (wall time).
-fn metrics_without_time(dir: &Path) -> String {
-    read(dir, METRICS)
-        .lines()
-        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 #[test]

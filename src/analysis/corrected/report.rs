@@ -153,17 +153,19 @@ pub fn section(results: &BatchResults, out: &Path) -> Result<Option<(String, Vec
         .into_iter()
         .chain(resampling_table(results))
     {
-        let metrics: Vec<Metric> = spec.metrics.iter().filter_map(|m| m.corrected()).collect();
-        let raw_spec = TableSpec {
-            metrics: metrics
-                .iter()
-                .map(|m| *CORE.iter().find(|c| c.corrected() == Some(*m)).unwrap())
-                .collect(),
+        let raw: Vec<Metric> = spec
+            .metrics
+            .iter()
+            .copied()
+            .filter(|m| m.corrected().is_some())
+            .collect();
+        let corrected_spec = TableSpec {
+            metrics: raw.iter().filter_map(|m| m.corrected()).collect(),
             ..spec.clone()
         };
-        let corrected_spec = TableSpec {
-            metrics,
-            ..spec.clone()
+        let raw_spec = TableSpec {
+            metrics: raw,
+            ..spec
         };
         let corrected_rows = table_rows_of(&corrected_spec, &difficulties, &lookup);
         if corrected_rows

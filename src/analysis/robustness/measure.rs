@@ -7,7 +7,7 @@ use super::recovery::{SearchSettings, search};
 use super::table::Row;
 use crate::evo::algorithm::{GenomeKind, Search};
 use crate::evo::genome::{Decoder, team};
-use crate::evo::{Algorithm, Genome};
+use crate::evo::Genome;
 use crate::experiment::Experiment;
 use crate::experiment::run_dir::{RunDir, RunStatus, reference_controllers};
 use crate::sim::baseline::Baseline;
@@ -286,12 +286,4 @@ pub fn find_runs(dir: &Path) -> Result<Found> {
         }
     }
     Ok(found)
-}
-
-/// The algorithms' order in tables and figures.
-pub fn algorithm_rank(a: Algorithm) -> usize {
-    Algorithm::ALL
-        .iter()
-        .position(|&x| x == a)
-        .unwrap_or(usize::MAX)
 }
