@@ -73,19 +73,13 @@ impl Controls {
             Search::MapElites => self.resampling,
             Search::Ssga => Resampling::Never,
         };
-        Ok(Experiment {
-            name: format!(
-                "{}{}-{}",
-                self.algorithm.name(),
-                resampling.suffix().to_lowercase(),
-                scene.name
-            ),
-            algorithm: self.algorithm,
+        Ok(Experiment::named(
+            self.algorithm,
             resampling,
-            seed: self.seed,
+            self.seed,
             settings,
             scene,
-        })
+        ))
     }
 }
 

@@ -149,14 +149,8 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
         (Some(path), _, _) => load_experiment(path)?,
         (None, Some(scene), Some(algorithm)) => {
             let scene = load_named_scene(&scene.to_string_lossy())?;
-            Experiment {
-                name: format!("{}-{}", algorithm.name(), scene.name),
-                algorithm,
-                resampling: Resampling::Never,
-                seed: 1,
-                settings: default_settings(),
-                scene,
-            }
+            let resampling = args.resampling.unwrap_or(Resampling::Never);
+            Experiment::named(algorithm, resampling, 1, default_settings(), scene)
         }
         _ if args.resume => {
             if args.population.is_some()
@@ -183,15 +177,8 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
         e.settings.evaluations = Some(b);
     }
     if let Some(r) = args.resampling {
+        // An experiment file keeps its name; one built from --scene was named with it.
         e.resampling = r;
-        if args.scene.is_some() {
-            e.name = format!(
-                "{}{}-{}",
-                e.algorithm.name(),
-                r.suffix().to_lowercase(),
-                e.scene.name
-            );
-        }
     }
     if let Some(s) = args.seed {
         e.seed = s;

@@ -81,14 +81,13 @@ pub fn run(args: Args) -> Result<()> {
                 (Some(_), None) => anyhow::bail!("--reference is only for ashet and amhet"),
                 (None, None) => None,
             };
-            let experiment = Experiment {
-                name: format!("{}-{}", args.algorithm.name(), scene.name),
-                algorithm: args.algorithm,
-                resampling: Default::default(),
-                seed: args.seed,
+            let experiment = Experiment::named(
+                args.algorithm,
+                Default::default(),
+                args.seed,
                 settings,
                 scene,
-            };
+            );
             Start::Evolve {
                 experiment: Box::new(experiment),
                 reference,
@@ -111,14 +110,13 @@ fn open_idle(
     message: String,
 ) -> Result<()> {
     use sheepdog::app::{Start, WorkbenchOptions};
-    let experiment = sheepdog::experiment::Experiment {
-        name: format!("{}-{}", args.algorithm.name(), scene.name),
-        algorithm: args.algorithm,
-        resampling: Default::default(),
-        seed: args.seed,
+    let experiment = sheepdog::experiment::Experiment::named(
+        args.algorithm,
+        Default::default(),
+        args.seed,
         settings,
         scene,
-    };
+    );
     sheepdog::app::run(WorkbenchOptions {
         start: Start::Idle {
             experiment: Box::new(experiment),

@@ -39,6 +39,32 @@ pub struct Experiment {
     pub scene: Scene,
 }
 
+impl Experiment {
+    /// An experiment named as the command line and the workbench name theirs: the
+    /// algorithm, its re-sampling suffix and the scene ("mhom-easy", "mhom-as-easy").
+    pub fn named(
+        algorithm: Algorithm,
+        resampling: Resampling,
+        seed: u64,
+        settings: Settings,
+        scene: Scene,
+    ) -> Self {
+        Experiment {
+            name: format!(
+                "{}{}-{}",
+                algorithm.name(),
+                resampling.suffix().to_lowercase(),
+                scene.name
+            ),
+            algorithm,
+            resampling,
+            seed,
+            settings,
+            scene,
+        }
+    }
+}
+
 /// The study: experiments, each run `runs` times (run k with seed `seed + k`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Study")]
