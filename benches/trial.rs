@@ -4,11 +4,12 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use sheepdog::evo::throughput::benchmark_weights;
 use sheepdog::experiment::load_scene;
-use sheepdog::sim::kernels::four_dogs::{InputLanes, NetworkLanes};
 use sheepdog::sim::kernels::lanes::{F4, LANES};
 use sheepdog::sim::network::Network;
+use sheepdog::sim::network::{InputLanes, NetworkLanes};
 use sheepdog::sim::rng::derive_seed;
-use sheepdog::sim::simulator::{Controllers, StepBuffers};
+use sheepdog::sim::step::StepBuffers;
+use sheepdog::sim::team::Controllers;
 use sheepdog::sim::{Simulator, Team, World};
 use std::hint::black_box;
 use std::path::Path;

@@ -105,7 +105,7 @@ fn sheep_are_captured_over_a_whole_trial_and_never_come_back() {
     // some sheep end in the pen, and the captured count only ever grows.
     let sim = simulator("easy");
     let w = weights_from(21);
-    let controllers = sheepdog::sim::simulator::Controllers::new(Team::Homogeneous(&w));
+    let controllers = sheepdog::sim::team::Controllers::new(Team::Homogeneous(&w));
     let mut total = 0;
     for seed in 0..10 {
         let mut world = sim.new_world(seed);

@@ -14,7 +14,8 @@ use sheepdog::sim::descriptors::DescriptorMeans;
 use sheepdog::sim::network::{Weights, random_weights};
 use sheepdog::sim::perturbation::{Change, Perturbation, PerturbedScene, TimedChange};
 use sheepdog::sim::rng::Rng;
-use sheepdog::sim::simulator::{Controllers, StepBuffers};
+use sheepdog::sim::step::StepBuffers;
+use sheepdog::sim::team::Controllers;
 use sheepdog::sim::{Simulator, Swarm};
 use std::path::Path;
 

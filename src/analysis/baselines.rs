@@ -7,7 +7,7 @@ use super::robustness::table::BaselineRow;
 use crate::sim::Scene;
 use crate::sim::baseline::Baseline;
 use crate::sim::perturbation::{Perturbation, PerturbedScene};
-use crate::sim::simulator::Team;
+use crate::sim::team::Team;
 
 /// Test trials behind a baseline's fitness in the report, and their master seed: those of
 /// `sheepdog robustness` at its defaults, so the numbers are the ones it measures too.

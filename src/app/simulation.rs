@@ -3,11 +3,11 @@
 //! so what the arena shows is exactly what the evaluator computed. It runs windowed or in
 //! a headless app (MinimalPlugins) alike.
 
+use crate::sim::action::DogAction;
 use crate::sim::descriptors::DescriptorMeans;
-use crate::sim::dog::DogAction;
 use crate::sim::perturbation::{DogEffect, Perturbation, PerturbationState, PerturbedScene};
 use crate::sim::radar::Reading;
-use crate::sim::simulator::Controllers;
+use crate::sim::team::Controllers;
 use crate::sim::world::{Agents, Pose};
 use crate::sim::{Descriptors, Simulator, Swarm, World};
 use bevy::ecs::schedule::ScheduleLabel;

@@ -8,7 +8,9 @@ use super::evaluation::{evaluate_all, trial_seed};
 use super::genome::{Decoder, Genome, team};
 use super::metrics::GenerationMetrics;
 use super::operators::{Variation, tournament, vary};
-use super::resampling::{Resampling, resample};
+use super::resampling::{
+    Resampling, chosen, evaluations_of, fold_evaluation, rebuilt, resample_seed,
+};
 use super::settings::Settings;
 use crate::sim::network::Weights;
 use crate::sim::rng::{Rng, derive_seed};
@@ -193,4 +195,40 @@ pub fn evaluate_genomes(setup: &Setup, generation: u32, genomes: Vec<Genome>) ->
             seeds: e.seeds(),
         })
         .collect()
+}
+
+/// Re-evaluates the elites `resampling` chooses once each, every trial in parallel, folds
+/// each evaluation into its elite and rebuilds the archive. Returns the evaluations spent.
+pub fn resample(setup: &Setup, archive: &mut Archive, offspring: &[Individual]) -> u64 {
+    let chosen = chosen(setup.resampling, archive, offspring);
+    if chosen.is_empty() {
+        return 0;
+    }
+    let trials = setup.settings.trials as usize;
+    let mut elites = archive.elites().to_vec();
+    let decoder = setup.decoder();
+    let controllers: Vec<Vec<Weights>> = chosen
+        .iter()
+        .map(|&k| decoder.controllers(&elites[k].genome))
+        .collect();
+    let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
+    let seeds = |j: usize| {
+        let e = &elites[chosen[j]];
+        let round = evaluations_of(e, trials) as u64;
+        (0..trials as u64)
+            .map(|t| resample_seed(setup.seed, e.seeds[0], round, t))
+            .collect()
+    };
+    let evaluations = evaluate_all(setup.sim, &teams, seeds);
+    for (&k, e) in chosen.iter().zip(&evaluations) {
+        fold_evaluation(
+            &mut elites[k],
+            trials,
+            e.fitness,
+            e.descriptors.as_array(),
+            &e.seeds(),
+        );
+    }
+    *archive = rebuilt(archive.bins, elites);
+    chosen.len() as u64
 }

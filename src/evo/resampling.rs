@@ -3,16 +3,14 @@
 //! MAP-Elites evaluates every individual once); Archive-sampling re-evaluates every elite
 //! each generation, Adaptive sampling only an incumbent that an offspring challenges. An
 //! elite's value is then the mean of all its evaluations, and its seeds are all its trials'
-//! seeds, so the archive itself is the evaluation history a resumed run needs.
+//! seeds, so the archive itself is the evaluation history a resumed run needs. The
+//! re-evaluation step of a generation is the loop's (`evolution`), built of these rules.
 
 use super::algorithm::{Algorithm, Search};
 use super::archive::{Archive, Elite, Individual};
-use super::evaluation::{Evaluation, evaluate_all};
-use super::evolution::Setup;
-use super::genome::team;
-use crate::sim::network::Weights;
+use super::evaluation::Evaluation;
+use crate::sim::Descriptors;
 use crate::sim::rng::derive_seed;
-use crate::sim::{Descriptors, Team};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -109,42 +107,6 @@ pub fn chosen(resampling: Resampling, archive: &Archive, offspring: &[Individual
             })
             .collect(),
     }
-}
-
-/// Re-evaluates the elites `resampling` chooses once each, every trial in parallel, folds
-/// each evaluation into its elite and rebuilds the archive. Returns the evaluations spent.
-pub fn resample(setup: &Setup, archive: &mut Archive, offspring: &[Individual]) -> u64 {
-    let chosen = chosen(setup.resampling, archive, offspring);
-    if chosen.is_empty() {
-        return 0;
-    }
-    let trials = setup.settings.trials as usize;
-    let mut elites = archive.elites().to_vec();
-    let decoder = setup.decoder();
-    let controllers: Vec<Vec<Weights>> = chosen
-        .iter()
-        .map(|&k| decoder.controllers(&elites[k].genome))
-        .collect();
-    let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
-    let seeds = |j: usize| {
-        let e = &elites[chosen[j]];
-        let round = evaluations_of(e, trials) as u64;
-        (0..trials as u64)
-            .map(|t| resample_seed(setup.seed, e.seeds[0], round, t))
-            .collect()
-    };
-    let evaluations = evaluate_all(setup.sim, &teams, seeds);
-    for (&k, e) in chosen.iter().zip(&evaluations) {
-        fold_evaluation(
-            &mut elites[k],
-            trials,
-            e.fitness,
-            e.descriptors.as_array(),
-            &e.seeds(),
-        );
-    }
-    *archive = rebuilt(archive.bins, elites);
-    chosen.len() as u64
 }
 
 /// How many evaluations an elite's seeds record, at `trials` seeds per evaluation.

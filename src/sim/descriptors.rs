@@ -1,6 +1,8 @@
 //! The three behaviour descriptors of a swarm (docs/MODEL.md §7): how far dogs keep from each
 //! other, from the sheep and from the pen, sampled after every step's moves and captures.
 
+use super::geometry::Vec2;
+use super::kernels::lanes::{F4, LANES};
 use super::kernels::samples::sum_of_roots;
 use super::simulator::Simulator;
 use super::world::World;
@@ -53,6 +55,27 @@ impl Simulator {
             dog_sheep: (!world.sheep.is_empty()).then_some(sum_of_roots(&near.nearest_sheep) / n),
             dog_pen: self.pen_edge_distance_sum(dogs) / n,
         }
+    }
+}
+
+impl Simulator {
+    /// Σ `pen_edge_distance` over the dogs at `dogs`, in order, from −0 as `Iterator::sum`
+    /// adds.
+    #[inline(always)]
+    pub(crate) fn pen_edge_distance_sum(&self, dogs: &[Vec2]) -> f64 {
+        let c = self.pen_centre;
+        let mut pen = -0.0;
+        for group in dogs.chunks(LANES) {
+            let at = |l: usize| group[l.min(group.len() - 1)];
+            let edge = self.pen_edge_distances(
+                F4::from_fn(|l| at(l).x - c.x),
+                F4::from_fn(|l| at(l).y - c.y),
+            );
+            for &e in &edge.0[..group.len()] {
+                pen += e;
+            }
+        }
+        pen
     }
 }
 
@@ -148,5 +171,22 @@ mod tests {
         }
         .clipped();
         assert_eq!(d.as_array(), [1.0, 0.0, 0.5]);
+    }
+
+    #[test]
+    fn the_pen_distances_summed_in_lanes_are_the_plain_sum_to_the_last_bit() {
+        let sim = Simulator::new(&easy_scene());
+        let mut rng = crate::sim::rng::Rng::new(17);
+        for n in [1, 3, 4, 5, 20] {
+            let dogs: Vec<Vec2> = (0..n)
+                .map(|_| Vec2::new(rng.uniform(2.5, 597.5), rng.uniform(2.5, 597.5)))
+                .collect();
+            let plain = dogs.iter().fold(-0.0, |s, &p| s + sim.pen_edge_distance(p));
+            assert_eq!(
+                sim.pen_edge_distance_sum(&dogs).to_bits(),
+                plain.to_bits(),
+                "{n}"
+            );
+        }
     }
 }

@@ -1,14 +1,20 @@
-//! The herding model of docs/MODEL.md §1–8 as plain data and pure functions: no engine, no
-//! I/O, no threads. The evaluator (`Simulator::run_trial`) and the Bevy app both drive it.
+//! The herding model of docs/MODEL.md §1–8 and §14, §16 as plain data and pure functions:
+//! no engine, no I/O, no threads. The evaluator (`Simulator::run_trial`) and the Bevy app
+//! both drive it.
 //!
-//! The files a researcher edits read as the model: `scene` (its numbers), `world` (state,
-//! placement, motion), `radar` (§4), `dog` and `network` (§5), `sheep` (§6), `baseline`
-//! (the hand-designed shepherds, §16), `simulator`
-//! (the step and capture, §1, §7), `descriptors` (§7), `rng` (§8). What makes them fast lives
-//! apart in `kernels`, each kernel beside the plain twin its tests hold it to. `reference`
-//! is the whole model written the plain way, which the fast code is tested against
-//! (`tests/differential.rs`): to change the model, change it there first.
+//! The files a researcher edits read as the model, from the bottom up: `scene` (its
+//! numbers), `geometry` and `rng` (§8), `radar` (§4), `network` (§5), `world` (state,
+//! placement, motion), `simulator` (a scene made ready: radars, bounds, the pen), `action`
+//! (what a dog does, and what may alter it), `baseline` (the hand-designed shepherds,
+//! §16), `team` (a swarm's controllers), `dog` (§5) and `sheep` (§6), `step` (§1, §7: sense,
+//! decide, move, capture), `descriptors` (§7), `trial`, and `perturbation` (§14, with its
+//! perturbed step and trial). What makes them fast lives below them in `kernels`, each
+//! kernel beside the plain twin its tests hold it to, importing nothing of the model.
+//! `reference` is the whole model written the plain way, a file per concept, which the
+//! fast code is tested against (`tests/differential.rs`): to change the model, change it
+//! there first.
 
+pub mod action;
 pub mod baseline;
 pub mod descriptors;
 pub mod dog;
@@ -22,6 +28,8 @@ pub mod rng;
 pub mod scene;
 pub mod sheep;
 pub mod simulator;
+pub mod step;
+pub mod team;
 pub mod trial;
 pub mod world;
 
@@ -31,7 +39,8 @@ mod test_support;
 pub use descriptors::Descriptors;
 pub use network::{GENES, Weights};
 pub use scene::Scene;
-pub use simulator::{Simulator, Swarm, Team};
+pub use simulator::Simulator;
+pub use team::{Swarm, Team};
 pub use trial::TrialOutcome;
 pub use world::World;
 

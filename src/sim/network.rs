@@ -1,7 +1,8 @@
 //! The dog's evolved controller (docs/MODEL.md §5): a fully connected 9 → 10 → 2 network with
-//! tanh on both layers and no bias but input 0.
+//! tanh on both layers and no bias but input 0; and four networks side by side in vector
+//! lanes (`NetworkLanes`), which run the same forward pass for four dogs at once.
 
-use super::kernels::lanes::Real;
+use super::kernels::lanes::{F4, LANES, Real};
 use super::kernels::math::tanh;
 
 pub const INPUTS: usize = 9;
@@ -58,6 +59,38 @@ impl Network {
     pub fn forward(&self, inputs: &[f64; INPUTS]) -> Outputs {
         let [speed, turn] = forward(&self.to_hidden, &self.to_output, inputs);
         Outputs { speed, turn }
+    }
+}
+
+/// Four networks side by side, lane l of every weight belonging to network l: four dogs'
+/// controllers run at once, one vector instruction doing the same step of all four. The
+/// forward pass is the one `Network::forward` runs, on lanes, so each lane's outputs are
+/// its network's to the last bit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NetworkLanes {
+    to_hidden: [[F4; HIDDEN]; INPUTS],
+    to_output: [[F4; OUTPUTS]; HIDDEN],
+}
+
+/// The inputs of four dogs, input-major: `[i].0[l]` is input i of the dog in lane l.
+pub type InputLanes = [F4; INPUTS];
+
+impl NetworkLanes {
+    pub fn new(networks: [&Network; LANES]) -> Self {
+        NetworkLanes {
+            to_hidden: std::array::from_fn(|i| {
+                std::array::from_fn(|h| F4::from_fn(|l| networks[l].to_hidden[i][h]))
+            }),
+            to_output: std::array::from_fn(|h| {
+                std::array::from_fn(|o| F4::from_fn(|l| networks[l].to_output[h][o]))
+            }),
+        }
+    }
+
+    /// The four networks' outputs: speeds, then turns, lane by lane.
+    #[inline(always)]
+    pub fn forward(&self, inputs: &InputLanes) -> [F4; OUTPUTS] {
+        forward(&self.to_hidden, &self.to_output, inputs)
     }
 }
 
@@ -152,5 +185,31 @@ mod tests {
         assert_eq!(out.speed, 0.0);
         assert!((out.turn - tanh(0.6 * h0 - 0.3 * h3)).abs() < 1e-15);
         assert!((out.turn - (-0.3 * 0.8f64.tanh()).tanh()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn four_lanes_give_exactly_what_each_network_gives_alone() {
+        let mut rng = crate::sim::rng::Rng::new(9);
+        let networks: Vec<Network> = (0..LANES)
+            .map(|_| Network::new(&random_weights(&mut rng)))
+            .collect();
+        // Inputs over the whole range, with large sums (tanh saturating) and exact zeros.
+        let inputs: Vec<[f64; INPUTS]> = (0..LANES)
+            .map(|l| {
+                std::array::from_fn(|i| match (i, l) {
+                    (0, _) => 1.0,
+                    (_, 3) => 0.0,
+                    _ => rng.uniform(-1.0, 1.0) * if l == 2 { 40.0 } else { 1.0 },
+                })
+            })
+            .collect();
+        let lanes = NetworkLanes::new(std::array::from_fn(|l| &networks[l]));
+        let x: InputLanes = std::array::from_fn(|i| F4::from_fn(|l| inputs[l][i]));
+        let [speed, turn] = lanes.forward(&x);
+        for l in 0..LANES {
+            let alone = networks[l].forward(&inputs[l]);
+            assert_eq!(speed.0[l].to_bits(), alone.speed.to_bits(), "lane {l}");
+            assert_eq!(turn.0[l].to_bits(), alone.turn.to_bits(), "lane {l}");
+        }
     }
 }

@@ -10,52 +10,20 @@
 //! wall or a disc, and which objects are looked at. Which rays are worth testing against an
 //! object (`kernels::ray_choice`: only those that can meet it first, each then tested
 //! exactly) and how the nearest hit is kept (`kernels::nearest_hit`: with masks, not
-//! branches) are the fast code's business; `sim::reference` tests every ray.
+//! branches) are the fast code's business; `sim::reference` tests every ray. What a ray is
+//! and what it sights (`Ray`, `Sighting`, `Hit`) are the kernel's types, which the radar
+//! reports in.
 
-use super::geometry::{Vec2, wrap_near};
+pub use super::kernels::nearest_hit::{Hit, Ray, Sighting};
+
+use super::geometry::Vec2;
 use super::kernels::branchless::{Mask, Num, lt};
+use super::kernels::math::wrap_near;
 use super::kernels::nearest_hit::NearestHit;
 use super::kernels::neighbours::Neighbour;
 use super::kernels::ray_choice::RayChoice;
 use super::scene::RadarSpec;
 use std::f64::consts::{FRAC_PI_2, PI};
-
-/// A radar hit: distance from the sensing agent's centre, and the angle of the ray that
-/// made it relative to the heading, radians in (−π, π], positive clockwise.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Hit {
-    pub distance: f64,
-    pub angle: f64,
-}
-
-/// What a radar reports of one kind of object: the nearest hit, or none (distance ∞,
-/// angle 0). A plain pair rather than an `Option`, so that turning it into network inputs
-/// needs no branch.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sighting {
-    pub distance: f64,
-    pub angle: f64,
-}
-
-impl Sighting {
-    pub const NONE: Sighting = Sighting {
-        distance: f64::INFINITY,
-        angle: 0.0,
-    };
-
-    pub fn hit(self) -> Option<Hit> {
-        (self.distance < f64::INFINITY).then_some(Hit {
-            distance: self.distance,
-            angle: self.angle,
-        })
-    }
-}
-
-impl Default for Sighting {
-    fn default() -> Self {
-        Sighting::NONE
-    }
-}
 
 /// The nearest hit of each kind of object.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -63,17 +31,6 @@ pub struct Reading {
     pub wall: Sighting,
     pub dog: Sighting,
     pub sheep: Sighting,
-}
-
-/// One ray: its angle relative to the heading (radians), that angle's cosine and sine,
-/// and its tie-break rank (0 is the preferred ray; a float, so that ranks are compared
-/// with masks as distances are).
-#[derive(Clone, Debug)]
-pub struct Ray {
-    pub angle: f64,
-    pub cos: f64,
-    pub sin: f64,
-    pub rank: f64,
 }
 
 #[derive(Clone, Debug)]
@@ -141,7 +98,12 @@ impl Radar {
         Radar {
             range: spec.range,
             preferred: by_rank[0],
-            choice: RayChoice::new(spec, first_deg.to_radians(), count),
+            choice: RayChoice::new(
+                spec.fov_deg,
+                spec.ray_spacing_deg,
+                first_deg.to_radians(),
+                count,
+            ),
             rays,
         }
     }

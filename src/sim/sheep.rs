@@ -3,7 +3,7 @@
 
 use super::geometry::{Vec2, bearing};
 use super::simulator::Simulator;
-use super::world::World;
+use super::world::{Pose, World};
 use std::f64::consts::PI;
 
 /// Turn away from an object at distance `d` and relative angle `a` (radians), noticed
@@ -15,6 +15,15 @@ pub fn avoid(d: f64, a: f64, radius: f64) -> f64 {
 }
 
 impl Simulator {
+    /// A sheep turns by `turn` (a fraction of its max turn), then walks at its speed.
+    pub fn moved_sheep(&self, pose: Pose, turn: f64) -> Pose {
+        pose.turned_and_moved(
+            turn * self.sheep_max_turn,
+            self.scene.sheep.speed,
+            &self.bounds,
+        )
+    }
+
     /// The rotation sheep `j` chooses this step, as a fraction of its max turn.
     #[inline(always)]
     pub fn sheep_turn(&self, world: &World, j: usize) -> f64 {

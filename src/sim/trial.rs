@@ -1,9 +1,11 @@
-//! A trial: one scene run for its steps from one seed, the evaluator's unit of work.
+//! A trial: one scene run for its steps from one seed, the evaluator's unit of work (a
+//! perturbed trial is `perturbation::PerturbedScene::run_trial`).
 
 use super::descriptors::{DescriptorMeans, Descriptors};
 use super::kernels::dispatch::avx2_dispatch;
-use super::perturbation::PerturbedScene;
-use super::simulator::{Controllers, Simulator, StepBuffers, Team};
+use super::simulator::Simulator;
+use super::step::StepBuffers;
+use super::team::{Controllers, Team};
 use super::world::World;
 use serde::{Deserialize, Serialize};
 
@@ -56,31 +58,6 @@ impl Simulator {
         for _ in 0..self.scene.steps_per_trial {
             self.step_body(world, controllers, buffers);
             means.add(self.sample(world));
-        }
-    }
-}
-
-impl PerturbedScene {
-    /// A trial under the perturbation (docs/MODEL.md §14): before each step, sheep that
-    /// arrive then are placed and the scene in effect is chosen; the dogs' inputs and
-    /// actions are altered from each change's step. The score counts every sheep, extras
-    /// included; the descriptors are normalised as in the unperturbed scene.
-    pub fn run_trial(&self, team: Team, seed: u64) -> TrialOutcome {
-        let controllers = Controllers::new(team);
-        let (mut world, mut state) = self.start(seed);
-        let mut buffers = StepBuffers::default();
-        let mut means = DescriptorMeans::default();
-        let first = self.simulator_at(0);
-        for _ in 0..first.scene.steps_per_trial {
-            let sim = self.before_step(&mut world, &mut state);
-            sim.altered_step(&mut world, &controllers, &mut buffers, &mut state);
-            means.add(sim.sample(&world));
-        }
-        TrialOutcome {
-            seed,
-            captured: world.captured,
-            score: world.captured as f64 / self.total_sheep() as f64,
-            descriptors: means.normalised(first),
         }
     }
 }

@@ -1,11 +1,12 @@
 //! The state of one trial: where every dog and remaining sheep is and where it heads.
 
 use super::geometry::{Vec2, wrap_angle};
+use super::kernels::moves::turn_and_move_near;
 use super::kernels::neighbours::Neighbours;
 use super::radar::Viewpoint;
 use super::rng::Rng;
 use super::scene::Scene;
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 /// One agent's place and heading.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -91,6 +92,34 @@ impl Agents {
     pub fn turn_and_move(&mut self, i: usize, turn: f64, distance: f64, bounds: &Bounds) {
         let pose = self.pose(i).turned_and_moved(turn, distance, bounds);
         self.set_pose(i, pose);
+    }
+
+    /// Every agent i turned and moved by `motion(i)` = (turn, distance): exactly
+    /// `turn_and_move` of each, four agents at a time (`kernels::moves`).
+    #[inline(always)]
+    pub fn turn_and_move_all(&mut self, motion: impl Fn(usize) -> (f64, f64), bounds: &Bounds) {
+        let n = self.len();
+        // Turns of more than a turn and a half (no scene has them) take the one-agent
+        // path, whose wrapping handles any angle.
+        let near = (0..n).all(|i| {
+            let turned = self.heading[i] + motion(i).0;
+            turned > -3.0 * PI && turned <= 3.0 * PI
+        });
+        if !near {
+            for i in 0..n {
+                let (turn, distance) = motion(i);
+                self.turn_and_move(i, turn, distance, bounds);
+            }
+            return;
+        }
+        turn_and_move_near(
+            &mut self.position[..n],
+            &mut self.heading[..n],
+            &mut self.direction[..n],
+            motion,
+            bounds.min,
+            bounds.max,
+        );
     }
 }
 
@@ -190,5 +219,42 @@ impl World {
         s.heading.truncate(kept);
         s.direction.truncate(kept);
         self.sheep_ids.truncate(kept);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::rng::Rng;
+
+    #[test]
+    fn moving_all_at_once_is_moving_each_alone() {
+        let bounds = Bounds {
+            min: Vec2::new(2.5, 2.5),
+            max: Vec2::new(597.5, 597.5),
+        };
+        let mut rng = Rng::new(21);
+        for (count, max_turn) in [(7, 0.5), (20, PI), (5, 3.0 * PI)] {
+            let mut all = Agents::default();
+            for _ in 0..count {
+                // Some against the walls, so that the clamp acts.
+                let p = Vec2::new(rng.uniform(-5.0, 605.0), rng.uniform(-5.0, 605.0));
+                all.push(p, rng.uniform(-PI, PI));
+            }
+            let motions: Vec<(f64, f64)> = (0..count)
+                .map(|_| (rng.uniform(-max_turn, max_turn), rng.uniform(-2.0, 2.0)))
+                .collect();
+            let mut each = all.clone();
+            all.turn_and_move_all(|i| motions[i], &bounds);
+            for (i, &(turn, distance)) in motions.iter().enumerate() {
+                each.turn_and_move(i, turn, distance, &bounds);
+            }
+            // Debug prints every f64 exactly (and −0 apart from 0): the same bits.
+            assert_eq!(
+                format!("{all:?}"),
+                format!("{each:?}"),
+                "{count} agents, turns up to {max_turn}"
+            );
+        }
     }
 }

@@ -3,7 +3,7 @@
 //! angle against the pen's, which brings it round behind the sheep and so pushes the sheep
 //! towards the pen; when it sees none it turns slowly, searching.
 
-use crate::sim::dog::DogAction;
+use crate::sim::action::DogAction;
 use crate::sim::network::INPUTS;
 use crate::sim::scene::{FieldProblem, Problems};
 use crate::sim::simulator::Simulator;
@@ -60,7 +60,8 @@ impl Herder {
 mod tests {
     use super::*;
     use crate::sim::geometry::Vec2;
-    use crate::sim::simulator::{Controllers, StepBuffers, Team};
+    use crate::sim::step::StepBuffers;
+    use crate::sim::team::{Controllers, Team};
     use crate::sim::test_support::{easy_scene, world_with};
     use std::f64::consts::PI;
 

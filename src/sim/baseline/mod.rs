@@ -12,7 +12,7 @@ pub mod strombom;
 pub use herder::Herder;
 pub use strombom::Strombom;
 
-use super::dog::{DogAction, DogAlteration};
+use super::action::{DogAction, DogAlteration};
 use super::scene::FieldProblem;
 use super::simulator::Simulator;
 use super::world::World;

@@ -8,7 +8,7 @@
 //! flock, in the order the dogs stand around it. A dog heads for its point at up to its
 //! max speed and turn, and stands still while a sheep is closer than the stand-off.
 
-use crate::sim::dog::DogAction;
+use crate::sim::action::DogAction;
 use crate::sim::geometry::{Vec2, bearing};
 use crate::sim::kernels::math::sin_cos;
 use crate::sim::scene::{FieldProblem, Problems};
@@ -142,7 +142,8 @@ impl Strombom {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::simulator::{Controllers, StepBuffers, Team};
+    use crate::sim::step::StepBuffers;
+    use crate::sim::team::{Controllers, Team};
     use crate::sim::test_support::{easy_scene, world_with};
     use std::f64::consts::PI;
 

@@ -10,7 +10,7 @@
 use super::branchless::lt;
 use super::lanes::Real;
 use super::tanh_table::TANH_SIXTEENTHS;
-use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI};
+use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 /// 1.5·2⁵²: adding it to a number of magnitude below 2⁵¹ rounds that number to the nearest
 /// integer (ties to even), which then sits in the low bits of the sum's representation.
@@ -253,6 +253,17 @@ const ATAN_COEFFICIENTS: [f64; 4] = [
 /// quicker than a saturating conversion.
 pub fn round(x: f64) -> i64 {
     ((x + ROUND_SHIFT).to_bits() as u32 as i32).into()
+}
+
+/// `wrap_angle` of an angle within (−3π, 3π] (of each lane): at most one turn to undo.
+#[inline(always)]
+pub fn wrap_near<T: Real>(angle: T) -> T {
+    let (pi, tau) = (T::splat(PI), T::splat(TAU));
+    let above = pi.lt(angle);
+    let below = !(-pi).lt(angle);
+    let r = T::select(above, angle - tau, T::select(below, angle + tau, angle));
+    // Rounding can leave 3π − 2π a hair above π.
+    T::select(pi.lt(r), r - tau, r)
 }
 
 #[cfg(test)]

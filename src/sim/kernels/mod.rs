@@ -4,22 +4,25 @@
 //! fast routine with a naive one. `tests/differential.rs` holds the whole fast simulation
 //! to the reference model (`sim::reference`).
 //!
+//! The kernels are the bottom of `sim`: they work on types they own (`Vec2`, lanes, masks,
+//! rays and sightings, slices of positions) and import nothing of the model, which calls
+//! them. Only their tests reach up, to hold a kernel to the model's one-agent twin.
+//!
 //! | kernel | computes | its twin |
 //! |---|---|---|
+//! | `vec2` | a point or direction in the plane | — (plain arithmetic) |
 //! | `lanes` | four f64 side by side, and `Real`: one source for one number and four | scalar f64 operations |
 //! | `branchless` | comparisons and choices with masks, not branches | `<`, `<=`, `==`, `if` |
 //! | `math` | sin and cos, atan2, tanh, a coarse atan2 | the library's functions |
 //! | `ray_choice` | which rays can meet an object first | testing every ray |
 //! | `nearest_hit` | the nearest hit so far, and the tie rule | the plain rule |
 //! | `neighbours` | who is near whom, within what any sensor can react to | every pair (the reference) |
-//! | `four_dogs` | four dogs' pen sensors, inputs and networks at once | one dog at a time |
 //! | `moves` | four agents' moves at once | `Pose::turned_and_moved` |
 //! | `samples` | the descriptors' sums in lanes | plain sums |
 //! | `dispatch` | the step compiled for AVX2 where the processor has it | the baseline build |
 
 pub mod branchless;
 pub mod dispatch;
-pub mod four_dogs;
 pub mod lanes;
 pub mod math;
 pub mod moves;
@@ -28,3 +31,4 @@ pub mod neighbours;
 pub mod ray_choice;
 pub mod samples;
 mod tanh_table;
+pub mod vec2;

@@ -8,8 +8,55 @@
 //! against `sim::reference` hold it to that.
 
 use super::branchless::{Mask, Num, le};
-use crate::sim::geometry::Vec2;
-use crate::sim::radar::{Ray, Sighting};
+use super::vec2::Vec2;
+
+/// One ray: its angle relative to the heading (radians), that angle's cosine and sine,
+/// and its tie-break rank (0 is the preferred ray; a float, so that ranks are compared
+/// with masks as distances are).
+#[derive(Clone, Debug)]
+pub struct Ray {
+    pub angle: f64,
+    pub cos: f64,
+    pub sin: f64,
+    pub rank: f64,
+}
+
+/// A radar hit: distance from the sensing agent's centre, and the angle of the ray that
+/// made it relative to the heading, radians in (−π, π], positive clockwise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    pub distance: f64,
+    pub angle: f64,
+}
+
+/// What a radar reports of one kind of object: the nearest hit, or none (distance ∞,
+/// angle 0). A plain pair rather than an `Option`, so that turning it into network inputs
+/// needs no branch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sighting {
+    pub distance: f64,
+    pub angle: f64,
+}
+
+impl Sighting {
+    pub const NONE: Sighting = Sighting {
+        distance: f64::INFINITY,
+        angle: 0.0,
+    };
+
+    pub fn hit(self) -> Option<Hit> {
+        (self.distance < f64::INFINITY).then_some(Hit {
+            distance: self.distance,
+            angle: self.angle,
+        })
+    }
+}
+
+impl Default for Sighting {
+    fn default() -> Self {
+        Sighting::NONE
+    }
+}
 
 /// The nearest hit so far: its distance, its ray's rank and its ray's angle, or ∞, −1 and 0
 /// for none, which a miss (at ∞) does not replace.

@@ -7,8 +7,7 @@
 //! tests run scenes whose radars and radii differ from the shipped ones, so a reach that
 //! fell short of what a sensor can see would show there.
 
-use crate::sim::geometry::Vec2;
-use crate::sim::scene::Scene;
+use super::vec2::Vec2;
 
 /// Another agent near this one.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,7 +19,8 @@ pub struct Neighbour {
     pub distance_squared: f64,
 }
 
-/// The largest centre distances at which each kind of agent can react to each other kind.
+/// The largest centre distances at which each kind of agent can react to each other kind
+/// (the model says what they are: `Simulator::new`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Reach {
     /// A dog's radar, for dogs and sheep alike.
@@ -29,26 +29,6 @@ pub struct Reach {
     pub sheep_to_dog: f64,
     /// A sheep's reaction to other sheep (avoidance or flocking).
     pub sheep_to_sheep: f64,
-}
-
-impl Reach {
-    /// What each sensor of the scene can react to, as centre distances: a radar sees a disc
-    /// whose edge is within its range (range + body radius); a sheep reacts to a dog only
-    /// within the smaller of its radar's range and its dog-avoidance radius, to another
-    /// sheep within the smaller of its range and its sheep-avoidance radius, and flocks by
-    /// centre distance within the flocking radius. The pen and the walls need no
-    /// neighbours.
-    pub fn of(scene: &Scene) -> Reach {
-        let r = scene.body_radius;
-        let sheep = &scene.sheep;
-        let sheep_range = sheep.radar.range;
-        Reach {
-            dog: scene.dogs.radar.range + r,
-            sheep_to_dog: sheep_range.min(sheep.dog_avoidance.radius) + r,
-            sheep_to_sheep: (sheep_range.min(sheep.sheep_avoidance.radius) + r)
-                .max(sheep.flocking.radius),
-        }
-    }
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -12,7 +12,6 @@
 //! rays, or a disc behind on one, would cost more work than the mispredictions it saves.
 
 use super::math::{approx_atan2, round};
-use crate::sim::scene::RadarSpec;
 use std::f64::consts::TAU;
 
 /// How the rays are laid out, which decides how candidate rays are found.
@@ -51,11 +50,12 @@ pub struct RayChoice {
 }
 
 impl RayChoice {
-    /// For a radar of `count` rays from `first` (radians), laid out as `spec` says.
-    pub fn new(spec: &RadarSpec, first: f64, count: usize) -> Self {
-        let spacing = spec.ray_spacing_deg.to_radians();
-        let full_circle = spec.fov_deg >= 360.0;
-        let layout = if spec.fov_deg <= 180.0 {
+    /// For a radar of `count` rays from `first` (radians), `spacing_deg` apart over a field
+    /// of view of `fov_deg` (degrees, as a scene gives them).
+    pub fn new(fov_deg: f64, spacing_deg: f64, first: f64, count: usize) -> Self {
+        let spacing = spacing_deg.to_radians();
+        let full_circle = fov_deg >= 360.0;
+        let layout = if fov_deg <= 180.0 {
             Layout::Forward
         } else if full_circle && (count as f64 * spacing - TAU).abs() < 1e-9 {
             Layout::Circle
@@ -190,6 +190,7 @@ mod tests {
     use super::*;
     use crate::sim::geometry::Vec2;
     use crate::sim::radar::{Hit, Radar, Viewpoint};
+    use crate::sim::scene::RadarSpec;
     use crate::sim::test_support::{neighbours_of, view};
     use std::f64::consts::PI;
 
@@ -202,7 +203,8 @@ mod tests {
     }
 
     fn dog_choice() -> RayChoice {
-        RayChoice::new(&dog_spec(), -PI / 2.0, 13)
+        let spec = dog_spec();
+        RayChoice::new(spec.fov_deg, spec.ray_spacing_deg, -PI / 2.0, 13)
     }
 
     fn deg(a: f64) -> f64 {

@@ -15,7 +15,7 @@ use super::network::{GENES, HIDDEN, INPUTS, OUTPUTS};
 use super::perturbation::Perturbation;
 use super::rng::Rng;
 use super::scene::{RadarSpec, Scene};
-use super::simulator::Team;
+use super::team::Team;
 use super::trial::TrialOutcome;
 
 mod baseline;

@@ -7,7 +7,7 @@ use crate::sim::network::INPUTS;
 use crate::sim::perturbation::{Change, Perturbation};
 use crate::sim::rng::{Rng, derive_seed};
 use crate::sim::scene::Scene;
-use crate::sim::simulator::Team;
+use crate::sim::team::Team;
 use crate::sim::trial::TrialOutcome;
 
 /// The scene when step `t` is taken: each scene change whose step is t or earlier, applied

@@ -1,0 +1,216 @@
+//! What one trial of a perturbation draws (docs/MODEL.md §14): which dogs a fault strikes,
+//! the sensor noise, the random turns and where extra sheep appear, each change from its
+//! own stream derived from the trial's seed; and how those draws alter the dogs' inputs and
+//! actions (`DogAlteration`).
+
+use super::change::{Change, DogEffect, Perturbation};
+use crate::sim::action::{DogAction, DogAlteration};
+use crate::sim::geometry::Vec2;
+use crate::sim::network::INPUTS;
+use crate::sim::rng::{Rng, derive_seed};
+use crate::sim::scene::Scene;
+use crate::sim::simulator::Simulator;
+use crate::sim::world::World;
+
+/// Tags the perturbation streams among those derived from a trial's seed.
+const PERTURBATION_STREAM: u64 = 0x0070_6572_7475_7262; // "perturb"
+
+/// The seed of change `k`'s stream in the trial of seed `trial_seed`.
+pub fn change_seed(trial_seed: u64, k: usize) -> u64 {
+    derive_seed(trial_seed, &[PERTURBATION_STREAM, k as u64])
+}
+
+/// The `count` dogs of `dogs` a change strikes: the first `count` of a partial
+/// Fisher–Yates shuffle of 0..dogs, drawn from the change's stream (docs/MODEL.md §14).
+pub fn struck_dogs(rng: &mut Rng, dogs: usize, count: usize) -> Vec<bool> {
+    let mut order: Vec<usize> = (0..dogs).collect();
+    for j in 0..count.min(dogs) {
+        let k = j + rng.below((dogs - j) as u64) as usize;
+        order.swap(j, k);
+    }
+    let mut struck = vec![false; dogs];
+    for &d in &order[..count.min(dogs)] {
+        struck[d] = true;
+    }
+    struck
+}
+
+/// Clamps a noisy input to its range: distances (inputs 1, 3, 5) to [0, 1], angles
+/// (2, 4, 6, 8) to [−1, 1], the pen distance (7) to at most 1.
+pub fn clamp_input(k: usize, v: f64) -> f64 {
+    match k {
+        1 | 3 | 5 => v.clamp(0.0, 1.0),
+        7 => v.min(1.0),
+        _ => v.clamp(-1.0, 1.0),
+    }
+}
+
+/// One change's draws in one trial.
+#[derive(Clone, Debug, PartialEq)]
+struct ChangeDraws {
+    from_step: u32,
+    kind: ChangeDrawKind,
+    rng: Rng,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum ChangeDrawKind {
+    /// An effect on the dogs marked true (all for noise).
+    Dogs {
+        effect: DogEffect,
+        struck: Vec<bool>,
+    },
+    /// Sheep to place when the change begins.
+    Sheep { count: u32 },
+    /// A change of the scene's numbers: nothing to draw.
+    Scene,
+}
+
+/// What one trial of a perturbation draws, change by change, each from its own stream
+/// (`change_seed`): the dogs a fault strikes (first, when the trial starts), then, from
+/// the change's step, every draw it needs in dog order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PerturbationState {
+    changes: Vec<ChangeDraws>,
+    next_sheep_id: u32,
+}
+
+impl PerturbationState {
+    /// The draws of the trial of seed `seed` in `scene` (the nominal one: its dog and
+    /// sheep counts are what a perturbation starts from).
+    pub fn new(perturbation: &Perturbation, seed: u64, scene: &Scene) -> Self {
+        let dogs = scene.dogs.count as usize;
+        let changes = perturbation
+            .changes
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let mut rng = Rng::new(change_seed(seed, k));
+                let kind = match (c.change.dog_effect(), &c.change) {
+                    (Some((effect, Some(n))), _) => ChangeDrawKind::Dogs {
+                        effect,
+                        struck: struck_dogs(&mut rng, dogs, n as usize),
+                    },
+                    (Some((effect, None)), _) => ChangeDrawKind::Dogs {
+                        effect,
+                        struck: vec![true; dogs],
+                    },
+                    (None, Change::ExtraSheep { sheep }) => ChangeDrawKind::Sheep { count: *sheep },
+                    (None, _) => ChangeDrawKind::Scene,
+                };
+                ChangeDraws {
+                    from_step: c.from_step,
+                    kind,
+                    rng,
+                }
+            })
+            .collect();
+        PerturbationState {
+            changes,
+            next_sheep_id: scene.sheep.count,
+        }
+    }
+
+    /// The changes that strike dog `dog` at step `step`, in the order listed: each
+    /// one's effect and its stream.
+    fn striking(&mut self, step: u32, dog: usize) -> impl Iterator<Item = (DogEffect, &mut Rng)> {
+        self.changes.iter_mut().filter_map(move |c| match &c.kind {
+            ChangeDrawKind::Dogs { effect, struck } if c.from_step <= step && struck[dog] => {
+                Some((*effect, &mut c.rng))
+            }
+            _ => None,
+        })
+    }
+
+    /// The effects striking dog `dog` at step `step`, in the order of the changes.
+    pub fn effects_on(&self, step: u32, dog: usize) -> Vec<DogEffect> {
+        self.changes
+            .iter()
+            .filter(|c| c.from_step <= step)
+            .filter_map(|c| match &c.kind {
+                ChangeDrawKind::Dogs { effect, struck } if struck[dog] => Some(*effect),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The extra sheep of every change that begins at `step`, each placed by the start
+    /// rule in `scene` from its change's stream: (id, position, heading), ids following
+    /// on from the sheep there were.
+    pub fn arriving_sheep(&mut self, step: u32, scene: &Scene) -> Vec<(u32, Vec2, f64)> {
+        let mut arriving = Vec::new();
+        for c in &mut self.changes {
+            let ChangeDrawKind::Sheep { count } = c.kind else {
+                continue;
+            };
+            if c.from_step != step {
+                continue;
+            }
+            for _ in 0..count {
+                let (p, heading) = World::placed(scene, &mut c.rng);
+                arriving.push((self.next_sheep_id, p, heading));
+                self.next_sheep_id += 1;
+            }
+        }
+        arriving
+    }
+
+    /// Adds the sheep arriving at `world.step` after those already there; whether any did.
+    pub(super) fn add_arriving_sheep(&mut self, world: &mut World, scene: &Scene) -> bool {
+        let arriving = self.arriving_sheep(world.step, scene);
+        for &(id, p, heading) in &arriving {
+            world.sheep.push(p, heading);
+            world.sheep_ids.push(id);
+        }
+        !arriving.is_empty()
+    }
+}
+
+impl DogAlteration for PerturbationState {
+    /// Whether any change acts on the dogs' inputs or actions at step `step`.
+    #[inline(always)]
+    fn active(&self, step: u32) -> bool {
+        self.changes
+            .iter()
+            .any(|c| c.from_step <= step && matches!(c.kind, ChangeDrawKind::Dogs { .. }))
+    }
+
+    /// Dog `dog`'s network inputs at step `step`, as its perturbed sensors give them:
+    /// blind inputs read 0; noise adds one normal draw per input 1–8, in input order.
+    fn inputs(&mut self, step: u32, dog: usize, inputs: &mut [f64; INPUTS]) {
+        for (effect, rng) in self.striking(step, dog) {
+            match effect {
+                DogEffect::Blind => inputs[1..].fill(0.0),
+                DogEffect::Noise { sigma } => {
+                    for (k, x) in inputs.iter_mut().enumerate().skip(1) {
+                        *x = clamp_input(k, *x + sigma * rng.normal());
+                    }
+                }
+                DogEffect::Stop | DogEffect::MoveAtRandom => {}
+            }
+        }
+    }
+
+    /// Dog `dog`'s action at step `step`, as its perturbed actuators carry it out: a
+    /// stopped dog stands still; a dog moving at random goes full speed ahead and turns by
+    /// one uniform draw in [−1, 1] of its max turn.
+    fn action(&mut self, step: u32, dog: usize, sim: &Simulator, action: &mut DogAction) {
+        for (effect, rng) in self.striking(step, dog) {
+            match effect {
+                DogEffect::Stop => {
+                    *action = DogAction {
+                        speed: 0.0,
+                        turn: 0.0,
+                    }
+                }
+                DogEffect::MoveAtRandom => {
+                    *action = DogAction {
+                        speed: sim.scene.dogs.max_speed,
+                        turn: rng.uniform(-1.0, 1.0) * sim.dog_max_turn,
+                    }
+                }
+                DogEffect::Blind | DogEffect::Noise { .. } => {}
+            }
+        }
+    }
+}
