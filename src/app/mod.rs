@@ -18,7 +18,7 @@ use bevy::prelude::*;
 use bevy::window::WindowResolution;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 use evolution::{EvolutionView, poll_evolution};
-use panels::Controls;
+use panels::controls::Controls;
 use screenshot::ScreenshotPlan;
 use showing::{ShowMode, Showing};
 use simulation::SimulationPlugin;
