@@ -86,6 +86,14 @@ impl EvolutionView {
     }
 }
 
+/// Where the workbench's own runs go.
+pub fn new_run_dir(e: &Experiment) -> PathBuf {
+    let stamp = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    PathBuf::from("runs").join(format!("{}-seed{}-{stamp}", e.name, e.seed))
+}
+
 /// Starts a run of `experiment` in `dir` on a background thread.
 pub fn start_run(
     experiment: Experiment,

@@ -1,6 +1,10 @@
 //! The workbench (Bevy + egui): the arena replaying the running evolution's best swarm or
 //! a picked elite, evolution in a background thread, live curves and archive heatmaps.
 //! `SimulationPlugin` also runs headless (MinimalPlugins) for tests and replays.
+//! Exports `run`, which opens the window on a `Start` (with `WorkbenchOptions`), and its
+//! parts: `simulation` (the trial as ECS systems), `headless`, `arena` (drawing it),
+//! `showing` (which swarm it replays), `evolution` (the run in the background), `panels`
+//! (the egui panels) and `screenshot`.
 
 pub mod arena;
 pub mod evolution;
@@ -76,14 +80,7 @@ pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
             experiment,
             reference,
         } => {
-            let dir = PathBuf::from("runs").join(format!(
-                "{}-seed{}-{}",
-                experiment.name,
-                experiment.seed,
-                std::time::SystemTime::now()
-                    .duration_since(std::time::UNIX_EPOCH)
-                    .map_or(0, |d| d.as_secs())
-            ));
+            let dir = evolution::new_run_dir(&experiment);
             let e = (*experiment).clone();
             (
                 e,

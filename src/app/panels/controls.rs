@@ -2,7 +2,7 @@
 //! population, generations, seed, reference archive), start, pause and stop, and opening a
 //! run directory; and the building of an `Experiment` from what the controls hold.
 
-use crate::app::evolution::{EvolutionLink, EvolutionView, start_run, watch_run};
+use crate::app::evolution::{EvolutionLink, EvolutionView, new_run_dir, start_run, watch_run};
 use crate::app::showing::{ShowMode, Showing};
 use crate::evo::algorithm::Search;
 use crate::evo::{Algorithm, Resampling};
@@ -78,14 +78,6 @@ impl Controls {
             scene,
         ))
     }
-}
-
-/// Where the workbench's own runs go.
-fn new_run_dir(e: &Experiment) -> PathBuf {
-    let stamp = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs());
-    PathBuf::from("runs").join(format!("{}-seed{}-{stamp}", e.name, e.seed))
 }
 
 /// Starts a run from the controls, replacing whatever the workbench was running.
