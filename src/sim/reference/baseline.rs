@@ -1,11 +1,12 @@
 //! The hand-designed shepherds of §16, the plain way: the twin that
 //! `sim::baseline` is tested against.
 
-use super::{Agent, World, bearing, pen_centre, signed_angle};
+use super::geometry::{pen_centre, signed_angle};
+use super::world::{Agent, World, bearing};
+use crate::sim::Scene;
 use crate::sim::baseline::{Baseline, Herder, Strombom};
 use crate::sim::geometry::Vec2;
 use crate::sim::network::INPUTS;
-use crate::sim::scene::Scene;
 
 /// Dog `i`'s speed (px) and turn (radians) under `baseline`, given its inputs.
 pub fn baseline_action(

@@ -2,13 +2,14 @@
 //! step and its trial. Written from docs/MODEL.md §14, not from `sim::perturbation`: they
 //! share only the perturbation's data type, as the rest of the reference shares the scene.
 
-use super::{DogStep, SampleMeans, Step, World, decide, dog_step, place, sample, start, step_from};
+use super::descriptors::{SampleMeans, sample};
+use super::dog::{DogStep, decide, dog_step};
+use super::step::{Step, step_from};
+use super::world::{World, place, start};
 use crate::sim::network::INPUTS;
 use crate::sim::perturbation::{Change, Perturbation};
 use crate::sim::rng::{Rng, derive_seed};
-use crate::sim::scene::Scene;
-use crate::sim::simulator::Team;
-use crate::sim::trial::TrialOutcome;
+use crate::sim::{Scene, Team, TrialOutcome};
 
 /// The scene when step `t` is taken: each scene change whose step is t or earlier, applied
 /// in the order listed.
