@@ -11,9 +11,9 @@
 //!
 //! Its files mirror the fast code's, concept by concept: `world` (state, placement,
 //! motion), `radar` (§4), `dog` and `network` (§5), `sheep` (§6), `step` (the synchronous
-//! step, §1), `descriptors` (§7), `trial` (a whole trial), `perturbation` (§14),
-//! `baseline` (§16), and `geometry` (angles and the pen). This file exports what the tests
-//! drive.
+//! step, §1), `descriptors` (§7), `trial` (a whole trial, plain or perturbed),
+//! `perturbation` (§14), `baseline` (§16), and `geometry` (angles and the pen). This file
+//! exports what the tests drive.
 
 mod baseline;
 mod descriptors;
@@ -34,9 +34,9 @@ pub use descriptors::{Sample, sample};
 pub use dog::{DogStep, dog_inputs, dog_step};
 pub use geometry::{pen_edge_distance, wrap};
 pub use network::network;
-pub use perturbation::{Disturbance, perturbed_scene, perturbed_step, run_perturbed_trial};
+pub use perturbation::{Disturbance, perturbed_scene, perturbed_step};
 pub use radar::{Hit, RayHits, Reading, nearest, ray_angles_deg, rays};
 pub use sheep::{SheepRule, SheepStep, avoid, sheep_step};
 pub use step::{Step, step};
-pub use trial::run_trial;
+pub use trial::{run_perturbed_trial, run_trial};
 pub use world::{Agent, World, bearing, moved, start};

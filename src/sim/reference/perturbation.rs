@@ -1,15 +1,15 @@
-//! §14, the plain way: a perturbation's scene at each step, its draws in a trial, its
-//! step and its trial. Written from docs/MODEL.md §14, not from `sim::perturbation`: they
-//! share only the perturbation's data type, as the rest of the reference shares the scene.
+//! §14, the plain way: a perturbation's scene at each step, its draws in a trial and its
+//! step (its trial is in `trial`, beside the unperturbed one). Written from docs/MODEL.md
+//! §14, not from `sim::perturbation`: they share only the perturbation's data type, as the
+//! rest of the reference shares the scene.
 
-use super::descriptors::{SampleMeans, sample};
 use super::dog::{DogStep, decide, dog_step};
 use super::step::{Step, step_from};
-use super::world::{World, place, start};
+use super::world::{World, place};
 use crate::sim::network::INPUTS;
 use crate::sim::perturbation::{Change, Perturbation};
 use crate::sim::rng::{Rng, derive_seed};
-use crate::sim::{Scene, Team, TrialOutcome};
+use crate::sim::{Scene, Team};
 
 /// The scene when step `t` is taken: each scene change whose step is t or earlier, applied
 /// in the order listed.
@@ -176,38 +176,4 @@ pub fn perturbed_step(
         .map(|i| disturbed_dog(scene, world, i, team, d, t))
         .collect();
     step_from(scene, world, dogs)
-}
-
-/// A whole trial under `p`: placed in the scene of step 0, each step taken in the scene
-/// of its step after that step's extra sheep arrive, sampled after it. The score counts
-/// every sheep, extras included; the descriptors use the scene's practical maxima.
-pub fn run_perturbed_trial(
-    nominal: &Scene,
-    team: Team,
-    seed: u64,
-    p: &Perturbation,
-) -> TrialOutcome {
-    let mut world = start(&perturbed_scene(nominal, p, 0), seed);
-    let mut d = Disturbance::new(nominal, p, seed);
-    let mut means = SampleMeans::default();
-    for t in 0..nominal.steps_per_trial {
-        let scene = perturbed_scene(nominal, p, t);
-        d.arrive(&mut world, &scene, t);
-        world = perturbed_step(&scene, &world, team, &mut d, t).after;
-        means.add(sample(&scene, &world));
-    }
-    let extras: u32 = p
-        .changes
-        .iter()
-        .map(|c| match c.change {
-            Change::ExtraSheep { sheep } => sheep,
-            _ => 0,
-        })
-        .sum();
-    TrialOutcome {
-        seed,
-        captured: world.captured,
-        score: world.captured as f64 / (nominal.sheep.count + extras) as f64,
-        descriptors: means.descriptors(nominal),
-    }
 }
