@@ -6,8 +6,10 @@ mod common;
 use common::{Bounded, in_pool, metrics_without_time};
 use sheepdog::evo::{Algorithm, Genome, Individual, evaluate, genome::team};
 use sheepdog::experiment::experiment_file::default_settings;
-use sheepdog::experiment::metrics_file::read_metrics;
-use sheepdog::experiment::run_dir::{ARCHIVE, METRICS, merge_runs, reference_controllers};
+use sheepdog::experiment::run::archive::ARCHIVE;
+use sheepdog::experiment::run::merge::merge_runs;
+use sheepdog::experiment::run::metrics::{METRICS, read_metrics};
+use sheepdog::experiment::run::reference::reference_controllers;
 use sheepdog::experiment::{
     Experiment, RunDir, RunOptions, RunOutcome, RunStatus, load_experiment, load_scene,
 };

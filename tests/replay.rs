@@ -6,7 +6,7 @@ mod common;
 use common::Bounded;
 use sheepdog::evo::Algorithm;
 use sheepdog::experiment::experiment_file::default_settings;
-use sheepdog::experiment::run_dir::merge_runs;
+use sheepdog::experiment::run::merge::merge_runs;
 use sheepdog::experiment::{Experiment, RunDir, RunOptions, load_scene};
 use std::path::Path;
 use std::process::Command;

@@ -3,12 +3,15 @@
 
 use crate::analysis::corrected::CorrectedMetrics;
 use crate::evo::{Algorithm, Archive, Resampling, Variant};
-use crate::experiment::run_dir::{ARCHIVE, EXPERIMENT, METRICS, RunDir};
+use crate::experiment::run::archive::ARCHIVE;
+use crate::experiment::run::dir::RunDir;
+use crate::experiment::run::experiment::EXPERIMENT;
+use crate::experiment::run::metrics::METRICS;
 use crate::sim::Scene;
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 
-pub use crate::experiment::metrics_file::{MetricsRecord, read_metrics};
+pub use crate::experiment::run::metrics::{MetricsRecord, read_metrics};
 
 #[derive(Clone, Debug)]
 pub struct RunResults {

@@ -3,9 +3,11 @@
 
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::{Archive, Elite};
-use crate::experiment::run_dir::{
-    CHECKPOINT, MetricsRow, RunControl, RunDir, reference_controllers,
-};
+use crate::experiment::run::checkpoint::CHECKPOINT;
+use crate::experiment::run::dir::RunDir;
+use crate::experiment::run::metrics::MetricsRow;
+use crate::experiment::run::reference::reference_controllers;
+use crate::experiment::run::running::RunControl;
 use crate::experiment::{Experiment, RunOptions, RunOutcome};
 use crate::sim::network::Weights;
 use bevy::prelude::*;

@@ -10,7 +10,7 @@ use crate::evo::archive::PLANES;
 use crate::evo::{Algorithm, Archive, Resampling};
 use crate::experiment::Experiment;
 use crate::experiment::experiment_file::default_settings;
-use crate::experiment::run_dir::load_reference;
+use crate::experiment::run::reference::load_reference;
 use crate::experiment::scene_file::load_named_scene;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};

@@ -9,7 +9,7 @@ use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::experiment::batch::{
     BatchObserver, BatchOutcome, PlannedRun, effective_study, plan, run_batch,
 };
-use sheepdog::experiment::run_dir::MetricsRow;
+use sheepdog::experiment::run::metrics::MetricsRow;
 use sheepdog::experiment::study_plan::write_plan;
 use sheepdog::experiment::{RunDir, RunStatus, load_study};
 use std::path::PathBuf;

@@ -5,7 +5,8 @@ use anyhow::{Result, bail};
 use sheepdog::evo::algorithm::GenomeKind;
 use sheepdog::evo::{Algorithm, Resampling};
 use sheepdog::experiment::experiment_file::default_settings;
-use sheepdog::experiment::run_dir::{RunDir, load_reference};
+use sheepdog::experiment::run::dir::RunDir;
+use sheepdog::experiment::run::reference::load_reference;
 use sheepdog::experiment::scene_file::load_named_scene;
 use sheepdog::experiment::{Experiment, RunOptions, RunOutcome, load_experiment};
 use std::path::PathBuf;
@@ -72,7 +73,10 @@ pub fn run(args: Args) -> Result<()> {
     };
     if let Some(e) = &experiment {
         let allocation = e.algorithm.genome_kind() == GenomeKind::Allocation;
-        let resuming = args.resume && dir.file(sheepdog::experiment::run_dir::CHECKPOINT).exists();
+        let resuming = args.resume
+            && dir
+                .file(sheepdog::experiment::run::checkpoint::CHECKPOINT)
+                .exists();
         if allocation && reference.is_none() && !resuming {
             bail!(
                 "{} allocates archived controllers: give --reference ARCHIVE (see `sheepdog reference`)",

@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result};
 use sheepdog::experiment::atomic::write_ron_atomic;
-use sheepdog::experiment::run_dir::merge_runs;
+use sheepdog::experiment::run::merge::merge_runs;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]

@@ -4,7 +4,7 @@
 //! atomically, so neither way leaves half of one.
 
 use anyhow::{Context, Result};
-use sheepdog::experiment::run_dir::RunControl;
+use sheepdog::experiment::run::running::RunControl;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 

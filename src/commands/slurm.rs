@@ -4,7 +4,7 @@ use anyhow::{Context, Result, bail};
 use sheepdog::experiment::atomic::write_atomic;
 use sheepdog::experiment::batch::{checked_status, effective_study, plan};
 use sheepdog::experiment::load_study;
-use sheepdog::experiment::run_dir::RunStatus;
+use sheepdog::experiment::run::dir::RunStatus;
 use sheepdog::experiment::slurm::{
     Dependency, JOBS_FILE, JobOptions, Submission, recorded_jobs, slurm_dir, submission,
 };

@@ -44,7 +44,7 @@ pub fn run(args: Args) -> Result<()> {
     use sheepdog::app::{Start, WorkbenchOptions};
     use sheepdog::experiment::Experiment;
     use sheepdog::experiment::experiment_file::default_settings;
-    use sheepdog::experiment::run_dir::load_reference;
+    use sheepdog::experiment::run::reference::load_reference;
     use sheepdog::experiment::scene_file::load_named_scene;
 
     let start = match args.open {

@@ -4,9 +4,11 @@
 
 use super::atomic::write_ron_if_changed;
 use super::experiment_file::{Experiment, Study, StudyExperiment};
-use super::run_dir::{
-    MetricsRow, REFERENCE, RunControl, RunDir, RunOptions, RunOutcome, RunStatus, merge_runs,
-};
+use super::run::dir::{RunDir, RunStatus};
+use super::run::merge::merge_runs;
+use super::run::metrics::MetricsRow;
+use super::run::reference::REFERENCE;
+use super::run::running::{RunControl, RunOptions, RunOutcome};
 use crate::evo::Evolution;
 use crate::evo::algorithm::GenomeKind;
 use anyhow::{Context, Result, bail};

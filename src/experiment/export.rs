@@ -7,10 +7,13 @@
 //! dog runs, `dog<i>_w<j>` for one controller per dog, `dog<i>` (the reference archive's
 //! elite the dog runs) for an allocation.
 
+use super::checks::located;
 use super::csv_file::csv_bytes_with_header;
 use super::ron_file::{FileError, read_ron};
-use super::run_checks::{located, loose_population_problems};
-use super::run_dir::{ARCHIVE, EXPERIMENT, POPULATION, RunDir, load_archive};
+use super::run::archive::{ARCHIVE, load_archive};
+use super::run::dir::RunDir;
+use super::run::experiment::EXPERIMENT;
+use super::run::population::{POPULATION, loose_population_problems};
 use crate::evo::{Archive, Genome, Individual};
 use crate::sim::network::GENES;
 use anyhow::{Result, bail};

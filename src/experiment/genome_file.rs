@@ -1,8 +1,8 @@
 //! Genome files: a RON list of a dog controller's weights (110 numbers in [−1, 1]), or of
 //! one controller per dog, one after the other (110 × dogs numbers).
 
+use super::checks::{Found, located, shown};
 use super::ron_file::{FileError, read_ron};
-use super::run_checks::{Found, located, shown};
 use crate::sim::network::{GENES, Weights};
 use std::path::Path;
 

@@ -1,21 +1,26 @@
-//! The files a study is made of: scenes, genomes, experiments and studies, perturbations,
-//! baselines, run directories with their checkpoints and results, and batches of runs.
-//! Every file is checked on reading and refused with a message naming the file, the line
-//! and the field.
+//! The files a study is made of, and running them. Every file is checked on reading and
+//! refused with a message naming the file, the line and the field.
+//!
+//! - reading and writing any file: `ron_file` (RON, and `FileError`), `csv_file`, `atomic`
+//!   (writes a kill cannot leave half done), `checks` (what every file's checks share);
+//! - the files a study is written in: `scene_file`, `genome_file`, `experiment_file`
+//!   (experiments and studies), `perturbation_file`, `baseline_file`;
+//! - `run/`: one run in its directory, each of its files, reading it and running it;
+//! - a study: `batch` (its runs), `study_plan`, `study_status`, `slurm` (its jobs);
+//! - `export`: archives and populations as CSV; `replay`: an archived elite to replay.
 
 pub mod atomic;
 pub mod baseline_file;
 pub mod batch;
+pub mod checks;
 pub mod csv_file;
 pub mod experiment_file;
 pub mod export;
 pub mod genome_file;
-pub mod metrics_file;
 pub mod perturbation_file;
 pub mod replay;
 pub mod ron_file;
-pub mod run_checks;
-pub mod run_dir;
+pub mod run;
 pub mod scene_file;
 pub mod slurm;
 pub mod study_plan;
@@ -23,5 +28,6 @@ pub mod study_status;
 
 pub use experiment_file::{Experiment, Study, load_experiment, load_study};
 pub use ron_file::FileError;
-pub use run_dir::{RunDir, RunOptions, RunOutcome, RunStatus};
+pub use run::dir::{RunDir, RunStatus};
+pub use run::running::{RunOptions, RunOutcome};
 pub use scene_file::load_scene;

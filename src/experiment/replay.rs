@@ -2,9 +2,10 @@
 //! for allocations the reference archive its genome indexes — found beside the archive in
 //! its run directory, or given.
 
-use super::run_dir::{
-    ARCHIVE, EXPERIMENT, REFERENCE, RunDir, load_archive, load_reference, reference_controllers,
-};
+use super::run::archive::{ARCHIVE, load_archive};
+use super::run::dir::RunDir;
+use super::run::experiment::EXPERIMENT;
+use super::run::reference::{REFERENCE, load_reference, reference_controllers};
 use super::scene_file::load_scene;
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::genome::{Decoder, team};

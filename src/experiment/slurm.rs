@@ -20,7 +20,8 @@
 
 use super::batch::PlannedRun;
 use super::experiment_file::{Study, StudyExperiment};
-use super::run_dir::{REFERENCE, RunDir, RunStatus};
+use super::run::dir::{RunDir, RunStatus};
+use super::run::reference::REFERENCE;
 use super::study_plan::{PLAN_DIR, PLAN_PERTURBATIONS, plan_path};
 use crate::evo::algorithm::GenomeKind;
 use anyhow::{Result, bail};

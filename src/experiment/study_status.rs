@@ -2,7 +2,7 @@
 //! far), which missing. The runs are read from their directories; which are missing, from
 //! the plan a batch or a cluster submission wrote.
 
-use super::run_dir::{RunDir, RunStatus};
+use super::run::dir::{RunDir, RunStatus};
 use super::study_plan::load_plan;
 use anyhow::{Result, bail};
 use std::path::Path;

@@ -5,11 +5,12 @@
 
 use super::recovery::{SearchSettings, search};
 use super::table::Row;
+use crate::evo::Genome;
 use crate::evo::algorithm::{GenomeKind, Search};
 use crate::evo::genome::{Decoder, team};
-use crate::evo::Genome;
 use crate::experiment::Experiment;
-use crate::experiment::run_dir::{RunDir, RunStatus, reference_controllers};
+use crate::experiment::run::dir::{RunDir, RunStatus};
+use crate::experiment::run::reference::reference_controllers;
 use crate::sim::baseline::Baseline;
 use crate::sim::network::Weights;
 use crate::sim::perturbation::{Perturbation, PerturbedScene};

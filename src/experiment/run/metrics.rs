@@ -1,13 +1,23 @@
-//! `metrics.csv`: one row per generation of a run, written after every generation and read
-//! back by `report` and the workbench.
+//! `metrics.csv`: one row per generation of a run, written after every generation (after
+//! the checkpoint, whose history it copies) and read back by `report` and the workbench.
 
-use super::csv_file::{csv_bytes, read_rows_checked};
-use super::ron_file::{FileError, Problem};
-use super::run_checks::shown;
-use super::run_dir::MetricsRow;
-use anyhow::Result;
+use crate::evo::GenerationMetrics;
+use crate::experiment::atomic::write_atomic;
+use crate::experiment::checks::{REPORTED, shown};
+use crate::experiment::csv_file::{csv_bytes, read_rows_checked};
+use crate::experiment::ron_file::{FileError, Problem};
+use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+
+pub const METRICS: &str = "metrics.csv";
+
+/// A generation's metrics with the wall time the run had taken by then.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MetricsRow {
+    pub metrics: GenerationMetrics,
+    pub elapsed_s: f64,
+}
 
 /// The columns, in order: the fields of `MetricsRecord`.
 pub const METRICS_COLUMNS: [&str; 8] = [
@@ -81,6 +91,12 @@ pub fn metrics_csv(history: &[MetricsRow]) -> Result<Vec<u8>> {
     csv_bytes(&rows)
 }
 
+/// Writes `metrics.csv` for these generations, atomically.
+pub fn write_metrics(path: &Path, history: &[MetricsRow]) -> Result<()> {
+    write_atomic(path, &metrics_csv(history)?)
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
 /// Reads a `metrics.csv`, refusing anything malformed with the file, line and column:
 /// another header, a value that is not a number, a fitness outside [0, 1], or a generation
 /// that does not follow the one before.
@@ -111,4 +127,47 @@ pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRecord>, FileError> {
         )
         .collect();
     FileError::unless(path, problems, rows)
+}
+
+/// Problems with a run's `metrics.csv` against its checkpoint's history. The two are
+/// written one after the other (the checkpoint first), so a run stopped between them has a
+/// file one generation behind, and a run read while it runs may have moved on between the
+/// reads, one generation ahead; their common rows must agree. A finished run's
+/// (`complete`) file holds the history exactly.
+pub fn metrics_agreement(
+    rows: &[MetricsRecord],
+    history: &[MetricsRow],
+    complete: bool,
+) -> Vec<Problem> {
+    let mut problems = Vec::new();
+    let slack = usize::from(!complete);
+    if rows.len() > history.len() + slack || rows.len() + slack < history.len() {
+        problems.push(Problem {
+            line: 0,
+            column: 0,
+            field: None,
+            message: format!(
+                "{} generations, but the checkpoint holds {}",
+                rows.len(),
+                history.len()
+            ),
+        });
+    }
+    for (k, (row, kept)) in rows.iter().zip(history).enumerate() {
+        if *row != MetricsRecord::of(kept) {
+            problems.push(Problem {
+                line: k + 2,
+                column: 1,
+                field: None,
+                message: format!(
+                    "generation {} is not as the checkpoint records it",
+                    row.generation
+                ),
+            });
+            if problems.len() >= REPORTED {
+                break;
+            }
+        }
+    }
+    problems
 }

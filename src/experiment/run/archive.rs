@@ -1,0 +1,149 @@
+//! `archive.ron`: a finished run's final archive (SSGA: its final population's
+//! projection), and any archive file read on its own (an export, a replay of an archive
+//! given by path). Its grid, its cells (inside the grid, unique, in order and where their
+//! elites' descriptors put them) and its elites are checked; a run's own archive is also
+//! held to the run's grid and trial seeds.
+
+use super::individual::{SeedRule, scored_problems};
+use super::shape::{RunShape, SeedIndex};
+use crate::evo::Archive;
+use crate::experiment::checks::{Found, join, located};
+use crate::experiment::ron_file::{FileError, read_ron};
+use std::path::Path;
+
+pub const ARCHIVE: &str = "archive.ron";
+
+/// Problems with an archive at `field`: its grid, its cells, its elites. With a run's
+/// shape, the grid must be the run's and the elites' seeds must be of its first
+/// `generations` generations.
+pub fn archive_problems(
+    archive: &Archive,
+    field: &str,
+    run: Option<(&RunShape, &SeedIndex)>,
+) -> Vec<Found> {
+    let mut found = Vec::new();
+    let bins = archive.bins;
+    let bins_field = join(field, "bins");
+    if let Some((s, _)) = run
+        && bins != s.experiment.settings.bins
+    {
+        found.push((
+            bins_field,
+            format!(
+                "{bins} bins per axis, but the run's settings have {}",
+                s.experiment.settings.bins
+            ),
+        ));
+        return found;
+    }
+    if !(1..=1000).contains(&bins) {
+        found.push((bins_field, format!("{bins} bins per axis: from 1 to 1000")));
+        return found;
+    }
+    let elites = archive.elites();
+    for (k, e) in elites.iter().enumerate() {
+        let at = join(field, &format!("elites[{k}]"));
+        if e.cell.iter().any(|&c| c >= bins) {
+            found.push((
+                join(&at, "cell"),
+                format!("cell {:?} is outside a grid of {bins} bins", e.cell),
+            ));
+        } else if e.descriptors.as_array().iter().all(|v| v.is_finite())
+            && archive.cell_of(&e.descriptors) != e.cell
+        {
+            found.push((
+                join(&at, "cell"),
+                format!(
+                    "the elite's descriptors belong in cell {:?}, not {:?}",
+                    archive.cell_of(&e.descriptors),
+                    e.cell
+                ),
+            ));
+        }
+        if k > 0 && elites[k - 1].cell >= e.cell {
+            found.push((
+                join(&at, "cell"),
+                format!(
+                    "cell {:?} after {:?}: cells are unique and in order",
+                    e.cell,
+                    elites[k - 1].cell
+                ),
+            ));
+        }
+        let (shape, rule) = match run {
+            Some((s, index)) => (Some(s), SeedRule::Some(index)),
+            None => (None, SeedRule::Any),
+        };
+        found.extend(scored_problems(
+            &at,
+            &e.genome,
+            e.fitness,
+            &e.descriptors,
+            &e.seeds,
+            shape,
+            rule,
+        ));
+    }
+    found
+}
+
+/// Reads and checks an archive file that may belong to no run (an export, a replay of an
+/// archive given by path): its grid, cells and elites.
+pub fn load_archive(path: &Path) -> Result<Archive, FileError> {
+    let (archive, text): (Archive, String) = read_ron(path)?;
+    let found = archive_problems(&archive, "", None);
+    located(path, &text, found, archive)
+}
+
+/// Reads and checks a run's final archive against the run.
+pub fn load_run_archive(path: &Path, shape: &RunShape) -> Result<Archive, FileError> {
+    let (archive, text): (Archive, String) = read_ron(path)?;
+    let index = SeedIndex::new(shape.experiment, shape.experiment.settings.generations);
+    let found = archive_problems(&archive, "", Some((shape, &index)));
+    located(path, &text, found, archive)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::network::GENES;
+
+    fn archive(text: &str) -> Archive {
+        ron::from_str(text).unwrap()
+    }
+
+    fn fields(found: &[Found]) -> Vec<&str> {
+        found.iter().map(|(f, _)| f.as_str()).collect()
+    }
+
+    #[test]
+    fn an_elite_out_of_its_cell_or_out_of_order_is_named() {
+        let elite = |cell: &str, d: f64| {
+            format!(
+                "(cell: ({cell}), genome: Weights([{}]), fitness: 0.5, descriptors: (dog_dog: {d}, dog_sheep: 0.1, dog_pen: 0.1), seeds: [1])",
+                vec!["0.0"; GENES].join(", ")
+            )
+        };
+        let good = archive(&format!("(bins: 9, elites: [{}])", elite("0, 0, 0", 0.05)));
+        assert!(archive_problems(&good, "", None).is_empty());
+        let misplaced = archive(&format!("(bins: 9, elites: [{}])", elite("5, 0, 0", 0.05)));
+        let found = archive_problems(&misplaced, "", None);
+        assert_eq!(fields(&found), ["elites[0].cell"]);
+        assert!(found[0].1.contains("belong in cell [0, 0, 0]"), "{found:?}");
+        let outside = archive(&format!("(bins: 9, elites: [{}])", elite("99, 0, 0", 0.05)));
+        assert!(
+            archive_problems(&outside, "x", None)[0]
+                .1
+                .contains("outside a grid of 9")
+        );
+        let twice = archive(&format!(
+            "(bins: 9, elites: [{}, {}])",
+            elite("0, 0, 0", 0.05),
+            elite("0, 0, 0", 0.06)
+        ));
+        assert_eq!(
+            fields(&archive_problems(&twice, "", None)),
+            ["elites[1].cell"]
+        );
+    }
+}
