@@ -7,8 +7,10 @@ use common::Bounded;
 use sheepdog::analysis::results::{Metric, read_batch, read_metrics};
 use sheepdog::analysis::stats;
 use sheepdog::analysis::write_report;
-use sheepdog::experiment::batch::{BatchObserver, BatchOptions, PlannedRun, plan, run_batch};
 use sheepdog::experiment::run::metrics::MetricsRow;
+use sheepdog::experiment::study::batch::{
+    BatchObserver, BatchOptions, PlannedRun, plan, run_batch,
+};
 use sheepdog::experiment::{RunDir, RunOptions, RunStatus, load_study};
 use std::path::{Path, PathBuf};
 

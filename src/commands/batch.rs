@@ -6,11 +6,11 @@ use sheepdog::analysis::robustness::measure::Measure;
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::evo::Evolution;
 use sheepdog::experiment::baseline_file::load_baselines;
-use sheepdog::experiment::batch::{
+use sheepdog::experiment::run::metrics::MetricsRow;
+use sheepdog::experiment::study::batch::{
     BatchObserver, BatchOutcome, PlannedRun, effective_study, plan, run_batch,
 };
-use sheepdog::experiment::run::metrics::MetricsRow;
-use sheepdog::experiment::study_plan::write_plan;
+use sheepdog::experiment::study::plan::write_plan;
 use sheepdog::experiment::{RunDir, RunStatus, load_study};
 use std::path::PathBuf;
 use std::time::Instant;

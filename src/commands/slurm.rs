@@ -2,13 +2,14 @@
 
 use anyhow::{Context, Result, bail};
 use sheepdog::experiment::atomic::write_atomic;
-use sheepdog::experiment::batch::{checked_status, effective_study, plan};
 use sheepdog::experiment::load_study;
 use sheepdog::experiment::run::dir::RunStatus;
-use sheepdog::experiment::slurm::{
-    Dependency, JOBS_FILE, JobOptions, Submission, recorded_jobs, slurm_dir, submission,
+use sheepdog::experiment::study::batch::{checked_status, effective_study, plan};
+use sheepdog::experiment::study::plan::write_plan;
+use sheepdog::experiment::study::slurm::scripts::{JobOptions, slurm_dir};
+use sheepdog::experiment::study::slurm::submission::{
+    Dependency, JOBS_FILE, Submission, recorded_jobs, submission,
 };
-use sheepdog::experiment::study_plan::write_plan;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;

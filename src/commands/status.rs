@@ -1,8 +1,9 @@
 //! `sheepdog status`: per experiment of a study, finished, started and missing runs.
 
 use anyhow::Result;
-use sheepdog::experiment::slurm::{recorded_jobs, slurm_dir};
-use sheepdog::experiment::study_status::{RunState, study_status};
+use sheepdog::experiment::study::slurm::scripts::slurm_dir;
+use sheepdog::experiment::study::slurm::submission::recorded_jobs;
+use sheepdog::experiment::study::status::{RunState, study_status};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]

@@ -6,12 +6,11 @@
 //! - the files a study is written in: `scene_file`, `genome_file`, `experiment_file`
 //!   (experiments and studies), `perturbation_file`, `baseline_file`;
 //! - `run/`: one run in its directory, each of its files, reading it and running it;
-//! - a study: `batch` (its runs), `study_plan`, `study_status`, `slurm` (its jobs);
+//! - `study/`: a study's batch of runs, its plan, its status and its Slurm jobs;
 //! - `export`: archives and populations as CSV; `replay`: an archived elite to replay.
 
 pub mod atomic;
 pub mod baseline_file;
-pub mod batch;
 pub mod checks;
 pub mod csv_file;
 pub mod experiment_file;
@@ -22,9 +21,7 @@ pub mod replay;
 pub mod ron_file;
 pub mod run;
 pub mod scene_file;
-pub mod slurm;
-pub mod study_plan;
-pub mod study_status;
+pub mod study;
 
 pub use experiment_file::{Experiment, Study, load_experiment, load_study};
 pub use ron_file::FileError;

@@ -2,8 +2,8 @@
 //! far), which missing. The runs are read from their directories; which are missing, from
 //! the plan a batch or a cluster submission wrote.
 
-use super::run::dir::{RunDir, RunStatus};
-use super::study_plan::load_plan;
+use super::plan::load_plan;
+use crate::experiment::run::dir::{RunDir, RunStatus};
 use anyhow::{Result, bail};
 use std::path::Path;
 

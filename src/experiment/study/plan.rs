@@ -3,9 +3,11 @@
 //! of a cluster study all read it, so none depends on the files the study was submitted
 //! from; `sheepdog status` knows from it which runs are missing.
 
-use super::atomic::{write_if_changed, write_ron_if_changed};
-use super::experiment_file::{RobustnessPhase, Study, StudyEntry, StudyFile, load_study};
-use super::ron_file::FileError;
+use crate::experiment::atomic::{write_if_changed, write_ron_if_changed};
+use crate::experiment::experiment_file::{
+    RobustnessPhase, Study, StudyEntry, StudyFile, load_study,
+};
+use crate::experiment::ron_file::FileError;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 

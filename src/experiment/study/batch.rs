@@ -2,15 +2,15 @@
 //! allocation experiments of a scene after the runs their reference archive is merged from.
 //! A batch started again skips finished runs and resumes unfinished ones.
 
-use super::atomic::write_ron_if_changed;
-use super::experiment_file::{Experiment, Study, StudyExperiment};
-use super::run::dir::{RunDir, RunStatus};
-use super::run::merge::merge_runs;
-use super::run::metrics::MetricsRow;
-use super::run::reference::REFERENCE;
-use super::run::running::{RunControl, RunOptions, RunOutcome};
 use crate::evo::Evolution;
 use crate::evo::algorithm::GenomeKind;
+use crate::experiment::atomic::write_ron_if_changed;
+use crate::experiment::experiment_file::{Experiment, Study, StudyExperiment};
+use crate::experiment::run::dir::{RunDir, RunStatus};
+use crate::experiment::run::merge::merge_runs;
+use crate::experiment::run::metrics::MetricsRow;
+use crate::experiment::run::reference::REFERENCE;
+use crate::experiment::run::running::{RunControl, RunOptions, RunOutcome};
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
