@@ -5,7 +5,7 @@ mod common;
 
 use common::{in_pool, metrics_without_time};
 use sheepdog::analysis::corrected::{self, Outcome, corrected_seeds};
-use sheepdog::analysis::robustness::measure::MeasuredRun;
+use sheepdog::analysis::runs::MeasuredRun;
 use sheepdog::evo::resampling::resample_seed;
 use sheepdog::evo::{Algorithm, Archive, Resampling, trial_seed};
 use sheepdog::experiment::experiment_file::default_settings;

@@ -1,7 +1,10 @@
-//! The study's analysis (docs/MODEL.md §11): results read back from run directories, the
-//! statistics, the thesis' tables as Markdown and its figures as PNG, the report,
-//! corrected (re-evaluated) archive metrics, robustness under perturbations, and the
-//! hand-designed baselines as yardsticks.
+//! The study's analysis (docs/MODEL.md §11). At the bottom, `runs`: the run directories
+//! under a results directory, and a finished run read for measuring. Above it, the
+//! measurements: `corrected` (re-evaluated archive metrics), `robustness` (under
+//! perturbations), `results` (every run's metrics, archive and corrected metrics, as the
+//! report compares them); `baselines`, the hand-designed baselines as yardsticks. Then the
+//! report: `stats`, the thesis' `tables` as Markdown and its figures (`plots`) as PNG, and
+//! `report`, which writes them.
 
 pub mod baselines;
 pub mod corrected;
@@ -9,6 +12,7 @@ pub mod plots;
 pub mod report;
 pub mod results;
 pub mod robustness;
+pub mod runs;
 pub mod stats;
 pub mod tables;
 

@@ -3,7 +3,8 @@
 
 use super::baselines::{SEED, TRIALS, Yardstick, yardsticks};
 use super::plots::{archive_figure, trend_figure};
-use super::results::{BatchResults, Metric, Scope, read_batch};
+use super::results::{BatchResults, Metric, read_batch};
+use super::runs::Scope;
 use super::tables::{
     comparison_markdown, comparison_tables, ranking_markdown, resampling_table, table_rows,
     thesis_comparison_markdown,

@@ -1,14 +1,17 @@
-//! Reading what `sheepdog batch` wrote: every experiment and run under a directory,
-//! whatever subset exists, with what is missing said rather than guessed.
+//! Reading what `sheepdog batch` wrote, as the report compares it: every experiment and run
+//! under a directory (found by `runs`), whatever subset exists, each run's metrics, final
+//! archive and corrected metrics, with what is missing said rather than guessed; and the
+//! metrics the study compares.
 
-use crate::analysis::corrected::CorrectedMetrics;
+use super::corrected::CorrectedMetrics;
+use super::runs::{Scope, layout};
 use crate::evo::{Algorithm, Archive, Resampling, Variant};
 use crate::experiment::run::archive::ARCHIVE;
 use crate::experiment::run::dir::RunDir;
 use crate::experiment::run::experiment::EXPERIMENT;
 use crate::experiment::run::metrics::METRICS;
 use crate::sim::Scene;
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use std::path::{Path, PathBuf};
 
 pub use crate::experiment::run::metrics::{MetricsRecord, read_metrics};
@@ -249,77 +252,7 @@ impl BatchResults {
     }
 }
 
-/// What a results directory holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Scope {
-    /// One run (`sheepdog evolve --out DIR`).
-    Run,
-    /// The runs of one experiment (`DIR/run-<k>/`), or runs side by side (`DIR/<run>/`).
-    Experiment,
-    /// A study's runs (`DIR/<experiment>/run-<k>/`, as `batch` writes them).
-    Study,
-}
-
-/// A run directory: it holds an experiment, or is named `run-<k>` (a run not started yet).
-fn is_run(dir: &Path) -> bool {
-    dir.join(EXPERIMENT).exists() || run_number(dir).is_some()
-}
-
-fn run_number(dir: &Path) -> Option<u64> {
-    dir.file_name()?
-        .to_str()?
-        .strip_prefix("run-")?
-        .parse()
-        .ok()
-}
-
-/// The directories in `dir`, in name order, `run-<k>` by k.
-fn subdirectories(dir: &Path) -> Result<Vec<PathBuf>> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .with_context(|| format!("cannot read the results directory {}", dir.display()))?
-        .filter_map(|e| e.ok())
-        .map(|e| e.path())
-        .filter(|p| p.is_dir())
-        .collect();
-    v.sort_by_key(|p| (run_number(p).is_none(), run_number(p), p.clone()));
-    Ok(v)
-}
-
-/// The run directories under `dir`: `dir` itself when it is one, else its subdirectories
-/// that are runs (an experiment's, or runs side by side), else theirs (a study).
-pub fn run_dirs(dir: &Path) -> Result<Vec<PathBuf>> {
-    Ok(layout(dir)?.1)
-}
-
-/// What `dir` is, and the run directories under it (`run_dirs`).
-fn layout(dir: &Path) -> Result<(Scope, Vec<PathBuf>)> {
-    if is_run(dir) {
-        return Ok((Scope::Run, vec![dir.to_path_buf()]));
-    }
-    let mut runs = Vec::new();
-    let mut nested = false;
-    for sub in subdirectories(dir)? {
-        if is_run(&sub) {
-            runs.push(sub);
-        } else {
-            // An experiment's directory, or one of no runs (a report written here).
-            let inner: Vec<PathBuf> = subdirectories(&sub)?
-                .into_iter()
-                .filter(|r| is_run(r))
-                .collect();
-            nested |= !inner.is_empty();
-            runs.extend(inner);
-        }
-    }
-    let scope = if nested {
-        Scope::Study
-    } else {
-        Scope::Experiment
-    };
-    Ok((scope, runs))
-}
-
-/// Reads every run under `dir` (`run_dirs`), grouped into experiments by name: one run
+/// Reads every run under `dir` (`runs::run_dirs`), grouped into experiments by name: one run
 /// from `evolve`, one experiment's `run-<k>/` directories, or a study from `batch`.
 pub fn read_batch(dir: &Path) -> Result<BatchResults> {
     let mut experiments: Vec<ExperimentResults> = Vec::new();
@@ -378,7 +311,7 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
             );
         }
         let corrected = if archive.is_some() {
-            crate::analysis::corrected::read(&rdir)?
+            super::corrected::read(&rdir)?
         } else {
             None
         };

@@ -9,6 +9,10 @@
 //! Convention: nothing here panics or returns NaN. Functions return `None` on
 //! empty or too-small samples, on inputs containing NaN or infinities, and
 //! where the statistic is undefined (e.g. zero variance in both samples).
+//!
+//! One file, over the usual length by its unit tests alone: the hypothesis tests are built
+//! on the distribution functions below them, which nothing else uses, and the unit tests
+//! pin each function to the reference values it reproduces.
 
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 

@@ -3,7 +3,7 @@
 
 use anyhow::{Result, bail};
 use sheepdog::analysis::corrected::{self, CorrectedMetrics, DEFAULT_TRIALS, Outcome};
-use sheepdog::analysis::robustness::measure::find_runs;
+use sheepdog::analysis::runs::find_runs;
 use sheepdog::experiment::run::metrics::{METRICS, read_metrics};
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -3,10 +3,11 @@
 
 use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
-use sheepdog::analysis::robustness::measure::{Measure, MeasuredRun};
+use sheepdog::analysis::robustness::measure::Measure;
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::{BaselineRow, Row};
 use sheepdog::analysis::robustness::{Observer, measure};
+use sheepdog::analysis::runs::MeasuredRun;
 use sheepdog::experiment::baseline_file::load_baselines;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -11,7 +11,7 @@
 
 pub mod report;
 
-use super::robustness::measure::MeasuredRun;
+use super::runs::MeasuredRun;
 use crate::evo::evaluation::{Evaluation, evaluate_all};
 use crate::evo::genome::team;
 use crate::evo::{Archive, Genome, Individual};

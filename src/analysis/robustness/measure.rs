@@ -5,20 +5,13 @@
 
 use super::recovery::{SearchSettings, search};
 use super::table::Row;
-use crate::evo::Genome;
-use crate::evo::algorithm::{GenomeKind, Search};
-use crate::evo::genome::{Decoder, team};
-use crate::experiment::Experiment;
-use crate::experiment::run::dir::{RunDir, RunStatus};
-use crate::experiment::run::reference::reference_controllers;
+use crate::analysis::runs::MeasuredRun;
+use crate::evo::genome::team;
+use crate::sim::Team;
 use crate::sim::baseline::Baseline;
-use crate::sim::network::Weights;
 use crate::sim::perturbation::{Perturbation, PerturbedScene};
 use crate::sim::rng::{derive_seed, mix};
-use crate::sim::{Descriptors, Team};
-use anyhow::{Context, Result};
 use rayon::prelude::*;
-use std::path::{Path, PathBuf};
 
 /// Tags the test trials' seeds.
 const TEST_STREAM: u64 = 0x0074_6573_7474_7269; // "testtri"
@@ -63,125 +56,11 @@ fn name_hash(name: &str) -> u64 {
     mix(h)
 }
 
-/// A finished run, read for measuring.
-pub struct MeasuredRun {
-    pub dir: PathBuf,
-    pub experiment: Experiment,
-    pub run: u32,
-    /// What the recovery may choose from: the archive's elites (MAP-Elites) or the final
-    /// population (SSGA), with how to name each in the results.
-    pub candidates: Vec<Candidate>,
-    /// Controllers of the reference archive (allocation runs).
-    reference: Vec<Weights>,
-}
-
-#[derive(Clone, Debug)]
-pub struct Candidate {
-    pub genome: Genome,
-    pub fitness: f64,
-    pub descriptors: Descriptors,
-    pub label: String,
-}
-
-impl MeasuredRun {
-    /// Reads a finished run directory; its run number comes from its name (`run-<k>`).
-    pub fn read(dir: &Path) -> Result<Self> {
-        let rd = RunDir::new(dir);
-        let experiment = rd.experiment()?;
-        let run = dir
-            .file_name()
-            .and_then(|n| n.to_str())
-            .and_then(|n| n.strip_prefix("run-"))
-            .and_then(|k| k.parse().ok())
-            .unwrap_or(0);
-        let reference = match experiment.algorithm.genome_kind() {
-            GenomeKind::Allocation => reference_controllers(&rd.reference()?)
-                .with_context(|| format!("the reference archive of {}", dir.display()))?,
-            _ => Vec::new(),
-        };
-        let candidates: Vec<Candidate> = match experiment.algorithm.search() {
-            Search::MapElites => rd
-                .archive()?
-                .elites()
-                .iter()
-                .map(|e| Candidate {
-                    genome: e.genome.clone(),
-                    fitness: e.fitness,
-                    descriptors: e.descriptors,
-                    label: format!("cell {}-{}-{}", e.cell[0], e.cell[1], e.cell[2]),
-                })
-                .collect(),
-            Search::Ssga => rd
-                .population()?
-                .iter()
-                .enumerate()
-                .map(|(k, i)| Candidate {
-                    genome: i.genome.clone(),
-                    fitness: i.fitness,
-                    descriptors: i.descriptors,
-                    label: format!("member {k}"),
-                })
-                .collect(),
-        };
-        anyhow::ensure!(
-            !candidates.is_empty(),
-            "{} holds no archive elites or population to measure",
-            dir.display()
-        );
-        let measured = MeasuredRun {
-            dir: dir.to_path_buf(),
-            experiment,
-            run,
-            candidates,
-            reference,
-        };
-        for c in &measured.candidates {
-            let dogs = measured.experiment.scene.dogs.count as usize;
-            let expected = measured.decoder().length();
-            anyhow::ensure!(
-                c.genome.len() == expected,
-                "{}: {} has {} genes where a swarm of {dogs} dogs needs {expected}",
-                dir.display(),
-                c.label,
-                c.genome.len()
-            );
-            if let Genome::Allocation(ix) = &c.genome {
-                anyhow::ensure!(
-                    ix.iter().all(|&k| (k as usize) < measured.reference.len()),
-                    "{}: {} indexes past the reference archive's {} controllers",
-                    dir.display(),
-                    c.label,
-                    measured.reference.len()
-                );
-            }
-        }
-        Ok(measured)
-    }
-
-    pub fn decoder(&self) -> Decoder<'_> {
-        Decoder {
-            kind: self.experiment.algorithm.genome_kind(),
-            dogs: self.experiment.scene.dogs.count as usize,
-            reference: &self.reference,
-        }
-    }
-
-    /// The champion: the candidate of highest recorded fitness, the first of equals.
-    pub fn champion(&self) -> usize {
-        let mut best = 0;
-        for (k, c) in self.candidates.iter().enumerate() {
-            if c.fitness > self.candidates[best].fitness {
-                best = k;
-            }
-        }
-        best
-    }
-
-    /// Candidate `c`'s mean score over `seeds` under `perturbed`, its trials in parallel.
-    pub fn fitness(&self, c: usize, perturbed: &PerturbedScene, seeds: &[u64]) -> f64 {
-        let controllers = self.decoder().controllers(&self.candidates[c].genome);
-        mean_score(team(&controllers), perturbed, seeds)
-    }
+/// Candidate `c` of run `m`: its mean score over `seeds` under `perturbed`, its trials in
+/// parallel.
+fn candidate_fitness(m: &MeasuredRun, c: usize, perturbed: &PerturbedScene, seeds: &[u64]) -> f64 {
+    let controllers = m.decoder().controllers(&m.candidates[c].genome);
+    mean_score(team(&controllers), perturbed, seeds)
 }
 
 /// `team`'s mean score over `seeds` in `scene` as perturbed, its trials in parallel and
@@ -213,7 +92,7 @@ impl Measure {
         let scene = &m.experiment.scene;
         let tests: Vec<u64> = (0..self.trials).map(|t| test_seed(self.seed, t)).collect();
         let champion = m.champion();
-        let nominal = m.fitness(champion, &PerturbedScene::nominal(scene), &tests);
+        let nominal = candidate_fitness(m, champion, &PerturbedScene::nominal(scene), &tests);
         let per_evaluation = m.experiment.settings.trials;
         let descriptors: Vec<[f64; 3]> = m
             .candidates
@@ -225,18 +104,18 @@ impl Measure {
             .par_iter()
             .map(|p| {
                 let perturbed_scene = PerturbedScene::new(scene, p);
-                let perturbed = m.fitness(champion, &perturbed_scene, &tests);
+                let perturbed = candidate_fitness(m, champion, &perturbed_scene, &tests);
                 let result = search(&descriptors, &prior, self.search, |c, k| {
                     let seeds: Vec<u64> = (0..per_evaluation)
                         .map(|t| search_seed(self.seed, &m.experiment.name, m.run, &p.name, k, t))
                         .collect();
-                    m.fitness(c, &perturbed_scene, &seeds)
+                    candidate_fitness(m, c, &perturbed_scene, &seeds)
                 });
                 let (recovered, choice) = if result.chosen == champion {
                     (perturbed, "champion".to_string())
                 } else {
                     (
-                        m.fitness(result.chosen, &perturbed_scene, &tests),
+                        candidate_fitness(m, result.chosen, &perturbed_scene, &tests),
                         m.candidates[result.chosen].label.clone(),
                     )
                 };
@@ -257,34 +136,4 @@ impl Measure {
             })
             .collect()
     }
-}
-
-/// What a directory holds to measure: finished runs, and runs left out (with why).
-pub struct Found {
-    pub finished: Vec<PathBuf>,
-    pub unfinished: Vec<(PathBuf, String)>,
-}
-
-/// The runs under `dir` (`results::run_dirs`): `dir` itself when it is a run directory,
-/// else every `<experiment>/run-<k>/` under it (a study) or `run-<k>/` (an experiment).
-pub fn find_runs(dir: &Path) -> Result<Found> {
-    let candidates = crate::analysis::results::run_dirs(dir)?;
-    let mut found = Found {
-        finished: Vec::new(),
-        unfinished: Vec::new(),
-    };
-    for c in candidates {
-        match RunDir::new(&c).status() {
-            Ok(RunStatus::Finished) => found.finished.push(c),
-            Ok(RunStatus::InProgress {
-                generation,
-                generations,
-            }) => found
-                .unfinished
-                .push((c, format!("at generation {generation} of {generations}"))),
-            Ok(RunStatus::Empty) => found.unfinished.push((c, "not started".into())),
-            Err(e) => found.unfinished.push((c, format!("unreadable: {e:#}"))),
-        }
-    }
-    Ok(found)
 }

@@ -12,11 +12,12 @@ pub mod report;
 pub mod table;
 
 use super::baselines::under_perturbations;
+use super::runs::{MeasuredRun, find_runs};
 use crate::experiment::perturbation_file::load_perturbations;
 use crate::sim::SIMULATION_VERSION;
 use anyhow::Context;
 use anyhow::{Result, bail};
-use measure::{Measure, MeasuredRun, find_runs};
+use measure::Measure;
 use std::path::{Path, PathBuf};
 use table::{
     BASELINES_CSV, BaselineRow, CSV, MeasureSettings, Row, read_rows, read_settings, write_rows,

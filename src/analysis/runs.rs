@@ -1,0 +1,231 @@
+//! The run directories the analysis reads, below every measurement that reads them: which
+//! are under a results directory (one run, an experiment's runs, or a study's), which of
+//! them are finished, and a finished run read for measuring (its experiment, the
+//! candidates a measurement may choose from, and its reference controllers).
+
+use crate::evo::Genome;
+use crate::evo::algorithm::{GenomeKind, Search};
+use crate::evo::genome::Decoder;
+use crate::experiment::Experiment;
+use crate::experiment::run::dir::{RunDir, RunStatus};
+use crate::experiment::run::experiment::EXPERIMENT;
+use crate::experiment::run::reference::reference_controllers;
+use crate::sim::Descriptors;
+use crate::sim::network::Weights;
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+
+/// What a results directory holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scope {
+    /// One run (`sheepdog evolve --out DIR`).
+    Run,
+    /// The runs of one experiment (`DIR/run-<k>/`), or runs side by side (`DIR/<run>/`).
+    Experiment,
+    /// A study's runs (`DIR/<experiment>/run-<k>/`, as `batch` writes them).
+    Study,
+}
+
+/// A run directory: it holds an experiment, or is named `run-<k>` (a run not started yet).
+fn is_run(dir: &Path) -> bool {
+    dir.join(EXPERIMENT).exists() || run_number(dir).is_some()
+}
+
+fn run_number(dir: &Path) -> Option<u64> {
+    dir.file_name()?
+        .to_str()?
+        .strip_prefix("run-")?
+        .parse()
+        .ok()
+}
+
+/// The directories in `dir`, in name order, `run-<k>` by k.
+fn subdirectories(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read the results directory {}", dir.display()))?
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.is_dir())
+        .collect();
+    v.sort_by_key(|p| (run_number(p).is_none(), run_number(p), p.clone()));
+    Ok(v)
+}
+
+/// The run directories under `dir`: `dir` itself when it is one, else its subdirectories
+/// that are runs (an experiment's, or runs side by side), else theirs (a study).
+pub fn run_dirs(dir: &Path) -> Result<Vec<PathBuf>> {
+    Ok(layout(dir)?.1)
+}
+
+/// What `dir` is, and the run directories under it (`run_dirs`).
+pub fn layout(dir: &Path) -> Result<(Scope, Vec<PathBuf>)> {
+    if is_run(dir) {
+        return Ok((Scope::Run, vec![dir.to_path_buf()]));
+    }
+    let mut runs = Vec::new();
+    let mut nested = false;
+    for sub in subdirectories(dir)? {
+        if is_run(&sub) {
+            runs.push(sub);
+        } else {
+            // An experiment's directory, or one of no runs (a report written here).
+            let inner: Vec<PathBuf> = subdirectories(&sub)?
+                .into_iter()
+                .filter(|r| is_run(r))
+                .collect();
+            nested |= !inner.is_empty();
+            runs.extend(inner);
+        }
+    }
+    let scope = if nested {
+        Scope::Study
+    } else {
+        Scope::Experiment
+    };
+    Ok((scope, runs))
+}
+
+/// What a directory holds to measure: finished runs, and runs left out (with why).
+pub struct Found {
+    pub finished: Vec<PathBuf>,
+    pub unfinished: Vec<(PathBuf, String)>,
+}
+
+/// The runs under `dir` (`run_dirs`): `dir` itself when it is a run directory,
+/// else every `<experiment>/run-<k>/` under it (a study) or `run-<k>/` (an experiment).
+pub fn find_runs(dir: &Path) -> Result<Found> {
+    let candidates = run_dirs(dir)?;
+    let mut found = Found {
+        finished: Vec::new(),
+        unfinished: Vec::new(),
+    };
+    for c in candidates {
+        match RunDir::new(&c).status() {
+            Ok(RunStatus::Finished) => found.finished.push(c),
+            Ok(RunStatus::InProgress {
+                generation,
+                generations,
+            }) => found
+                .unfinished
+                .push((c, format!("at generation {generation} of {generations}"))),
+            Ok(RunStatus::Empty) => found.unfinished.push((c, "not started".into())),
+            Err(e) => found.unfinished.push((c, format!("unreadable: {e:#}"))),
+        }
+    }
+    Ok(found)
+}
+
+/// A finished run, read for measuring.
+pub struct MeasuredRun {
+    pub dir: PathBuf,
+    pub experiment: Experiment,
+    pub run: u32,
+    /// What the recovery may choose from: the archive's elites (MAP-Elites) or the final
+    /// population (SSGA), with how to name each in the results.
+    pub candidates: Vec<Candidate>,
+    /// Controllers of the reference archive (allocation runs).
+    reference: Vec<Weights>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Candidate {
+    pub genome: Genome,
+    pub fitness: f64,
+    pub descriptors: Descriptors,
+    pub label: String,
+}
+
+impl MeasuredRun {
+    /// Reads a finished run directory; its run number comes from its name (`run-<k>`).
+    pub fn read(dir: &Path) -> Result<Self> {
+        let rd = RunDir::new(dir);
+        let experiment = rd.experiment()?;
+        let run = dir
+            .file_name()
+            .and_then(|n| n.to_str())
+            .and_then(|n| n.strip_prefix("run-"))
+            .and_then(|k| k.parse().ok())
+            .unwrap_or(0);
+        let reference = match experiment.algorithm.genome_kind() {
+            GenomeKind::Allocation => reference_controllers(&rd.reference()?)
+                .with_context(|| format!("the reference archive of {}", dir.display()))?,
+            _ => Vec::new(),
+        };
+        let candidates: Vec<Candidate> = match experiment.algorithm.search() {
+            Search::MapElites => rd
+                .archive()?
+                .elites()
+                .iter()
+                .map(|e| Candidate {
+                    genome: e.genome.clone(),
+                    fitness: e.fitness,
+                    descriptors: e.descriptors,
+                    label: format!("cell {}-{}-{}", e.cell[0], e.cell[1], e.cell[2]),
+                })
+                .collect(),
+            Search::Ssga => rd
+                .population()?
+                .iter()
+                .enumerate()
+                .map(|(k, i)| Candidate {
+                    genome: i.genome.clone(),
+                    fitness: i.fitness,
+                    descriptors: i.descriptors,
+                    label: format!("member {k}"),
+                })
+                .collect(),
+        };
+        anyhow::ensure!(
+            !candidates.is_empty(),
+            "{} holds no archive elites or population to measure",
+            dir.display()
+        );
+        let measured = MeasuredRun {
+            dir: dir.to_path_buf(),
+            experiment,
+            run,
+            candidates,
+            reference,
+        };
+        for c in &measured.candidates {
+            let dogs = measured.experiment.scene.dogs.count as usize;
+            let expected = measured.decoder().length();
+            anyhow::ensure!(
+                c.genome.len() == expected,
+                "{}: {} has {} genes where a swarm of {dogs} dogs needs {expected}",
+                dir.display(),
+                c.label,
+                c.genome.len()
+            );
+            if let Genome::Allocation(ix) = &c.genome {
+                anyhow::ensure!(
+                    ix.iter().all(|&k| (k as usize) < measured.reference.len()),
+                    "{}: {} indexes past the reference archive's {} controllers",
+                    dir.display(),
+                    c.label,
+                    measured.reference.len()
+                );
+            }
+        }
+        Ok(measured)
+    }
+
+    pub fn decoder(&self) -> Decoder<'_> {
+        Decoder {
+            kind: self.experiment.algorithm.genome_kind(),
+            dogs: self.experiment.scene.dogs.count as usize,
+            reference: &self.reference,
+        }
+    }
+
+    /// The champion: the candidate of highest recorded fitness, the first of equals.
+    pub fn champion(&self) -> usize {
+        let mut best = 0;
+        for (k, c) in self.candidates.iter().enumerate() {
+            if c.fitness > self.candidates[best].fitness {
+                best = k;
+            }
+        }
+        best
+    }
+}
