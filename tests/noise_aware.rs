@@ -5,14 +5,15 @@ mod common;
 
 use common::{in_pool, metrics_without_time};
 use sheepdog::analysis::corrected::{self, Outcome, corrected_seeds};
-use sheepdog::analysis::robustness::measure::MeasuredRun;
+use sheepdog::analysis::runs::MeasuredRun;
 use sheepdog::evo::resampling::resample_seed;
 use sheepdog::evo::{Algorithm, Archive, Resampling, trial_seed};
 use sheepdog::experiment::experiment_file::default_settings;
 use sheepdog::experiment::export::Exported;
-use sheepdog::experiment::metrics_file::read_metrics;
 use sheepdog::experiment::replay::ReplaySource;
-use sheepdog::experiment::run_dir::{ARCHIVE, CHECKPOINT, METRICS};
+use sheepdog::experiment::run::archive::ARCHIVE;
+use sheepdog::experiment::run::checkpoint::CHECKPOINT;
+use sheepdog::experiment::run::metrics::{METRICS, read_metrics};
 use sheepdog::experiment::{Experiment, RunDir, RunOptions, RunOutcome, RunStatus, load_scene};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};

@@ -5,19 +5,22 @@
 mod common;
 
 use common::Bounded;
-use sheepdog::analysis::robustness::measure::{Measure, MeasuredRun, test_seed};
+use sheepdog::analysis::robustness::measure::{Measure, test_seed};
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::{
     BASELINES_CSV, CSV, Row, read_baseline_rows, read_rows,
 };
 use sheepdog::analysis::robustness::{Observer, measure};
+use sheepdog::analysis::runs::MeasuredRun;
 use sheepdog::evo::algorithm::Search;
 use sheepdog::evo::{Algorithm, Archive, Genome, Individual, trial_seed};
 use sheepdog::experiment::atomic::write_ron_atomic;
 use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::experiment::experiment_file::default_settings;
-use sheepdog::experiment::metrics_file::metrics_csv;
-use sheepdog::experiment::run_dir::{ARCHIVE, CHECKPOINT, METRICS, POPULATION};
+use sheepdog::experiment::run::archive::ARCHIVE;
+use sheepdog::experiment::run::checkpoint::CHECKPOINT;
+use sheepdog::experiment::run::metrics::{METRICS, metrics_csv};
+use sheepdog::experiment::run::population::POPULATION;
 use sheepdog::experiment::{Experiment, RunDir, RunOptions, RunStatus, load_scene};
 use sheepdog::sim::baseline::Baseline;
 use sheepdog::sim::network::GENES;

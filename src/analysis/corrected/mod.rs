@@ -11,13 +11,13 @@
 
 pub mod report;
 
-use super::robustness::measure::MeasuredRun;
+use super::runs::MeasuredRun;
 use crate::evo::evaluation::{Evaluation, evaluate_all};
 use crate::evo::genome::team;
 use crate::evo::{Archive, Genome, Individual};
 use crate::experiment::atomic::write_ron_atomic;
+use crate::experiment::checks::shown;
 use crate::experiment::ron_file::{FileError, Problem, read_ron};
-use crate::experiment::run_checks::shown;
 use crate::sim::network::Weights;
 use crate::sim::rng::derive_seed;
 use crate::sim::{SIMULATION_VERSION, Team};

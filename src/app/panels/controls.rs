@@ -8,7 +8,7 @@ use crate::evo::algorithm::Search;
 use crate::evo::{Algorithm, Resampling};
 use crate::experiment::Experiment;
 use crate::experiment::experiment_file::default_settings;
-use crate::experiment::run_dir::load_reference;
+use crate::experiment::run::reference::load_reference;
 use crate::experiment::scene_file::load_named_scene;
 use bevy::prelude::*;
 use bevy_egui::egui;
