@@ -1,0 +1,207 @@
+//! A private single-node Slurm cluster for the tests, started and stopped by pid.
+
+use crate::common::{self, Bounded, printed, sheepdog};
+use crate::study::wait_for;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+/// A single-node Slurm cluster of this machine, private to the test: its own munge key
+/// and socket, configuration, ports and state, all in a temporary directory. Stopped (by
+/// pid) when dropped.
+pub struct Cluster {
+    dir: tempfile::TempDir,
+    pids: Vec<u32>,
+}
+
+const DAEMONS: [&str; 3] = [
+    "/usr/sbin/munged",
+    "/usr/sbin/slurmctld",
+    "/usr/sbin/slurmd",
+];
+
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+fn read_pid(path: &Path) -> Option<u32> {
+    std::fs::read_to_string(path).ok()?.trim().parse().ok()
+}
+
+impl Cluster {
+    /// The cluster, or why it cannot run here.
+    pub fn start() -> Result<Cluster, String> {
+        for d in DAEMONS.iter().chain(&["/usr/bin/sbatch"]) {
+            if !Path::new(d).exists() {
+                return Err(format!(
+                    "{d} is missing: install slurm-wlm and munge (.ci/run does)"
+                ));
+            }
+        }
+        let uid = Command::new("id").arg("-u").bounded_output().unwrap();
+        if String::from_utf8_lossy(&uid.stdout).trim() != "0" {
+            return Err("the test cluster runs its daemons as root".to_string());
+        }
+        let host = Command::new("hostname").arg("-s").bounded_output().unwrap();
+        let host = String::from_utf8_lossy(&host.stdout).trim().to_string();
+        let cpus = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        for sub in ["state", "spool", "munge"] {
+            std::fs::create_dir(d.join(sub)).unwrap();
+        }
+        let mut key = vec![0u8; 1024];
+        std::io::Read::read_exact(&mut std::fs::File::open("/dev/urandom").unwrap(), &mut key)
+            .unwrap();
+        std::fs::write(d.join("munge.key"), key).unwrap();
+        let private = |p: &Path, mode| {
+            use std::os::unix::fs::PermissionsExt;
+            std::fs::set_permissions(p, std::fs::Permissions::from_mode(mode)).unwrap();
+        };
+        private(&d.join("munge.key"), 0o600);
+        private(&d.join("munge"), 0o700);
+        let conf = format!(
+            "ClusterName=sheepdog-test\nSlurmctldHost={host}\nSlurmUser=root\nSlurmdUser=root\n\
+             AuthType=auth/munge\nAuthInfo=socket={d}/munge/socket\nCredType=cred/munge\n\
+             ProctrackType=proctrack/linuxproc\nTaskPlugin=task/none\nMpiDefault=none\n\
+             SchedulerType=sched/backfill\nSchedulerParameters=sched_interval=2\n\
+             SelectType=select/cons_tres\nSelectTypeParameters=CR_CPU\n\
+             StateSaveLocation={d}/state\nSlurmdSpoolDir={d}/spool\n\
+             SlurmctldPidFile={d}/slurmctld.pid\nSlurmdPidFile={d}/slurmd.pid\n\
+             SlurmctldLogFile={d}/slurmctld.log\nSlurmdLogFile={d}/slurmd.log\n\
+             SlurmctldPort={}\nSlurmdPort={}\nReturnToService=2\nKillWait=60\n\
+             JobAcctGatherType=jobacct_gather/none\nAccountingStorageType=accounting_storage/none\n\
+             NodeName={host} CPUs={cpus} State=UNKNOWN\n\
+             PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP\n",
+            free_port(),
+            free_port(),
+            d = d.display()
+        );
+        std::fs::write(d.join("slurm.conf"), conf).unwrap();
+        let mut cluster = Cluster {
+            dir,
+            pids: Vec::new(),
+        };
+        let d = cluster.dir.path().to_path_buf();
+        let daemon = |cluster: &mut Cluster, cmd: &mut Command, pid_file: &Path| {
+            let o = cmd.bounded_output().unwrap();
+            if !o.status.success() {
+                return Err(format!("{cmd:?} failed: {}", printed(&o)));
+            }
+            let mut pid = None;
+            wait_for("a daemon's pid file", Duration::from_secs(30), || {
+                pid = read_pid(pid_file);
+                pid.is_some()
+            });
+            cluster.pids.push(pid.unwrap());
+            Ok(())
+        };
+        let munge = |f: &str| format!("--{f}={}", d.join("munge").join(f).display());
+        daemon(
+            &mut cluster,
+            Command::new(DAEMONS[0]).args([
+                "--force".to_string(),
+                format!("--key-file={}", d.join("munge.key").display()),
+                format!("--socket={}", d.join("munge/socket").display()),
+                munge("pid-file"),
+                munge("log-file"),
+                munge("seed-file"),
+            ]),
+            &d.join("munge/pid-file"),
+        )?;
+        let conf = d.join("slurm.conf");
+        daemon(
+            &mut cluster,
+            Command::new(DAEMONS[1]).arg("-i").arg("-f").arg(&conf),
+            &d.join("slurmctld.pid"),
+        )?;
+        daemon(
+            &mut cluster,
+            Command::new(DAEMONS[2]).arg("-f").arg(&conf),
+            &d.join("slurmd.pid"),
+        )?;
+        wait_for("the node to be idle", Duration::from_secs(120), || {
+            let o = cluster
+                .command("sinfo")
+                .args(["--noheader", "--format=%T"])
+                .bounded_output()
+                .unwrap();
+            String::from_utf8_lossy(&o.stdout).trim() == "idle"
+        });
+        Ok(cluster)
+    }
+
+    /// A command talking to this cluster.
+    pub fn command(&self, program: &str) -> Command {
+        let mut c = Command::new(program);
+        c.env("SLURM_CONF", self.dir.path().join("slurm.conf"));
+        c
+    }
+
+    pub fn sheepdog(&self) -> Command {
+        let mut c = sheepdog();
+        c.env("SLURM_CONF", self.dir.path().join("slurm.conf"));
+        c
+    }
+
+    /// Waits (bounded) until no job is queued or running.
+    pub fn wait_idle(&self, limit: Duration) {
+        wait_for("every job to end", limit, || {
+            let o = self
+                .command("squeue")
+                .args(["--noheader"])
+                .bounded_output()
+                .unwrap();
+            o.status.success() && o.stdout.is_empty()
+        });
+    }
+
+    pub fn log(&self) -> String {
+        ["slurmctld.log", "slurmd.log"]
+            .iter()
+            .map(|f| std::fs::read_to_string(self.dir.path().join(f)).unwrap_or_default())
+            .collect()
+    }
+}
+
+impl Drop for Cluster {
+    fn drop(&mut self) {
+        for &pid in self.pids.iter().rev() {
+            let _ = Command::new("kill").arg(pid.to_string()).bounded_output();
+            let proc = PathBuf::from(format!("/proc/{pid}"));
+            let start = Instant::now();
+            while proc.exists() && start.elapsed() < Duration::from_secs(20) {
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            if proc.exists() {
+                let _ = Command::new("kill")
+                    .args(["-KILL", &pid.to_string()])
+                    .bounded_output();
+            }
+        }
+    }
+}
+
+/// The jobs `submit.sh` submitted (`slurm/jobs.txt`): their ids and names.
+pub fn job_ids(out: &Path) -> Vec<(String, String)> {
+    std::fs::read_to_string(out.join("slurm/jobs.txt"))
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let (id, name) = l.split_once(' ').unwrap();
+            (id.to_string(), name.to_string())
+        })
+        .collect()
+}
+
+/// Every log the study's jobs wrote, one after another.
+pub fn logs(out: &Path) -> String {
+    common::snapshot(&out.join("slurm/logs"))
+        .into_iter()
+        .map(|(name, bytes)| format!("== {name}\n{}", String::from_utf8_lossy(&bytes)))
+        .collect()
+}
