@@ -2,26 +2,17 @@
 
 mod common;
 
-use common::Bounded;
+use common::files::in_crate;
+use common::spawn::{Ran, assert_ok, assert_refused, json, output, sheepdog};
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn sheepdog(args: &[&str], threads: Option<&str>) -> Output {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_sheepdog"));
-    cmd.current_dir(env!("CARGO_MANIFEST_DIR")).args(args);
+fn run(args: &[&str], threads: Option<&str>) -> Ran {
+    let mut cmd = sheepdog();
+    cmd.args(args);
     if let Some(t) = threads {
         cmd.env("RAYON_NUM_THREADS", t);
     }
-    cmd.bounded_output().unwrap()
-}
-
-fn json(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
+    output(&mut cmd)
 }
 
 #[test]
@@ -35,8 +26,8 @@ fn evaluate_json_has_the_documented_keys_and_is_thread_independent() {
         "4",
         "--json",
     ];
-    let one = json(&sheepdog(&args, Some("1")));
-    let two = json(&sheepdog(&args, Some("2")));
+    let one = json(&run(&args, Some("1")));
+    let two = json(&run(&args, Some("2")));
     assert_eq!(one, two);
     assert_eq!(one["seed"], 4);
     let captured = one["captured"].as_array().unwrap();
@@ -68,8 +59,8 @@ fn evaluate_reads_homogeneous_and_per_dog_genome_files() {
         format!("[{}]", vec![weights.join(", "); 20].join(",\n")),
     )
     .unwrap();
-    let run = |g: &Path| {
-        json(&sheepdog(
+    let evaluate = |g: &Path| {
+        json(&run(
             &[
                 "evaluate",
                 "--scene",
@@ -83,7 +74,7 @@ fn evaluate_reads_homogeneous_and_per_dog_genome_files() {
             None,
         ))
     };
-    let (a, b) = (run(&one), run(&per_dog));
+    let (a, b) = (evaluate(&one), evaluate(&per_dog));
     assert_eq!(a["captured"].as_array().unwrap().len(), 2);
     assert_eq!(a, b);
 }
@@ -93,7 +84,7 @@ fn bad_genomes_and_scenes_get_clear_errors_and_a_non_zero_exit() {
     let dir = tempfile::tempdir().unwrap();
     let short = dir.path().join("short.ron");
     std::fs::write(&short, "[0.1, 0.2]").unwrap();
-    let out = sheepdog(
+    let out = run(
         &[
             "evaluate",
             "--scene",
@@ -113,7 +104,7 @@ fn bad_genomes_and_scenes_get_clear_errors_and_a_non_zero_exit() {
 
     let wide = dir.path().join("wide.ron");
     std::fs::write(&wide, format!("[{}, 1.5]", vec!["0.0"; 109].join(", "))).unwrap();
-    let out = sheepdog(
+    let out = run(
         &[
             "evaluate",
             "--scene",
@@ -123,24 +114,19 @@ fn bad_genomes_and_scenes_get_clear_errors_and_a_non_zero_exit() {
         ],
         None,
     );
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        !out.status.success() && err.contains("weight 109 is 1.5"),
-        "{err}"
-    );
+    let err = assert_refused(&out);
+    assert!(err.contains("weight 109 is 1.5"), "{err}");
 
     let scene = dir.path().join("scene.ron");
-    let text =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron"))
-            .unwrap();
+    let text = std::fs::read_to_string(in_crate("scenes/easy.ron")).unwrap();
     std::fs::write(&scene, text.replace("count: 20,", "count: -3,")).unwrap();
-    let out = sheepdog(
+    let out = run(
         &["evaluate", "--scene", scene.to_str().unwrap(), "--random"],
         None,
     );
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = assert_refused(&out);
     assert!(
-        !out.status.success() && err.contains("scene.ron:12:") && err.contains("dogs.count"),
+        err.contains("scene.ron:12:") && err.contains("dogs.count"),
         "{err}"
     );
     assert!(!err.contains("panicked"), "{err}");
@@ -148,7 +134,7 @@ fn bad_genomes_and_scenes_get_clear_errors_and_a_non_zero_exit() {
 
 #[test]
 fn bench_json_reports_throughput() {
-    let out = json(&sheepdog(
+    let out = json(&run(
         &[
             "bench",
             "--scene",
@@ -177,21 +163,18 @@ fn bench_json_reports_throughput() {
 #[test]
 fn the_shipped_scenes_are_found_by_name_from_any_directory() {
     let elsewhere = tempfile::tempdir().unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
-        .current_dir(elsewhere.path())
-        .args([
-            "evaluate", "--scene", "medium", "--random", "--trials", "1", "--json",
-        ])
-        .bounded_output()
-        .unwrap();
+    let out = output(sheepdog().current_dir(elsewhere.path()).args([
+        "evaluate", "--scene", "medium", "--random", "--trials", "1", "--json",
+    ]));
     let v = json(&out);
     assert_eq!(v["scene"], "medium");
     assert_eq!(v["sheep"], 15);
-    let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
-        .current_dir(elsewhere.path())
-        .args(["evaluate", "--scene", "no-such-scene", "--random"])
-        .bounded_output()
-        .unwrap();
+    let out = output(sheepdog().current_dir(elsewhere.path()).args([
+        "evaluate",
+        "--scene",
+        "no-such-scene",
+        "--random",
+    ]));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-scene"));
 }
 
@@ -200,8 +183,7 @@ fn evaluate_runs_the_hand_designed_baselines_as_the_library_does() {
     use sheepdog::evo::trial_seed;
     use sheepdog::experiment::baseline_file::load_baseline;
     use sheepdog::sim::{Simulator, Team};
-    let scene = sheepdog::experiment::load_scene(Path::new("scenes/easy.ron")).unwrap();
-    let sim = Simulator::new(&scene);
+    let sim = Simulator::new(&common::setup::shipped_scene("easy"));
     for name in ["herder", "strombom"] {
         let args = [
             "evaluate",
@@ -213,7 +195,7 @@ fn evaluate_runs_the_hand_designed_baselines_as_the_library_does() {
             "4",
             "--json",
         ];
-        let out = json(&sheepdog(&args, None));
+        let out = json(&run(&args, None));
         assert_eq!(out["controller"], name);
         let baseline = load_baseline(None, name).unwrap();
         let captured: Vec<u64> = (0..4)
@@ -231,18 +213,17 @@ fn evaluate_runs_the_hand_designed_baselines_as_the_library_does() {
         assert_eq!(shown, captured, "{name}");
     }
     // An unknown baseline, a bad parameter file, and a baseline with a genome are refused.
-    let unknown = sheepdog(
+    let unknown = run(
         &["evaluate", "--scene", "easy", "--controller", "collie"],
         None,
     );
-    assert!(!unknown.status.success());
-    let err = String::from_utf8_lossy(&unknown.stderr);
+    let err = assert_refused(&unknown);
     assert!(err.contains("collie") && err.contains("herder"), "{err}");
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("baselines.ron");
     let text = std::fs::read_to_string("scenes/baselines.ron").unwrap();
     std::fs::write(&bad, text.replace("gain: 6.0", "gain: -6.0")).unwrap();
-    let out = sheepdog(
+    let out = run(
         &[
             "evaluate",
             "--scene",
@@ -254,13 +235,12 @@ fn evaluate_runs_the_hand_designed_baselines_as_the_library_does() {
         ],
         None,
     );
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = assert_refused(&out);
     assert!(
         err.contains("baselines.ron:") && err.contains("`herder.gain`"),
         "{err}"
     );
-    let both = sheepdog(
+    let both = run(
         &[
             "evaluate",
             "--scene",
@@ -271,7 +251,7 @@ fn evaluate_runs_the_hand_designed_baselines_as_the_library_does() {
         ],
         None,
     );
-    assert!(!both.status.success());
+    assert_refused(&both);
 }
 
 /// Every argument of every command says in `--help` what it does, and every option that
@@ -296,8 +276,8 @@ fn every_option_in_help_says_what_it_does_and_its_default() {
     for command in commands {
         let mut args: Vec<&str> = command.split_whitespace().collect();
         args.push("--help");
-        let out = sheepdog(&args, None);
-        assert!(out.status.success(), "sheepdog {command} --help");
+        let out = run(&args, None);
+        assert_ok(&out);
         let text = String::from_utf8(out.stdout).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         let mut in_arguments = false;

@@ -6,7 +6,10 @@
 
 mod common;
 
-use common::{Bounded, output_within, printed, run, sheepdog, skipped};
+use common::evolve::{Evolve, evolve};
+use common::files::{metrics_without_time, temporary_files};
+use common::setup::skipped;
+use common::spawn::{assert_ok, assert_refused, output, printed, try_output};
 use sheepdog::experiment::{RunDir, RunStatus};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -21,11 +24,12 @@ impl Mount {
     /// A tmpfs of `bytes` (rounded up to whole pages), or why there cannot be one here.
     fn new(bytes: u64) -> Result<Self, String> {
         let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
-        let out = Command::new("mount")
-            .args(["-t", "tmpfs", "-o", &format!("size={bytes}"), "tmpfs"])
-            .arg(dir.path())
-            .bounded_output()
-            .map_err(|e| format!("cannot run mount: {e}"))?;
+        let out = try_output(
+            Command::new("mount")
+                .args(["-t", "tmpfs", "-o", &format!("size={bytes}"), "tmpfs"])
+                .arg(dir.path()),
+        )
+        .map_err(|e| format!("cannot run mount: {e}"))?;
         if !out.status.success() {
             return Err(String::from_utf8_lossy(&out.stderr).trim().to_string());
         }
@@ -37,78 +41,48 @@ impl Mount {
     }
 
     fn resize(&self, bytes: u64) {
-        let out = Command::new("mount")
-            .args(["-o", &format!("remount,size={bytes}")])
-            .arg(self.path())
-            .bounded_output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_ok(&output(
+            Command::new("mount")
+                .args(["-o", &format!("remount,size={bytes}")])
+                .arg(self.path()),
+        ));
     }
 }
 
 impl Drop for Mount {
     fn drop(&mut self) {
-        let _ = Command::new("umount").arg(self.dir.path()).bounded_output();
+        let _ = try_output(Command::new("umount").arg(self.dir.path()));
     }
 }
 
-fn evolve_args(out: &Path) -> Vec<String> {
-    [
-        "evolve",
-        "--scene",
-        "scenes/easy.ron",
-        "--algorithm",
-        "mhet",
-        "--population",
-        "10",
-        "--generations",
-        "12",
-        "--seed",
-        "11",
-        "--quiet",
-        "--out",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .chain([out.display().to_string()])
-    .collect()
-}
+/// How long one run here may take.
+const RUN_LIMIT: Duration = Duration::from_secs(600);
 
-fn evolve(out: &Path) -> std::process::Output {
-    output_within(sheepdog().args(evolve_args(out)), Duration::from_secs(600))
+/// The run of the test, of 12 generations, into `out`.
+fn the_run(out: &Path) -> Evolve {
+    evolve()
+        .scene("scenes/easy.ron")
+        .algorithm("mhet")
+        .population(10)
+        .generations(12)
+        .seed(11)
+        .out(out)
 }
 
 fn file_size(path: PathBuf) -> u64 {
     std::fs::metadata(path).unwrap().len()
 }
 
-/// metrics.csv without its wall-time column.
-fn metrics_without_time(dir: &Path) -> Vec<String> {
-    std::fs::read_to_string(dir.join("metrics.csv"))
-        .unwrap()
-        .lines()
-        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
-        .collect()
-}
-
 #[test]
 fn a_full_disk_stops_the_run_cleanly_and_it_resumes_to_the_same_result() {
     let tmp = tempfile::tempdir().unwrap();
     let whole = tmp.path().join("run");
-    let out = evolve(&whole);
-    assert!(out.status.success(), "{}", printed(&out));
+    assert_ok(&the_run(&whole).run_within(RUN_LIMIT));
     // Room for the run's first checkpoints but not its last: a checkpoint is written beside
     // the one it replaces, so the write fails once two of them no longer fit. The first
     // and the last checkpoint together fit; two of the last do not.
     let first_dir = whole.with_file_name("first");
-    let mut first_args = evolve_args(&first_dir);
-    first_args.extend(["--stop-after".to_string(), "1".to_string()]);
-    let out = output_within(sheepdog().args(first_args), Duration::from_secs(600));
-    assert!(out.status.success(), "{}", printed(&out));
+    assert_ok(&the_run(&first_dir).stop_after(1).run_within(RUN_LIMIT));
     let first = file_size(first_dir.join("checkpoint.ron"));
     let last = file_size(whole.join("checkpoint.ron"));
     assert!(
@@ -131,9 +105,9 @@ fn a_full_disk_stops_the_run_cleanly_and_it_resumes_to_the_same_result() {
         }
     };
     let dir = mount.path().join("run");
-    let out = evolve(&dir);
+    let out = the_run(&dir).run_within(RUN_LIMIT);
     let log = printed(&out);
-    assert!(!out.status.success(), "the run fitted after all:\n{log}");
+    assert_refused(&out);
     assert!(!log.contains("panicked"), "{log}");
     assert!(
         log.contains("No space left on device"),
@@ -151,25 +125,14 @@ fn a_full_disk_stops_the_run_cleanly_and_it_resumes_to_the_same_result() {
         (2..12).contains(&stopped_at),
         "the disk should fill mid-run, not at generation {stopped_at}"
     );
-    let leftovers: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
-        .collect();
+    let leftovers = temporary_files(&dir);
     assert!(
         leftovers.is_empty(),
         "half-written files left behind: {leftovers:?}"
     );
 
     mount.resize(64 << 20);
-    let out = run(&[
-        "evolve",
-        "--out",
-        dir.to_str().unwrap(),
-        "--resume",
-        "--quiet",
-    ]);
-    assert!(out.status.success(), "{}", printed(&out));
+    evolve().out(&dir).resume().run_ok();
     for file in ["archive.ron", "population.ron"] {
         assert!(
             std::fs::read(dir.join(file)).unwrap() == std::fs::read(whole.join(file)).unwrap(),

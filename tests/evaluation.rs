@@ -2,22 +2,12 @@
 
 mod common;
 
-use common::in_pool;
-
+use common::setup::{in_pool, shipped_scene, weights_from};
 use sheepdog::evo::{evaluate, evaluate_all, trial_seed};
-use sheepdog::experiment::load_scene;
-use sheepdog::sim::network;
-use sheepdog::sim::rng::Rng;
 use sheepdog::sim::{Simulator, Team, Weights};
-use std::path::Path;
 
 fn simulator(name: &str) -> Simulator {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{name}.ron"));
-    Simulator::new(&load_scene(&path).unwrap())
-}
-
-fn weights_from(seed: u64) -> Weights {
-    network::random_weights(&mut Rng::new(seed))
+    Simulator::new(&shipped_scene(name))
 }
 
 #[test]

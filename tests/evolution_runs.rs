@@ -3,66 +3,33 @@
 
 mod common;
 
-use common::{Bounded, in_pool, metrics_without_time};
+use common::evolve::evolve;
+use common::files::{copy_dir, in_crate, metrics_without_time, read, snapshot, temporary_files};
+use common::setup::{experiment, in_pool, resuming, run_experiment, shipped_path, stopping_after};
+use common::spawn::{LIMIT, assert_refused, run, run_ok, sheepdog};
+use common::started::start;
 use sheepdog::evo::{Algorithm, Genome, Individual, evaluate, genome::team};
-use sheepdog::experiment::experiment_file::default_settings;
 use sheepdog::experiment::metrics_file::read_metrics;
 use sheepdog::experiment::run_dir::{ARCHIVE, METRICS, merge_runs, reference_controllers};
-use sheepdog::experiment::{
-    Experiment, RunDir, RunOptions, RunOutcome, RunStatus, load_experiment, load_scene,
-};
+use sheepdog::experiment::{RunDir, RunOptions, RunOutcome, RunStatus, load_experiment};
 use sheepdog::sim::{SIMULATION_VERSION, Simulator};
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn scene_path(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{name}.ron"))
-}
-
-fn experiment(algorithm: Algorithm, population: u32, generations: u32, seed: u64) -> Experiment {
-    let mut settings = default_settings();
-    settings.population = population;
-    settings.generations = generations;
-    Experiment {
-        name: format!("{}-easy", algorithm.name()),
-        algorithm,
-        resampling: Default::default(),
-        seed,
-        settings,
-        scene: load_scene(&scene_path("easy")).unwrap(),
-    }
-}
-
-fn run(
-    dir: &Path,
-    e: &Experiment,
-    reference: Option<&sheepdog::evo::Archive>,
-    options: RunOptions,
-) -> RunOutcome {
-    RunDir::new(dir)
-        .run(Some(e), reference, &options, |_, _| {})
-        .unwrap()
-}
-
-fn read(dir: &Path, name: &str) -> String {
-    std::fs::read_to_string(dir.join(name)).unwrap()
-}
+use std::time::Duration;
 
 #[test]
 fn the_same_run_on_one_and_two_threads_gives_the_same_files() {
     let tmp = tempfile::tempdir().unwrap();
     for algorithm in [Algorithm::Mhom, Algorithm::Shet] {
-        let e = experiment(algorithm, 8, 3, 5);
+        let e = experiment(algorithm, "easy", 8, 3, 5);
         let (a, b) = (
             tmp.path().join(format!("{algorithm}-1")),
             tmp.path().join(format!("{algorithm}-2")),
         );
-        in_pool(1, || run(&a, &e, None, RunOptions::default()));
-        in_pool(2, || run(&b, &e, None, RunOptions::default()));
+        in_pool(1, || run_experiment(&a, &e, None, RunOptions::default()));
+        in_pool(2, || run_experiment(&b, &e, None, RunOptions::default()));
         assert_eq!(metrics_without_time(&a), metrics_without_time(&b));
         assert_eq!(read(&a, ARCHIVE), read(&b, ARCHIVE));
         assert_eq!(
-            metrics_without_time(&a).lines().count(),
+            metrics_without_time(&a).len(),
             4,
             "a header and three generations"
         );
@@ -72,19 +39,15 @@ fn the_same_run_on_one_and_two_threads_gives_the_same_files() {
 #[test]
 fn a_stopped_and_resumed_run_ends_as_an_uninterrupted_one() {
     let tmp = tempfile::tempdir().unwrap();
-    let e = experiment(Algorithm::Shom, 10, 5, 2);
+    let e = experiment(Algorithm::Shom, "easy", 10, 5, 2);
     let whole = tmp.path().join("whole");
     assert_eq!(
-        run(&whole, &e, None, RunOptions::default()),
+        run_experiment(&whole, &e, None, RunOptions::default()),
         RunOutcome::Finished
     );
     let split = tmp.path().join("split");
-    let stop = RunOptions {
-        stop_after: Some(2),
-        ..Default::default()
-    };
     assert_eq!(
-        run(&split, &e, None, stop),
+        run_experiment(&split, &e, None, stopping_after(2)),
         RunOutcome::Stopped { generation: 2 }
     );
     assert_eq!(
@@ -95,11 +58,10 @@ fn a_stopped_and_resumed_run_ends_as_an_uninterrupted_one() {
         }
     );
     assert!(!split.join(ARCHIVE).exists());
-    let resume = RunOptions {
-        resume: true,
-        ..Default::default()
-    };
-    assert_eq!(run(&split, &e, None, resume), RunOutcome::Finished);
+    assert_eq!(
+        run_experiment(&split, &e, None, resuming()),
+        RunOutcome::Finished
+    );
     assert_eq!(metrics_without_time(&whole), metrics_without_time(&split));
     assert_eq!(read(&whole, ARCHIVE), read(&split, ARCHIVE));
     assert_eq!(
@@ -114,27 +76,15 @@ fn a_run_of_another_simulation_version_is_not_resumed() {
     // edit of the file stands in for a run started before a change of results).
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("old");
-    let e = experiment(Algorithm::Mhom, 6, 4, 1);
-    let stop = RunOptions {
-        stop_after: Some(1),
-        ..Default::default()
-    };
-    run(&dir, &e, None, stop);
+    let e = experiment(Algorithm::Mhom, "easy", 6, 4, 1);
+    run_experiment(&dir, &e, None, stopping_after(1));
     let checkpoint = dir.join("checkpoint.ron");
     let text = read(&dir, "checkpoint.ron");
     let current = format!("simulation_version: {SIMULATION_VERSION},");
     assert!(text.contains(&current), "checkpoints record the version");
     let before = text.replace(&current, "");
     std::fs::write(&checkpoint, &before).unwrap();
-    let out = sheepdog(&[
-        "evolve",
-        "--out",
-        dir.to_str().unwrap(),
-        "--resume",
-        "--quiet",
-    ]);
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = assert_refused(&evolve().out(&dir).resume().run());
     assert!(
         err.contains("simulation version 1") && err.contains("--force"),
         "{err}"
@@ -147,78 +97,29 @@ fn a_run_of_another_simulation_version_is_not_resumed() {
     assert!(!dir.join(ARCHIVE).exists());
 }
 
-fn sheepdog(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sheepdog"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .bounded_output()
-        .unwrap()
-}
-
 #[test]
 fn a_killed_run_resumes_to_the_same_result() {
     let tmp = tempfile::tempdir().unwrap();
     let (killed, whole) = (tmp.path().join("killed"), tmp.path().join("whole"));
-    let args = |out: &Path| -> Vec<String> {
-        [
-            "evolve",
-            "--scene",
-            "scenes/easy.ron",
-            "--algorithm",
-            "mhom",
-            "--population",
-            "10",
-            "--generations",
-            "6",
-            "--seed",
-            "3",
-            "--quiet",
-            "--out",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .chain([out.display().to_string()])
-        .collect()
-    };
-    let mut child = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args(&killed))
-        .spawn()
-        .unwrap();
+    let run = evolve()
+        .scene("scenes/easy.ron")
+        .algorithm("mhom")
+        .population(10)
+        .generations(6)
+        .seed(3);
+    let mut child = start(&mut run.clone().out(&killed).command());
     // Kill it (SIGKILL) once its first checkpoint is on disk, wherever it is then.
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
-    while !killed.join("checkpoint.ron").exists() {
-        if std::time::Instant::now() > deadline || child.try_wait().unwrap().is_some() {
-            let _ = child.kill();
-            panic!("the run wrote no checkpoint within 120 s, or ended before it");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    std::thread::sleep(std::time::Duration::from_millis(150));
-    child.kill().unwrap();
-    child.wait().unwrap();
-    let out = sheepdog(&[
-        "evolve",
-        "--out",
-        killed.to_str().unwrap(),
-        "--resume",
-        "--quiet",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let arg_strings = args(&whole);
-    let out = sheepdog(&arg_strings.iter().map(String::as_str).collect::<Vec<_>>());
-    assert!(out.status.success());
+    child.wait_for("checkpoint", Duration::from_secs(120), || {
+        killed.join("checkpoint.ron").exists()
+    });
+    std::thread::sleep(Duration::from_millis(150));
+    child.signal("KILL");
+    child.wait_within(LIMIT);
+    evolve().out(&killed).resume().run_ok();
+    run.out(&whole).run_ok();
     assert_eq!(metrics_without_time(&killed), metrics_without_time(&whole));
     assert_eq!(read(&killed, ARCHIVE), read(&whole, ARCHIVE));
-    let leftovers: Vec<_> = std::fs::read_dir(&killed)
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
-        .collect();
+    let leftovers = temporary_files(&killed);
     assert!(
         leftovers.is_empty() || leftovers.len() == 1,
         "at most the temporary file the kill interrupted"
@@ -229,24 +130,15 @@ fn a_killed_run_resumes_to_the_same_result() {
 fn a_finished_run_is_not_overwritten_without_force() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("run");
-    let d = dir.to_str().unwrap();
-    let base = [
-        "evolve",
-        "--scene",
-        "scenes/easy.ron",
-        "--algorithm",
-        "shom",
-        "--population",
-        "4",
-        "--generations",
-        "2",
-        "--quiet",
-        "--out",
-        d,
-    ];
-    assert!(sheepdog(&base).status.success());
+    let base = evolve()
+        .scene("scenes/easy.ron")
+        .algorithm("shom")
+        .population(4)
+        .generations(2)
+        .out(&dir);
+    base.run_ok();
     let before = read(&dir, ARCHIVE);
-    let again = sheepdog(&base);
+    let again = base.run();
     assert_eq!(again.status.code(), Some(2));
     let err = String::from_utf8_lossy(&again.stderr);
     assert!(
@@ -255,32 +147,10 @@ fn a_finished_run_is_not_overwritten_without_force() {
     );
     assert_eq!(read(&dir, ARCHIVE), before, "nothing was touched");
     // Resuming a finished run has nothing to do; a different experiment is refused.
-    assert!(
-        sheepdog(&[&base[..], &["--resume"]].concat())
-            .status
-            .success()
-    );
-    let other = sheepdog(&[
-        "evolve",
-        "--scene",
-        "scenes/easy.ron",
-        "--algorithm",
-        "shom",
-        "--population",
-        "4",
-        "--generations",
-        "2",
-        "--seed",
-        "9",
-        "--quiet",
-        "--resume",
-        "--out",
-        d,
-    ]);
-    let err = String::from_utf8_lossy(&other.stderr);
-    assert!(!other.status.success() && err.contains("seed"), "{err}");
-    let forced = sheepdog(&[&base[..], &["--seed", "9", "--force"]].concat());
-    assert!(forced.status.success());
+    base.clone().resume().run_ok();
+    let err = assert_refused(&base.clone().seed(9).resume().run());
+    assert!(err.contains("seed"), "{err}");
+    base.clone().seed(9).force().run_ok();
     assert_ne!(read(&dir, ARCHIVE), before);
 }
 
@@ -289,7 +159,7 @@ fn map_elites_improves_on_its_first_generation() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("mhom");
     let mut rows = Vec::new();
-    let e = experiment(Algorithm::Mhom, 20, 10, 1);
+    let e = experiment(Algorithm::Mhom, "easy", 20, 10, 1);
     RunDir::new(&dir)
         .run(Some(&e), None, &RunOptions::default(), |row, _| {
             rows.push(row.metrics.clone())
@@ -321,17 +191,17 @@ fn map_elites_improves_on_its_first_generation() {
 fn an_allocation_run_evaluates_swarms_of_the_reference_archives_controllers() {
     let tmp = tempfile::tempdir().unwrap();
     let source = tmp.path().join("mhom");
-    run(
+    run_experiment(
         &source,
-        &experiment(Algorithm::Mhom, 10, 2, 4),
+        &experiment(Algorithm::Mhom, "easy", 10, 2, 4),
         None,
         RunOptions::default(),
     );
     let reference = merge_runs(std::slice::from_ref(&source)).unwrap();
     let controllers = reference_controllers(&reference).unwrap();
     let alloc = tmp.path().join("amhet");
-    let e = experiment(Algorithm::Amhet, 6, 2, 4);
-    run(&alloc, &e, Some(&reference), RunOptions::default());
+    let e = experiment(Algorithm::Amhet, "easy", 6, 2, 4);
+    run_experiment(&alloc, &e, Some(&reference), RunOptions::default());
     let population: Vec<Individual> = RunDir::new(&alloc).population().unwrap();
     let sim = Simulator::new(&e.scene);
     for ind in &population {
@@ -363,7 +233,7 @@ fn an_allocation_run_evaluates_swarms_of_the_reference_archives_controllers() {
 #[test]
 fn a_batch_runs_the_study_in_order_and_skips_finished_runs_when_restarted() {
     let tmp = tempfile::tempdir().unwrap();
-    let scene = scene_path("easy");
+    let scene = shipped_path("easy");
     let study = tmp.path().join("study.ron");
     let experiments = ["Shom", "Ashet", "Mhom"]
         .map(|a| {
@@ -374,9 +244,7 @@ fn a_batch_runs_the_study_in_order_and_skips_finished_runs_when_restarted() {
             )
         })
         .join(",\n");
-    let settings =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/evolution.ron"))
-            .unwrap();
+    let settings = std::fs::read_to_string(in_crate("scenes/evolution.ron")).unwrap();
     std::fs::write(
         &study,
         format!("Study(runs: 2, seed: 7, settings: {settings}, experiments: [{experiments}])"),
@@ -396,19 +264,11 @@ fn a_batch_runs_the_study_in_order_and_skips_finished_runs_when_restarted() {
         "4",
     ];
 
-    let only_alloc = sheepdog(&[&batch[..], &["--only", "ashet-easy", "--quiet"]].concat());
-    let err = String::from_utf8_lossy(&only_alloc.stderr);
-    assert!(
-        !only_alloc.status.success() && err.contains("shom-easy"),
-        "{err}"
-    );
+    let only_alloc = run(&[&batch[..], &["--only", "ashet-easy", "--quiet"]].concat());
+    let err = assert_refused(&only_alloc);
+    assert!(err.contains("shom-easy"), "{err}");
 
-    let first = sheepdog(&batch);
-    assert!(
-        first.status.success(),
-        "{}",
-        String::from_utf8_lossy(&first.stderr)
-    );
+    let first = run_ok(sheepdog().args(batch));
     let log = String::from_utf8_lossy(&first.stderr);
     let order: Vec<&str> = log
         .lines()
@@ -443,8 +303,7 @@ fn a_batch_runs_the_study_in_order_and_skips_finished_runs_when_restarted() {
         .unwrap()
         .modified()
         .unwrap();
-    let second = sheepdog(&batch);
-    assert!(second.status.success());
+    let second = run_ok(sheepdog().args(batch));
     let log = String::from_utf8_lossy(&second.stderr);
     assert_eq!(log.matches("finished, skipped").count(), 6, "{log}");
     assert_eq!(
@@ -460,11 +319,9 @@ fn a_batch_runs_the_study_in_order_and_skips_finished_runs_when_restarted() {
 fn a_bad_experiment_file_names_the_field() {
     let tmp = tempfile::tempdir().unwrap();
     let path = tmp.path().join("e.ron");
-    let settings =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/evolution.ron"))
-            .unwrap();
+    let settings = std::fs::read_to_string(in_crate("scenes/evolution.ron")).unwrap();
     let settings = settings.replace("crossover_probability: 0.5", "crossover_probability: 1.5");
-    let scene = scene_path("easy");
+    let scene = shipped_path("easy");
     std::fs::write(&path, format!("Experiment(\n  name: \"x\",\n  algorithm: Mhom,\n  scene: \"{}\",\n  seed: 1,\n  settings: {settings})", scene.display())).unwrap();
     let err = load_experiment(&path).unwrap_err().to_string();
     assert!(
@@ -485,22 +342,14 @@ fn a_run_read_while_another_process_runs_it_is_read_but_not_resumed() {
     // both again: metrics.csv is then one generation ahead, and agrees on the rest.
     let tmp = tempfile::tempdir().unwrap();
     let (read_at, ran_on) = (tmp.path().join("read"), tmp.path().join("ran"));
-    let e = experiment(Algorithm::Mhom, 6, 5, 2);
-    let stop = |k| RunOptions {
-        stop_after: Some(k),
-        ..Default::default()
-    };
-    run(&ran_on, &e, None, stop(2));
-    std::fs::create_dir_all(&read_at).unwrap();
-    for entry in std::fs::read_dir(&ran_on).unwrap() {
-        let entry = entry.unwrap();
-        std::fs::copy(entry.path(), read_at.join(entry.file_name())).unwrap();
-    }
+    let e = experiment(Algorithm::Mhom, "easy", 6, 5, 2);
+    run_experiment(&ran_on, &e, None, stopping_after(2));
+    copy_dir(&ran_on, &read_at);
     let resume = RunOptions {
         resume: true,
-        ..stop(3)
+        ..stopping_after(3)
     };
-    run(&ran_on, &e, None, resume);
+    run_experiment(&ran_on, &e, None, resume);
     std::fs::copy(ran_on.join(METRICS), read_at.join(METRICS)).unwrap();
     assert_eq!(
         RunDir::new(&read_at).status().unwrap(),
@@ -510,16 +359,8 @@ fn a_run_read_while_another_process_runs_it_is_read_but_not_resumed() {
         },
         "a run read mid-write is read"
     );
-    let before = common::snapshot(&read_at);
-    let out = sheepdog(&[
-        "evolve",
-        "--out",
-        read_at.to_str().unwrap(),
-        "--resume",
-        "--quiet",
-    ]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "{err}");
+    let before = snapshot(&read_at);
+    let err = assert_refused(&evolve().out(&read_at).resume().run());
     assert!(err.contains("running elsewhere"), "{err}");
-    assert_eq!(common::snapshot(&read_at), before, "nothing was changed");
+    assert_eq!(snapshot(&read_at), before, "nothing was changed");
 }

@@ -3,14 +3,13 @@
 
 mod common;
 
-use common::Bounded;
+use common::spawn::{run, run_ok, sheepdog};
 use sheepdog::evo::{Archive, Genome, Individual};
 use sheepdog::experiment::atomic::write_ron_atomic;
 use sheepdog::sim::Descriptors;
 use sheepdog::sim::network::GENES;
 use sheepdog::sim::rng::Rng;
 use std::path::Path;
-use std::process::Command;
 
 fn individuals(n: usize, genome: impl Fn(&mut Rng) -> Genome) -> Vec<Individual> {
     let mut rng = Rng::new(7);
@@ -34,15 +33,7 @@ fn weights(n: usize) -> impl Fn(&mut Rng) -> Genome {
 }
 
 fn export(file: &Path) -> (Vec<String>, Vec<csv::StringRecord>) {
-    let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
-        .args(["export", file.to_str().unwrap(), "--csv"])
-        .bounded_output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = run_ok(sheepdog().args(["export", file.to_str().unwrap(), "--csv"]));
     let mut reader = csv::Reader::from_reader(out.stdout.as_slice());
     let header = reader.headers().unwrap().iter().map(String::from).collect();
     let rows = reader.records().map(Result::unwrap).collect();
@@ -131,12 +122,11 @@ fn a_population_round_trips_through_csv_and_a_file_out() {
         check_row(&header, row, 1, ind);
     }
     let out = tmp.path().join("population.csv");
-    let status = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
-        .args(["export", path.to_str().unwrap(), "--csv", "--out"])
-        .arg(&out)
-        .status()
-        .unwrap();
-    assert!(status.success());
+    run_ok(
+        sheepdog()
+            .args(["export", path.to_str().unwrap(), "--csv", "--out"])
+            .arg(&out),
+    );
     assert_eq!(
         csv::Reader::from_path(&out).unwrap().records().count(),
         population.len()
@@ -148,19 +138,13 @@ fn what_is_not_an_archive_or_a_population_is_refused_by_name() {
     let tmp = tempfile::tempdir().unwrap();
     let path = tmp.path().join("scene.ron");
     std::fs::copy("scenes/easy.ron", &path).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
-        .args(["export", path.to_str().unwrap(), "--csv"])
-        .bounded_output()
-        .unwrap();
+    let out = run(&["export", path.to_str().unwrap(), "--csv"]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("scene.ron:"), "{err}");
     assert!(out.stdout.is_empty(), "nothing written from a bad file");
 
-    let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
-        .args(["export", path.to_str().unwrap()])
-        .bounded_output()
-        .unwrap();
+    let out = run(&["export", path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2), "no format asked for");
     assert!(String::from_utf8_lossy(&out.stderr).contains("--csv"));
 }

@@ -9,13 +9,14 @@
 //!
 //! which refuses to write new outcomes under the version that pinned the old ones.
 
+mod common;
+
+use common::files::in_crate;
+use common::setup::{champion, herder, shipped_scene};
 use serde::{Deserialize, Serialize};
-use sheepdog::experiment::genome_file::load_genome;
-use sheepdog::experiment::load_scene;
 use sheepdog::sim::network::{Weights, random_weights};
 use sheepdog::sim::rng::Rng;
 use sheepdog::sim::{SIMULATION_VERSION, Simulator, Team};
-use std::path::{Path, PathBuf};
 
 const PINS: &str = "tests/data/golden-trials.ron";
 
@@ -53,20 +54,14 @@ impl Pin {
     }
 }
 
-fn path(relative: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(relative)
-}
-
 /// The pinned trials, as this build computes them: per scene, the evolved champion on two
 /// seeds, the hand-built herder on one, and a heterogeneous team of random controllers
 /// on one.
 fn computed() -> Vec<Pin> {
-    let genome = |file: &str| load_genome(&path(file), 1).unwrap()[0];
-    let champion = genome("tests/data/champion-shom-easy.ron");
-    let herder = genome("tests/data/herder.ron");
+    let (champion, herder) = (champion(), herder());
     let mut pins = Vec::new();
     for name in ["easy", "medium", "difficult"] {
-        let scene = load_scene(&path(&format!("scenes/{name}.ron"))).unwrap();
+        let scene = shipped_scene(name);
         let sim = Simulator::new(&scene);
         let mut rng = Rng::new(5);
         let mixed: Vec<Weights> = (0..scene.dogs.count)
@@ -95,7 +90,7 @@ fn computed() -> Vec<Pin> {
 }
 
 fn pinned() -> Pins {
-    let text = std::fs::read_to_string(path(PINS)).expect("the golden pins are checked in");
+    let text = std::fs::read_to_string(in_crate(PINS)).expect("the golden pins are checked in");
     ron::from_str(&text).expect("the golden pins parse")
 }
 
@@ -130,7 +125,7 @@ fn pinned_trials_come_out_to_the_last_bit() {
 /// Writes this build's outcomes as the pins, unless they differ from pins of the same
 /// version.
 fn bless(now: &[Pin]) {
-    if let Ok(text) = std::fs::read_to_string(path(PINS))
+    if let Ok(text) = std::fs::read_to_string(in_crate(PINS))
         && let Ok(old) = ron::from_str::<Pins>(&text)
     {
         let same =
@@ -146,5 +141,5 @@ fn bless(now: &[Pin]) {
     };
     let text = ron::ser::to_string_pretty(&pins, ron::ser::PrettyConfig::default()).unwrap();
     let header = "// Golden pins (tests/golden_trials.rs): these trials' outcomes to the last bit.\n// Re-pinned only with a new simulation version.\n";
-    std::fs::write(path(PINS), format!("{header}{text}\n")).unwrap();
+    std::fs::write(in_crate(PINS), format!("{header}{text}\n")).unwrap();
 }

@@ -3,46 +3,24 @@
 
 mod common;
 
-use common::{in_pool, metrics_without_time};
+use common::files::{metrics_without_time, read};
+use common::setup::{in_pool, resuming, run_experiment, stopping_after};
 use sheepdog::analysis::corrected::{self, Outcome, corrected_seeds};
 use sheepdog::analysis::robustness::measure::MeasuredRun;
 use sheepdog::evo::resampling::resample_seed;
 use sheepdog::evo::{Algorithm, Archive, Resampling, trial_seed};
-use sheepdog::experiment::experiment_file::default_settings;
 use sheepdog::experiment::export::Exported;
 use sheepdog::experiment::metrics_file::read_metrics;
 use sheepdog::experiment::replay::ReplaySource;
 use sheepdog::experiment::run_dir::{ARCHIVE, CHECKPOINT, METRICS};
-use sheepdog::experiment::{Experiment, RunDir, RunOptions, RunOutcome, RunStatus, load_scene};
+use sheepdog::experiment::{Experiment, RunDir, RunOptions, RunOutcome, RunStatus};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
+/// A run of 8 individuals on the easy scene, seed 3, re-sampling as asked.
 fn experiment(algorithm: Algorithm, resampling: Resampling, generations: u32) -> Experiment {
-    let mut settings = default_settings();
-    settings.population = 8;
-    settings.generations = generations;
-    Experiment {
-        name: format!(
-            "{}{}-easy",
-            algorithm.name(),
-            resampling.suffix().to_lowercase()
-        ),
-        algorithm,
-        resampling,
-        seed: 3,
-        settings,
-        scene: load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron")).unwrap(),
-    }
-}
-
-fn run(dir: &Path, e: &Experiment, options: RunOptions) -> RunOutcome {
-    RunDir::new(dir)
-        .run(Some(e), None, &options, |_, _| {})
-        .unwrap()
-}
-
-fn read(dir: &Path, name: &str) -> String {
-    std::fs::read_to_string(dir.join(name)).unwrap()
+    let e = common::setup::experiment(algorithm, "easy", 8, generations, 3);
+    Experiment::named(algorithm, resampling, e.seed, e.settings, e.scene)
 }
 
 fn final_archive(dir: &Path) -> Archive {
@@ -54,7 +32,10 @@ fn archive_sampling_re_evaluates_every_elite_each_generation_and_counts_it() {
     let tmp = tempfile::tempdir().unwrap();
     let e = experiment(Algorithm::Mhom, Resampling::Archive, 4);
     let dir = tmp.path().join("run");
-    assert_eq!(run(&dir, &e, RunOptions::default()), RunOutcome::Finished);
+    assert_eq!(
+        run_experiment(&dir, &e, None, RunOptions::default()),
+        RunOutcome::Finished
+    );
     let rows = read_metrics(&dir.join(METRICS)).unwrap();
     // Generation g ≥ 2 spends the population plus one evaluation per elite the archive
     // held after generation g − 1.
@@ -125,7 +106,10 @@ fn adaptive_sampling_re_evaluates_only_challenged_incumbents() {
     let tmp = tempfile::tempdir().unwrap();
     let e = experiment(Algorithm::Mhet, Resampling::Adaptive, 5);
     let dir = tmp.path().join("run");
-    assert_eq!(run(&dir, &e, RunOptions::default()), RunOutcome::Finished);
+    assert_eq!(
+        run_experiment(&dir, &e, None, RunOptions::default()),
+        RunOutcome::Finished
+    );
     let rows = read_metrics(&dir.join(METRICS)).unwrap();
     let extra: Vec<u64> = (1..rows.len())
         .map(|k| rows[k].evaluations - rows[k - 1].evaluations - 8)
@@ -158,18 +142,16 @@ fn a_re_sampling_run_is_thread_count_independent_and_resumes_to_the_same_result(
             tmp.path().join(format!("{resampling}-2")),
             tmp.path().join(format!("{resampling}-split")),
         );
-        in_pool(1, || run(&one, &e, RunOptions::default()));
-        in_pool(2, || run(&two, &e, RunOptions::default()));
-        let stop = RunOptions {
-            stop_after: Some(3),
-            ..Default::default()
-        };
-        assert_eq!(run(&split, &e, stop), RunOutcome::Stopped { generation: 3 });
-        let resume = RunOptions {
-            resume: true,
-            ..Default::default()
-        };
-        assert_eq!(run(&split, &e, resume), RunOutcome::Finished);
+        in_pool(1, || run_experiment(&one, &e, None, RunOptions::default()));
+        in_pool(2, || run_experiment(&two, &e, None, RunOptions::default()));
+        assert_eq!(
+            run_experiment(&split, &e, None, stopping_after(3)),
+            RunOutcome::Stopped { generation: 3 }
+        );
+        assert_eq!(
+            run_experiment(&split, &e, None, resuming()),
+            RunOutcome::Finished
+        );
         for other in [&two, &split] {
             assert_eq!(metrics_without_time(&one), metrics_without_time(other));
             assert_eq!(read(&one, ARCHIVE), read(other, ARCHIVE));
@@ -184,7 +166,10 @@ fn a_budget_of_evaluations_ends_the_run_with_the_first_generation_that_reaches_i
     let mut e = experiment(Algorithm::Mhom, Resampling::Archive, 50);
     e.settings.evaluations = Some(60);
     let dir = tmp.path().join("run");
-    assert_eq!(run(&dir, &e, RunOptions::default()), RunOutcome::Finished);
+    assert_eq!(
+        run_experiment(&dir, &e, None, RunOptions::default()),
+        RunOutcome::Finished
+    );
     let rows = read_metrics(&dir.join(METRICS)).unwrap();
     let last = rows.last().unwrap();
     assert!(last.evaluations >= 60, "{}", last.evaluations);
@@ -195,7 +180,7 @@ fn a_budget_of_evaluations_ends_the_run_with_the_first_generation_that_reaches_i
     let mut plain = experiment(Algorithm::Mhom, Resampling::Never, 50);
     plain.settings.evaluations = Some(60);
     let dir = tmp.path().join("plain");
-    run(&dir, &plain, RunOptions::default());
+    run_experiment(&dir, &plain, None, RunOptions::default());
     let rows = read_metrics(&dir.join(METRICS)).unwrap();
     assert_eq!((rows.len(), rows.last().unwrap().evaluations), (8, 64));
 }
@@ -205,11 +190,7 @@ fn a_checkpoint_whose_re_evaluation_seeds_were_edited_is_refused_by_field() {
     let tmp = tempfile::tempdir().unwrap();
     let e = experiment(Algorithm::Mhom, Resampling::Archive, 4);
     let dir = tmp.path().join("run");
-    let stop = RunOptions {
-        stop_after: Some(3),
-        ..Default::default()
-    };
-    run(&dir, &e, stop);
+    run_experiment(&dir, &e, None, stopping_after(3));
     let checkpoint = dir.join(CHECKPOINT);
     let text = read(&dir, CHECKPOINT);
     let c = RunDir::new(&dir).checkpoint().unwrap();
@@ -275,7 +256,7 @@ fn corrected_metrics_re_evaluate_on_trials_the_run_never_ran() {
     .map(|(a, r)| {
         let e = experiment(a, r, 3);
         let dir = tmp.path().join(&e.name);
-        run(&dir, &e, RunOptions::default());
+        run_experiment(&dir, &e, None, RunOptions::default());
         (e, dir)
     })
     .collect();

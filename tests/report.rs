@@ -3,13 +3,15 @@
 
 mod common;
 
-use common::Bounded;
+use common::files::in_crate;
+use common::setup::stopping_after;
+use common::spawn::{run, run_ok, sheepdog};
 use sheepdog::analysis::results::{Metric, read_batch, read_metrics};
 use sheepdog::analysis::stats;
 use sheepdog::analysis::write_report;
 use sheepdog::experiment::batch::{BatchObserver, BatchOptions, PlannedRun, plan, run_batch};
 use sheepdog::experiment::run_dir::MetricsRow;
-use sheepdog::experiment::{RunDir, RunOptions, RunStatus, load_study};
+use sheepdog::experiment::{RunDir, RunStatus, load_study};
 use std::path::{Path, PathBuf};
 
 struct Silent;
@@ -21,8 +23,7 @@ impl BatchObserver for Silent {
 
 /// A batch of `names` from the shipped study: 2 runs of 3 generations of 6 individuals.
 fn small_batch(out: &Path, names: &[&str]) {
-    let study =
-        load_study(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/study.ron")).unwrap();
+    let study = load_study(&in_crate("scenes/study.ron")).unwrap();
     let options = BatchOptions {
         runs: Some(2),
         generations: Some(3),
@@ -115,15 +116,7 @@ fn a_report_over_incomplete_results_says_what_is_missing() {
     let mut e = experiment.clone();
     e.seed = 99;
     short
-        .run(
-            Some(&e),
-            None,
-            &RunOptions {
-                stop_after: Some(1),
-                ..Default::default()
-            },
-            |_, _| {},
-        )
+        .run(Some(&e), None, &stopping_after(1), |_, _| {})
         .unwrap();
     let report = write_report(&runs, &tmp.path().join("r")).unwrap();
     let md = std::fs::read_to_string(&report.markdown).unwrap();
@@ -166,10 +159,7 @@ fn a_corrupt_metrics_file_is_refused_by_name_and_line() {
         "{err}"
     );
 
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_sheepdog"))
-        .args(["report", runs.to_str().unwrap()])
-        .bounded_output()
-        .unwrap();
+    let out = run(&["report", runs.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("metrics.csv"));
 }
@@ -196,20 +186,12 @@ fn a_single_run_and_a_single_experiment_get_reports_of_their_own() {
         (runs.join("mhom-easy"), "one experiment's runs", 2),
     ] {
         let out = dir.join("report");
-        let status = std::process::Command::new(env!("CARGO_BIN_EXE_sheepdog"))
-            .args([
-                "report",
-                dir.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-            ])
-            .bounded_output()
-            .unwrap();
-        assert!(
-            status.status.success(),
-            "{}",
-            String::from_utf8_lossy(&status.stderr)
-        );
+        run_ok(sheepdog().args([
+            "report",
+            dir.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]));
         let md = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
         assert!(md.contains(what), "{md}");
         assert!(

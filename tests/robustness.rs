@@ -4,7 +4,8 @@
 
 mod common;
 
-use common::Bounded;
+use common::setup::{experiment, in_pool, run_experiment, shipped_path};
+use common::spawn::{assert_refused, output, run_ok, sheepdog};
 use sheepdog::analysis::robustness::measure::{Measure, MeasuredRun, test_seed};
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::{
@@ -18,28 +19,16 @@ use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::experiment::experiment_file::default_settings;
 use sheepdog::experiment::metrics_file::metrics_csv;
 use sheepdog::experiment::run_dir::{ARCHIVE, CHECKPOINT, METRICS, POPULATION};
-use sheepdog::experiment::{Experiment, RunDir, RunOptions, RunStatus, load_scene};
+use sheepdog::experiment::{RunDir, RunOptions, RunStatus};
 use sheepdog::sim::baseline::Baseline;
 use sheepdog::sim::network::GENES;
 use sheepdog::sim::{Descriptors, Simulator, Team};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
+/// A small SSGA run on the easy scene in `dir`.
 fn evolve(dir: &Path, seed: u64) {
-    let mut settings = default_settings();
-    settings.population = 6;
-    settings.generations = 2;
-    let e = Experiment {
-        name: "shom-easy".into(),
-        algorithm: Algorithm::Shom,
-        resampling: Default::default(),
-        seed,
-        settings,
-        scene: load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron")).unwrap(),
-    };
-    RunDir::new(dir)
-        .run(Some(&e), None, &RunOptions::default(), |_, _| {})
-        .unwrap();
+    let e = experiment(Algorithm::Shom, "easy", 6, 2, seed);
+    run_experiment(dir, &e, None, RunOptions::default());
 }
 
 /// Makes `population` the final population of the SSGA run in `dir` in every file that
@@ -276,21 +265,17 @@ fn the_same_rows_on_one_thread_and_on_two() {
     evolve(&run, 7);
     let pfile = perturbation_file(dir.path());
     let measured = |threads: usize, out: &Path| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| {
-                measure(
-                    &run,
-                    out,
-                    Some(&pfile),
-                    &how(8, 4),
-                    false,
-                    &mut Seen::default(),
-                )
-            })
-            .unwrap();
+        in_pool(threads, || {
+            measure(
+                &run,
+                out,
+                Some(&pfile),
+                &how(8, 4),
+                false,
+                &mut Seen::default(),
+            )
+        })
+        .unwrap();
         std::fs::read_to_string(out.join(CSV)).unwrap()
     };
     let one = measured(1, &dir.path().join("one"));
@@ -314,14 +299,13 @@ fn a_bad_perturbation_file_is_refused_with_its_place_and_nothing_is_written() {
         "PerturbationSet(perturbations: [\n  (name: \"x\", changes: [(from_step: 0, change: SensorNoise(sigma: -0.1))]),\n])\n",
     )
     .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
-        .args(["robustness", "--quiet", "--perturbations"])
-        .arg(&pfile)
-        .arg(&run)
-        .bounded_output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
+    let out = output(
+        sheepdog()
+            .args(["robustness", "--quiet", "--perturbations"])
+            .arg(&pfile)
+            .arg(&run),
+    );
+    let err = assert_refused(&out);
     assert!(
         err.contains("bad.ron:2:") && err.contains("perturbations[0].changes[0].change.sigma"),
         "{err}"
@@ -333,7 +317,7 @@ fn a_bad_perturbation_file_is_refused_with_its_place_and_nothing_is_written() {
 fn a_study_that_asks_for_it_ends_with_the_robustness_phase() {
     let dir = tempfile::tempdir().unwrap();
     perturbation_file(dir.path());
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron");
+    let scene = shipped_path("easy");
     let study = dir.path().join("study.ron");
     let settings = ron::to_string(&default_settings()).unwrap();
     std::fs::write(
@@ -345,22 +329,21 @@ fn a_study_that_asks_for_it_ends_with_the_robustness_phase() {
     )
     .unwrap();
     let out = dir.path().join("out");
-    let status = Command::new(env!("CARGO_BIN_EXE_sheepdog"))
-        .args([
-            "batch",
-            "--quiet",
-            "--generations",
-            "1",
-            "--population",
-            "6",
-            "--study",
-        ])
-        .arg(&study)
-        .arg("--out")
-        .arg(&out)
-        .status()
-        .unwrap();
-    assert!(status.success());
+    run_ok(
+        sheepdog()
+            .args([
+                "batch",
+                "--quiet",
+                "--generations",
+                "1",
+                "--population",
+                "6",
+                "--study",
+            ])
+            .arg(&study)
+            .arg("--out")
+            .arg(&out),
+    );
     let rows = read_rows(&out.join(CSV)).unwrap();
     assert_eq!(rows.len(), 4, "one run, four perturbations");
     assert!(

@@ -1,14 +1,11 @@
 //! Scene files: the shipped ones load with docs/MODEL.md's values, and every kind of bad file
 //! is refused with a message naming the file, the line and the field.
 
+mod common;
+
+use common::setup::shipped_path;
 use sheepdog::experiment::load_scene;
 use std::path::{Path, PathBuf};
-
-fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes")
-        .join(format!("{name}.ron"))
-}
 
 #[test]
 fn shipped_scenes_hold_the_model_table() {
@@ -18,7 +15,7 @@ fn shipped_scenes_hold_the_model_table() {
         ("medium", 15, 15, 1.5, 1.5),
         ("difficult", 10, 20, 1.0, 2.0),
     ] {
-        let s = load_scene(&shipped(name)).unwrap();
+        let s = load_scene(&shipped_path(name)).unwrap();
         assert_eq!(s.name, name);
         assert_eq!((s.dogs.count, s.sheep.count), (dogs, sheep));
         assert_eq!((s.dogs.max_speed, s.sheep.speed), (dog_speed, sheep_speed));
@@ -38,7 +35,7 @@ fn shipped_scenes_hold_the_model_table() {
 
 /// Writes the easy scene with `from` replaced by `to` and returns the error message.
 fn error_for(from: &str, to: &str) -> (String, PathBuf, tempfile::TempDir) {
-    let text = std::fs::read_to_string(shipped("easy")).unwrap();
+    let text = std::fs::read_to_string(shipped_path("easy")).unwrap();
     assert!(text.contains(from), "test set-up: `{from}` not in easy.ron");
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("bad.ron");
@@ -94,7 +91,7 @@ fn impossible_values_are_named() {
 
 #[test]
 fn every_impossible_value_is_listed_not_just_the_first() {
-    let text = std::fs::read_to_string(shipped("easy")).unwrap();
+    let text = std::fs::read_to_string(shipped_path("easy")).unwrap();
     let text = text.replacen("count: 20,", "count: 0,", 1).replacen(
         "max_speed: 2.0",
         "max_speed: -2.0",
@@ -130,8 +127,8 @@ fn a_syntax_error_and_a_missing_file_are_reported() {
 #[test]
 fn the_quick_study_is_the_study_shrunk() {
     use sheepdog::experiment::load_study;
-    let full = load_study(&shipped("study")).unwrap();
-    let quick = load_study(&shipped("study-quick")).unwrap();
+    let full = load_study(&shipped_path("study")).unwrap();
+    let quick = load_study(&shipped_path("study-quick")).unwrap();
     assert_eq!(quick.experiments, full.experiments);
     assert_eq!(quick.seed, full.seed);
     assert_eq!((quick.runs, full.runs), (3, 20));

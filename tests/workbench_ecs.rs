@@ -3,24 +3,20 @@
 //! position, the captures and the descriptors.
 #![cfg(feature = "gui")]
 
+mod common;
+
 use bevy::prelude::*;
+use common::setup::weights_from;
 use sheepdog::app::headless::perturbed_trial_app;
 use sheepdog::app::simulation::{
     Pace, Playback, SimulationPlugin, Trial, insert_trial, read_agents,
 };
 use sheepdog::experiment::baseline_file::load_baseline;
-use sheepdog::experiment::load_scene;
 use sheepdog::sim::descriptors::DescriptorMeans;
-use sheepdog::sim::network::{Weights, random_weights};
+use sheepdog::sim::network::Weights;
 use sheepdog::sim::perturbation::{Change, Perturbation, PerturbedScene, TimedChange};
-use sheepdog::sim::rng::Rng;
 use sheepdog::sim::simulator::{Controllers, StepBuffers};
 use sheepdog::sim::{Simulator, Swarm};
-use std::path::Path;
-
-fn weights(seed: u64) -> Weights {
-    random_weights(&mut Rng::new(seed))
-}
 
 fn compare(scene: &str, swarm: Vec<Weights>, seed: u64) {
     compare_perturbed(scene, Swarm::Networks(swarm), seed, &Perturbation::none());
@@ -31,9 +27,7 @@ fn baseline(name: &str) -> Swarm {
 }
 
 fn compare_perturbed(scene: &str, swarm: Swarm, seed: u64, perturbation: &Perturbation) {
-    let nominal =
-        load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{scene}.ron")))
-            .unwrap();
+    let nominal = common::setup::shipped_scene(scene);
     let sim = Simulator::new(&nominal);
     let mut app = perturbed_trial_app(&sim, &swarm, seed, perturbation);
 
@@ -108,7 +102,7 @@ fn a_perturbed_trial_matches_the_evaluator_step_for_step() {
             .map(|(from_step, change)| TimedChange { from_step, change })
             .collect(),
     };
-    let networks = Swarm::Networks((0..15).map(|k| weights(40 + k)).collect());
+    let networks = Swarm::Networks((0..15).map(|k| weights_from(40 + k)).collect());
     compare_perturbed("medium", networks, 13, &p);
     // The baselines under it too: the herder reads the altered inputs; both are stopped,
     // moved at random and slowed like networks.
@@ -127,19 +121,17 @@ fn the_baselines_match_the_evaluator_step_for_step() {
 
 #[test]
 fn homogeneous_swarm_matches_the_evaluator_step_for_step() {
-    compare("easy", vec![weights(1)], 11);
+    compare("easy", vec![weights_from(1)], 11);
 }
 
 #[test]
 fn heterogeneous_swarm_matches_the_evaluator_step_for_step() {
-    compare("difficult", (0..10).map(weights).collect(), 12);
+    compare("difficult", (0..10).map(weights_from).collect(), 12);
 }
 
 #[test]
 fn pausing_and_single_steps_advance_exactly_as_asked() {
-    let sim = Simulator::new(
-        &load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/medium.ron")).unwrap(),
-    );
+    let sim = Simulator::new(&common::setup::shipped_scene("medium"));
     let mut app = App::new();
     app.add_plugins(MinimalPlugins)
         .add_plugins(SimulationPlugin);
@@ -151,7 +143,7 @@ fn pausing_and_single_steps_advance_exactly_as_asked() {
         app.world_mut(),
         Trial::new(
             sim,
-            &Swarm::Networks(vec![weights(3)]),
+            &Swarm::Networks(vec![weights_from(3)]),
             vec![0; 15],
             5,
             "t".into(),

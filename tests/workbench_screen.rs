@@ -6,9 +6,9 @@
 
 mod common;
 
-use common::Bounded;
+use common::setup::shipped_path;
+use common::spawn::{assert_ok, printed, sheepdog_under, try_output};
 use std::path::Path;
-use std::process::Command;
 
 struct Image {
     width: usize,
@@ -69,21 +69,16 @@ impl Image {
 fn the_workbench_draws_the_arena_where_the_simulation_says_and_its_panels() {
     let tmp = tempfile::tempdir().unwrap();
     let shot = tmp.path().join("workbench.png");
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron");
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x800x24"])
-        .arg(env!("CARGO_BIN_EXE_sheepdog"))
-        .args(["--scene", scene.to_str().unwrap(), "--population", "10", "--generations", "3"])
-        .args(["--screenshot", shot.to_str().unwrap(), "--exit-after-frames", "200"])
-        .current_dir(tmp.path())
-        .bounded_output()
-        .expect("xvfb-run runs (install the packages .ci/run installs: xvfb mesa-vulkan-drivers libvulkan1)");
-    let log = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "the workbench failed:\n{log}");
+    let scene = shipped_path("easy");
+    let out = try_output(
+        sheepdog_under("xvfb-run", &["-a", "-s", "-screen 0 1280x800x24"])
+            .args(["--scene", scene.to_str().unwrap(), "--population", "10", "--generations", "3"])
+            .args(["--screenshot", shot.to_str().unwrap(), "--exit-after-frames", "200"])
+            .current_dir(tmp.path()),
+    )
+    .expect("xvfb-run runs (install the packages .ci/run installs: xvfb mesa-vulkan-drivers libvulkan1)");
+    let log = printed(&out);
+    assert_ok(&out);
     assert!(!log.contains("panicked"), "the workbench panicked:\n{log}");
     let img = Image::read(&shot);
     let layout: serde_json::Value = serde_json::from_str(

@@ -1,9 +1,9 @@
 //! Every kind of file damaged `CASES` times over, each fed to its command: refused
 //! cleanly, or still valid.
 
-use crate::common::{output_within, printed, sheepdog, snapshot};
+use crate::common::files::{copy_dir, snapshot};
+use crate::common::spawn::{output_within, printed, sheepdog};
 use crate::mutation::{fuzz_seed, mutate};
-use crate::runs::copy_dir;
 use crate::targets::{Kind, LIMIT, same_value, targets};
 use sheepdog::experiment::{RunDir, RunStatus};
 use sheepdog::sim::rng::Rng;
@@ -102,7 +102,7 @@ fn feed(kind: Kind, case: usize, contents: &[u8], work: &Path) -> Result<Outcome
 fn check_accepted(kind: Kind, case: usize, dir: &Path, outcome: &Outcome) -> Result<(), String> {
     let target = targets(kind, case);
     if target.args[0] == "evolve" {
-        let run = if target.args.contains(&"--resume") {
+        let run = if target.args.iter().any(|a| a == "--resume") {
             dir.to_path_buf()
         } else {
             dir.with_file_name(format!("out-{case}"))

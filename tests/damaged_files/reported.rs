@@ -1,8 +1,10 @@
 //! The damage users reported, by hand: each refused with the field it is in named.
 
-use crate::common::{output_within, printed, sheepdog, snapshot};
+use crate::common::evolve::evolve;
+use crate::common::files::{copy_dir, snapshot};
+use crate::common::spawn::{assert_refused, output_within, printed, sheepdog};
 use crate::mutation::numbers;
-use crate::runs::{copy_dir, runs};
+use crate::runs::runs;
 use crate::targets::LIMIT;
 
 /// The hand-made damage the fuzzing generalises, each with what the tool must say.
@@ -38,18 +40,9 @@ fn the_damage_a_user_reported_is_refused_with_the_field_named() {
         copy_dir(&r.mhet_stopped, &dir);
         std::fs::write(dir.join("checkpoint.ron"), &text).unwrap();
         let before = snapshot(&dir);
-        let out = output_within(
-            sheepdog().args([
-                "evolve",
-                "--out",
-                dir.to_str().unwrap(),
-                "--resume",
-                "--quiet",
-            ]),
-            LIMIT,
-        );
+        let out = evolve().out(&dir).resume().run_within(LIMIT);
         let log = printed(&out);
-        assert!(!out.status.success(), "{what}: accepted:\n{log}");
+        assert_refused(&out);
         assert!(log.contains(&format!("field `{field}`")), "{what}: {log}");
         assert!(
             log.contains("checkpoint.ron:"),
@@ -75,7 +68,7 @@ fn the_damage_a_user_reported_is_refused_with_the_field_named() {
         LIMIT,
     );
     let log = printed(&out);
-    assert!(!out.status.success(), "{log}");
+    assert_refused(&out);
     assert!(log.contains("field `elites[0].cell`"), "{log}");
     assert!(log.contains("is outside a grid of"), "{log}");
 }

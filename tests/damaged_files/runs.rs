@@ -1,10 +1,14 @@
 //! The run directories every case starts from, written once through the binary.
 
-use crate::common::{output_within, printed, sheepdog};
+use crate::common::evolve::{Evolve, evolve};
+use crate::common::spawn::{assert_ok, output_within, sheepdog};
 use crate::mutation::fuzz_seed;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::OnceLock;
 use std::time::Duration;
+
+/// How long writing one of the runs may take.
+const SETUP_LIMIT: Duration = Duration::from_secs(600);
 
 /// The run directories every case starts from, written once.
 pub struct Runs {
@@ -19,31 +23,14 @@ pub struct Runs {
     pub reference: PathBuf,
 }
 
-fn must(args: &[&str]) {
-    let out = output_within(sheepdog().args(args), Duration::from_secs(600));
-    assert!(out.status.success(), "{args:?}:\n{}", printed(&out));
-}
-
-fn evolve(algorithm: &str, out: &Path, extra: &[&str]) {
-    let out = out.to_str().unwrap();
-    let mut args = vec![
-        "evolve",
-        "--scene",
-        "scenes/easy.ron",
-        "--algorithm",
-        algorithm,
-        "--population",
-        "6",
-        "--generations",
-        "3",
-        "--seed",
-        "5",
-        "--quiet",
-        "--out",
-        out,
-    ];
-    args.extend(extra);
-    must(&args);
+/// A run of `algorithm` as every run here is: 6 individuals, 3 generations, seed 5.
+fn small(algorithm: &str) -> Evolve {
+    evolve()
+        .scene("scenes/easy.ron")
+        .algorithm(algorithm)
+        .population(6)
+        .generations(3)
+        .seed(5)
 }
 
 pub fn runs() -> &'static Runs {
@@ -51,21 +38,23 @@ pub fn runs() -> &'static Runs {
     RUNS.get_or_init(|| {
         let tmp = tempfile::tempdir().unwrap();
         let at = |name: &str| tmp.path().join(name);
-        evolve("mhet", &at("mhet"), &[]);
-        evolve("mhet", &at("mhet-stopped"), &["--stop-after", "2"]);
-        evolve("shom", &at("shom"), &[]);
+        let must = |run: Evolve| assert_ok(&run.run_within(SETUP_LIMIT));
+        must(small("mhet").out(at("mhet")));
+        must(small("mhet").out(at("mhet-stopped")).stop_after(2));
+        must(small("shom").out(at("shom")));
         let reference = at("reference.ron");
-        must(&[
-            "reference",
-            "--out",
-            reference.to_str().unwrap(),
-            at("shom").to_str().unwrap(),
-        ]);
-        let r = reference.to_str().unwrap().to_string();
-        evolve(
-            "ashet",
-            &at("ashet-stopped"),
-            &["--reference", &r, "--stop-after", "2"],
+        assert_ok(&output_within(
+            sheepdog()
+                .args(["reference", "--out"])
+                .arg(&reference)
+                .arg(at("shom")),
+            SETUP_LIMIT,
+        ));
+        must(
+            small("ashet")
+                .out(at("ashet-stopped"))
+                .reference(&reference)
+                .stop_after(2),
         );
         eprintln!(
             "fuzz seed: {} (set SHEEPDOG_FUZZ_SEED to draw other mutations)",
@@ -80,13 +69,4 @@ pub fn runs() -> &'static Runs {
             _tmp: tmp,
         }
     })
-}
-
-/// Copies the files of the run directory `from` into `to`.
-pub fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        std::fs::copy(entry.path(), to.join(entry.file_name())).unwrap();
-    }
 }

@@ -1,11 +1,13 @@
 //! The kinds of file a run holds, and for each the command a damaged one is fed to.
 
+use crate::common::evolve::evolve;
+use crate::common::files::in_crate;
 use crate::runs::runs;
 use sheepdog::evo::{Archive, Individual};
 use sheepdog::experiment::Experiment;
 use sheepdog::experiment::metrics_file::MetricsRecord;
 use sheepdog::experiment::run_dir::Checkpoint;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Duration;
 
 /// How long one command may take on a damaged file.
@@ -57,20 +59,24 @@ pub struct Target {
     pub original: PathBuf,
     /// The command's arguments; `{dir}` is the copy, `{file}` the damaged file, `{out}` a
     /// fresh path for what the command writes.
-    pub args: Vec<&'static str>,
+    pub args: Vec<String>,
+}
+
+fn strings(args: &[&str]) -> Vec<String> {
+    args.iter().map(|a| a.to_string()).collect()
 }
 
 pub fn targets(kind: Kind, case: usize) -> Target {
     let r = runs();
-    let resume = vec!["evolve", "--out", "{dir}", "--resume", "--quiet"];
-    let report = vec!["report", "{dir}", "--out", "{out}"];
-    let replay = vec![
+    let resume = evolve().out("{dir}").resume().args().to_vec();
+    let report = strings(&["report", "{dir}", "--out", "{out}"]);
+    let replay = strings(&[
         "replay",
         "--archive",
         "{dir}/archive.ron",
         "--best",
         "--headless",
-    ];
+    ]);
     let even = case.is_multiple_of(2);
     let (run, file, args) = match kind {
         Kind::Checkpoint if even => (&r.mhet_stopped, "checkpoint.ron", resume),
@@ -83,7 +89,7 @@ pub fn targets(kind: Kind, case: usize) -> Target {
         Kind::Archive => (
             &r.shom,
             "archive.ron",
-            vec!["reference", "--out", "{out}", "{dir}"],
+            strings(&["reference", "--out", "{out}", "{dir}"]),
         ),
         Kind::Population if even => (&r.mhet, "population.ron", resume),
         Kind::Population => (&r.mhet, "population.ron", report),
@@ -93,31 +99,23 @@ pub fn targets(kind: Kind, case: usize) -> Target {
                 run: None,
                 file: "reference.ron",
                 original: r.reference.clone(),
-                args: vec![
-                    "evolve",
-                    "--scene",
-                    "scenes/easy.ron",
-                    "--algorithm",
-                    "ashet",
-                    "--reference",
-                    "{file}",
-                    "--population",
-                    "6",
-                    "--generations",
-                    "2",
-                    "--quiet",
-                    "--out",
-                    "{out}",
-                ],
+                args: evolve()
+                    .scene("scenes/easy.ron")
+                    .algorithm("ashet")
+                    .reference("{file}")
+                    .population(6)
+                    .generations(2)
+                    .out("{out}")
+                    .args()
+                    .to_vec(),
             };
         }
         Kind::Genome => {
             return Target {
                 run: None,
                 file: "genome.ron",
-                original: Path::new(env!("CARGO_MANIFEST_DIR"))
-                    .join("tests/data/champion-shom-easy.ron"),
-                args: vec![
+                original: in_crate("tests/data/champion-shom-easy.ron"),
+                args: strings(&[
                     "evaluate",
                     "--scene",
                     "scenes/easy.ron",
@@ -125,7 +123,7 @@ pub fn targets(kind: Kind, case: usize) -> Target {
                     "{file}",
                     "--trials",
                     "1",
-                ],
+                ]),
             };
         }
     };

@@ -1,7 +1,8 @@
 //! What both codes compute alike to the last bit: the start of every trial, and the rule
 //! that breaks an exact tie between rays.
 
-use crate::states::{agent, scenes, shipped, state};
+use crate::common::setup::shipped_scene;
+use crate::states::{agent, scenes, state};
 use sheepdog::sim::network::GENES;
 use sheepdog::sim::reference;
 use sheepdog::sim::{Simulator, Team};
@@ -30,7 +31,7 @@ fn the_reference_places_agents_exactly_as_the_fast_code() {
 fn exact_ties_go_to_the_smaller_angle_then_the_left_in_both() {
     // Heading along an axis, objects mirrored either side: both codes compute the two
     // rays' distances exactly alike, so the tie rule alone decides (docs/MODEL.md §4).
-    let sim = Simulator::new(&shipped("easy"));
+    let sim = Simulator::new(&shipped_scene("easy"));
     let team = Team::Homogeneous(&[0.0; GENES]);
     for d in [20.0, 40.0, 60.0] {
         for (x, y) in [(0.5, -1.0), (0.0, -1.0), (2.0, -1.0), (1.0, -1.0)] {
@@ -61,7 +62,7 @@ fn exact_ties_go_to_the_smaller_angle_then_the_left_in_both() {
 
 #[test]
 fn a_dog_aligned_with_a_sheep_reads_it_identically_in_both() {
-    let sim = Simulator::new(&shipped("easy"));
+    let sim = Simulator::new(&shipped_scene("easy"));
     let st = state(
         &sim,
         &[agent(100.0, 300.0, 0.0)],

@@ -14,6 +14,9 @@
 //! - `trials`: whole trials, compared statistically;
 //! - `perturbed`: the perturbed step and trials against the reference's own twin.
 
+#[path = "../common/mod.rs"]
+mod common;
+
 mod exact;
 mod one_step;
 mod perturbed;

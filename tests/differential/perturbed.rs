@@ -1,7 +1,9 @@
 //! Perturbations (docs/MODEL.md §14): the fast code's perturbed step and trials against
 //! the reference's own twin of each change.
 
-use crate::states::{champion, path, random_state, shipped};
+use crate::common::files::in_crate;
+use crate::common::setup::{champion, shipped_scene};
+use crate::states::random_state;
 use crate::trials::paired;
 use rayon::prelude::*;
 use sheepdog::experiment::perturbation_file::load_perturbations;
@@ -13,7 +15,7 @@ use sheepdog::sim::simulator::{Controllers, StepBuffers};
 use sheepdog::sim::{Scene, Team};
 
 fn shipped_perturbations(scenes: &[&Scene]) -> Vec<Perturbation> {
-    load_perturbations(Some(&path("scenes/perturbations.ron")), scenes).unwrap()
+    load_perturbations(Some(&in_crate("scenes/perturbations.ron")), scenes).unwrap()
 }
 
 /// One step of both codes under each shipped perturbation, taken at the step where all of
@@ -27,7 +29,7 @@ fn one_perturbed_step_agrees_with_the_reference_from_many_states() {
         .collect();
     let (mut compared, mut ties) = (0usize, 0usize);
     for name in ["easy", "difficult"] {
-        let nominal = shipped(name);
+        let nominal = shipped_scene(name);
         let team = Team::Heterogeneous(&team_weights[..nominal.dogs.count as usize]);
         let controllers = Controllers::new(team);
         for p in shipped_perturbations(&[&nominal]) {
@@ -101,7 +103,7 @@ fn one_perturbed_step_agrees_with_the_reference_from_many_states() {
 #[test]
 fn whole_perturbed_trials_agree_with_the_reference_statistically() {
     const TRIALS: u64 = 30;
-    let scene = shipped("easy");
+    let scene = shipped_scene("easy");
     let w = champion();
     let team = Team::Homogeneous(&w);
     let mut failures = Vec::new();

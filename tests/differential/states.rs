@@ -1,30 +1,19 @@
-//! The scenes and genomes both codes are compared on, and world states in both
-//! representations: hand-picked ones at the edges of the model, and random ones.
+//! The scenes both codes are compared on, and world states in both representations:
+//! hand-picked ones at the edges of the model, and random ones.
 
-use sheepdog::experiment::genome_file::load_genome;
-use sheepdog::experiment::load_scene;
+use crate::common::setup::shipped_scene;
 use sheepdog::sim::geometry::Vec2;
-use sheepdog::sim::network::Weights;
 use sheepdog::sim::reference::{self, Agent};
 use sheepdog::sim::rng::Rng;
 use sheepdog::sim::world::{Agents, World};
 use sheepdog::sim::{Scene, Simulator};
 use std::f64::consts::PI;
-use std::path::Path;
-
-pub fn path(relative: &str) -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(relative)
-}
-
-pub fn shipped(name: &str) -> Scene {
-    load_scene(&path(&format!("scenes/{name}.ron"))).unwrap()
-}
 
 /// The shipped scenes, and two that exercise what they do not: longer and wider radars,
 /// spacings that do not divide the field of view or the turn, avoidance radii beyond the
 /// sensing range, a larger flocking radius, another arena and pen.
 pub fn scenes() -> Vec<Scene> {
-    let mut wide = shipped("easy");
+    let mut wide = shipped_scene("easy");
     wide.name = "wide".into();
     wide.arena.width = 800.0;
     wide.arena.height = 500.0;
@@ -44,7 +33,7 @@ pub fn scenes() -> Vec<Scene> {
     wide.sheep.sheep_avoidance.radius = 8.0;
     wide.sheep.flocking.radius = 90.0;
 
-    let mut odd = shipped("difficult");
+    let mut odd = shipped_scene("difficult");
     odd.name = "odd".into();
     odd.dogs.radar.fov_deg = 120.0;
     odd.dogs.radar.ray_spacing_deg = 7.0;
@@ -56,9 +45,9 @@ pub fn scenes() -> Vec<Scene> {
         assert!(s.problems().is_empty(), "{}: {:?}", s.name, s.problems());
     }
     vec![
-        shipped("easy"),
-        shipped("medium"),
-        shipped("difficult"),
+        shipped_scene("easy"),
+        shipped_scene("medium"),
+        shipped_scene("difficult"),
         wide,
         odd,
     ]
@@ -249,12 +238,4 @@ pub fn random_state(sim: &Simulator, rng: &mut Rng, k: usize) -> State {
     let sheep_n = rng.below(s.sheep.count as u64 + 1);
     let sheep: Vec<Agent> = (0..sheep_n).map(|_| one(rng, true)).collect();
     state(sim, &dogs, &sheep, format!("random state {k}"))
-}
-
-pub fn herder() -> Weights {
-    load_genome(&path("tests/data/herder.ron"), 1).unwrap()[0]
-}
-
-pub fn champion() -> Weights {
-    load_genome(&path("tests/data/champion-shom-easy.ron"), 1).unwrap()[0]
 }

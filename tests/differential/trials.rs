@@ -1,6 +1,6 @@
 //! Whole trials of both codes, paired by seed: their mean outcomes agree statistically.
 
-use crate::states::{champion, herder, shipped};
+use crate::common::setup::{champion, herder, shipped_scene};
 use rayon::prelude::*;
 use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::sim::network::random_weights;
@@ -36,7 +36,7 @@ fn whole_trials_agree_with_the_reference_statistically() {
     ];
     let mut failures = Vec::new();
     for name in ["easy", "medium", "difficult"] {
-        let scene = shipped(name);
+        let scene = shipped_scene(name);
         let sim = Simulator::new(&scene);
         for &(genome, team, trials) in &teams {
             let pairs: Vec<_> = (0..trials)

@@ -1,7 +1,8 @@
 //! A private single-node Slurm cluster for the tests, started and stopped by pid.
 
-use crate::common::{self, Bounded, printed, sheepdog};
-use crate::study::wait_for;
+use crate::common::files::snapshot;
+use crate::common::spawn::{output, printed, sheepdog};
+use crate::common::started::{send, wait_for};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -42,11 +43,11 @@ impl Cluster {
                 ));
             }
         }
-        let uid = Command::new("id").arg("-u").bounded_output().unwrap();
+        let uid = output(Command::new("id").arg("-u"));
         if String::from_utf8_lossy(&uid.stdout).trim() != "0" {
             return Err("the test cluster runs its daemons as root".to_string());
         }
-        let host = Command::new("hostname").arg("-s").bounded_output().unwrap();
+        let host = output(Command::new("hostname").arg("-s"));
         let host = String::from_utf8_lossy(&host.stdout).trim().to_string();
         let cpus = std::thread::available_parallelism().map_or(1, |n| n.get());
         let dir = tempfile::tempdir().unwrap();
@@ -88,9 +89,9 @@ impl Cluster {
         };
         let d = cluster.dir.path().to_path_buf();
         let daemon = |cluster: &mut Cluster, cmd: &mut Command, pid_file: &Path| {
-            let o = cmd.bounded_output().unwrap();
+            let o = output(cmd);
             if !o.status.success() {
-                return Err(format!("{cmd:?} failed: {}", printed(&o)));
+                return Err(format!("{} failed: {}", o.command, printed(&o)));
             }
             let mut pid = None;
             wait_for("a daemon's pid file", Duration::from_secs(30), || {
@@ -125,11 +126,7 @@ impl Cluster {
             &d.join("slurmd.pid"),
         )?;
         wait_for("the node to be idle", Duration::from_secs(120), || {
-            let o = cluster
-                .command("sinfo")
-                .args(["--noheader", "--format=%T"])
-                .bounded_output()
-                .unwrap();
+            let o = output(cluster.command("sinfo").args(["--noheader", "--format=%T"]));
             String::from_utf8_lossy(&o.stdout).trim() == "idle"
         });
         Ok(cluster)
@@ -151,11 +148,7 @@ impl Cluster {
     /// Waits (bounded) until no job is queued or running.
     pub fn wait_idle(&self, limit: Duration) {
         wait_for("every job to end", limit, || {
-            let o = self
-                .command("squeue")
-                .args(["--noheader"])
-                .bounded_output()
-                .unwrap();
+            let o = output(self.command("squeue").args(["--noheader"]));
             o.status.success() && o.stdout.is_empty()
         });
     }
@@ -171,16 +164,14 @@ impl Cluster {
 impl Drop for Cluster {
     fn drop(&mut self) {
         for &pid in self.pids.iter().rev() {
-            let _ = Command::new("kill").arg(pid.to_string()).bounded_output();
+            send(pid, "TERM");
             let proc = PathBuf::from(format!("/proc/{pid}"));
             let start = Instant::now();
             while proc.exists() && start.elapsed() < Duration::from_secs(20) {
                 std::thread::sleep(Duration::from_millis(50));
             }
             if proc.exists() {
-                let _ = Command::new("kill")
-                    .args(["-KILL", &pid.to_string()])
-                    .bounded_output();
+                send(pid, "KILL");
             }
         }
     }
@@ -200,7 +191,7 @@ pub fn job_ids(out: &Path) -> Vec<(String, String)> {
 
 /// Every log the study's jobs wrote, one after another.
 pub fn logs(out: &Path) -> String {
-    common::snapshot(&out.join("slurm/logs"))
+    snapshot(&out.join("slurm/logs"))
         .into_iter()
         .map(|(name, bytes)| format!("== {name}\n{}", String::from_utf8_lossy(&bytes)))
         .collect()

@@ -2,8 +2,10 @@
 //! mid-run and submitted again.
 
 use crate::cluster::{Cluster, job_ids, logs};
-use crate::common::{Bounded, output, printed, run, skipped};
-use crate::study::{EXPERIMENTS, STUDY, assert_same_results, count_rows, wait_for};
+use crate::common::setup::skipped;
+use crate::common::spawn::{output, printed, run_ok, sheepdog};
+use crate::common::started::wait_for;
+use crate::study::{EXPERIMENTS, STUDY, assert_same_results, count_rows};
 use sheepdog::experiment::{RunDir, RunStatus};
 use std::time::Duration;
 
@@ -21,19 +23,18 @@ fn a_study_on_a_real_slurm_cluster_is_the_local_batch_bit_for_bit() {
     };
     let dir = tempfile::tempdir().unwrap();
     let local = dir.path().join("local");
-    let o = run(&[
+    run_ok(sheepdog().args([
         "batch",
         "--study",
         STUDY,
         "--out",
         local.to_str().unwrap(),
         "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", printed(&o));
+    ]));
 
     // The whole study, submitted.
     let cluster_out = dir.path().join("cluster");
-    let submitted = output(cluster.sheepdog().args([
+    let submitted = run_ok(cluster.sheepdog().args([
         "slurm",
         "--study",
         STUDY,
@@ -44,7 +45,6 @@ fn a_study_on_a_real_slurm_cluster_is_the_local_batch_bit_for_bit() {
         "--time",
         "00:30:00",
     ]));
-    assert!(submitted.status.success(), "{}", printed(&submitted));
     assert_eq!(job_ids(&cluster_out).len(), 8, "{}", printed(&submitted));
     cluster.wait_idle(Duration::from_secs(1200));
     let logs_said = logs(&cluster_out);
@@ -102,11 +102,10 @@ fn a_study_on_a_real_slurm_cluster_is_the_local_batch_bit_for_bit() {
         "--quiet",
     ];
     args.extend(long);
-    let o = run(&args);
-    assert!(o.status.success(), "{}", printed(&o));
+    run_ok(sheepdog().args(args));
     let cancelled = dir.path().join("cancelled");
     let submit = || {
-        let o = output(
+        run_ok(
             cluster
                 .sheepdog()
                 .args([
@@ -118,7 +117,6 @@ fn a_study_on_a_real_slurm_cluster_is_the_local_batch_bit_for_bit() {
                 ])
                 .args(long),
         );
-        assert!(o.status.success(), "{}", printed(&o));
     };
     submit();
     let metrics = cancelled.join("mhet-easy/run-0/metrics.csv");
@@ -131,12 +129,7 @@ fn a_study_on_a_real_slurm_cluster_is_the_local_batch_bit_for_bit() {
         .into_iter()
         .find(|(_, n)| n == "behaviour")
         .unwrap();
-    let o = cluster
-        .command("scancel")
-        .arg(&behaviour)
-        .bounded_output()
-        .unwrap();
-    assert!(o.status.success(), "{}", printed(&o));
+    run_ok(cluster.command("scancel").arg(&behaviour));
     cluster.wait_idle(Duration::from_secs(300));
     let said = logs(&cancelled);
     assert!(said.contains("stop signal received"), "{said}");

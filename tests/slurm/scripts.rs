@@ -1,7 +1,7 @@
 //! The scripts `sheepdog slurm --dry-run` writes, read and partly run by bash: no cluster
 //! needed.
 
-use crate::common::{Bounded, printed, run};
+use crate::common::spawn::{printed, run, run_ok, sheepdog};
 use crate::study::{EXPERIMENTS, STUDY, is_allocation};
 use std::path::Path;
 use std::process::Command;
@@ -10,8 +10,7 @@ fn dry_run(out: &Path, extra: &[&str]) -> String {
     let mut args = vec!["slurm", "--study", STUDY, "--out", out.to_str().unwrap()];
     args.extend(extra);
     args.push("--dry-run");
-    let o = run(&args);
-    assert!(o.status.success(), "{}", printed(&o));
+    let o = run_ok(sheepdog().args(args));
     String::from_utf8(o.stdout).unwrap()
 }
 
@@ -41,13 +40,12 @@ fn task_of(array_script: &str, id: u32) -> String {
         })
         .collect::<Vec<_>>()
         .join("\n");
-    let o = Command::new("bash")
-        .arg("-c")
-        .arg(body)
-        .env("SLURM_ARRAY_TASK_ID", id.to_string())
-        .bounded_output()
-        .unwrap();
-    assert!(o.status.success(), "task {id}: {}", printed(&o));
+    let o = run_ok(
+        Command::new("bash")
+            .arg("-c")
+            .arg(body)
+            .env("SLURM_ARRAY_TASK_ID", id.to_string()),
+    );
     String::from_utf8(o.stdout).unwrap().trim().to_string()
 }
 
@@ -162,7 +160,7 @@ fn dry_run_scripts_state_the_task_rule_the_dependencies_and_the_throttle() {
 
     // With the easy SHOM and MHOM runs finished, a second submission leaves them out and
     // the easy merge waits for nothing.
-    let o = run(&[
+    run_ok(sheepdog().args([
         "batch",
         "--study",
         STUDY,
@@ -171,8 +169,7 @@ fn dry_run_scripts_state_the_task_rule_the_dependencies_and_the_throttle() {
         "--only",
         "shom-easy,mhom-easy",
         "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", printed(&o));
+    ]));
     let submit = dry_run(&out, &options);
     let behaviour = script(&out, "behaviour.sh");
     assert!(

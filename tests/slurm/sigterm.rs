@@ -1,10 +1,11 @@
 //! A batch stopped by SIGTERM, as Slurm stops a job before its time limit, and what
 //! `sheepdog status` says of it.
 
-use crate::common::{self, Bounded, printed, run, sheepdog};
-use crate::study::{STUDY, assert_same_results, count_rows, wait_child, wait_for};
+use crate::common::files::temporary_files;
+use crate::common::spawn::{printed, run, run_ok, sheepdog};
+use crate::common::started::start;
+use crate::study::{STUDY, assert_same_results, count_rows};
 use sheepdog::experiment::{RunDir, RunStatus};
-use std::process::{Command, Stdio};
 use std::time::Duration;
 
 #[test]
@@ -26,25 +27,15 @@ fn sigterm_stops_a_batch_after_a_checkpoint_and_status_shows_where_it_is() {
         "20",
         "--quiet",
     ];
-    let mut child = sheepdog()
-        .args(args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = start(sheepdog().args(args));
     let metrics = out.join("mhet-easy/run-0/metrics.csv");
-    wait_for("a first generation", Duration::from_secs(300), || {
+    child.wait_for("first generation", Duration::from_secs(300), || {
         count_rows(&metrics) >= 1
     });
-    let term = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .bounded_output()
-        .unwrap();
-    assert!(term.status.success());
-    let status = wait_child(&mut child, Duration::from_secs(300));
-    let mut said = String::new();
-    std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut said).unwrap();
-    assert_eq!(status.code(), Some(2), "{said}");
+    child.signal("TERM");
+    let stopped = child.wait_within(Duration::from_secs(300));
+    let said = String::from_utf8_lossy(&stopped.stderr);
+    assert_eq!(stopped.status.code(), Some(2), "{said}");
     assert!(said.contains("stop signal received"), "{said}");
     assert!(
         said.contains("stopped by a signal after generation"),
@@ -56,13 +47,10 @@ fn sigterm_stops_a_batch_after_a_checkpoint_and_status_shows_where_it_is() {
         panic!("the run finished before the signal: give it more generations");
     };
     assert!(
-        common::snapshot(&out)
-            .iter()
-            .all(|(name, _)| !name.contains(".tmp")),
+        temporary_files(&out).is_empty(),
         "a temporary file was left"
     );
-    let s = run(&["status", o]);
-    assert!(s.status.success(), "{}", printed(&s));
+    let s = run_ok(sheepdog().args(["status", o]));
     let shown = printed(&s);
     assert!(
         shown.contains(&format!("mhet-easy run 0: generation {generation} of 60")),
@@ -74,13 +62,11 @@ fn sigterm_stops_a_batch_after_a_checkpoint_and_status_shows_where_it_is() {
     );
     assert!(shown.contains("mhet-easy missing runs: 1"), "{shown}");
     // Resumed to the end, it is the run that was never stopped.
-    let o2 = run(&args);
-    assert!(o2.status.success(), "{}", printed(&o2));
+    run_ok(sheepdog().args(args));
     let whole = dir.path().join("whole");
     let mut whole_args = args;
     whole_args[4] = whole.to_str().unwrap();
-    let o3 = run(&whole_args);
-    assert!(o3.status.success(), "{}", printed(&o3));
+    run_ok(sheepdog().args(whole_args));
     assert_same_results(&whole, &out, &["mhet-easy"], 2);
     let s = run(&["status", o]);
     assert!(

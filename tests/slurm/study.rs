@@ -1,10 +1,9 @@
 //! The small study every test here runs (`tests/data/study-small.ron`), and how two
 //! directories of its runs are compared.
 
+use crate::common::files::metrics_without_time;
 use sheepdog::experiment::{RunDir, RunStatus};
 use std::path::Path;
-use std::process::Child;
-use std::time::{Duration, Instant};
 
 pub const STUDY: &str = "tests/data/study-small.ron";
 
@@ -34,25 +33,6 @@ pub fn is_allocation(name: &str) -> bool {
     name.starts_with("ashet") || name.starts_with("amhet")
 }
 
-/// The lines of metrics.csv without its wall-time column: everything else is a pure
-/// function of the run.
-fn metrics_without_time(path: &Path) -> Vec<String> {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let time = header.iter().position(|h| *h == "elapsed_s").unwrap();
-    text.lines()
-        .map(|l| {
-            l.split(',')
-                .enumerate()
-                .filter(|(k, _)| *k != time)
-                .map(|(_, f)| f)
-                .collect::<Vec<_>>()
-                .join(",")
-        })
-        .collect()
-}
-
 /// Every run of `experiments` (runs 0..runs) in `a` and `b` has the same results.
 pub fn assert_same_results(a: &Path, b: &Path, experiments: &[&str], runs: u32) {
     for e in experiments {
@@ -74,8 +54,8 @@ pub fn assert_same_results(a: &Path, b: &Path, experiments: &[&str], runs: u32) 
                 );
             }
             assert_eq!(
-                metrics_without_time(&ra.join("metrics.csv")),
-                metrics_without_time(&rb.join("metrics.csv")),
+                metrics_without_time(&ra),
+                metrics_without_time(&rb),
                 "{e} run {k}: metrics.csv differs"
             );
         }
@@ -89,27 +69,4 @@ pub fn assert_same_results(a: &Path, b: &Path, experiments: &[&str], runs: u32) 
 /// The generations a run's metrics.csv holds so far.
 pub fn count_rows(metrics: &Path) -> usize {
     std::fs::read_to_string(metrics).map_or(0, |t| t.lines().count().saturating_sub(1))
-}
-
-/// Waits (bounded) until `done` holds.
-pub fn wait_for(what: &str, limit: Duration, mut done: impl FnMut() -> bool) {
-    let start = Instant::now();
-    while !done() {
-        assert!(start.elapsed() < limit, "waited {limit:?} for {what}");
-        std::thread::sleep(Duration::from_millis(20));
-    }
-}
-
-pub fn wait_child(child: &mut Child, limit: Duration) -> std::process::ExitStatus {
-    let start = Instant::now();
-    loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            return status;
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            panic!("the command did not end within {limit:?}");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
 }
