@@ -133,10 +133,12 @@ impl Tree {
             k += 1;
         }
         let file = self.file(&at)?;
-        if k < rest.len() && Tree::is_face(&file) && depth < 8 {
-            if let Some(source) = self.reexport(&file, &at, &rest[k], depth) {
-                return Some(source);
-            }
+        if k < rest.len()
+            && Tree::is_face(&file)
+            && depth < 8
+            && let Some(source) = self.reexport(&file, &at, &rest[k], depth)
+        {
+            return Some(source);
         }
         Some(file)
     }
@@ -430,10 +432,10 @@ fn import_graph(tree: &Tree) -> BTreeMap<PathBuf, BTreeMap<PathBuf, BTreeSet<Str
         paths.extend(inline_paths(&lines));
         let mut edges: BTreeMap<PathBuf, BTreeSet<String>> = BTreeMap::new();
         for path in paths {
-            if let Some(target) = tree.resolve(&module, &path, 0) {
-                if target != file {
-                    edges.entry(target).or_default().insert(path.join("::"));
-                }
+            if let Some(target) = tree.resolve(&module, &path, 0)
+                && target != file
+            {
+                edges.entry(target).or_default().insert(path.join("::"));
             }
         }
         graph.insert(file, edges);
@@ -563,16 +565,16 @@ fn imports_point_down_the_layers_and_the_kernels_import_nothing_of_the_model() {
             continue;
         };
         for (b, paths) in imports {
-            if let Some((to, other)) = layer(b) {
-                if other > rank {
-                    let names: Vec<&str> = paths.iter().map(String::as_str).collect();
-                    upward.push(format!(
-                        "{} ({from}) -> {} ({to}): {}",
-                        name(a),
-                        name(b),
-                        names.join(", ")
-                    ));
-                }
+            if let Some((to, other)) = layer(b)
+                && other > rank
+            {
+                let names: Vec<&str> = paths.iter().map(String::as_str).collect();
+                upward.push(format!(
+                    "{} ({from}) -> {} ({to}): {}",
+                    name(a),
+                    name(b),
+                    names.join(", ")
+                ));
             }
         }
     }

@@ -9,8 +9,10 @@ use common::spawn::{run, run_ok, sheepdog};
 use sheepdog::analysis::results::{Metric, read_batch, read_metrics};
 use sheepdog::analysis::stats;
 use sheepdog::analysis::write_report;
-use sheepdog::experiment::study::batch::{BatchObserver, BatchOptions, PlannedRun, plan, run_batch};
 use sheepdog::experiment::run::metrics::MetricsRow;
+use sheepdog::experiment::study::batch::{
+    BatchObserver, BatchOptions, PlannedRun, plan, run_batch,
+};
 use sheepdog::experiment::{RunDir, RunStatus, load_study};
 use std::path::{Path, PathBuf};
 

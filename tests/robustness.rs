@@ -7,12 +7,12 @@ mod common;
 use common::setup::{experiment, in_pool, run_experiment, shipped_path};
 use common::spawn::{assert_refused, output, run_ok, sheepdog};
 use sheepdog::analysis::robustness::measure::{Measure, test_seed};
-use sheepdog::analysis::runs::MeasuredRun;
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::{
     BASELINES_CSV, CSV, Row, read_baseline_rows, read_rows,
 };
 use sheepdog::analysis::robustness::{Observer, measure};
+use sheepdog::analysis::runs::MeasuredRun;
 use sheepdog::evo::algorithm::Search;
 use sheepdog::evo::{Algorithm, Archive, Genome, Individual, trial_seed};
 use sheepdog::experiment::atomic::write_ron_atomic;

@@ -10,7 +10,7 @@
 //! empty or too-small samples, on inputs containing NaN or infinities, and
 //! where the statistic is undefined (e.g. zero variance in both samples).
 //!
-//! One file, over the usual length by its unit tests alone: the hypothesis tests are built
+//! One file, long because of its unit tests alone: the hypothesis tests are built
 //! on the distribution functions below them, which nothing else uses, and the unit tests
 //! pin each function to the reference values it reproduces.
 

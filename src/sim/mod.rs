@@ -11,7 +11,7 @@
 //! perturbed step and trial). What makes them fast lives below them in `kernels`, each
 //! kernel beside the plain twin its tests hold it to, importing nothing of the model.
 //! `reference` is the whole model written the plain way, a file per concept, which the
-//! fast code is tested against (`tests/differential.rs`): to change the model, change it
+//! fast code is tested against (`tests/differential/`): to change the model, change it
 //! there first.
 
 pub mod action;

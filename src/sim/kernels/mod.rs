@@ -1,7 +1,7 @@
 //! What makes the model fast, apart from the model's rules: each kernel computes exactly
 //! something the model defines, is named for it, and is tested against a plain twin (the
 //! library function, the one-agent form, or a scan of every ray), the way memchr pairs each
-//! fast routine with a naive one. `tests/differential.rs` holds the whole fast simulation
+//! fast routine with a naive one. `tests/differential/` holds the whole fast simulation
 //! to the reference model (`sim::reference`).
 //!
 //! The kernels are the bottom of `sim`: they work on types they own (`Vec2`, lanes, masks,

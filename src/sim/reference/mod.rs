@@ -1,6 +1,6 @@
 //! The model written the plain way: a scalar twin of the fast simulation that reads like
 //! `docs/MODEL.md`, section by section, and is what the fast code is tested against
-//! (`tests/differential.rs`).
+//! (`tests/differential/`).
 //!
 //! Everything here is the obvious computation: f64 and the standard library's maths, every
 //! ray tested against every wall and every agent, every pair of agents measured, no lanes,
