@@ -275,3 +275,39 @@ impl Study {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::scene_file::shipped_scene;
+
+    #[test]
+    fn an_experiment_is_named_by_its_algorithm_re_sampling_and_scene() {
+        let name = |algorithm, resampling, scene: &str| {
+            Experiment::named(
+                algorithm,
+                resampling,
+                1,
+                default_settings(),
+                shipped_scene(scene),
+            )
+            .name
+        };
+        assert_eq!(
+            name(Algorithm::Mhom, Resampling::Never, "easy"),
+            "mhom-easy"
+        );
+        assert_eq!(
+            name(Algorithm::Mhet, Resampling::Archive, "difficult"),
+            "mhet-as-difficult"
+        );
+        assert_eq!(
+            name(Algorithm::Mhom, Resampling::Adaptive, "medium"),
+            "mhom-ad-medium"
+        );
+        assert_eq!(
+            name(Algorithm::Ashet, Resampling::Never, "easy"),
+            "ashet-easy"
+        );
+    }
+}
