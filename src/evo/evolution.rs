@@ -4,7 +4,7 @@
 
 use super::algorithm::{Algorithm, GenomeKind, Search};
 use super::archive::{Archive, Individual};
-use super::evaluation::{evaluate_all, trial_seed};
+use super::evaluation::{Evaluation, evaluate_all, trial_seed};
 use super::genome::{Decoder, Genome, team};
 use super::metrics::GenerationMetrics;
 use super::operators::{Variation, tournament, vary};
@@ -175,16 +175,13 @@ impl Evolution {
 /// Evaluates a generation's genomes, individual i of generation g on the trial seeds
 /// (g, i, 0..trials), every trial in parallel.
 pub fn evaluate_genomes(setup: &Setup, generation: u32, genomes: Vec<Genome>) -> Vec<Individual> {
-    let decoder = setup.decoder();
-    let controllers: Vec<Vec<Weights>> = genomes.iter().map(|g| decoder.controllers(g)).collect();
-    let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
     let trials = setup.settings.trials as u64;
     let seeds = |i: usize| {
         (0..trials)
             .map(|t| trial_seed(setup.seed, generation as u64, i as u64, t))
             .collect()
     };
-    let evaluations = evaluate_all(setup.sim, &teams, seeds);
+    let evaluations = evaluate_genomes_on(setup, genomes.iter(), seeds);
     genomes
         .into_iter()
         .zip(evaluations)
@@ -197,21 +194,28 @@ pub fn evaluate_genomes(setup: &Setup, generation: u32, genomes: Vec<Genome>) ->
         .collect()
 }
 
+/// Evaluates the swarms `genomes` decode to, swarm i on the trial seeds `seeds(i)`, every
+/// trial in parallel.
+fn evaluate_genomes_on<'g>(
+    setup: &Setup,
+    genomes: impl Iterator<Item = &'g Genome>,
+    seeds: impl Fn(usize) -> Vec<u64> + Sync,
+) -> Vec<Evaluation> {
+    let decoder = setup.decoder();
+    let controllers: Vec<Vec<Weights>> = genomes.map(|g| decoder.controllers(g)).collect();
+    let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
+    evaluate_all(setup.sim, &teams, seeds)
+}
+
 /// Re-evaluates the elites `resampling` chooses once each, every trial in parallel, folds
 /// each evaluation into its elite and rebuilds the archive. Returns the evaluations spent.
-pub fn resample(setup: &Setup, archive: &mut Archive, offspring: &[Individual]) -> u64 {
+fn resample(setup: &Setup, archive: &mut Archive, offspring: &[Individual]) -> u64 {
     let chosen = chosen(setup.resampling, archive, offspring);
     if chosen.is_empty() {
         return 0;
     }
     let trials = setup.settings.trials as usize;
     let mut elites = archive.elites().to_vec();
-    let decoder = setup.decoder();
-    let controllers: Vec<Vec<Weights>> = chosen
-        .iter()
-        .map(|&k| decoder.controllers(&elites[k].genome))
-        .collect();
-    let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
     let seeds = |j: usize| {
         let e = &elites[chosen[j]];
         let round = evaluations_of(e, trials) as u64;
@@ -219,7 +223,8 @@ pub fn resample(setup: &Setup, archive: &mut Archive, offspring: &[Individual]) 
             .map(|t| resample_seed(setup.seed, e.seeds[0], round, t))
             .collect()
     };
-    let evaluations = evaluate_all(setup.sim, &teams, seeds);
+    let genomes = chosen.iter().map(|&k| &elites[k].genome);
+    let evaluations = evaluate_genomes_on(setup, genomes, seeds);
     for (&k, e) in chosen.iter().zip(&evaluations) {
         fold_evaluation(
             &mut elites[k],
