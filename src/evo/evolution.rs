@@ -1,6 +1,9 @@
-//! The evolution loop (docs/MODEL.md §9): SSGA or MAP-Elites, one generation at a time. The
-//! loop only asks (select and vary) and tells (evaluate and keep); its whole state is plain
-//! data, so a checkpoint is the state itself and a resumed run continues bit for bit.
+//! The evolution loop (docs/MODEL.md §9): SSGA or MAP-Elites, one generation at a time, as
+//! ask and tell. `ask` gives the swarms a generation wants evaluated and their trial
+//! seeds; `tell` takes their evaluations and keeps what the algorithm keeps. The evaluation
+//! is outside the loop: `advance` runs it here, a Python caller may run its own. The state
+//! between generations is plain data, so a checkpoint is the state itself and a resumed run
+//! continues bit for bit.
 
 use super::algorithm::{Algorithm, GenomeKind, Search};
 use super::archive::{Archive, Individual};
@@ -14,7 +17,7 @@ use super::resampling::{
 use super::settings::Settings;
 use crate::sim::network::Weights;
 use crate::sim::rng::{Rng, derive_seed};
-use crate::sim::{Simulator, Team};
+use crate::sim::{Descriptors, Simulator, Team};
 use serde::{Deserialize, Serialize};
 
 /// Distinguishes the operators' stream from the trials' streams of a master seed.
@@ -72,6 +75,81 @@ impl Setup<'_> {
     }
 }
 
+/// What a generation asks to have evaluated: swarm i is `genomes()[i]`, evaluated on the
+/// trial seeds `seeds()[i]` (docs/MODEL.md §8). It carries what the generation needs when
+/// told, so the state it was asked of stays as it was until the generation is done.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ask {
+    generation: u32,
+    genomes: Vec<Genome>,
+    seeds: Vec<Vec<u64>>,
+    stage: Stage,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum Stage {
+    /// The generation's new genomes (generation 1: the random population), and the
+    /// operators' stream after making them.
+    Offspring { rng: Rng },
+    /// MAP-Elites re-sampling: the archive's elites `chosen`, once the generation's
+    /// offspring were evaluated as `offspring`.
+    Reevaluation {
+        offspring: Vec<Individual>,
+        chosen: Vec<usize>,
+    },
+}
+
+impl Ask {
+    /// The generation this ask belongs to.
+    pub fn generation(&self) -> u32 {
+        self.generation
+    }
+
+    pub fn genomes(&self) -> &[Genome] {
+        &self.genomes
+    }
+
+    pub fn seeds(&self) -> &[Vec<u64>] {
+        &self.seeds
+    }
+
+    /// Whether it re-evaluates archived elites rather than new genomes.
+    pub fn is_reevaluation(&self) -> bool {
+        matches!(self.stage, Stage::Reevaluation { .. })
+    }
+}
+
+/// What one evaluation of a swarm gave, as the loop keeps it: the mean trial score and
+/// the descriptors, each in [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Score {
+    pub fitness: f64,
+    pub descriptors: Descriptors,
+}
+
+impl Score {
+    pub fn of(e: &Evaluation) -> Score {
+        Score {
+            fitness: e.fitness,
+            descriptors: e.descriptors,
+        }
+    }
+
+    /// Why the loop cannot keep it, if it cannot: a value not a number in [0, 1].
+    fn problem(&self) -> Option<String> {
+        let d = self.descriptors;
+        [
+            ("fitness", self.fitness),
+            ("descriptor dog_dog", d.dog_dog),
+            ("descriptor dog_sheep", d.dog_sheep),
+            ("descriptor dog_pen", d.dog_pen),
+        ]
+        .into_iter()
+        .find(|(_, v)| !(0.0..=1.0).contains(v))
+        .map(|(name, v)| format!("{name} is {v}: it must be a number in [0, 1]"))
+    }
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evolution {
     /// Generations done; generation 1 is the evaluated random population.
@@ -85,69 +163,207 @@ pub struct Evolution {
 }
 
 impl Evolution {
+    /// Generation 0: nothing evaluated yet. Its first ask is the random population.
+    pub fn new(setup: &Setup) -> Self {
+        Evolution {
+            generation: 0,
+            evaluations: 0,
+            rng: Rng::new(derive_seed(setup.seed, &[OPERATOR_STREAM])),
+            population: Vec::new(),
+            archive: Archive::new(setup.settings.bins),
+        }
+    }
+
     /// Generation 1: a random population, evaluated (and inserted, for MAP-Elites).
     pub fn start(setup: &Setup) -> Self {
-        let mut rng = Rng::new(derive_seed(setup.seed, &[OPERATOR_STREAM]));
-        let decoder = setup.decoder();
-        let genomes: Vec<Genome> = (0..setup.settings.population)
-            .map(|_| decoder.random(&mut rng))
-            .collect();
-        let population = evaluate_genomes(setup, 1, genomes);
-        let archive = Archive::projection(setup.settings.bins, &population);
-        Evolution {
-            generation: 1,
-            evaluations: population.len() as u64,
-            rng,
-            population,
-            archive,
-        }
+        let mut evolution = Evolution::new(setup);
+        evolution.advance(setup);
+        evolution
     }
 
     pub fn finished(&self, setup: &Setup) -> bool {
-        setup
-            .settings
-            .finished_after(self.generation, self.evaluations)
+        self.generation > 0
+            && setup
+                .settings
+                .finished_after(self.generation, self.evaluations)
     }
 
-    /// One more generation: select parents by tournament, vary, evaluate, keep.
+    /// One more generation, evaluated here: every ask answered by `evaluate_asked`.
     pub fn advance(&mut self, setup: &Setup) {
+        let mut asked = Some(self.ask(setup));
+        while let Some(ask) = asked {
+            let scores: Vec<Score> = evaluate_asked(setup, &ask).iter().map(Score::of).collect();
+            asked = self
+                .tell(setup, ask, &scores)
+                .expect("an ask's own evaluations fit it");
+        }
+    }
+
+    /// What the next generation asks to have evaluated: generation 1 its random
+    /// population, a later one the offspring of parents picked by tournament and varied.
+    /// Asking changes nothing: the same state asks the same every time, and only the
+    /// generation's last `tell` moves the state on.
+    pub fn ask(&self, setup: &Setup) -> Ask {
         let s = setup.settings;
-        let pool: Vec<(&Genome, f64)> = match setup.algorithm.search() {
-            Search::Ssga => self
-                .population
-                .iter()
-                .map(|i| (&i.genome, i.fitness))
-                .collect(),
-            Search::MapElites => self
-                .archive
-                .elites()
-                .iter()
-                .map(|e| (&e.genome, e.fitness))
-                .collect(),
+        let mut rng = self.rng.clone();
+        let genomes: Vec<Genome> = if self.generation == 0 {
+            let decoder = setup.decoder();
+            (0..s.population)
+                .map(|_| decoder.random(&mut rng))
+                .collect()
+        } else {
+            let pool: Vec<(&Genome, f64)> = match setup.algorithm.search() {
+                Search::Ssga => self
+                    .population
+                    .iter()
+                    .map(|i| (&i.genome, i.fitness))
+                    .collect(),
+                Search::MapElites => self
+                    .archive
+                    .elites()
+                    .iter()
+                    .map(|e| (&e.genome, e.fitness))
+                    .collect(),
+            };
+            let fitness: Vec<f64> = pool.iter().map(|p| p.1).collect();
+            let picks = tournament(
+                &mut rng,
+                &fitness,
+                s.population as usize,
+                s.tournament_size as usize,
+            );
+            let parents: Vec<&Genome> = picks.iter().map(|&k| pool[k].0).collect();
+            vary(&mut rng, &parents, &setup.variation()).0
         };
-        let fitness: Vec<f64> = pool.iter().map(|p| p.1).collect();
-        let picks = tournament(
-            &mut self.rng,
-            &fitness,
-            s.population as usize,
-            s.tournament_size as usize,
-        );
-        let parents: Vec<&Genome> = picks.iter().map(|&k| pool[k].0).collect();
-        let (offspring, _) = vary(&mut self.rng, &parents, &setup.variation());
-        self.generation += 1;
-        let offspring = evaluate_genomes(setup, self.generation, offspring);
-        self.evaluations += offspring.len() as u64;
-        match setup.algorithm.search() {
-            Search::Ssga => {
-                self.archive = Archive::projection(s.bins, &offspring);
-            }
-            Search::MapElites => {
-                self.evaluations += resample(setup, &mut self.archive, &offspring);
-                for ind in &offspring {
-                    self.archive.insert(ind);
+        let generation = self.generation + 1;
+        let trials = s.trials as u64;
+        let seeds = (0..genomes.len() as u64)
+            .map(|i| {
+                (0..trials)
+                    .map(|t| trial_seed(setup.seed, generation as u64, i, t))
+                    .collect()
+            })
+            .collect();
+        Ask {
+            generation,
+            genomes,
+            seeds,
+            stage: Stage::Offspring { rng },
+        }
+    }
+
+    /// Takes the evaluations of what `ask` asked, `scores[i]` that of `ask.genomes[i]` on
+    /// `ask.seeds[i]`. Returns what the generation asks next (MAP-Elites re-sampling the
+    /// elites the offspring's evaluations call into question), or None once the
+    /// generation is done and the state has moved on to it.
+    pub fn tell(
+        &mut self,
+        setup: &Setup,
+        ask: Ask,
+        scores: &[Score],
+    ) -> Result<Option<Ask>, String> {
+        if ask.generation != self.generation + 1 {
+            return Err(format!(
+                "this ask is for generation {}, and the run is at generation {}: ask again",
+                ask.generation, self.generation
+            ));
+        }
+        if scores.len() != ask.genomes.len() {
+            return Err(format!(
+                "{} evaluations told for {} swarms asked",
+                scores.len(),
+                ask.genomes.len()
+            ));
+        }
+        if let Some((i, problem)) = scores
+            .iter()
+            .enumerate()
+            .find_map(|(i, s)| s.problem().map(|p| (i, p)))
+        {
+            return Err(format!("evaluation {i}: {problem}"));
+        }
+        let scored: Vec<Individual> = ask
+            .genomes
+            .into_iter()
+            .zip(ask.seeds)
+            .zip(scores)
+            .map(|((genome, seeds), s)| Individual {
+                genome,
+                fitness: s.fitness,
+                descriptors: s.descriptors,
+                seeds,
+            })
+            .collect();
+        match ask.stage {
+            Stage::Offspring { rng } => {
+                self.rng = rng;
+                if self.generation == 0 || setup.algorithm.search() == Search::Ssga {
+                    self.archive = Archive::projection(setup.settings.bins, &scored);
+                    self.finish_generation(scored, 0);
+                    return Ok(None);
                 }
+                let chosen = chosen(setup.resampling, &self.archive, &scored);
+                if chosen.is_empty() {
+                    self.insert_offspring(scored, 0);
+                    return Ok(None);
+                }
+                Ok(Some(self.reevaluation(setup, scored, chosen)))
+            }
+            Stage::Reevaluation { offspring, chosen } => {
+                let trials = setup.settings.trials as usize;
+                let mut elites = self.archive.elites().to_vec();
+                for (&k, e) in chosen.iter().zip(&scored) {
+                    fold_evaluation(
+                        &mut elites[k],
+                        trials,
+                        e.fitness,
+                        e.descriptors.as_array(),
+                        &e.seeds,
+                    );
+                }
+                self.archive = rebuilt(self.archive.bins, elites);
+                self.insert_offspring(offspring, chosen.len() as u64);
+                Ok(None)
             }
         }
+    }
+
+    /// The re-evaluation of the elites `chosen`, once each, on their next round of seeds.
+    fn reevaluation(&self, setup: &Setup, offspring: Vec<Individual>, chosen: Vec<usize>) -> Ask {
+        let trials = setup.settings.trials as usize;
+        let elites = self.archive.elites();
+        let (genomes, seeds) = chosen
+            .iter()
+            .map(|&k| {
+                let e = &elites[k];
+                let round = evaluations_of(e, trials) as u64;
+                let seeds = (0..trials as u64)
+                    .map(|t| resample_seed(setup.seed, e.seeds[0], round, t))
+                    .collect();
+                (e.genome.clone(), seeds)
+            })
+            .unzip();
+        Ask {
+            generation: self.generation + 1,
+            genomes,
+            seeds,
+            stage: Stage::Reevaluation { offspring, chosen },
+        }
+    }
+
+    /// MAP-Elites: the generation's offspring enter the archive, then finish it.
+    fn insert_offspring(&mut self, offspring: Vec<Individual>, reevaluated: u64) {
+        for ind in &offspring {
+            self.archive.insert(ind);
+        }
+        self.finish_generation(offspring, reevaluated);
+    }
+
+    /// The generation's evaluated offspring become the population; its offspring and
+    /// `reevaluated` elites count as evaluations.
+    fn finish_generation(&mut self, offspring: Vec<Individual>, reevaluated: u64) {
+        self.generation += 1;
+        self.evaluations += offspring.len() as u64 + reevaluated;
         self.population = offspring;
     }
 
@@ -172,68 +388,175 @@ impl Evolution {
     }
 }
 
-/// Evaluates a generation's genomes, individual i of generation g on the trial seeds
-/// (g, i, 0..trials), every trial in parallel.
-pub fn evaluate_genomes(setup: &Setup, generation: u32, genomes: Vec<Genome>) -> Vec<Individual> {
-    let trials = setup.settings.trials as u64;
-    let seeds = |i: usize| {
-        (0..trials)
-            .map(|t| trial_seed(setup.seed, generation as u64, i as u64, t))
-            .collect()
-    };
-    let evaluations = evaluate_genomes_on(setup, genomes.iter(), seeds);
-    genomes
-        .into_iter()
-        .zip(evaluations)
-        .map(|(genome, e)| Individual {
-            genome,
-            fitness: e.fitness,
-            descriptors: e.descriptors,
-            seeds: e.seeds(),
-        })
-        .collect()
-}
-
-/// Evaluates the swarms `genomes` decode to, swarm i on the trial seeds `seeds(i)`, every
+/// Evaluates what `ask` asks here, swarm i on the trial seeds `ask.seeds()[i]`, every
 /// trial in parallel.
-fn evaluate_genomes_on<'g>(
-    setup: &Setup,
-    genomes: impl Iterator<Item = &'g Genome>,
-    seeds: impl Fn(usize) -> Vec<u64> + Sync,
-) -> Vec<Evaluation> {
+pub fn evaluate_asked(setup: &Setup, ask: &Ask) -> Vec<Evaluation> {
     let decoder = setup.decoder();
-    let controllers: Vec<Vec<Weights>> = genomes.map(|g| decoder.controllers(g)).collect();
+    let controllers: Vec<Vec<Weights>> =
+        ask.genomes.iter().map(|g| decoder.controllers(g)).collect();
     let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
-    evaluate_all(setup.sim, &teams, seeds)
+    evaluate_all(setup.sim, &teams, |i| ask.seeds[i].clone())
 }
 
-/// Re-evaluates the elites `resampling` chooses once each, every trial in parallel, folds
-/// each evaluation into its elite and rebuilds the archive. Returns the evaluations spent.
-fn resample(setup: &Setup, archive: &mut Archive, offspring: &[Individual]) -> u64 {
-    let chosen = chosen(setup.resampling, archive, offspring);
-    if chosen.is_empty() {
-        return 0;
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::test_support::easy_scene;
+
+    fn settings() -> Settings {
+        Settings {
+            population: 4,
+            generations: 10,
+            trials: 2,
+            tournament_size: 2,
+            crossover_probability: 0.5,
+            mutation_probability: 0.5,
+            weight_gene_probability: 0.1,
+            weight_sigma: 0.2,
+            allocation_gene_probability: 0.1,
+            bins: 10,
+            evaluations: None,
+        }
     }
-    let trials = setup.settings.trials as usize;
-    let mut elites = archive.elites().to_vec();
-    let seeds = |j: usize| {
-        let e = &elites[chosen[j]];
-        let round = evaluations_of(e, trials) as u64;
-        (0..trials as u64)
-            .map(|t| resample_seed(setup.seed, e.seeds[0], round, t))
-            .collect()
-    };
-    let genomes = chosen.iter().map(|&k| &elites[k].genome);
-    let evaluations = evaluate_genomes_on(setup, genomes, seeds);
-    for (&k, e) in chosen.iter().zip(&evaluations) {
-        fold_evaluation(
-            &mut elites[k],
-            trials,
-            e.fitness,
-            e.descriptors.as_array(),
-            &e.seeds(),
+
+    /// Every swarm told the same score: fitness `f`, descriptors in cell (2, 2, 2).
+    fn scores(ask: &Ask, f: f64) -> Vec<Score> {
+        let d = Descriptors {
+            dog_dog: 0.25,
+            dog_sheep: 0.25,
+            dog_pen: 0.25,
+        };
+        vec![
+            Score {
+                fitness: f,
+                descriptors: d
+            };
+            ask.genomes().len()
+        ]
+    }
+
+    #[test]
+    fn asking_changes_nothing_and_telling_moves_one_generation_on() {
+        let sim = Simulator::new(&easy_scene());
+        let settings = settings();
+        let setup = Setup {
+            algorithm: Algorithm::Shom,
+            settings: &settings,
+            seed: 7,
+            resampling: Resampling::Never,
+            sim: &sim,
+            reference: &[],
+        };
+        let mut evolution = Evolution::new(&setup);
+        let before = evolution.clone();
+        let first = evolution.ask(&setup);
+        assert_eq!(evolution.ask(&setup), first, "the same state asks the same");
+        assert_eq!(evolution, before);
+        assert_eq!((first.generation(), first.genomes().len()), (1, 4));
+        assert_eq!(
+            first.seeds()[3],
+            [trial_seed(7, 1, 3, 0), trial_seed(7, 1, 3, 1)]
+        );
+        assert_eq!(
+            evolution.tell(&setup, first.clone(), &scores(&first, 0.5)),
+            Ok(None)
+        );
+        assert_eq!((evolution.generation, evolution.evaluations), (1, 4));
+        assert_eq!(evolution.population[3].seeds, first.seeds()[3]);
+        let second = evolution.ask(&setup);
+        assert_eq!(second.generation(), 2);
+        assert_ne!(second.genomes(), first.genomes());
+    }
+
+    #[test]
+    fn a_tell_that_does_not_fit_its_ask_is_refused_and_changes_nothing() {
+        let sim = Simulator::new(&easy_scene());
+        let settings = settings();
+        let setup = Setup {
+            algorithm: Algorithm::Mhom,
+            settings: &settings,
+            seed: 7,
+            resampling: Resampling::Never,
+            sim: &sim,
+            reference: &[],
+        };
+        let mut evolution = Evolution::new(&setup);
+        let ask = evolution.ask(&setup);
+        let before = evolution.clone();
+        let fewer = &scores(&ask, 0.5)[1..];
+        let refused = evolution.tell(&setup, ask.clone(), fewer).unwrap_err();
+        assert!(
+            refused.contains("3 evaluations told for 4 swarms"),
+            "{refused}"
+        );
+        for bad in [f64::NAN, 1.5, -0.1] {
+            let mut told = scores(&ask, 0.5);
+            told[2].descriptors.dog_pen = bad;
+            let refused = evolution.tell(&setup, ask.clone(), &told).unwrap_err();
+            assert!(
+                refused.starts_with("evaluation 2: descriptor dog_pen"),
+                "{refused}"
+            );
+        }
+        assert_eq!(evolution, before);
+        evolution
+            .tell(&setup, ask.clone(), &scores(&ask, 0.5))
+            .unwrap();
+        let stale = evolution
+            .tell(&setup, ask.clone(), &scores(&ask, 0.5))
+            .unwrap_err();
+        assert!(
+            stale.contains("for generation 1, and the run is at generation 1"),
+            "{stale}"
         );
     }
-    *archive = rebuilt(archive.bins, elites);
-    chosen.len() as u64
+
+    #[test]
+    fn adaptive_resampling_asks_again_for_the_challenged_elite_before_the_offspring_go_in() {
+        let sim = Simulator::new(&easy_scene());
+        let settings = settings();
+        let setup = Setup {
+            algorithm: Algorithm::Mhom,
+            settings: &settings,
+            seed: 7,
+            resampling: Resampling::Adaptive,
+            sim: &sim,
+            reference: &[],
+        };
+        let mut evolution = Evolution::new(&setup);
+        let first = evolution.ask(&setup);
+        assert_eq!(
+            evolution.tell(&setup, first.clone(), &scores(&first, 0.5)),
+            Ok(None)
+        );
+        assert_eq!(evolution.archive.size(), 1, "every swarm fell in one cell");
+        let incumbent = evolution.archive.elites()[0].clone();
+
+        // Fitter offspring in the incumbent's cell: it is re-evaluated first.
+        let offspring = evolution.ask(&setup);
+        let again = evolution
+            .tell(&setup, offspring.clone(), &scores(&offspring, 0.9))
+            .unwrap()
+            .expect("the challenged elite is re-evaluated");
+        assert!(again.is_reevaluation());
+        assert_eq!(again.genomes(), [incumbent.genome.clone()]);
+        let round_1 = |t| resample_seed(7, incumbent.seeds[0], 1, t);
+        assert_eq!(again.seeds(), [vec![round_1(0), round_1(1)]]);
+        assert_eq!(evolution.generation, 1, "the generation is not done yet");
+
+        assert_eq!(
+            evolution.tell(&setup, again.clone(), &scores(&again, 0.3)),
+            Ok(None)
+        );
+        assert_eq!(
+            (evolution.generation, evolution.evaluations),
+            (2, 4 + 4 + 1)
+        );
+        let elite = &evolution.archive.elites()[0];
+        assert_eq!(
+            elite.fitness, 0.9,
+            "(0.5 + 0.3) / 2 = 0.4 was displaced by 0.9"
+        );
+        assert_eq!(elite.genome, offspring.genomes()[0]);
+    }
 }

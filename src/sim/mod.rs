@@ -34,7 +34,7 @@ pub mod trial;
 pub mod world;
 
 #[cfg(test)]
-mod test_support;
+pub(crate) mod test_support;
 
 pub use descriptors::Descriptors;
 pub use network::{GENES, Weights};
