@@ -539,7 +539,7 @@ mod tests {
             .unwrap()
             .expect("the challenged elite is re-evaluated");
         assert!(again.is_reevaluation());
-        assert_eq!(again.genomes(), [incumbent.genome.clone()]);
+        assert_eq!(again.genomes(), std::slice::from_ref(&incumbent.genome));
         let round_1 = |t| resample_seed(7, incumbent.seeds[0], 1, t);
         assert_eq!(again.seeds(), [vec![round_1(0), round_1(1)]]);
         assert_eq!(evolution.generation, 1, "the generation is not done yet");
