@@ -4,7 +4,7 @@ use super::progress::RunBar;
 use anyhow::{Result, bail};
 use sheepdog::evo::algorithm::GenomeKind;
 use sheepdog::evo::{Algorithm, Resampling};
-use sheepdog::experiment::experiment_file::default_settings;
+use sheepdog::experiment::experiment_file::{Overrides, default_settings};
 use sheepdog::experiment::run::dir::RunDir;
 use sheepdog::experiment::run::reference::load_reference;
 use sheepdog::experiment::scene_file::load_named_scene;
@@ -149,7 +149,14 @@ pub fn run(args: Args) -> Result<()> {
 
 /// The experiment the arguments describe, or None to take the one stored in --out.
 fn experiment(args: &Args) -> Result<Option<Experiment>> {
-    let mut e = match (&args.experiment, &args.scene, args.algorithm) {
+    let overrides = Overrides {
+        population: args.population,
+        generations: args.generations,
+        evaluations: args.evaluations,
+        resampling: args.resampling,
+        seed: args.seed,
+    };
+    let e = match (&args.experiment, &args.scene, args.algorithm) {
         (Some(path), _, _) => load_experiment(path)?,
         (None, Some(scene), Some(algorithm)) => {
             let scene = load_named_scene(&scene.to_string_lossy())?;
@@ -157,12 +164,7 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
             Experiment::named(algorithm, resampling, 1, default_settings(), scene)
         }
         _ if args.resume => {
-            if args.population.is_some()
-                || args.generations.is_some()
-                || args.evaluations.is_some()
-                || args.resampling.is_some()
-                || args.seed.is_some()
-            {
+            if !overrides.is_empty() {
                 bail!(
                     "--population, --generations, --evaluations, --resampling and --seed change an experiment: give it with --experiment or --scene and --algorithm"
                 );
@@ -171,27 +173,10 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
         }
         _ => bail!("give --experiment FILE, or --scene FILE and --algorithm NAME"),
     };
-    if let Some(p) = args.population {
-        e.settings.population = p;
+    // An experiment file keeps its name; one built from --scene was named with its
+    // re-sampling.
+    match overrides.apply(e) {
+        Ok(e) => Ok(Some(e)),
+        Err((field, message)) => bail!("--{}: {message}", field.replace('_', "-")),
     }
-    if let Some(g) = args.generations {
-        e.settings.generations = g;
-    }
-    if let Some(b) = args.evaluations {
-        e.settings.evaluations = Some(b);
-    }
-    if let Some(r) = args.resampling {
-        // An experiment file keeps its name; one built from --scene was named with it.
-        e.resampling = r;
-    }
-    if let Some(s) = args.seed {
-        e.seed = s;
-    }
-    if let Some(message) = e.resampling.problem_for(e.algorithm) {
-        bail!("--resampling: {message}");
-    }
-    if let Some((field, message)) = e.settings.problems().first() {
-        bail!("--{}: {message}", field.replace('_', "-"));
-    }
-    Ok(Some(e))
 }

@@ -65,12 +65,21 @@ pub fn evaluate_all(
     teams: &[Team],
     seeds: impl Fn(usize) -> Vec<u64> + Sync,
 ) -> Vec<Evaluation> {
+    evaluate_all_with(|team, seed| sim.run_trial(team, seed), teams, seeds)
+}
+
+/// `evaluate_all` with trials run by `run_trial` (a perturbed scene's, say).
+pub fn evaluate_all_with(
+    run_trial: impl Fn(Team, u64) -> TrialOutcome + Sync,
+    teams: &[Team],
+    seeds: impl Fn(usize) -> Vec<u64> + Sync,
+) -> Vec<Evaluation> {
     let jobs: Vec<(usize, u64)> = (0..teams.len())
         .flat_map(|i| seeds(i).into_iter().map(move |s| (i, s)))
         .collect();
     let outcomes: Vec<(usize, TrialOutcome)> = jobs
         .par_iter()
-        .map(|&(i, s)| (i, sim.run_trial(teams[i], s)))
+        .map(|&(i, s)| (i, run_trial(teams[i], s)))
         .collect();
     let mut per_team: Vec<Vec<TrialOutcome>> = vec![Vec::new(); teams.len()];
     for (i, t) in outcomes {

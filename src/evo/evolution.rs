@@ -236,19 +236,28 @@ impl Evolution {
             vary(&mut rng, &parents, &setup.variation()).0
         };
         let generation = self.generation + 1;
-        let trials = s.trials as u64;
-        let seeds = (0..genomes.len() as u64)
-            .map(|i| {
-                (0..trials)
-                    .map(|t| trial_seed(setup.seed, generation as u64, i, t))
-                    .collect()
-            })
-            .collect();
+        let seeds = generation_seeds(setup, generation, genomes.len());
         Ask {
             generation,
             genomes,
             seeds,
             stage: Stage::Offspring { rng },
+        }
+    }
+
+    /// An ask of the next generation for genomes chosen outside the loop (another search's,
+    /// such as pyribs' emitters), on the generation's own trial seeds: told, they are kept
+    /// as `setup`'s algorithm keeps offspring, so the run records that search's archive.
+    pub fn ask_for(&self, setup: &Setup, genomes: Vec<Genome>) -> Ask {
+        let generation = self.generation + 1;
+        let seeds = generation_seeds(setup, generation, genomes.len());
+        Ask {
+            generation,
+            genomes,
+            seeds,
+            stage: Stage::Offspring {
+                rng: self.rng.clone(),
+            },
         }
     }
 
@@ -386,6 +395,19 @@ impl Evolution {
             &self.population,
         )
     }
+}
+
+/// The trial seeds of a generation's swarms: swarm i of generation g runs trial t on the
+/// seed (g, i, t) (docs/MODEL.md §8).
+fn generation_seeds(setup: &Setup, generation: u32, swarms: usize) -> Vec<Vec<u64>> {
+    let trials = setup.settings.trials as u64;
+    (0..swarms as u64)
+        .map(|i| {
+            (0..trials)
+                .map(|t| trial_seed(setup.seed, generation as u64, i, t))
+                .collect()
+        })
+        .collect()
 }
 
 /// Evaluates what `ask` asks here, swarm i on the trial seeds `ask.seeds()[i]`, every

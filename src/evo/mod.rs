@@ -15,7 +15,7 @@ pub mod throughput;
 
 pub use algorithm::Algorithm;
 pub use archive::{Archive, Elite, Individual};
-pub use evaluation::{Evaluation, evaluate, evaluate_all, trial_seed};
+pub use evaluation::{Evaluation, evaluate, evaluate_all, evaluate_all_with, trial_seed};
 pub use evolution::{Ask, Evolution, Score, Setup, evaluate_asked};
 pub use genome::Genome;
 pub use metrics::GenerationMetrics;

@@ -134,6 +134,54 @@ pub struct StudyExperiment {
     pub scene_path: PathBuf,
 }
 
+/// Changes to an experiment's numbers, as `sheepdog evolve`'s flags and the Python
+/// package give them.
+#[derive(Clone, Debug, Default)]
+pub struct Overrides {
+    pub population: Option<u32>,
+    pub generations: Option<u32>,
+    pub evaluations: Option<u64>,
+    pub resampling: Option<Resampling>,
+    pub seed: Option<u64>,
+}
+
+impl Overrides {
+    pub fn is_empty(&self) -> bool {
+        self.population.is_none()
+            && self.generations.is_none()
+            && self.evaluations.is_none()
+            && self.resampling.is_none()
+            && self.seed.is_none()
+    }
+
+    /// `experiment` so changed (it keeps its name), or the first (field, problem) the
+    /// change makes.
+    pub fn apply(&self, mut e: Experiment) -> Result<Experiment, (String, String)> {
+        if let Some(p) = self.population {
+            e.settings.population = p;
+        }
+        if let Some(g) = self.generations {
+            e.settings.generations = g;
+        }
+        if let Some(b) = self.evaluations {
+            e.settings.evaluations = Some(b);
+        }
+        if let Some(r) = self.resampling {
+            e.resampling = r;
+        }
+        if let Some(s) = self.seed {
+            e.seed = s;
+        }
+        if let Some(message) = e.resampling.problem_for(e.algorithm) {
+            return Err(("resampling".into(), message));
+        }
+        match e.settings.problems().into_iter().next() {
+            Some(problem) => Err(problem),
+            None => Ok(e),
+        }
+    }
+}
+
 /// The evolution settings of docs/MODEL.md §9, shipped as `scenes/evolution.ron`.
 pub fn default_settings() -> Settings {
     const TEXT: &str = include_str!("../../scenes/evolution.ron");

@@ -102,15 +102,7 @@ impl RunDir {
                 (c.evolution, c.history, base)
             }
             None => {
-                std::fs::create_dir_all(&self.path)
-                    .with_context(|| format!("cannot create {shown}"))?;
-                for stale in [CHECKPOINT, METRICS, ARCHIVE, POPULATION, REFERENCE] {
-                    let _ = std::fs::remove_file(self.file(stale));
-                }
-                write_ron_atomic(&self.file(EXPERIMENT), &experiment)?;
-                if let Some(r) = &reference {
-                    write_ron_atomic(&self.file(REFERENCE), r)?;
-                }
+                self.write_start(&experiment, reference.as_ref())?;
                 let evolution = Evolution::start(&setup);
                 let row = MetricsRow {
                     metrics: evolution.metrics(&setup),
@@ -213,6 +205,45 @@ impl RunDir {
             }
         };
         Ok((experiment, reference, stored))
+    }
+
+    /// Writes a run driven from outside `run` (the Python package) as `run` leaves it: its
+    /// experiment (and reference archive), checkpoint and metrics, and once finished its
+    /// final population and archive. Whatever run the directory held is replaced.
+    pub fn write_run(
+        &self,
+        experiment: &Experiment,
+        reference: Option<&Archive>,
+        evolution: &Evolution,
+        history: &[MetricsRow],
+    ) -> Result<()> {
+        self.write_start(experiment, reference)?;
+        let shape = RunShape {
+            experiment,
+            reference,
+        };
+        self.save(evolution, history, &shape)?;
+        let settings = &experiment.settings;
+        if settings.finished_after(evolution.generation, evolution.evaluations) {
+            write_ron_atomic(&self.file(POPULATION), &evolution.population)?;
+            write_ron_atomic(&self.file(ARCHIVE), &evolution.archive)?;
+        }
+        Ok(())
+    }
+
+    /// A run's first files, in place of whatever run the directory held: the experiment
+    /// and, for allocations, the reference archive.
+    fn write_start(&self, experiment: &Experiment, reference: Option<&Archive>) -> Result<()> {
+        let shown = self.path.display();
+        std::fs::create_dir_all(&self.path).with_context(|| format!("cannot create {shown}"))?;
+        for stale in [CHECKPOINT, METRICS, ARCHIVE, POPULATION, REFERENCE] {
+            let _ = std::fs::remove_file(self.file(stale));
+        }
+        write_ron_atomic(&self.file(EXPERIMENT), experiment)?;
+        if let Some(r) = reference {
+            write_ron_atomic(&self.file(REFERENCE), r)?;
+        }
+        Ok(())
     }
 
     fn save(&self, evolution: &Evolution, history: &[MetricsRow], shape: &RunShape) -> Result<()> {

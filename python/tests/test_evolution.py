@@ -1,0 +1,77 @@
+"""The ask–tell `Evolution` makes `sheepdog evolve`'s run bit for bit when its asks are
+evaluated by `sheepdog.evaluate` on the seeds they give."""
+
+import csv
+import io
+
+import numpy as np
+import pytest
+
+import sheepdog
+
+
+def without_time(text: str):
+    rows = list(csv.DictReader(io.StringIO(text)))
+    for r in rows:
+        del r["elapsed_s"]
+    return rows
+
+
+@pytest.mark.parametrize(
+    "algorithm, resampling",
+    [("shom", None), ("mhom", None), ("mhom", "adaptive"), ("mhet", "archive")],
+)
+def test_ask_and_tell_make_the_run_evolve_makes(tmp_path, cli, algorithm, resampling):
+    flags = dict(population=6, generations=4, seed=5)
+    theirs = tmp_path / "evolve"
+    args = ["evolve", "--scene", "easy", "--algorithm", algorithm, "--quiet", "--out", theirs]
+    args += [a for k, v in flags.items() for a in (f"--{k}", v)]
+    if resampling:
+        args += ["--resampling", resampling]
+    cli(*args)
+
+    evo = sheepdog.Evolution(scene="easy", algorithm=algorithm, resampling=resampling, **flags)
+    asked_again = 0
+    while not evo.finished:
+        ask = evo.ask()
+        e = sheepdog.evaluate(evo.scene, ask.genomes, seeds=ask.seeds)
+        if not evo.tell(e.fitness, e.descriptors):
+            asked_again += 1
+    if resampling:
+        assert asked_again > 0, "re-sampling asks a second time in some generation"
+    ours = tmp_path / "python"
+    evo.save(ours)
+
+    for name in ["experiment.ron", "archive.ron", "population.ron"]:
+        assert (ours / name).read_text() == (theirs / name).read_text(), name
+    assert without_time((ours / "metrics.csv").read_text()) == without_time(
+        (theirs / "metrics.csv").read_text()
+    )
+    assert evo.metrics["generation"].tolist() == [1, 2, 3, 4]
+    # The saved run is one the command line reads back, every file checked, as finished.
+    resumed = cli("evolve", "--resume", "--out", ours)
+    assert "nothing left to do" in resumed.stdout + resumed.stderr
+
+
+def test_advance_evaluates_as_the_loop_does(tmp_path):
+    a = sheepdog.Evolution(scene="easy", algorithm="mhom", population=5, generations=3, seed=2)
+    b = sheepdog.Evolution(scene="easy", algorithm="mhom", population=5, generations=3, seed=2)
+    while not a.finished:
+        a.advance()
+        ask = b.ask()
+        e = sheepdog.evaluate(b.scene, ask.genomes, seeds=ask.seeds)
+        b.tell(e.fitness, e.descriptors)
+    assert a.archive.equals(b.archive)
+
+
+def test_a_told_evaluation_of_ones_own_steers_the_run():
+    """Python may swap in its own evaluation: the run keeps what it is told."""
+    evo = sheepdog.Evolution(scene="easy", algorithm="mhom", population=8, generations=3, seed=1)
+    while not evo.finished:
+        ask = evo.ask()
+        fitness = (ask.genomes[:, 0] + 1) / 2  # a made-up objective
+        descriptors = np.clip(np.abs(ask.genomes[:, 1:4]), 0, 1)
+        evo.tell(fitness, descriptors)
+    archive = evo.archive
+    assert archive["fitness"].max() == pytest.approx(evo.metrics["max_fitness"].iloc[-1])
+    assert evo.evaluations == 24
