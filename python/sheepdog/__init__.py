@@ -97,6 +97,15 @@ def _array(value, name: str, dtype, ndim: int) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=dtype)
 
 
+def _whole(value, name: str, low: int = 0, high: int = 2**64 - 1):
+    """`value` as an int in [low, high], or a ValueError naming it; None stays None."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not low <= value <= high:
+        raise ValueError(f"{name}: must be a whole number from {low} to {high}, not {value!r}")
+    return int(value)
+
+
 def evaluate(
     scene: Scene,
     genomes=None,
@@ -126,15 +135,13 @@ def evaluate(
         seeds = _array(seeds, "seeds", np.uint64, 2)
         if seeds.shape[0] == 1 and n > 1:
             seeds = np.ascontiguousarray(np.repeat(seeds, n, axis=0))
-    if trials is not None and (isinstance(trials, bool) or int(trials) != trials or trials < 1):
-        raise ValueError(f"trials: must be a whole number at least 1, not {trials!r}")
-    if isinstance(seed, bool) or int(seed) != seed or not 0 <= seed < 2**64:
-        raise ValueError(f"seed: must be a whole number from 0 to 2**64 - 1, not {seed!r}")
+    trials = _whole(trials, "trials", 1, 2**32 - 1)
+    seed = _whole(seed, "seed")
     d = _sheepdog.evaluate(
         scene,
         genomes,
-        None if trials is None else int(trials),
-        int(seed),
+        trials,
+        seed,
         seeds,
         controller,
         None if baselines is None else os.fspath(baselines),
@@ -187,7 +194,38 @@ def benchmark_weights() -> np.ndarray:
     return _sheepdog.benchmark_weights()
 
 
-class Evolution:
+class _RunFiles:
+    """What Evolution and Run share: a run's counts, metrics, archive, and saving it."""
+
+    _native: object
+
+    @property
+    def generation(self) -> int:
+        """Generations done (Run: batches evaluated); 0 before the first."""
+        return self._native.generation
+
+    @property
+    def evaluations(self) -> int:
+        return self._native.evaluations
+
+    @property
+    def metrics(self) -> pd.DataFrame:
+        """One row per generation done, the columns of the run's metrics.csv."""
+        return _read_csv(self._native.metrics_csv())
+
+    @property
+    def archive(self) -> pd.DataFrame:
+        """The archive now (SSGA: the population's projection), as ``read_archive``."""
+        return _frame(self._native.archive_csv())
+
+    def save(self, dir: PathLike, overwrite: bool = False) -> None:
+        """Writes the run as ``sheepdog evolve --out dir`` does (finished: with its final
+        archive.ron and population.ron); refuses to replace another run unless
+        `overwrite`."""
+        self._native.save(os.fspath(dir), overwrite)
+
+
+class Evolution(_RunFiles):
     """One of the tool's algorithms, driven as ask and tell.
 
         evo = sheepdog.Evolution(scene="easy", algorithm="mhom", generations=20)
@@ -225,10 +263,10 @@ class Evolution:
             scene=scene,
             algorithm=algorithm,
             reference=fspath(reference),
-            seed=seed,
-            population=population,
-            generations=generations,
-            evaluations=evaluations,
+            seed=_whole(seed, "seed"),
+            population=_whole(population, "population", 0, 2**32 - 1),
+            generations=_whole(generations, "generations", 0, 2**32 - 1),
+            evaluations=_whole(evaluations, "evaluations"),
             resampling=resampling,
         )
 
@@ -254,15 +292,6 @@ class Evolution:
         return self._native.finished
 
     @property
-    def generation(self) -> int:
-        """Generations done: 0 before the first is told."""
-        return self._native.generation
-
-    @property
-    def evaluations(self) -> int:
-        return self._native.evaluations
-
-    @property
     def name(self) -> str:
         return self._native.name
 
@@ -271,24 +300,8 @@ class Evolution:
         """The scene the run evolves on."""
         return self._native.scene
 
-    @property
-    def metrics(self) -> pd.DataFrame:
-        """One row per generation done, the columns of the run's metrics.csv."""
-        return _read_csv(self._native.metrics_csv())
 
-    @property
-    def archive(self) -> pd.DataFrame:
-        """The archive now (SSGA: the population's projection), as ``read_archive``."""
-        return _frame(self._native.archive_csv())
-
-    def save(self, dir: PathLike, overwrite: bool = False) -> None:
-        """Writes the run as ``sheepdog evolve --out dir`` does (a finished run with its
-        final archive.ron and population.ron); refuses to replace another run unless
-        `overwrite`."""
-        self._native.save(os.fspath(dir), overwrite)
-
-
-class Run:
+class Run(_RunFiles):
     """A search run elsewhere, recorded as a run of the tool.
 
     Each batch given to ``evaluate`` is evaluated here on the trial seeds of the run's next
@@ -308,27 +321,14 @@ class Run:
                  name: Optional[str] = None):
         if not isinstance(scene, Scene):
             raise ValueError("scene: give a sheepdog.Scene (Scene.load(\"easy\"))")
-        self._native = _sheepdog.Run(scene, seed=seed, trials=trials, bins=bins, name=name)
+        self._native = _sheepdog.Run(
+            scene,
+            seed=_whole(seed, "seed"),
+            trials=_whole(trials, "trials", 0, 2**32 - 1),
+            bins=_whole(bins, "bins", 0, 2**32 - 1),
+            name=name,
+        )
 
     def evaluate(self, genomes) -> Evaluation:
         """Evaluates a batch (n, 110) or (n, 110 x dogs) as the next generation."""
         return _evaluation(self._native.evaluate(_array(genomes, "genomes", np.float64, 2)))
-
-    @property
-    def generation(self) -> int:
-        return self._native.generation
-
-    @property
-    def evaluations(self) -> int:
-        return self._native.evaluations
-
-    @property
-    def metrics(self) -> pd.DataFrame:
-        return _read_csv(self._native.metrics_csv())
-
-    @property
-    def archive(self) -> pd.DataFrame:
-        return _frame(self._native.archive_csv())
-
-    def save(self, dir: PathLike, overwrite: bool = False) -> None:
-        self._native.save(os.fspath(dir), overwrite)

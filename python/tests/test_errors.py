@@ -21,8 +21,9 @@ W = np.zeros((2, sheepdog.GENES))
         (dict(), "genomes", "give genomes, or a baseline"),
         (dict(genomes=W, controller="herder"), "controller", "not both"),
         (dict(controller="shepherd"), "controller", "no baseline called `shepherd`"),
-        (dict(genomes=W, trials=0), "trials", "at least 1"),
+        (dict(genomes=W, trials=0), "trials", "whole number from 1"),
         (dict(genomes=W, trials=2.5), "trials", "whole number"),
+        (dict(genomes=W, seed=2**64), "seed", "whole number"),
         (dict(genomes=W, seed=-1), "seed", "whole number"),
         (dict(genomes=W, seeds=np.zeros((3, 2), np.uint64)), "seeds", "3 rows for 2 swarms"),
         (dict(genomes=W, seeds=[-4, 2]), "seeds", "not -4"),
@@ -64,6 +65,14 @@ def test_run_and_evolution_arguments_are_checked(tmp_path):
         sheepdog.Run(SCENE.with_perturbation("stop-2"))
     with pytest.raises(ValueError, match="^name: "):
         sheepdog.Run(SCENE, name="a b")
+    with pytest.raises(ValueError, match="^seed: "):
+        sheepdog.Run(SCENE, seed=-1)
+    with pytest.raises(ValueError, match="^trials: must be at least 1"):
+        sheepdog.Run(SCENE, trials=0)
+    with pytest.raises(ValueError, match="^bins: "):
+        sheepdog.Run(SCENE, bins=0)
+    with pytest.raises(ValueError, match="^generations: "):
+        sheepdog.Evolution(scene="easy", algorithm="mhom", generations=-3)
 
     evo = sheepdog.Evolution(scene="easy", algorithm="mhom", population=4, generations=2)
     with pytest.raises(ValueError, match="^tell: nothing was asked"):

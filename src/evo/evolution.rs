@@ -441,6 +441,23 @@ mod tests {
         }
     }
 
+    /// A run of seed 7 of `algorithm`.
+    fn setup<'a>(
+        algorithm: Algorithm,
+        resampling: Resampling,
+        sim: &'a Simulator,
+        settings: &'a Settings,
+    ) -> Setup<'a> {
+        Setup {
+            algorithm,
+            settings,
+            seed: 7,
+            resampling,
+            sim,
+            reference: &[],
+        }
+    }
+
     /// Every swarm told the same score: fitness `f`, descriptors in cell (2, 2, 2).
     fn scores(ask: &Ask, f: f64) -> Vec<Score> {
         let d = Descriptors {
@@ -459,16 +476,8 @@ mod tests {
 
     #[test]
     fn asking_changes_nothing_and_telling_moves_one_generation_on() {
-        let sim = Simulator::new(&easy_scene());
-        let settings = settings();
-        let setup = Setup {
-            algorithm: Algorithm::Shom,
-            settings: &settings,
-            seed: 7,
-            resampling: Resampling::Never,
-            sim: &sim,
-            reference: &[],
-        };
+        let (sim, settings) = (Simulator::new(&easy_scene()), settings());
+        let setup = setup(Algorithm::Shom, Resampling::Never, &sim, &settings);
         let mut evolution = Evolution::new(&setup);
         let before = evolution.clone();
         let first = evolution.ask(&setup);
@@ -492,16 +501,8 @@ mod tests {
 
     #[test]
     fn a_tell_that_does_not_fit_its_ask_is_refused_and_changes_nothing() {
-        let sim = Simulator::new(&easy_scene());
-        let settings = settings();
-        let setup = Setup {
-            algorithm: Algorithm::Mhom,
-            settings: &settings,
-            seed: 7,
-            resampling: Resampling::Never,
-            sim: &sim,
-            reference: &[],
-        };
+        let (sim, settings) = (Simulator::new(&easy_scene()), settings());
+        let setup = setup(Algorithm::Mhom, Resampling::Never, &sim, &settings);
         let mut evolution = Evolution::new(&setup);
         let ask = evolution.ask(&setup);
         let before = evolution.clone();
@@ -535,16 +536,8 @@ mod tests {
 
     #[test]
     fn adaptive_resampling_asks_again_for_the_challenged_elite_before_the_offspring_go_in() {
-        let sim = Simulator::new(&easy_scene());
-        let settings = settings();
-        let setup = Setup {
-            algorithm: Algorithm::Mhom,
-            settings: &settings,
-            seed: 7,
-            resampling: Resampling::Adaptive,
-            sim: &sim,
-            reference: &[],
-        };
+        let (sim, settings) = (Simulator::new(&easy_scene()), settings());
+        let setup = setup(Algorithm::Mhom, Resampling::Adaptive, &sim, &settings);
         let mut evolution = Evolution::new(&setup);
         let first = evolution.ask(&setup);
         assert_eq!(
