@@ -1,7 +1,10 @@
 """CMA-ME (pyribs) on the herding task, recorded as a sheepdog run.
 
 A 9 x 9 x 9 GridArchive over the three behaviour descriptors, CMA-ME's improvement
-emitters, ask and tell for a budget of trials; every batch is evaluated by
+emitters, ask and tell for a budget of trials. Weights live in [-1, 1]: solutions are
+clipped to it before they are evaluated (pyribs' bounds resample out-of-range solutions
+instead, which in 110 dimensions came to cost far more than the simulation). Every batch
+is evaluated by
 `sheepdog.Run`, which keeps the run's own archive and trial seeds and saves a run
 directory, which `sheepdog replay --best --headless` then verifies.
 
@@ -47,7 +50,6 @@ def main():
             x0=np.zeros(dim),
             sigma0=args.sigma,
             ranker="2imp",
-            bounds=[(-1.0, 1.0)] * dim,
             batch_size=args.batch,
             seed=args.seed * 1000 + k,
         )
@@ -61,7 +63,7 @@ def main():
     start = time.time()
     for it in range(1, iterations + 1):
         solutions = scheduler.ask()
-        e = run.evaluate(solutions)
+        e = run.evaluate(np.clip(solutions, -1, 1))
         scheduler.tell(e.fitness, e.descriptors)
         if it % 20 == 0 or it == iterations:
             s = archive.stats

@@ -26,7 +26,6 @@ def cma_me_run(tmp_path_factory):
             x0=np.zeros(sheepdog.GENES),
             sigma0=0.3,
             ranker="2imp",
-            bounds=[(-1.0, 1.0)] * sheepdog.GENES,
             batch_size=6,
             seed=k,
         )
@@ -36,7 +35,7 @@ def cma_me_run(tmp_path_factory):
     run = sheepdog.Run(scene, seed=7, name="cma-me-easy")
     for _ in range(4):
         solutions = scheduler.ask()
-        e = run.evaluate(solutions)
+        e = run.evaluate(np.clip(solutions, -1, 1))
         scheduler.tell(e.fitness, e.descriptors)
     dir = tmp_path_factory.mktemp("cma-me")
     run.save(dir)
