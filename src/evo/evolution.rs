@@ -1,12 +1,12 @@
-//! The evolution loop (docs/MODEL.md §9): SSGA or MAP-Elites, one generation at a time, as
-//! ask and tell. `ask` gives the swarms a generation wants evaluated and their trial
-//! seeds; `tell` takes their evaluations and keeps what the algorithm keeps. The evaluation
-//! is outside the loop: `advance` runs it here, a Python caller may run its own. The state
-//! between generations is plain data, so a checkpoint is the state itself and a resumed run
-//! continues bit for bit.
+//! The evolution loop (docs/MODEL.md §9): SSGA or MAP-Elites, a generation at a time, as
+//! ask and tell: `ask` gives the swarms a generation wants evaluated and their trial seeds,
+//! `tell` takes their scores. The evaluation is outside the loop (`advance` runs it here; a
+//! Python caller may run its own), and the state between generations is plain data, so a
+//! checkpoint is the state itself and a resumed run continues bit for bit.
 
 use super::algorithm::{Algorithm, GenomeKind, Search};
 use super::archive::{Archive, Individual};
+use super::ask::{Ask, Score, Stage};
 use super::evaluation::{Evaluation, evaluate_all, trial_seed};
 use super::genome::{Decoder, Genome, team};
 use super::metrics::GenerationMetrics;
@@ -17,7 +17,7 @@ use super::resampling::{
 use super::settings::Settings;
 use crate::sim::network::Weights;
 use crate::sim::rng::{Rng, derive_seed};
-use crate::sim::{Descriptors, Simulator, Team};
+use crate::sim::{Simulator, Team};
 use serde::{Deserialize, Serialize};
 
 /// Distinguishes the operators' stream from the trials' streams of a master seed.
@@ -75,81 +75,6 @@ impl Setup<'_> {
     }
 }
 
-/// What a generation asks to have evaluated: swarm i is `genomes()[i]`, evaluated on the
-/// trial seeds `seeds()[i]` (docs/MODEL.md §8). It carries what the generation needs when
-/// told, so the state it was asked of stays as it was until the generation is done.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Ask {
-    generation: u32,
-    genomes: Vec<Genome>,
-    seeds: Vec<Vec<u64>>,
-    stage: Stage,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-enum Stage {
-    /// The generation's new genomes (generation 1: the random population), and the
-    /// operators' stream after making them.
-    Offspring { rng: Rng },
-    /// MAP-Elites re-sampling: the archive's elites `chosen`, once the generation's
-    /// offspring were evaluated as `offspring`.
-    Reevaluation {
-        offspring: Vec<Individual>,
-        chosen: Vec<usize>,
-    },
-}
-
-impl Ask {
-    /// The generation this ask belongs to.
-    pub fn generation(&self) -> u32 {
-        self.generation
-    }
-
-    pub fn genomes(&self) -> &[Genome] {
-        &self.genomes
-    }
-
-    pub fn seeds(&self) -> &[Vec<u64>] {
-        &self.seeds
-    }
-
-    /// Whether it re-evaluates archived elites rather than new genomes.
-    pub fn is_reevaluation(&self) -> bool {
-        matches!(self.stage, Stage::Reevaluation { .. })
-    }
-}
-
-/// What one evaluation of a swarm gave, as the loop keeps it: the mean trial score and
-/// the descriptors, each in [0, 1].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Score {
-    pub fitness: f64,
-    pub descriptors: Descriptors,
-}
-
-impl Score {
-    pub fn of(e: &Evaluation) -> Score {
-        Score {
-            fitness: e.fitness,
-            descriptors: e.descriptors,
-        }
-    }
-
-    /// Why the loop cannot keep it, if it cannot: a value not a number in [0, 1].
-    fn problem(&self) -> Option<String> {
-        let d = self.descriptors;
-        [
-            ("fitness", self.fitness),
-            ("descriptor dog_dog", d.dog_dog),
-            ("descriptor dog_sheep", d.dog_sheep),
-            ("descriptor dog_pen", d.dog_pen),
-        ]
-        .into_iter()
-        .find(|(_, v)| !(0.0..=1.0).contains(v))
-        .map(|(name, v)| format!("{name} is {v}: it must be a number in [0, 1]"))
-    }
-}
-
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evolution {
     /// Generations done; generation 1 is the evaluated random population.
@@ -182,10 +107,8 @@ impl Evolution {
     }
 
     pub fn finished(&self, setup: &Setup) -> bool {
-        self.generation > 0
-            && setup
-                .settings
-                .finished_after(self.generation, self.evaluations)
+        let s = setup.settings;
+        self.generation > 0 && s.finished_after(self.generation, self.evaluations)
     }
 
     /// One more generation, evaluated here: every ask answered by `evaluate_asked`.
@@ -235,6 +158,19 @@ impl Evolution {
             let parents: Vec<&Genome> = picks.iter().map(|&k| pool[k].0).collect();
             vary(&mut rng, &parents, &setup.variation()).0
         };
+        self.offspring_ask(setup, genomes, rng)
+    }
+
+    /// An ask of the next generation for genomes chosen outside the loop (another search's,
+    /// such as pyribs' emitters), on the generation's own trial seeds: told, they are kept
+    /// as `setup`'s algorithm keeps offspring, so the run records that search's archive.
+    pub fn ask_for(&self, setup: &Setup, genomes: Vec<Genome>) -> Ask {
+        self.offspring_ask(setup, genomes, self.rng.clone())
+    }
+
+    /// The next generation's `genomes` on its trial seeds, `rng` the operators' stream
+    /// after making them.
+    fn offspring_ask(&self, setup: &Setup, genomes: Vec<Genome>, rng: Rng) -> Ask {
         let generation = self.generation + 1;
         let seeds = generation_seeds(setup, generation, genomes.len());
         Ask {
@@ -242,22 +178,6 @@ impl Evolution {
             genomes,
             seeds,
             stage: Stage::Offspring { rng },
-        }
-    }
-
-    /// An ask of the next generation for genomes chosen outside the loop (another search's,
-    /// such as pyribs' emitters), on the generation's own trial seeds: told, they are kept
-    /// as `setup`'s algorithm keeps offspring, so the run records that search's archive.
-    pub fn ask_for(&self, setup: &Setup, genomes: Vec<Genome>) -> Ask {
-        let generation = self.generation + 1;
-        let seeds = generation_seeds(setup, generation, genomes.len());
-        Ask {
-            generation,
-            genomes,
-            seeds,
-            stage: Stage::Offspring {
-                rng: self.rng.clone(),
-            },
         }
     }
 
@@ -423,6 +343,7 @@ pub fn evaluate_asked(setup: &Setup, ask: &Ask) -> Vec<Evaluation> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::Descriptors;
     use crate::sim::test_support::easy_scene;
 
     fn settings() -> Settings {

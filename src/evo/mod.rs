@@ -4,6 +4,7 @@
 
 pub mod algorithm;
 pub mod archive;
+pub mod ask;
 pub mod evaluation;
 pub mod evolution;
 pub mod genome;
@@ -15,8 +16,9 @@ pub mod throughput;
 
 pub use algorithm::Algorithm;
 pub use archive::{Archive, Elite, Individual};
+pub use ask::{Ask, Score};
 pub use evaluation::{Evaluation, evaluate, evaluate_all, evaluate_all_with, trial_seed};
-pub use evolution::{Ask, Evolution, Score, Setup, evaluate_asked};
+pub use evolution::{Evolution, Setup, evaluate_asked};
 pub use genome::Genome;
 pub use metrics::GenerationMetrics;
 pub use resampling::{Resampling, Variant};
