@@ -308,8 +308,11 @@ class Run(_RunFiles):
     generation and kept as MAP-Elites keeps offspring (a 9 x 9 x 9 grid by default), so
     ``save(dir)`` writes a run directory that ``sheepdog replay`` reproduces elite by elite
     and ``export``, ``report`` and the workbench open. Every batch has the first one's size.
+    `search` names the search in the report's tables (1 to 16 letters, digits, -, _, .),
+    where it is compared with the tool's MAP-Elites; `name` is the experiment's [default:
+    the search's, lowercased, and the scene's: "cma-me-easy"].
 
-        run = sheepdog.Run(scene, seed=1, name="cma-me-easy")
+        run = sheepdog.Run(scene, search="CMA-ME", seed=1)
         for _ in range(iterations):
             solutions = scheduler.ask()
             e = run.evaluate(solutions)
@@ -317,12 +320,13 @@ class Run(_RunFiles):
         run.save("runs/cma-me")
     """
 
-    def __init__(self, scene: Scene, *, seed: int = 1, trials: int = 3, bins: int = 9,
-                 name: Optional[str] = None):
+    def __init__(self, scene: Scene, *, search: str = "outside", seed: int = 1,
+                 trials: int = 3, bins: int = 9, name: Optional[str] = None):
         if not isinstance(scene, Scene):
             raise ValueError("scene: give a sheepdog.Scene (Scene.load(\"easy\"))")
         self._native = _sheepdog.Run(
             scene,
+            search=search,
             seed=_whole(seed, "seed"),
             trials=_whole(trials, "trials", 0, 2**32 - 1),
             bins=_whole(bins, "bins", 0, 2**32 - 1),

@@ -11,7 +11,7 @@ use crate::scene::Scene;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
-use sheepdog::evo::{Algorithm, Genome, Resampling, Score, evaluate_asked};
+use sheepdog::evo::{Algorithm, Genome, Resampling, Score, SearchName, evaluate_asked};
 use sheepdog::experiment::Experiment;
 use sheepdog::experiment::experiment_file::{default_settings, name_problem};
 use sheepdog::sim::network::GENES;
@@ -24,6 +24,7 @@ pub struct PyRun {
     trials: u32,
     bins: u32,
     name: String,
+    search: SearchName,
     /// From the first batch on: the run, whose population is the first batch's size.
     state: Option<RunState>,
 }
@@ -31,16 +32,19 @@ pub struct PyRun {
 #[pymethods]
 impl PyRun {
     #[new]
-    #[pyo3(signature = (scene, *, seed=1, trials=3, bins=9, name=None))]
+    #[pyo3(signature = (scene, *, search="outside", seed=1, trials=3, bins=9, name=None))]
     fn new(
         scene: PyRef<Scene>,
+        search: &str,
         seed: u64,
         trials: u32,
         bins: u32,
         name: Option<String>,
     ) -> PyResult<Self> {
         let scene = scene.unperturbed("scene")?.clone();
-        let name = name.unwrap_or_else(|| format!("outside-{}", scene.name));
+        let search = SearchName::new(search).map_err(|e| bad("search", e))?;
+        let name =
+            name.unwrap_or_else(|| format!("{}-{}", search.as_str().to_lowercase(), scene.name));
         if let Some(problem) = name_problem(&name) {
             return Err(bad("name", problem));
         }
@@ -56,6 +60,7 @@ impl PyRun {
             trials,
             bins,
             name,
+            search,
             state: None,
         })
     }
@@ -86,6 +91,7 @@ impl PyRun {
                 name: self.name.clone(),
                 algorithm,
                 resampling: Resampling::Never,
+                search: Some(self.search),
                 seed: self.seed,
                 settings,
                 scene: self.scene.clone(),

@@ -4,6 +4,7 @@
 
 import csv
 import io
+import shutil
 
 import numpy as np
 import pytest
@@ -32,7 +33,7 @@ def cma_me_run(tmp_path_factory):
         for k in range(2)
     ]
     scheduler = Scheduler(archive, emitters)
-    run = sheepdog.Run(scene, seed=7, name="cma-me-easy")
+    run = sheepdog.Run(scene, search="CMA-ME", seed=7)
     for _ in range(4):
         solutions = scheduler.ask()
         e = run.evaluate(np.clip(solutions, -1, 1))
@@ -79,3 +80,19 @@ def test_the_run_is_one_report_and_the_command_line_take(cma_me_run, cli, tmp_pa
     cli("report", dir, "--out", tmp_path / "report")
     assert (tmp_path / "report" / "REPORT.md").exists()
     assert run.metrics["evaluations"].tolist() == [12, 24, 36, 48]
+
+
+def test_the_report_keeps_the_search_apart_from_mhom_and_compares_the_two(cma_me_run, cli, tmp_path):
+    dir, _, _ = cma_me_run
+    study = tmp_path / "study"
+    shutil.copytree(dir, study / "cma-me-easy" / "run-1")
+    mhom = sheepdog.Evolution(scene="easy", algorithm="mhom", population=12, generations=4, seed=7)
+    while not mhom.finished:
+        mhom.advance()
+    mhom.save(study / "mhom-easy" / "run-1")
+    cli("report", study, "--out", tmp_path / "report")
+    report = (tmp_path / "report" / "REPORT.md").read_text()
+    assert "| cma-me-easy | CMA-ME | easy | 1 |" in report, "the runs table names the search"
+    assert "Table 5.8" in report and "MHOM vs CMA-ME" in report
+    ranking = report.split("Table 5.6", 1)[1].split("\n\n#", 1)[0]
+    assert "CMA-ME " in ranking and "MHOM " in ranking, "ranked apart"

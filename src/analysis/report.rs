@@ -6,11 +6,11 @@ use super::plots::{archive_figure, trend_figure};
 use super::results::{BatchResults, Metric, read_batch};
 use super::runs::Scope;
 use super::tables::{
-    comparison_markdown, comparison_tables, ranking_markdown, resampling_table, table_rows,
+    beyond_thesis_tables, comparison_markdown, comparison_tables, ranking_markdown, table_rows,
     thesis_comparison_markdown,
 };
 use crate::evo::algorithm::GenomeKind;
-use crate::evo::{Algorithm, Resampling, Variant};
+use crate::evo::{Algorithm, Variant};
 use crate::experiment::atomic::write_atomic;
 use crate::experiment::baseline_file::load_baselines;
 use crate::sim::baseline::Baseline;
@@ -110,7 +110,7 @@ pub fn write_report_with(results_dir: &Path, out: &Path, baselines: &[Baseline])
         let difficulties = results.difficulties();
         for spec in comparison_tables()
             .into_iter()
-            .chain(resampling_table(&results))
+            .chain(beyond_thesis_tables(&results))
         {
             let rows = table_rows(&spec, &results);
             md.push_str(&comparison_markdown(&spec, &rows, &difficulties));
@@ -261,15 +261,15 @@ fn robustness_section(
     } else {
         Vec::new()
     };
-    let resampling_of = |name: &str| {
+    let variant_of = |name: &str, algorithm: Algorithm| {
         results
             .experiments
             .iter()
             .find(|e| e.name == name)
-            .map_or(Resampling::Never, |e| e.resampling)
+            .map_or(Variant::from(algorithm), |e| e.variant())
     };
     let (md, mut written) =
-        super::robustness::report::section(&rows, &baselines, &settings, out, &resampling_of)?;
+        super::robustness::report::section(&rows, &baselines, &settings, out, &variant_of)?;
     figures.append(&mut written);
     Ok(md)
 }

@@ -5,7 +5,7 @@
 
 use super::corrected::CorrectedMetrics;
 use super::runs::{Scope, layout};
-use crate::evo::{Algorithm, Archive, Resampling, Variant};
+use crate::evo::{Algorithm, Archive, Resampling, SearchName, Variant};
 use crate::experiment::run::archive::ARCHIVE;
 use crate::experiment::run::dir::RunDir;
 use crate::experiment::run::experiment::EXPERIMENT;
@@ -39,6 +39,8 @@ pub struct ExperimentResults {
     pub name: String,
     pub algorithm: Algorithm,
     pub resampling: Resampling,
+    /// A search run elsewhere that the experiment's runs record (docs/MODEL.md §17).
+    pub search: Option<SearchName>,
     pub difficulty: String,
     /// The scene its runs evolved in (named `difficulty`).
     pub scene: Scene,
@@ -54,6 +56,7 @@ impl ExperimentResults {
         Variant {
             algorithm: self.algorithm,
             resampling: self.resampling,
+            search: self.search,
         }
     }
 
@@ -284,6 +287,7 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
                     name: e.name.clone(),
                     algorithm: e.algorithm,
                     resampling: e.resampling,
+                    search: e.search,
                     difficulty: e.scene.name.clone(),
                     scene: e.scene.clone(),
                     generations: e.settings.generations,
@@ -297,6 +301,7 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
         let variant = Variant {
             algorithm: e.algorithm,
             resampling: e.resampling,
+            search: e.search,
         };
         if results.variant() != variant || results.difficulty != e.scene.name {
             bail!(

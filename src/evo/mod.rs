@@ -13,6 +13,7 @@ pub mod operators;
 pub mod resampling;
 pub mod settings;
 pub mod throughput;
+pub mod variant;
 
 pub use algorithm::Algorithm;
 pub use archive::{Archive, Elite, Individual};
@@ -21,5 +22,6 @@ pub use evaluation::{Evaluation, evaluate, evaluate_all, evaluate_all_with, tria
 pub use evolution::{Evolution, Setup, evaluate_asked};
 pub use genome::Genome;
 pub use metrics::GenerationMetrics;
-pub use resampling::{Resampling, Variant};
+pub use resampling::Resampling;
 pub use settings::Settings;
+pub use variant::{SearchName, Variant};

@@ -169,44 +169,6 @@ pub fn rebuilt(bins: u32, elites: Vec<Elite>) -> Archive {
     archive
 }
 
-/// An algorithm with its re-sampling: what the report compares side by side ("MHOM",
-/// "MHOM-AS").
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Variant {
-    pub algorithm: Algorithm,
-    pub resampling: Resampling,
-}
-
-impl Variant {
-    /// The study's order: by algorithm, each followed by its re-sampling variants.
-    pub fn rank(self) -> usize {
-        let a = Algorithm::ALL
-            .iter()
-            .position(|&x| x == self.algorithm)
-            .unwrap_or(Algorithm::ALL.len());
-        let r = Resampling::ALL
-            .iter()
-            .position(|&x| x == self.resampling)
-            .unwrap_or(0);
-        a * Resampling::ALL.len() + r
-    }
-}
-
-impl From<Algorithm> for Variant {
-    fn from(algorithm: Algorithm) -> Self {
-        Variant {
-            algorithm,
-            resampling: Resampling::Never,
-        }
-    }
-}
-
-impl fmt::Display for Variant {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}{}", self.algorithm, self.resampling.suffix())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,7 +3,7 @@
 
 use super::ron_file::{FileError, Problem, read_ron};
 use super::scene_file::load_scene;
-use crate::evo::{Algorithm, Resampling, Settings};
+use crate::evo::{Algorithm, Resampling, SearchName, Settings};
 use crate::sim::Scene;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -34,6 +34,10 @@ pub struct Experiment {
     /// thesis].
     #[serde(default, skip_serializing_if = "Resampling::is_never")]
     pub resampling: Resampling,
+    /// The search that chose the genomes when it is not the algorithm's own: a search run
+    /// elsewhere, recorded as a run of `algorithm` (docs/MODEL.md §17) [default: none].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub search: Option<SearchName>,
     pub seed: u64,
     pub settings: Settings,
     pub scene: Scene,
@@ -58,6 +62,7 @@ impl Experiment {
             ),
             algorithm,
             resampling,
+            search: None,
             seed,
             settings,
             scene,
@@ -235,6 +240,7 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, FileError> {
         name: file.name,
         algorithm: file.algorithm,
         resampling: file.resampling,
+        search: None,
         seed: file.seed,
         settings: file.settings,
         scene,
@@ -317,6 +323,7 @@ impl Study {
             name: e.name.clone(),
             algorithm: e.algorithm,
             resampling: e.resampling,
+            search: None,
             seed: self.seed + k as u64,
             settings: self.settings.clone(),
             scene: e.scene.clone(),

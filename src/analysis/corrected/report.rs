@@ -6,7 +6,7 @@ use crate::analysis::plots::{BoxPanel, box_figure};
 use crate::analysis::results::{BatchResults, ExperimentResults, Metric};
 use crate::analysis::stats;
 use crate::analysis::tables::{
-    TableSpec, TestRow, comparison_markdown, comparison_tables, resampling_table, table_rows_of,
+    TableSpec, TestRow, beyond_thesis_tables, comparison_markdown, comparison_tables, table_rows_of,
 };
 use crate::evo::Variant;
 use anyhow::Result;
@@ -151,7 +151,7 @@ pub fn section(results: &BatchResults, out: &Path) -> Result<Option<(String, Vec
     let mut pairs: Vec<(TestRow, TestRow)> = Vec::new();
     for spec in comparison_tables()
         .into_iter()
-        .chain(resampling_table(results))
+        .chain(beyond_thesis_tables(results))
     {
         let raw: Vec<Metric> = spec
             .metrics

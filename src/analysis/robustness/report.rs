@@ -10,7 +10,7 @@ use crate::analysis::stats;
 use crate::analysis::tables::{
     Pairing, TableSpec, TestRow, comparison_markdown, comparison_tables, table_rows_of,
 };
-use crate::evo::{Algorithm, Resampling, Variant};
+use crate::evo::{Algorithm, Variant};
 use anyhow::Result;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -29,7 +29,7 @@ struct RunValues {
 fn run_values(
     rows: &[Row],
     settings: &MeasureSettings,
-    resampling_of: &dyn Fn(&str) -> Resampling,
+    variant_of: &dyn Fn(&str, Algorithm) -> Variant,
 ) -> Vec<RunValues> {
     let unperturbed: Vec<&str> = settings
         .perturbations
@@ -56,10 +56,7 @@ fn run_values(
             let impacts: Vec<f64> = perturbed.iter().map(|r| r.fault_impact()).collect();
             let recovered: Vec<f64> = perturbed.iter().map(|r| r.recovered).collect();
             RunValues {
-                algorithm: Variant {
-                    algorithm: mine[0].algorithm,
-                    resampling: resampling_of(e),
-                },
+                algorithm: variant_of(e, mine[0].algorithm),
                 difficulty: mine[0].difficulty.clone(),
                 archive: mine[0].archive_fitness,
                 nominal: mine[0].nominal,
@@ -98,18 +95,19 @@ fn mean_text(v: &[f64]) -> String {
     stats::mean(v).map_or("—".into(), |m| format!("{m:.3}"))
 }
 
-/// The section, its figures written into `out`; `resampling_of` says how each experiment
-/// (by name) re-sampled, which robustness.csv does not record.
+/// The section, its figures written into `out`; `variant_of` says what each experiment
+/// (by name, with its algorithm) is: how it re-sampled, or the search run elsewhere it
+/// records, which robustness.csv does not say.
 pub fn section(
     rows: &[Row],
     baselines: &[BaselineRow],
     settings: &MeasureSettings,
     out: &Path,
-    resampling_of: &dyn Fn(&str) -> Resampling,
+    variant_of: &dyn Fn(&str, Algorithm) -> Variant,
 ) -> Result<(String, Vec<PathBuf>)> {
     let mut md = String::from("## Robustness\n\n");
     let mut figures = Vec::new();
-    let runs = run_values(rows, settings, resampling_of);
+    let runs = run_values(rows, settings, variant_of);
     let mut difficulties: Vec<String> = runs.iter().map(|r| r.difficulty.clone()).collect();
     difficulties.sort_by_key(|d| difficulty_rank(d));
     difficulties.dedup();
@@ -245,8 +243,7 @@ pub fn section(
                 let mine: Vec<&Row> = rows
                     .iter()
                     .filter(|r| {
-                        r.algorithm == a.algorithm
-                            && resampling_of(&r.experiment) == a.resampling
+                        variant_of(&r.experiment, r.algorithm) == a
                             && &r.difficulty == d
                             && r.perturbation == p.name
                     })
