@@ -298,11 +298,7 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
             }
         };
         let results = &mut experiments[k];
-        let variant = Variant {
-            algorithm: e.algorithm,
-            resampling: e.resampling,
-            search: e.search,
-        };
+        let variant = e.variant();
         if results.variant() != variant || results.difficulty != e.scene.name {
             bail!(
                 "{}: experiment `{}` is {} on {} here but {} on {} in {}",

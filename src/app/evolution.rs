@@ -268,7 +268,10 @@ pub fn poll_evolution(link: Option<Res<EvolutionLink>>, mut view: ResMut<Evoluti
                 if let (Some(e), Some(last)) = (&view.experiment, view.history.last()) {
                     view.status = format!(
                         "{} on {}: generation {} of {}",
-                        e.algorithm, e.scene.name, last.metrics.generation, e.settings.generations
+                        e.variant(),
+                        e.scene.name,
+                        last.metrics.generation,
+                        e.settings.generations
                     );
                 }
             }

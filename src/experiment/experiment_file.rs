@@ -3,7 +3,7 @@
 
 use super::ron_file::{FileError, Problem, read_ron};
 use super::scene_file::load_scene;
-use crate::evo::{Algorithm, Resampling, SearchName, Settings};
+use crate::evo::{Algorithm, Resampling, SearchName, Settings, Variant};
 use crate::sim::Scene;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -44,6 +44,16 @@ pub struct Experiment {
 }
 
 impl Experiment {
+    /// What the report compares it as: its algorithm with its re-sampling ("MHOM-AS"), or
+    /// the search run elsewhere it records ("CMA-ME").
+    pub fn variant(&self) -> Variant {
+        Variant {
+            algorithm: self.algorithm,
+            resampling: self.resampling,
+            search: self.search,
+        }
+    }
+
     /// An experiment named as the command line and the workbench name theirs: the
     /// algorithm, its re-sampling suffix and the scene ("mhom-easy", "mhom-as-easy").
     pub fn named(
