@@ -270,6 +270,14 @@ class Evolution(_RunFiles):
             resampling=resampling,
         )
 
+    @classmethod
+    def resume(cls, dir: PathLike) -> "Evolution":
+        """The run a directory holds (written by ``sheepdog evolve`` or ``save``), to go
+        on with: every file checked as ``sheepdog evolve --resume`` checks them."""
+        evolution = cls.__new__(cls)
+        evolution._native = _sheepdog.Evolution.resume(os.fspath(dir))
+        return evolution
+
     def ask(self) -> Ask:
         """What the generation under way asks to have evaluated (the same until told)."""
         d = self._native.ask()

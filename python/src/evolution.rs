@@ -104,6 +104,16 @@ impl PyEvolution {
         })
     }
 
+    /// The run a directory holds (as `sheepdog evolve` or `save` wrote it), to go on with;
+    /// every file checked as `sheepdog evolve --resume` checks them.
+    #[staticmethod]
+    fn resume(dir: PathBuf) -> PyResult<Self> {
+        Ok(PyEvolution {
+            state: RunState::resumed(&dir)?,
+            pending: None,
+        })
+    }
+
     /// What the generation under way asks to have evaluated: a dict of `generation`,
     /// `genomes` (n, 110 × controllers: each swarm's controllers, decoded),
     /// `seeds` (n, trials) and `reevaluation` (re-sampled elites rather than offspring).

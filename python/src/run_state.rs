@@ -10,6 +10,7 @@ use sheepdog::experiment::export::Exported;
 use sheepdog::experiment::run::checkpoint::CHECKPOINT;
 use sheepdog::experiment::run::dir::RunDir;
 use sheepdog::experiment::run::metrics::{MetricsRow, metrics_csv};
+use sheepdog::experiment::run::reference::reference_controllers;
 use sheepdog::sim::Simulator;
 use sheepdog::sim::network::Weights;
 use std::path::Path;
@@ -23,6 +24,8 @@ pub struct RunState {
     pub evolution: Evolution,
     pub history: Vec<MetricsRow>,
     clock: Instant,
+    /// The wall time a resumed run had taken before.
+    elapsed_before: f64,
 }
 
 impl RunState {
@@ -45,7 +48,23 @@ impl RunState {
             evolution,
             history: Vec::new(),
             clock: Instant::now(),
+            elapsed_before: 0.0,
         })
+    }
+
+    /// A run read back from its directory, to go on with.
+    pub fn resumed(dir: &Path) -> PyResult<Self> {
+        let (experiment, reference, evolution, history) =
+            RunDir::new(dir).resumed().map_err(|e| refused("dir", e))?;
+        let controllers = match &reference {
+            Some(r) => reference_controllers(r).map_err(|e| refused("dir", e))?,
+            None => Vec::new(),
+        };
+        let mut state = RunState::new(experiment, reference, controllers)?;
+        state.elapsed_before = history.last().map_or(0.0, |r| r.elapsed_s);
+        state.evolution = evolution;
+        state.history = history;
+        Ok(state)
     }
 
     pub fn setup(&self) -> Setup<'_> {
@@ -64,7 +83,7 @@ impl RunState {
             let metrics = self.evolution.metrics(&setup);
             self.history.push(MetricsRow {
                 metrics,
-                elapsed_s: self.clock.elapsed().as_secs_f64(),
+                elapsed_s: self.elapsed_before + self.clock.elapsed().as_secs_f64(),
             });
         }
         Ok(next)

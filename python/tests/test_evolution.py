@@ -75,3 +75,25 @@ def test_a_told_evaluation_of_ones_own_steers_the_run():
     archive = evo.archive
     assert archive["fitness"].max() == pytest.approx(evo.metrics["max_fitness"].iloc[-1])
     assert evo.evaluations == 24
+
+
+def test_a_run_stopped_by_evolve_resumes_in_python_to_the_same_end(tmp_path, cli):
+    flags = ["--scene", "easy", "--algorithm", "mhom", "--population", 6, "--generations", 4,
+             "--seed", 9, "--resampling", "adaptive", "--quiet"]
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    cli("evolve", *flags, "--out", whole)
+    cli("evolve", *flags, "--out", part, "--stop-after", 2)
+    evo = sheepdog.Evolution.resume(part)
+    assert (evo.generation, evo.finished) == (2, False)
+    while not evo.finished:
+        ask = evo.ask()
+        e = sheepdog.evaluate(evo.scene, ask.genomes, seeds=ask.seeds)
+        evo.tell(e.fitness, e.descriptors)
+    evo.save(part, overwrite=True)
+    for name in ["archive.ron", "population.ron"]:
+        assert (part / name).read_text() == (whole / name).read_text(), name
+    assert without_time((part / "metrics.csv").read_text()) == without_time(
+        (whole / "metrics.csv").read_text()
+    )
+    with pytest.raises(ValueError, match="^dir: .*holds no run to resume"):
+        sheepdog.Evolution.resume(tmp_path / "empty")

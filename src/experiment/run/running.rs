@@ -207,6 +207,32 @@ impl RunDir {
         Ok((experiment, reference, stored))
     }
 
+    /// The run this directory holds, to go on with outside `run` (the Python package): its
+    /// experiment, reference archive, state and history, every file checked and the
+    /// simulation version matched as `run` checks them on resuming.
+    pub fn resumed(&self) -> Result<(Experiment, Option<Archive>, Evolution, Vec<MetricsRow>)> {
+        if !self.file(CHECKPOINT).exists() {
+            bail!(
+                "{} holds no run to resume: it has no {CHECKPOINT}",
+                self.path.display()
+            );
+        }
+        let options = RunOptions {
+            resume: true,
+            ..RunOptions::default()
+        };
+        let (experiment, reference, stored) = self.open(None, None, &options)?;
+        let checkpoint = stored
+            .with_context(|| format!("{} holds no checkpoint to resume", self.path.display()))?
+            .checkpoint;
+        Ok((
+            experiment,
+            reference,
+            checkpoint.evolution,
+            checkpoint.history,
+        ))
+    }
+
     /// Writes a run driven from outside `run` (the Python package) as `run` leaves it: its
     /// experiment (and reference archive), checkpoint and metrics, and once finished its
     /// final population and archive. Whatever run the directory held is replaced.
