@@ -5,7 +5,7 @@
 use crate::errors::{bad, refused};
 use crate::scene::Scene;
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2};
+use numpy::{Element, IntoPyArray, PyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sheepdog::evo::genome::team;
@@ -108,6 +108,17 @@ fn trial_seeds(
     }
 }
 
+/// Sets `d[key]` to a numpy array of `shape` holding `data` row by row.
+pub fn set_matrix<T: Element>(
+    d: &Bound<'_, PyDict>,
+    key: &str,
+    shape: (usize, usize),
+    data: Vec<T>,
+) -> PyResult<()> {
+    let array = Array2::from_shape_vec(shape, data).map_err(|e| bad(key, e))?;
+    d.set_item(key, array.into_pyarray(d.py()))
+}
+
 /// What `evaluate` gives Python: arrays by swarm.
 pub fn as_dict<'py>(py: Python<'py>, evaluations: &[Evaluation]) -> PyResult<Bound<'py, PyDict>> {
     let n = evaluations.len();
@@ -122,27 +133,11 @@ pub fn as_dict<'py>(py: Python<'py>, evaluations: &[Evaluation]) -> PyResult<Bou
         .flat_map(|e| e.trials.iter().map(|t| t.captured))
         .collect();
     let seeds: Vec<u64> = evaluations.iter().flat_map(|e| e.seeds()).collect();
-    let shape = |what: &str, e: numpy::ndarray::ShapeError| bad(what, e);
     let d = PyDict::new(py);
     d.set_item("fitness", PyArray1::from_vec(py, fitness))?;
-    d.set_item(
-        "descriptors",
-        Array2::from_shape_vec((n, 3), descriptors)
-            .map_err(|e| shape("descriptors", e))?
-            .into_pyarray(py),
-    )?;
-    d.set_item(
-        "captured",
-        Array2::from_shape_vec((n, trials), captured)
-            .map_err(|e| shape("captured", e))?
-            .into_pyarray(py),
-    )?;
-    d.set_item(
-        "seeds",
-        Array2::from_shape_vec((n, trials), seeds)
-            .map_err(|e| shape("seeds", e))?
-            .into_pyarray(py),
-    )?;
+    set_matrix(&d, "descriptors", (n, 3), descriptors)?;
+    set_matrix(&d, "captured", (n, trials), captured)?;
+    set_matrix(&d, "seeds", (n, trials), seeds)?;
     Ok(d)
 }
 

@@ -3,11 +3,10 @@
 //! the run as `sheepdog evolve` would have written it.
 
 use crate::errors::{bad, refused};
-use crate::evaluate::as_dict;
+use crate::evaluate::{as_dict, set_matrix};
 use crate::run_state::RunState;
 use crate::scene::Scene;
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use sheepdog::evo::{Algorithm, Ask, Resampling, Score, evaluate_asked};
@@ -139,18 +138,8 @@ impl PyEvolution {
         let d = PyDict::new(py);
         d.set_item("generation", ask.generation())?;
         d.set_item("reevaluation", ask.is_reevaluation())?;
-        d.set_item(
-            "genomes",
-            Array2::from_shape_vec((n, width), swarms.concat())
-                .map_err(|e| bad("genomes", e))?
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "seeds",
-            Array2::from_shape_vec((n, trials), ask.seeds().concat())
-                .map_err(|e| bad("seeds", e))?
-                .into_pyarray(py),
-        )?;
+        set_matrix(&d, "genomes", (n, width), swarms.concat())?;
+        set_matrix(&d, "seeds", (n, trials), ask.seeds().concat())?;
         self.pending = Some(ask);
         Ok(d)
     }
