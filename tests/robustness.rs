@@ -118,6 +118,7 @@ fn a_swarm_that_never_moves_is_scored_by_fresh_trials_not_by_its_record() {
         Some(&pfile),
         &how(12, 3),
         false,
+        &|| false,
         &mut Seen::default(),
     )
     .unwrap();
@@ -185,24 +186,118 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
     evolve(&study.join("shom-easy/run-1"), 6);
     let pfile = perturbation_file(dir.path());
     let mut seen = Seen::default();
-    measure(&study, &study, Some(&pfile), &how(6, 2), false, &mut seen).unwrap();
+    measure(
+        &study,
+        &study,
+        Some(&pfile),
+        &how(6, 2),
+        false,
+        &|| false,
+        &mut seen,
+    )
+    .unwrap();
     assert_eq!((seen.measured, seen.skipped), (2, 0));
     let csv = study.join(CSV);
     let whole = std::fs::read_to_string(&csv).unwrap();
 
-    // As if stopped after the first run: its rows only.
+    // Each run's rows are in its own files too, and the study's file is their merge.
+    let own = |k: u32| {
+        std::fs::read_to_string(study.join(format!("shom-easy/run-{k}")).join(CSV)).unwrap()
+    };
+    assert_eq!(
+        whole,
+        own(0)
+            + own(1)
+                .lines()
+                .skip(1)
+                .map(|l| format!("{l}\n"))
+                .collect::<String>()
+                .as_str()
+    );
+    // As if stopped after the first run: the second's files missing, the merge of the
+    // first only.
+    for file in [CSV, "robustness.ron"] {
+        std::fs::remove_file(study.join("shom-easy/run-1").join(file)).unwrap();
+    }
     let first: Vec<&str> = whole
         .lines()
         .filter(|l| !l.starts_with("shom-easy,1,"))
         .collect();
     std::fs::write(&csv, first.join("\n") + "\n").unwrap();
     let mut seen = Seen::default();
-    measure(&study, &study, Some(&pfile), &how(6, 2), false, &mut seen).unwrap();
+    measure(
+        &study,
+        &study,
+        Some(&pfile),
+        &how(6, 2),
+        false,
+        &|| false,
+        &mut seen,
+    )
+    .unwrap();
     assert_eq!(
         (seen.measured, seen.skipped),
         (1, 1),
         "only the missing run"
     );
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), whole);
+    // A study measured before runs had files of their own: its rows are taken, not
+    // measured again, and each run gets its files from them.
+    for k in 0..2 {
+        for file in [CSV, "robustness.ron"] {
+            std::fs::remove_file(study.join(format!("shom-easy/run-{k}")).join(file)).unwrap();
+        }
+    }
+    let mut seen = Seen::default();
+    measure(
+        &study,
+        &study,
+        Some(&pfile),
+        &how(6, 2),
+        false,
+        &|| false,
+        &mut seen,
+    )
+    .unwrap();
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), whole);
+    assert_eq!(
+        own(1),
+        std::fs::read_to_string(study.join("shom-easy/run-1").join(CSV)).unwrap()
+    );
+    // A stop before the second run: the first's rows merged, the second left for the next
+    // measurement, and the baselines too.
+    std::fs::remove_file(study.join("shom-easy/run-1").join(CSV)).unwrap();
+    std::fs::remove_file(&csv).unwrap();
+    let stop_after_first = std::cell::Cell::new(0);
+    let stop = || {
+        stop_after_first.set(stop_after_first.get() + 1);
+        stop_after_first.get() > 1
+    };
+    let summary = measure(
+        &study,
+        &study,
+        Some(&pfile),
+        &how(6, 2),
+        false,
+        &stop,
+        &mut Seen::default(),
+    )
+    .unwrap();
+    assert!(summary.stopped && summary.left == 1, "{}", summary.left);
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap(),
+        first.join("\n") + "\n"
+    );
+    measure(
+        &study,
+        &study,
+        Some(&pfile),
+        &how(6, 2),
+        false,
+        &|| false,
+        &mut Seen::default(),
+    )
+    .unwrap();
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), whole);
     // The baselines were measured once and kept on resuming; other baseline parameters
     // are measured again without measuring the runs again.
@@ -214,12 +309,30 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
     };
     h.gain = 2.0;
     let mut seen = Seen::default();
-    measure(&study, &study, Some(&pfile), &other, false, &mut seen).unwrap();
+    measure(
+        &study,
+        &study,
+        Some(&pfile),
+        &other,
+        false,
+        &|| false,
+        &mut seen,
+    )
+    .unwrap();
     assert_eq!((seen.measured, seen.skipped), (0, 2));
     let remeasured = std::fs::read_to_string(&baselines_csv).unwrap();
     assert_ne!(remeasured, measured_baselines, "the herder's rows changed");
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), whole);
-    measure(&study, &study, Some(&pfile), &how(6, 2), false, &mut seen).unwrap();
+    measure(
+        &study,
+        &study,
+        Some(&pfile),
+        &how(6, 2),
+        false,
+        &|| false,
+        &mut seen,
+    )
+    .unwrap();
     assert_eq!(
         std::fs::read_to_string(&baselines_csv).unwrap(),
         measured_baselines
@@ -231,6 +344,7 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
         Some(&pfile),
         &how(7, 2),
         false,
+        &|| false,
         &mut Seen::default(),
     )
     .err()
@@ -275,6 +389,7 @@ fn the_same_rows_on_one_thread_and_on_two() {
                 Some(&pfile),
                 &how(8, 4),
                 false,
+                &|| false,
                 &mut Seen::default(),
             )
         })

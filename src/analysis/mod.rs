@@ -2,12 +2,14 @@
 //! under a results directory, and a finished run read for measuring. Above it, the
 //! measurements: `corrected` (re-evaluated archive metrics), `robustness` (under
 //! perturbations), `results` (every run's metrics, archive and corrected metrics, as the
-//! report compares them); `baselines`, the hand-designed baselines as yardsticks. Then the
+//! report compares them); `baselines`, the hand-designed baselines as yardsticks; `measured`,
+//! which of a study's runs are measured as its plan asks. Then the
 //! report: `stats`, the thesis' `tables` as Markdown and its figures (`plots`) as PNG, and
 //! `report`, which writes them.
 
 pub mod baselines;
 pub mod corrected;
+pub mod measured;
 pub mod plots;
 pub mod report;
 pub mod results;

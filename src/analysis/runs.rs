@@ -115,6 +115,14 @@ pub fn find_runs(dir: &Path) -> Result<Found> {
     Ok(found)
 }
 
+/// A run's number, from its directory's name (`run-<k>`); 0 for a directory named otherwise
+/// (a run `sheepdog evolve` wrote).
+pub fn run_index(run_dir: &Path) -> u32 {
+    run_number(run_dir)
+        .and_then(|k| u32::try_from(k).ok())
+        .unwrap_or(0)
+}
+
 /// A finished run, read for measuring.
 pub struct MeasuredRun {
     pub dir: PathBuf,
@@ -140,12 +148,7 @@ impl MeasuredRun {
     pub fn read(dir: &Path) -> Result<Self> {
         let rd = RunDir::new(dir);
         let experiment = rd.experiment()?;
-        let run = dir
-            .file_name()
-            .and_then(|n| n.to_str())
-            .and_then(|n| n.strip_prefix("run-"))
-            .and_then(|k| k.parse().ok())
-            .unwrap_or(0);
+        let run = run_index(dir);
         let reference = match experiment.algorithm.genome_kind() {
             GenomeKind::Allocation => reference_controllers(&rd.reference()?)
                 .with_context(|| format!("the reference archive of {}", dir.display()))?,

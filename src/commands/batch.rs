@@ -2,17 +2,21 @@
 
 use super::progress::{RunBar, StudyBar};
 use anyhow::{Result, bail};
+use sheepdog::analysis::corrected::{self, Outcome};
 use sheepdog::analysis::robustness::measure::Measure;
 use sheepdog::analysis::robustness::recovery::SearchSettings;
+use sheepdog::analysis::robustness::table::CSV;
+use sheepdog::analysis::robustness::{RunRows, measure_one};
 use sheepdog::evo::Evolution;
 use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::experiment::run::metrics::MetricsRow;
+use sheepdog::experiment::run::running::RunControl;
 use sheepdog::experiment::study::batch::{
-    BatchObserver, BatchOutcome, PlannedRun, effective_study, plan, run_batch,
+    BatchObserver, BatchOutcome, PlannedRun, checked_status, effective_study, plan, run_batch,
 };
 use sheepdog::experiment::study::plan::write_plan;
-use sheepdog::experiment::{RunDir, RunStatus, load_study};
-use std::path::PathBuf;
+use sheepdog::experiment::{RunStatus, load_study};
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(clap::Args)]
@@ -29,26 +33,74 @@ pub struct Args {
     /// every run].
     #[arg(long, value_name = "K")]
     run: Option<u32>,
-    /// Skip the robustness phase the study file asks for.
+    /// Skip the robustness phase the study file asks for: each finished run's champion
+    /// under the perturbations, then all runs' rows merged into OUT/robustness.csv.
     #[arg(long)]
     no_robustness: bool,
     /// Skip the corrected metrics of each finished run (its final elites re-evaluated on
     /// the study's `corrected_trials` fresh trials).
     #[arg(long)]
     no_corrected: bool,
+    /// Evolve nothing: only measure the selected runs, which must be finished (a cluster's
+    /// measurement task). With --run, nothing is merged.
+    #[arg(long)]
+    measure_only: bool,
     /// No progress output.
     #[arg(long)]
     quiet: bool,
 }
 
-struct Progress {
+struct Progress<'a> {
     quiet: bool,
     study: StudyBar,
     bar: Option<RunBar>,
-    start: Instant,
+    measuring: Measuring<'a>,
 }
 
-impl BatchObserver for Progress {
+/// What is measured of each run as soon as it is finished.
+struct Measuring<'a> {
+    corrected_trials: Option<u32>,
+    robustness: Option<(Option<&'a Path>, Measure)>,
+    control: &'a RunControl,
+}
+
+impl Measuring<'_> {
+    /// The run's corrected metrics and its robustness rows, in its own files; what is
+    /// measured already is kept, and a stop signal leaves the rest for the next batch.
+    fn measure(&self, run: &PlannedRun, say: &dyn Fn(&str)) -> Result<()> {
+        let label = format!("{} run {}", run.experiment.name, run.run);
+        if let Some(trials) = self.corrected_trials {
+            if super::signals::stopped(self.control) {
+                return Ok(());
+            }
+            if let Outcome::Measured(m) = corrected::measure(&run.dir, trials, false)? {
+                say(&format!(
+                    "{label}: corrected metrics on {trials} trials: archive size {}, max fitness {:.3}, QD score {:.2}",
+                    m.archive_size, m.max_fitness, m.qd_score
+                ));
+            }
+        }
+        if let Some((perturbations, how)) = &self.robustness {
+            if super::signals::stopped(self.control) {
+                return Ok(());
+            }
+            if let RunRows::Measured(rows) = measure_one(&run.dir, *perturbations, how)? {
+                let worst = rows
+                    .iter()
+                    .map(|r| r.fault_impact())
+                    .fold(f64::NEG_INFINITY, f64::max);
+                say(&format!(
+                    "{label}: robustness: nominal {:.3}, largest fault impact {worst:.3} over {} perturbations",
+                    rows.first().map_or(0.0, |r| r.nominal),
+                    rows.len()
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl BatchObserver for Progress<'_> {
     fn run_started(&mut self, index: usize, total: usize, run: &PlannedRun, status: &RunStatus) {
         let generations = run.experiment.settings.expected_generations();
         let (state, already) = match status {
@@ -87,82 +139,138 @@ impl BatchObserver for Progress {
         );
     }
 
-    fn run_ended(&mut self, index: usize, total: usize, _: &PlannedRun, _skipped: bool) {
+    fn run_ended(&mut self, _: usize, _: usize, _: &PlannedRun, _skipped: bool) {
         if let Some(bar) = self.bar.take() {
             bar.finish();
         }
         self.study.run_ended();
-        if index + 1 == total {
-            self.study.finish();
-            if !self.quiet {
-                eprintln!(
-                    "batch done: {total} runs, {:.0} s",
-                    self.start.elapsed().as_secs_f64()
-                );
+    }
+
+    fn run_finished(&mut self, run: &PlannedRun) -> Result<()> {
+        let (quiet, study) = (self.quiet, &self.study);
+        self.measuring.measure(run, &|line| {
+            if !quiet {
+                study.println(line);
             }
-        }
+        })
     }
 }
 
 pub fn run(args: Args) -> Result<()> {
+    let start = Instant::now();
     let study = load_study(&args.study)?;
     let options = args.overrides.options(args.run);
     let planned = plan(&study, &args.out, &options)?;
     write_plan(&effective_study(&study, &options)?, &args.out)?;
-    let generations: u64 = planned
-        .iter()
-        .map(|r| r.experiment.settings.expected_generations() as u64)
-        .sum();
-    let mut progress = Progress {
-        quiet: args.quiet,
-        study: StudyBar::new(args.quiet, planned.len(), generations),
-        bar: None,
-        start: Instant::now(),
-    };
     let control = super::signals::stop_on_signal()?;
-    if let BatchOutcome::Stopped { run, generation } =
-        run_batch(&planned, &mut progress, Some(control))?
-    {
-        bail!(
-            "stopped by a signal after generation {generation} of {}: its checkpoint is written; the same command again resumes it",
-            run.display()
-        );
-    }
-    if study.corrected_trials > 0 && !args.no_corrected {
-        let finished: Vec<PathBuf> = planned
-            .iter()
-            .filter(|r| matches!(RunDir::new(&r.dir).status(), Ok(RunStatus::Finished)))
-            .map(|r| r.dir.clone())
-            .collect();
-        if !args.quiet {
-            eprintln!(
-                "corrected metrics: each finished run's final elites on {} fresh trials",
-                study.corrected_trials
-            );
-        }
-        super::corrected::measure_runs(&finished, study.corrected_trials, false, args.quiet)?;
-    }
-    if let Some(phase) = study.robustness.as_ref().filter(|_| !args.no_robustness) {
-        if !args.quiet {
-            eprintln!(
-                "robustness: {} test trials, a budget of {} evaluations, seed {}",
-                phase.trials, phase.budget, phase.seed
-            );
-        }
-        let how = Measure {
+    let phase = study.robustness.as_ref().filter(|_| !args.no_robustness);
+    let how = match phase {
+        Some(phase) => Some(Measure {
             seed: phase.seed,
             trials: phase.trials,
             search: SearchSettings::with_budget(phase.budget),
             baselines: load_baselines(None)?,
+        }),
+        None => None,
+    };
+    let measuring = Measuring {
+        corrected_trials: (study.corrected_trials > 0 && !args.no_corrected)
+            .then_some(study.corrected_trials),
+        robustness: phase
+            .zip(how.clone())
+            .map(|(p, how)| (p.perturbations.as_deref(), how)),
+        control: &control,
+    };
+    if args.measure_only {
+        measure_only(&planned, &measuring, args.quiet)?;
+    } else {
+        let generations: u64 = planned
+            .iter()
+            .map(|r| r.experiment.settings.expected_generations() as u64)
+            .sum();
+        let mut progress = Progress {
+            quiet: args.quiet,
+            study: StudyBar::new(args.quiet, planned.len(), generations),
+            bar: None,
+            measuring,
         };
+        let outcome = run_batch(&planned, &mut progress, Some(control.clone()))?;
+        progress.study.finish();
+        match outcome {
+            BatchOutcome::Finished => {}
+            BatchOutcome::Stopped { run, generation } => bail!(
+                "stopped by a signal after generation {generation} of {}: its checkpoint is written; the same command again resumes it",
+                run.display()
+            ),
+            BatchOutcome::StoppedAfter { run } => bail!(
+                "stopped by a signal once {} was finished: what it measured is written; the same command again measures the rest and goes on",
+                run.display()
+            ),
+        }
+        if !args.quiet {
+            eprintln!(
+                "batch done: {} runs, {:.0} s",
+                planned.len(),
+                start.elapsed().as_secs_f64()
+            );
+        }
+    }
+    // A cluster's task (--run) measures its own runs; merging them is the report's job.
+    if let (Some(phase), Some(how), None) = (phase, &how, args.run) {
+        if !args.quiet {
+            eprintln!(
+                "robustness: {} test trials, a budget of {} evaluations, seed {}: every finished run's rows into {}",
+                phase.trials,
+                phase.budget,
+                phase.seed,
+                args.out.join(CSV).display()
+            );
+        }
         super::robustness::measure_dir(
             &args.out,
             &args.out,
             phase.perturbations.as_deref(),
-            &how,
+            how,
             false,
+            &|| super::signals::stopped(&control),
             args.quiet,
         )?;
+    }
+    Ok(())
+}
+
+/// `--measure-only`: the planned runs, each finished, measured one after another.
+fn measure_only(planned: &[PlannedRun], measuring: &Measuring, quiet: bool) -> Result<()> {
+    for p in planned {
+        if checked_status(p)? != RunStatus::Finished {
+            bail!(
+                "--measure-only: {} is not finished: evolve it first (the same command without --measure-only)",
+                p.dir.display()
+            );
+        }
+    }
+    for (k, p) in planned.iter().enumerate() {
+        if super::signals::stopped(measuring.control) {
+            bail!(
+                "stopped by a signal before measuring {} ({} of {} runs measured): the same command again measures the rest",
+                p.dir.display(),
+                k,
+                planned.len()
+            );
+        }
+        measuring.measure(p, &|line| {
+            if !quiet {
+                eprintln!("{line}");
+            }
+        })?;
+    }
+    if super::signals::stopped(measuring.control) {
+        bail!(
+            "stopped by a signal while measuring {}: what it measured is written; the same command again measures the rest",
+            planned
+                .last()
+                .map_or(String::new(), |p| p.dir.display().to_string())
+        );
     }
     Ok(())
 }

@@ -38,15 +38,37 @@ pub fn run(args: Args) -> Result<()> {
     for (dir, why) in &found.unfinished {
         eprintln!("{}: left out, {why}", dir.display());
     }
-    measure_runs(&found.finished, args.trials, args.force, args.quiet)
+    let control = super::signals::stop_on_signal()?;
+    measure_runs(
+        &found.finished,
+        args.trials,
+        args.force,
+        &|| super::signals::stopped(&control),
+        args.quiet,
+    )
 }
 
 /// Measures the corrected metrics of each of `runs` (finished run directories) that lacks
-/// them, saying what each gave beside its raw final metrics.
-pub fn measure_runs(runs: &[PathBuf], trials: u32, force: bool, quiet: bool) -> Result<()> {
+/// them, saying what each gave beside its raw final metrics; an error once `stop` has
+/// stopped it before the next run, saying that the same command resumes it.
+pub fn measure_runs(
+    runs: &[PathBuf],
+    trials: u32,
+    force: bool,
+    stop: &dyn Fn() -> bool,
+    quiet: bool,
+) -> Result<()> {
     let start = Instant::now();
     let mut measured = 0;
     for (k, dir) in runs.iter().enumerate() {
+        if stop() {
+            bail!(
+                "corrected metrics stopped by a signal before run {} of {} ({}): {measured} measured now, each in its run's corrected.ron; the same command again measures the rest",
+                k + 1,
+                runs.len(),
+                dir.display()
+            );
+        }
         let outcome = corrected::measure(dir, trials, force)?;
         let (m, what) = match &outcome {
             Outcome::Kept(m) => (m, "kept"),

@@ -1,7 +1,7 @@
 //! `sheepdog robustness`: every finished run's champion under the perturbations, and what
 //! a search of its run recovers (docs/MODEL.md §14–15).
 
-use anyhow::Result;
+use anyhow::{Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use sheepdog::analysis::robustness::measure::Measure;
 use sheepdog::analysis::robustness::recovery::SearchSettings;
@@ -110,23 +110,27 @@ pub fn run(args: Args) -> Result<()> {
         search: SearchSettings::with_budget(args.budget),
         baselines: load_baselines(args.baselines.as_deref())?,
     };
+    let control = super::signals::stop_on_signal()?;
     measure_dir(
         &args.dir,
         &out,
         args.perturbations.as_deref(),
         &how,
         args.force,
+        &|| super::signals::stopped(&control),
         args.quiet,
     )
 }
 
-/// Measures `dir` into `out` with a progress bar (also the last phase of `batch`).
+/// Measures `dir` into `out` with a progress bar (also the last phase of `batch`); an
+/// error once `stop` has stopped it, saying that the same command resumes it.
 pub fn measure_dir(
     dir: &Path,
     out: &Path,
     perturbations: Option<&Path>,
     how: &Measure,
     force: bool,
+    stop: &dyn Fn() -> bool,
     quiet: bool,
 ) -> Result<()> {
     anyhow::ensure!(how.trials > 0, "--trials must be at least 1");
@@ -147,10 +151,24 @@ pub fn measure_dir(
         quiet,
         start: Instant::now(),
     };
-    let summary = measure(dir, out, perturbations, how, force, &mut progress)?;
+    let summary = measure(dir, out, perturbations, how, force, stop, &mut progress)?;
     progress.bar.finish_and_clear();
     for (d, why) in &summary.unfinished {
         eprintln!("left out {}: {why}", d.display());
+    }
+    if summary.stopped {
+        bail!(
+            "robustness measurement stopped by a signal with {} of {} runs measured ({} now){}: every measured run's rows are written, and {} holds them; the same command again measures the rest",
+            summary.runs - summary.left,
+            summary.runs,
+            summary.measured,
+            if summary.left == 0 {
+                ", the baselines not yet"
+            } else {
+                ""
+            },
+            summary.csv.display()
+        );
     }
     outln!(
         "{} ({} runs, {} measured now, {:.0} s)",

@@ -1,7 +1,8 @@
 //! Stopping long commands cleanly. The first SIGTERM, SIGINT or SIGHUP (Slurm's warning
-//! before a time limit, `scancel`, Ctrl-C) stops the run once the generation it is in has
-//! its checkpoint written; a second stops the process at once. Every file is written
-//! atomically, so neither way leaves half of one.
+//! before a time limit, `scancel`, Ctrl-C) stops a run once the generation it is in has
+//! its checkpoint written, and a measurement once the run it is measuring has its files
+//! written; a second stops the process at once. Every file is written atomically, so
+//! neither way leaves half of one.
 
 use anyhow::{Context, Result};
 use sheepdog::experiment::run::running::RunControl;
@@ -16,7 +17,7 @@ pub fn stop_on_signal() -> Result<Arc<RunControl>> {
     ctrlc::set_handler(move || {
         if received.fetch_add(1, Ordering::Relaxed) == 0 {
             eprintln!(
-                "sheepdog: stop signal received: stopping once this generation's checkpoint is written (send it again to stop at once)"
+                "sheepdog: stop signal received: stopping once what is in progress is written (a run's generation and its checkpoint, or a run's measurement); send it again to stop at once"
             );
             stopping.stopped.store(true, Ordering::Relaxed);
         } else {

@@ -1,6 +1,7 @@
 //! `sheepdog slurm`: the study as Slurm jobs, written into OUT/slurm/ and submitted.
 
 use anyhow::{Context, Result, bail};
+use sheepdog::analysis::measured::Measurements;
 use sheepdog::experiment::atomic::write_atomic;
 use sheepdog::experiment::load_study;
 use sheepdog::experiment::run::dir::RunStatus;
@@ -8,7 +9,7 @@ use sheepdog::experiment::study::batch::{checked_status, effective_study, plan};
 use sheepdog::experiment::study::plan::write_plan;
 use sheepdog::experiment::study::slurm::scripts::{JobOptions, slurm_dir};
 use sheepdog::experiment::study::slurm::submission::{
-    Dependency, JOBS_FILE, Submission, recorded_jobs, submission,
+    Dependency, Done, JOBS_FILE, Submission, recorded_jobs, submission,
 };
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -31,6 +32,10 @@ pub struct Args {
     /// Time limit of every job (and array task), HH:MM:SS [default: the partition's].
     #[arg(long)]
     time: Option<String>,
+    /// Time limit of each measurement task (a run's corrected metrics and robustness),
+    /// when it differs from a run's [default: --time].
+    #[arg(long)]
+    measure_time: Option<String>,
     /// CPUs of every job; a run uses as many threads.
     #[arg(long, default_value_t = 1)]
     cpus_per_task: u32,
@@ -57,31 +62,34 @@ pub fn run(args: Args) -> Result<()> {
     let effective = effective_study(&study, &options)?;
     let planned = plan(&study, &out, &options)?;
     let mut finished = HashSet::new();
+    let mut measured = HashSet::new();
+    let measurements = Measurements::of(&effective, args.no_robustness)?;
     for p in &planned {
         if checked_status(p)? == RunStatus::Finished {
             finished.insert(p.dir.clone());
+            if measurements.state(&p.dir)?.is_complete() {
+                measured.insert(p.dir.clone());
+            }
         }
     }
     let sheepdog = std::env::current_exe().context("cannot find the sheepdog binary")?;
     let jobs = JobOptions {
         partition: args.partition,
         time: args.time,
+        measure_time: args.measure_time,
         cpus_per_task: args.cpus_per_task,
         max_parallel: args.max_parallel,
         account: args.account,
         no_robustness: args.no_robustness,
     };
-    let sub = submission(
-        &effective,
-        &planned,
-        &|p| finished.contains(&p.dir),
-        &out,
-        &sheepdog,
-        &jobs,
-    )?;
+    let done = Done {
+        finished: &|p| finished.contains(&p.dir),
+        measured: &|p| measured.contains(&p.dir),
+    };
+    let sub = submission(&effective, &planned, &done, &out, &sheepdog, &jobs)?;
     if sub.jobs.is_empty() {
         outln!(
-            "all {} runs are finished: nothing to submit (`sheepdog report {}` reports them)",
+            "all {} runs are finished and measured: nothing to submit (`sheepdog report {}` reports them)",
             planned.len(),
             out.display()
         );
@@ -116,6 +124,9 @@ pub fn run(args: Args) -> Result<()> {
                 format!(", after {} of job {}", plural(t.len(), "task"), ids[*j])
             }
             Some(Dependency::AfterOk(j)) => format!(", after job {}", ids[*j]),
+            Some(Dependency::AfterCorr(j)) => {
+                format!(", each task after its own of job {}", ids[*j])
+            }
             Some(Dependency::AfterAny(js)) => format!(", after {} jobs end", js.len()),
         };
         outln!("submitted {} as job {id}{tasks}{after}", job.name);
@@ -146,6 +157,7 @@ fn write_scripts(sub: &Submission, dir: &Path) -> Result<()> {
         name == "submit.sh"
             || name == "behaviour.sh"
             || name == "report.sh"
+            || name.starts_with("measure-")
             || name.starts_with("merge-")
             || name.starts_with("allocation-")
     };
@@ -207,25 +219,22 @@ fn ran(name: &str, output: std::io::Result<std::process::Output>) -> Result<Stri
 
 /// Two submissions of one study at once would run the same runs twice into the same files.
 fn refuse_if_queued(dir: &Path) -> Result<()> {
-    let ids = recorded_jobs(dir)?;
+    let ids: Vec<String> = recorded_jobs(dir)?.into_iter().map(|j| j.id).collect();
     if ids.is_empty() {
         return Ok(());
     }
-    let queued = ran(
-        "squeue",
-        tool("squeue").args(["--noheader", "--format=%F"]).output(),
-    )?;
-    let queued: HashSet<&str> = queued.lines().map(str::trim).collect();
-    let still: Vec<&String> = ids
-        .iter()
-        .filter(|id| queued.contains(id.as_str()))
-        .collect();
+    let queued = super::squeue::queued(&ids)?;
+    let mut still: Vec<&str> = Vec::new();
+    for q in &queued {
+        if !still.contains(&q.job.as_str()) {
+            still.push(&q.job);
+        }
+    }
     if !still.is_empty() {
-        let list: Vec<&str> = still.iter().map(|s| s.as_str()).collect();
         bail!(
             "jobs {} of this study's last submission are still queued or running: wait for them to end, or `scancel {}`, then submit again (nothing was submitted)",
-            list.join(", "),
-            list.join(" ")
+            still.join(", "),
+            still.join(" ")
         );
     }
     Ok(())

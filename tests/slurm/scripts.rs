@@ -64,6 +64,8 @@ fn dry_run_scripts_state_the_task_rule_the_dependencies_and_the_throttle() {
         "lab",
         "--cpus-per-task",
         "2",
+        "--measure-time",
+        "00:20:00",
     ];
     let submit = dry_run(&out, &options);
     let behaviour = script(&out, "behaviour.sh");
@@ -81,7 +83,32 @@ fn dry_run_scripts_state_the_task_rule_the_dependencies_and_the_throttle() {
             "{line} in\n{behaviour}"
         );
     }
-    assert!(behaviour.contains("--no-robustness"), "{behaviour}");
+    assert!(
+        behaviour.contains("--no-robustness --no-corrected"),
+        "{behaviour}"
+    );
+    // Each run is measured by a task of its own, with the same ID as the run's task and
+    // its own time limit, that waits for that task only.
+    let measure = script(&out, "measure-behaviour.sh");
+    for line in [
+        "#SBATCH --array=0-23%3",
+        "#SBATCH --time=00:20:00",
+        "#SBATCH --cpus-per-task=2",
+        "#SBATCH --signal=B:TERM@120",
+    ] {
+        assert!(measure.lines().any(|l| l == line), "{line} in\n{measure}");
+    }
+    assert!(measure.contains("--measure-only"), "{measure}");
+    assert!(
+        submit_line(&submit, "measure-behaviour.sh")
+            .contains("--dependency=aftercorr:${behaviour} "),
+        "{submit}"
+    );
+    assert!(
+        submit_line(&submit, "measure-allocation-easy.sh")
+            .contains("--dependency=aftercorr:${allocation_easy} "),
+        "{submit}"
+    );
     // The rule the script states is the one it runs: task i is run i % 2 of the i / 2-th
     // behaviour experiment, in the study's order.
     let behaviours: Vec<&str> = EXPERIMENTS
@@ -92,6 +119,7 @@ fn dry_run_scripts_state_the_task_rule_the_dependencies_and_the_throttle() {
     for id in 0..24 {
         let expected = format!("{} {}", behaviours[id as usize / 2], id % 2);
         assert_eq!(task_of(&behaviour, id), expected, "task {id}");
+        assert_eq!(task_of(&measure, id), expected, "measurement task {id}");
     }
     for scene in ["easy", "medium", "difficult"] {
         let allocation = script(&out, &format!("allocation-{scene}.sh"));
@@ -142,7 +170,7 @@ fn dry_run_scripts_state_the_task_rule_the_dependencies_and_the_throttle() {
     );
     let report = submit_line(&submit, "report.sh");
     assert!(
-        report.contains("--dependency=afterany:${behaviour}:${merge_easy}:${allocation_easy}:${merge_medium}:${allocation_medium}:${merge_difficult}:${allocation_difficult} "),
+        report.contains("--dependency=afterany:${behaviour}:${measure_behaviour}:${merge_easy}:${allocation_easy}:${measure_allocation_easy}:${merge_medium}:${allocation_medium}:${measure_allocation_medium}:${merge_difficult}:${allocation_difficult}:${measure_allocation_difficult} "),
         "{report}"
     );
     // Every job is submitted after those it depends on.
@@ -182,6 +210,35 @@ fn dry_run_scripts_state_the_task_rule_the_dependencies_and_the_throttle() {
     assert!(!easy.contains("--dependency"), "{easy}");
     let medium = submit_line(&submit, "merge-medium.sh");
     assert!(medium.contains("afterok:${behaviour}_8:"), "{medium}");
+    // The batch measured the runs it finished: no measurement is left of them.
+    assert!(!submit.contains("measure-finished.sh"), "{submit}");
+    assert!(
+        script(&out, "measure-behaviour.sh").contains("#SBATCH --array=2-3,6-23%3"),
+        "{submit}"
+    );
+
+    // Runs evolved and not measured are measured by an array of their own that waits
+    // for nothing; its tasks follow the study's order of every experiment.
+    run_ok(sheepdog().args([
+        "batch",
+        "--study",
+        STUDY,
+        "--out",
+        out.to_str().unwrap(),
+        "--only",
+        "shet-easy",
+        "--no-robustness",
+        "--no-corrected",
+        "--quiet",
+    ]));
+    let submit = dry_run(&out, &options);
+    let finished = script(&out, "measure-finished.sh");
+    assert!(finished.contains("#SBATCH --array=2-3%3"), "{finished}");
+    assert_eq!(task_of(&finished, 3), "shet-easy 1");
+    assert!(
+        !submit_line(&submit, "measure-finished.sh").contains("--dependency"),
+        "{submit}"
+    );
 
     // Only the easy allocations, from the finished runs: a merge and an array, no
     // behaviour job; anything else the study has stays unsubmitted.
@@ -202,6 +259,7 @@ fn bad_slurm_arguments_are_refused_by_name() {
     let out = out.to_str().unwrap();
     for (extra, says) in [
         (vec!["--time", "4h"], "--time 4h"),
+        (vec!["--measure-time", "1:2:3:4"], "--measure-time 1:2:3:4"),
         (
             vec!["--max-parallel", "0"],
             "--max-parallel must be at least 1",

@@ -135,6 +135,11 @@ pub trait BatchObserver {
     fn run_started(&mut self, index: usize, total: usize, run: &PlannedRun, status: &RunStatus);
     fn generation(&mut self, row: &MetricsRow, evolution: &Evolution, run: &PlannedRun);
     fn run_ended(&mut self, index: usize, total: usize, run: &PlannedRun, skipped: bool);
+    /// Once the run is finished (now, or by an earlier batch), before the next starts: where
+    /// the command measures it, so that a finished run is measured as soon as it is.
+    fn run_finished(&mut self, _run: &PlannedRun) -> Result<()> {
+        Ok(())
+    }
 }
 
 /// What the planned run's directory holds: an error when it is damaged or holds a run of
@@ -166,6 +171,11 @@ pub enum BatchOutcome {
         run: PathBuf,
         generation: u32,
     },
+    /// Stopped through the control once this run was finished, and what of its measuring
+    /// the signal left undone stays for the next batch.
+    StoppedAfter {
+        run: PathBuf,
+    },
 }
 
 /// Runs the plan; finished runs of the same experiment are skipped, others resumed. The
@@ -183,6 +193,10 @@ pub fn run_batch(
         observer.run_started(index, total, p, &status);
         if status == RunStatus::Finished {
             observer.run_ended(index, total, p, true);
+            observer.run_finished(p)?;
+            if stopped(&control) {
+                return Ok(BatchOutcome::StoppedAfter { run: p.dir.clone() });
+            }
             continue;
         }
         let reference = if p.reference_runs.is_empty() {
@@ -224,6 +238,16 @@ pub fn run_batch(
             });
         }
         observer.run_ended(index, total, p, false);
+        observer.run_finished(p)?;
+        if stopped(&control) {
+            return Ok(BatchOutcome::StoppedAfter { run: p.dir.clone() });
+        }
     }
     Ok(BatchOutcome::Finished)
+}
+
+fn stopped(control: &Option<Arc<RunControl>>) -> bool {
+    control
+        .as_ref()
+        .is_some_and(|c| c.stopped.load(std::sync::atomic::Ordering::Relaxed))
 }

@@ -1,5 +1,5 @@
-//! The scripts of a study's Slurm jobs: one array of runs per list of experiments, the
-//! merge of an allocation scene's reference archives, and the report. Each states the rule
+//! The scripts of a study's Slurm jobs: one array of runs per list of experiments and one
+//! measuring them, the merge of an allocation scene's reference archives, and the report. Each states the rule
 //! its task IDs follow, and every job stops its run ahead of its time limit and resumes it
 //! when requeued.
 
@@ -16,6 +16,8 @@ pub struct JobOptions {
     pub partition: Option<String>,
     /// A Slurm time limit: `MM`, `MM:SS`, `HH:MM:SS`, `D-HH`, `D-HH:MM` or `D-HH:MM:SS`.
     pub time: Option<String>,
+    /// The time limit of a measurement task, when it differs from `time`.
+    pub measure_time: Option<String>,
     pub cpus_per_task: u32,
     /// At most this many tasks of an array at once (`--array=…%K`).
     pub max_parallel: Option<u32>,
@@ -28,8 +30,8 @@ pub struct JobOptions {
 /// its generation and checkpoint before it is killed.
 pub const SIGNAL_LEAD_S: u32 = 120;
 
-/// Checks a Slurm time limit (`--time`).
-pub fn time_problem(time: &str) -> Option<String> {
+/// Checks a Slurm time limit given as `flag`.
+pub fn time_problem(flag: &str, time: &str) -> Option<String> {
     let (days, clock) = match time.split_once('-') {
         Some((d, rest)) => (Some(d), rest),
         None => (None, time),
@@ -41,7 +43,7 @@ pub fn time_problem(time: &str) -> Option<String> {
         && parts.len() <= 3
         && (days.is_none() || !parts.is_empty());
     (!ok).then(|| {
-        format!("--time {time}: a Slurm time limit is HH:MM:SS (or MM, MM:SS, D-HH, D-HH:MM, D-HH:MM:SS)")
+        format!("{flag} {time}: a Slurm time limit is HH:MM:SS (or MM, MM:SS, D-HH, D-HH:MM, D-HH:MM:SS)")
     })
 }
 
@@ -105,6 +107,15 @@ impl ArrayList<'_> {
     }
 }
 
+/// What an array's tasks do with their runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Tasks {
+    /// Evolve them, measuring nothing.
+    Evolve,
+    /// Measure them (finished) as the study asks: corrected metrics and robustness.
+    Measure,
+}
+
 pub(super) struct Writer<'a> {
     pub(super) options: &'a JobOptions,
     pub(super) out: &'a Path,
@@ -112,7 +123,7 @@ pub(super) struct Writer<'a> {
 }
 
 impl Writer<'_> {
-    fn header(&self, name: &str, what: &str, tasks: Option<&[u32]>) -> String {
+    fn header(&self, name: &str, what: &str, tasks: Option<&[u32]>, time: Option<&str>) -> String {
         let mut s = String::from("#!/bin/bash\n");
         let _ = writeln!(s, "# The study in {}: {what}.", self.out.display());
         let _ = writeln!(
@@ -129,7 +140,7 @@ impl Writer<'_> {
             let _ = writeln!(s, "#SBATCH --array={}{throttle}", array_ranges(tasks));
         }
         let _ = writeln!(s, "#SBATCH --cpus-per-task={}", self.options.cpus_per_task);
-        if let Some(t) = &self.options.time {
+        if let Some(t) = time.or(self.options.time.as_deref()) {
             let _ = writeln!(s, "#SBATCH --time={t}");
         }
         if let Some(p) = &self.options.partition {
@@ -155,15 +166,20 @@ impl Writer<'_> {
         s
     }
 
-    /// An array running one run per task of `list`.
+    /// An array evolving or measuring one run per task of `list`.
     pub(super) fn array_script(
         &self,
         name: &str,
         what: &str,
         list: &ArrayList,
         tasks: &[u32],
+        does: Tasks,
     ) -> String {
-        let mut s = self.header(name, what, Some(tasks));
+        let time = match does {
+            Tasks::Evolve => None,
+            Tasks::Measure => self.options.measure_time.as_deref(),
+        };
+        let mut s = self.header(name, what, Some(tasks), time);
         let _ = writeln!(
             s,
             "\n# Task i is run i % runs of experiment i / runs of this list (the study's order):"
@@ -181,9 +197,14 @@ impl Writer<'_> {
         }
         s.push_str("experiment=${experiments[$((SLURM_ARRAY_TASK_ID / runs))]}\n");
         s.push_str("run=$((SLURM_ARRAY_TASK_ID % runs))\n");
+        let what = match (does, self.options.no_robustness) {
+            (Tasks::Evolve, _) => "--no-robustness --no-corrected",
+            (Tasks::Measure, false) => "--measure-only",
+            (Tasks::Measure, true) => "--measure-only --no-robustness",
+        };
         let _ = writeln!(
             s,
-            "exec {} batch --study {} --out {} --only \"$experiment\" --run \"$run\" --no-robustness",
+            "exec {} batch --study {} --out {} --only \"$experiment\" --run \"$run\" {what}",
             path_arg(self.sheepdog),
             path_arg(&plan_path(self.out)),
             path_arg(self.out)
@@ -200,6 +221,7 @@ impl Writer<'_> {
             &format!(
                 "the reference archives of the allocation runs on {scene}, merged from finished runs"
             ),
+            None,
             None,
         );
         s.push('\n');
@@ -223,11 +245,13 @@ impl Writer<'_> {
     }
 
     /// Corrected metrics the tasks could not write, the robustness phase the study asks
-    /// for (unless told not to), then the report.
+    /// for (unless told not to): the tasks' rows merged, any run they could not measure
+    /// measured, and the baselines; then the report.
     pub(super) fn report_script(&self, study: &Study) -> String {
         let mut s = self.header(
             "report",
-            "the study's robustness phase and its report, once every other job has ended",
+            "the study's measurements merged, and its report, once every other job has ended",
+            None,
             None,
         );
         s.push('\n');
@@ -244,7 +268,7 @@ impl Writer<'_> {
             "# Measured on the runs that finished; the report says what is missing.\nstatus=0\n",
         );
         if study.corrected_trials > 0 {
-            s.push_str("# Each task measured its run's corrected metrics; this catches up on any it could not.\n");
+            s.push_str("# Each measurement task measured its run's corrected metrics; this catches up on any it could not.\n");
             let _ = writeln!(
                 s,
                 "{sheepdog} corrected {out} --trials {} --quiet || status=$?",
@@ -252,6 +276,7 @@ impl Writer<'_> {
             );
         }
         if let Some(phase) = robustness {
+            s.push_str("# Each measurement task wrote its run's rows; this merges them into robustness.csv,\n# measures any run it could not, and the baselines.\n");
             let perturbations = match &phase.perturbations {
                 Some(_) => format!(
                     " --perturbations {}",
@@ -290,10 +315,10 @@ mod tests {
     #[test]
     fn time_limits_are_checked() {
         for ok in ["30", "30:00", "04:00:00", "1-00", "1-12:00", "2-00:00:00"] {
-            assert_eq!(time_problem(ok), None, "{ok}");
+            assert_eq!(time_problem("--time", ok), None, "{ok}");
         }
         for bad in ["", "4h", "1:2:3:4", "-1", "a-10", "10::"] {
-            assert!(time_problem(bad).is_some(), "{bad}");
+            assert!(time_problem("--time", bad).is_some(), "{bad}");
         }
     }
 

@@ -2,7 +2,7 @@
 //! depends on, as `sbatch` command lines and as `submit.sh`; and the record of the jobs a
 //! submission queued.
 
-use super::scripts::{ArrayList, JobOptions, Writer, file_safe, path_arg, time_problem};
+use super::scripts::{ArrayList, JobOptions, Tasks, Writer, file_safe, path_arg, time_problem};
 use crate::evo::algorithm::GenomeKind;
 use crate::experiment::experiment_file::{Study, StudyExperiment};
 use crate::experiment::run::dir::{RunDir, RunStatus};
@@ -18,6 +18,8 @@ pub enum Dependency {
     AfterOkTasks(usize, Vec<u32>),
     /// Until this job has succeeded.
     AfterOk(usize),
+    /// Each task until the task of the same ID of this array job has succeeded.
+    AfterCorr(usize),
     /// Until these jobs have ended, however.
     AfterAny(Vec<usize>),
 }
@@ -38,33 +40,54 @@ pub struct Submission {
     pub jobs: Vec<Job>,
 }
 
-/// Which runs of the plan are done: the submission leaves those out.
+/// Which runs of the plan are done (evolved, or measured): the submission leaves those out.
 pub type IsFinished<'a> = &'a dyn Fn(&PlannedRun) -> bool;
+
+/// Which of the plan's runs are finished and which of those measured as the study asks.
+pub struct Done<'a> {
+    pub finished: IsFinished<'a>,
+    pub measured: IsFinished<'a>,
+}
 
 fn is_allocation(e: &StudyExperiment) -> bool {
     e.algorithm.genome_kind() == GenomeKind::Allocation
 }
 
 /// The jobs that finish the study: `planned` is every run of the selected experiments
-/// (`batch::plan`), `study` the plan they come from, `finished` says which are done.
-/// `out` and `sheepdog` (the binary the jobs run) should be absolute paths.
+/// (`batch::plan`), `study` the plan they come from, `done` says which are evolved and
+/// which measured. `out` and `sheepdog` (the binary the jobs run) should be absolute
+/// paths.
+///
+/// Each array of runs has a measurement array of the same task IDs, each of whose tasks
+/// waits for its own run's task (`aftercorr`), not for the whole array: a run is measured
+/// as soon as it is finished, while the other runs evolve, and its measurement has its own
+/// time limit. Runs evolved by an earlier submission and not yet measured are one more
+/// measurement array, which waits for nothing.
 pub fn submission(
     study: &Study,
     planned: &[PlannedRun],
-    finished: IsFinished,
+    done: &Done,
     out: &Path,
     sheepdog: &Path,
     options: &JobOptions,
 ) -> Result<Submission> {
+    let finished = done.finished;
     if options.cpus_per_task == 0 {
         bail!("--cpus-per-task must be at least 1");
     }
     if options.max_parallel == Some(0) {
         bail!("--max-parallel must be at least 1");
     }
-    if let Some(problem) = options.time.as_deref().and_then(time_problem) {
-        bail!(problem);
+    for (flag, time) in [
+        ("--time", &options.time),
+        ("--measure-time", &options.measure_time),
+    ] {
+        if let Some(problem) = time.as_deref().and_then(|t| time_problem(flag, t)) {
+            bail!(problem);
+        }
     }
+    let measures =
+        study.corrected_trials > 0 || (study.robustness.is_some() && !options.no_robustness);
     let writer = Writer {
         options,
         out,
@@ -95,10 +118,25 @@ pub fn submission(
                 "the behaviour runs (SHOM, SHET, MHOM, MHET)",
                 &behaviour,
                 &behaviour_tasks,
+                Tasks::Evolve,
             ),
-            tasks: Some(behaviour_tasks),
+            tasks: Some(behaviour_tasks.clone()),
             dependency: None,
         });
+        if measures {
+            jobs.push(Job {
+                name: "measure-behaviour".to_string(),
+                script: writer.array_script(
+                    "measure-behaviour",
+                    "the measurements of each behaviour run, once it is finished",
+                    &behaviour,
+                    &behaviour_tasks,
+                    Tasks::Measure,
+                ),
+                tasks: Some(behaviour_tasks),
+                dependency: Some(Dependency::AfterCorr(0)),
+            });
+        }
     }
     // Scenes in the order the study first names them.
     let mut scenes: Vec<&str> = Vec::new();
@@ -147,11 +185,56 @@ pub fn submission(
                 &format!("the allocation runs (ASHET, AMHET) on {scene}"),
                 &list,
                 &tasks,
+                Tasks::Evolve,
             ),
-            name,
-            tasks: Some(tasks),
+            name: name.clone(),
+            tasks: Some(tasks.clone()),
             dependency: Some(Dependency::AfterOk(merge_job)),
         });
+        if measures {
+            let allocation_job = jobs.len() - 1;
+            let name = format!("measure-{name}");
+            jobs.push(Job {
+                script: writer.array_script(
+                    &name,
+                    &format!(
+                        "the measurements of each allocation run on {scene}, once it is finished"
+                    ),
+                    &list,
+                    &tasks,
+                    Tasks::Measure,
+                ),
+                name,
+                tasks: Some(tasks),
+                dependency: Some(Dependency::AfterCorr(allocation_job)),
+            });
+        }
+    }
+    if measures {
+        let all = ArrayList {
+            experiments: study.experiments.iter().map(|e| e.name.as_str()).collect(),
+            runs: study.runs,
+        };
+        let mut tasks: Vec<u32> = planned
+            .iter()
+            .filter(|p| finished(p) && !(done.measured)(p))
+            .map(|p| all.task(&p.experiment.name, p.run))
+            .collect();
+        tasks.sort_unstable();
+        if !tasks.is_empty() {
+            jobs.push(Job {
+                name: "measure-finished".to_string(),
+                script: writer.array_script(
+                    "measure-finished",
+                    "the measurements of runs an earlier submission finished",
+                    &all,
+                    &tasks,
+                    Tasks::Measure,
+                ),
+                tasks: Some(tasks),
+                dependency: None,
+            });
+        }
     }
     if !jobs.is_empty() {
         let others: Vec<usize> = (0..jobs.len()).collect();
@@ -216,6 +299,10 @@ impl Submission {
                 args.push("--kill-on-invalid-dep=yes".to_string());
                 args.push(format!("--dependency=afterok:{}", ids[*j]));
             }
+            Some(Dependency::AfterCorr(j)) => {
+                args.push("--kill-on-invalid-dep=yes".to_string());
+                args.push(format!("--dependency=aftercorr:{}", ids[*j]));
+            }
             Some(Dependency::AfterAny(js)) => {
                 let list: Vec<&str> = js.iter().map(|j| ids[*j].as_str()).collect();
                 args.push(format!("--dependency=afterany:{}", list.join(":")));
@@ -245,15 +332,24 @@ impl Submission {
 /// The jobs of a study's latest submission, one `ID NAME` per line, in its Slurm directory.
 pub const JOBS_FILE: &str = "jobs.txt";
 
-/// The job IDs of the latest submission recorded in `slurm_dir`, none if there was none.
-pub fn recorded_jobs(slurm_dir: &Path) -> Result<Vec<String>> {
+/// A job of a submission, as `jobs.txt` records it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RecordedJob {
+    pub id: String,
+    /// The script's stem, e.g. `behaviour`.
+    pub name: String,
+}
+
+/// The jobs of the latest submission recorded in `slurm_dir`, none if there was none.
+pub fn recorded_jobs(slurm_dir: &Path) -> Result<Vec<RecordedJob>> {
     let path = slurm_dir.join(JOBS_FILE);
     let Ok(text) = std::fs::read_to_string(&path) else {
         return Ok(Vec::new());
     };
-    let mut ids = Vec::new();
+    let mut jobs = Vec::new();
     for (k, line) in text.lines().enumerate() {
-        let id = line.split_whitespace().next().unwrap_or("");
+        let mut words = line.split_whitespace();
+        let id = words.next().unwrap_or("");
         if id.is_empty() || !id.chars().all(|c| c.is_ascii_digit()) {
             bail!(
                 "{}:{}: `{line}` is not `JOB-ID NAME` (sheepdog slurm writes this file: delete it if you know no job of the study is queued)",
@@ -261,7 +357,10 @@ pub fn recorded_jobs(slurm_dir: &Path) -> Result<Vec<String>> {
                 k + 1
             );
         }
-        ids.push(id.to_string());
+        jobs.push(RecordedJob {
+            id: id.to_string(),
+            name: words.next().unwrap_or("").to_string(),
+        });
     }
-    Ok(ids)
+    Ok(jobs)
 }
