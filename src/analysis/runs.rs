@@ -123,6 +123,17 @@ pub fn run_index(run_dir: &Path) -> u32 {
         .unwrap_or(0)
 }
 
+/// A warning, naming both versions, when the finished run in `dir` was evolved by another
+/// simulation version than this build's: its records (fitness, descriptors) are of trials
+/// that come out differently here.
+pub fn version_warning(dir: &Path) -> Result<Option<String>> {
+    let v = RunDir::new(dir).simulation_version()?;
+    Ok(crate::experiment::run::version::version_warning(
+        &format!("the run in {}", dir.display()),
+        v,
+    ))
+}
+
 /// A finished run, read for measuring.
 pub struct MeasuredRun {
     pub dir: PathBuf,

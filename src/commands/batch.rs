@@ -7,6 +7,7 @@ use sheepdog::analysis::robustness::measure::Measure;
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::CSV;
 use sheepdog::analysis::robustness::{RunRows, measure_one};
+use sheepdog::analysis::runs::version_warning;
 use sheepdog::evo::Evolution;
 use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::experiment::run::metrics::MetricsRow;
@@ -69,11 +70,22 @@ impl Measuring<'_> {
     /// measured already is kept, and a stop signal leaves the rest for the next batch.
     fn measure(&self, run: &PlannedRun, say: &dyn Fn(&str)) -> Result<()> {
         let label = format!("{} run {}", run.experiment.name, run.run);
+        // Said once, with what was measured of a run of another simulation version.
+        let warned = std::cell::Cell::new(false);
+        let warn = || -> Result<()> {
+            if !warned.replace(true)
+                && let Some(warning) = version_warning(&run.dir)?
+            {
+                say(&format!("warning: {warning}"));
+            }
+            Ok(())
+        };
         if let Some(trials) = self.corrected_trials {
             if super::signals::stopped(self.control) {
                 return Ok(());
             }
             if let Outcome::Measured(m) = corrected::measure(&run.dir, trials, false)? {
+                warn()?;
                 say(&format!(
                     "{label}: corrected metrics on {trials} trials: archive size {}, max fitness {:.3}, QD score {:.2}",
                     m.archive_size, m.max_fitness, m.qd_score
@@ -85,6 +97,7 @@ impl Measuring<'_> {
                 return Ok(());
             }
             if let RunRows::Measured(rows) = measure_one(&run.dir, *perturbations, how)? {
+                warn()?;
                 let worst = rows
                     .iter()
                     .map(|r| r.fault_impact())

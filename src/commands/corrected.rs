@@ -3,7 +3,7 @@
 
 use anyhow::{Result, bail};
 use sheepdog::analysis::corrected::{self, CorrectedMetrics, DEFAULT_TRIALS, Outcome};
-use sheepdog::analysis::runs::find_runs;
+use sheepdog::analysis::runs::{find_runs, version_warning};
 use sheepdog::experiment::run::metrics::{METRICS, read_metrics};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -74,6 +74,9 @@ pub fn measure_runs(
             Outcome::Kept(m) => (m, "kept"),
             Outcome::Measured(m) => {
                 measured += 1;
+                if let Some(warning) = version_warning(dir)? {
+                    eprintln!("warning: {warning}");
+                }
                 (m, "measured")
             }
         };

@@ -1,7 +1,7 @@
 //! `sheepdog reference`: the reference archive for allocation runs, merged from runs.
 
 use anyhow::{Context, Result};
-use sheepdog::experiment::atomic::write_ron_atomic;
+use sheepdog::experiment::run::archive::write_archive;
 use sheepdog::experiment::run::merge::merge_runs;
 use std::path::PathBuf;
 
@@ -20,7 +20,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
-    write_ron_atomic(&args.out, &merged)?;
+    write_archive(&args.out, &merged)?;
     eprintln!(
         "{}: {} elites from {} runs (best fitness {:.3})",
         args.out.display(),

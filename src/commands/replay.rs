@@ -33,6 +33,10 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let source = ReplaySource::open(&args.archive, args.scene.as_deref())?;
+    let other_version = source.version_warning();
+    if let Some(warning) = &other_version {
+        eprintln!("warning: {warning}");
+    }
     let elite = source.pick(args.cell.unwrap_or(Pick::Best))?;
     if !args.headless {
         return workbench(&source, elite, args.seed);
@@ -55,6 +59,8 @@ pub fn run(args: Args) -> Result<()> {
             "recorded_fitness": elite.fitness,
             "recorded_descriptors": elite.descriptors,
             "matches_record": recorded.then_some(matches),
+            "recorded_simulation_version": source.simulation_version,
+            "simulation_version": sheepdog::sim::SIMULATION_VERSION,
             "driver": driver,
         });
         outln!("{out}");
@@ -90,6 +96,12 @@ pub fn run(args: Args) -> Result<()> {
             outln!(
                 "matches the archive's record (fitness {:.4}, same descriptors)",
                 elite.fitness
+            );
+        } else if other_version.is_some() {
+            outln!(
+                "differs from the archive's record (fitness {} recorded, {} replayed), as the warning above says it would: the record is of another simulation version",
+                elite.fitness,
+                fitness
             );
         } else {
             bail!(

@@ -7,7 +7,7 @@ use sheepdog::analysis::robustness::measure::Measure;
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::{BaselineRow, Row};
 use sheepdog::analysis::robustness::{Observer, measure};
-use sheepdog::analysis::runs::MeasuredRun;
+use sheepdog::analysis::runs::{MeasuredRun, version_warning};
 use sheepdog::experiment::baseline_file::load_baselines;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -64,6 +64,9 @@ impl Observer for Progress {
                     .println(format!("{what}: measured already, skipped"));
             }
         } else {
+            if let Ok(Some(warning)) = version_warning(&run.dir) {
+                self.bar.println(format!("warning: {warning}"));
+            }
             self.bar.set_message(what);
         }
     }

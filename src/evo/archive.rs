@@ -48,6 +48,12 @@ pub struct Archive {
 }
 
 impl Archive {
+    /// An archive of `elites` as a file holds them, taken as they are: the file's checks
+    /// hold them to the grid, in order, one per cell.
+    pub fn from_parts(bins: u32, elites: Vec<Elite>) -> Self {
+        Archive { bins, elites }
+    }
+
     pub fn new(bins: u32) -> Self {
         Archive {
             bins,

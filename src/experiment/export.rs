@@ -9,11 +9,13 @@
 
 use super::checks::located;
 use super::csv_file::csv_bytes_with_header;
-use super::ron_file::{FileError, read_ron};
+use super::ron_file::FileError;
 use super::run::archive::{ARCHIVE, load_archive};
 use super::run::dir::RunDir;
 use super::run::experiment::EXPERIMENT;
-use super::run::population::{POPULATION, loose_population_problems};
+use super::run::population::{
+    POPULATION, is_population, loose_population_problems, read_population_text,
+};
 use crate::evo::{Archive, Genome, Individual};
 use crate::sim::network::GENES;
 use anyhow::{Result, bail};
@@ -28,7 +30,8 @@ pub enum Exported {
 
 impl Exported {
     /// Reads an archive (`archive.ron`, a reference archive) or a population
-    /// (`population.ron`), told apart by their shape: a population is a RON list.
+    /// (`population.ron`), told apart by their shape: a population is a list of
+    /// individuals, or a struct of them.
     pub fn load(path: &Path) -> Result<Self, FileError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| FileError::whole(path, format!("cannot read the file: {e}")))?;
@@ -37,11 +40,11 @@ impl Exported {
         let run = RunDir::new(dir);
         let own =
             |name: &str| path.file_name() == Some(name.as_ref()) && run.file(EXPERIMENT).exists();
-        if first_token(&text) == Some('[') {
+        if is_population(&text) {
             if own(POPULATION) {
                 return Ok(Exported::Population(run.population()?));
             }
-            let (population, text): (Vec<Individual>, String) = read_ron(path)?;
+            let (population, _) = read_population_text(path, &text)?;
             let found = loose_population_problems(&population);
             Ok(Exported::Population(located(
                 path, &text, found, population,
@@ -71,20 +74,6 @@ impl Exported {
 }
 
 /// The first character that is neither white space nor in a comment.
-fn first_token(text: &str) -> Option<char> {
-    let mut rest = text;
-    loop {
-        rest = rest.trim_start();
-        if let Some(after) = rest.strip_prefix("//") {
-            rest = after.split_once('\n').map_or("", |(_, r)| r);
-        } else if let Some(after) = rest.strip_prefix("/*") {
-            rest = after.split_once("*/").map_or("", |(_, r)| r);
-        } else {
-            return rest.chars().next();
-        }
-    }
-}
-
 /// One row: where it sits, fitness, descriptors, seeds, genome.
 #[derive(Serialize)]
 struct Row<'a> {

@@ -2,10 +2,11 @@
 //! for allocations the reference archive its genome indexes — found beside the archive in
 //! its run directory, or given.
 
-use super::run::archive::{ARCHIVE, load_archive};
+use super::run::archive::{ARCHIVE, load_archive_recorded};
 use super::run::dir::RunDir;
 use super::run::experiment::EXPERIMENT;
 use super::run::reference::{REFERENCE, load_reference, reference_controllers};
+use super::run::version::version_warning;
 use super::scene_file::load_scene;
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::genome::{Decoder, team};
@@ -50,9 +51,19 @@ pub struct ReplaySource {
     pub reference: Vec<Weights>,
     /// Trials per evaluation of the run the archive is from, when it is a run's own.
     pub trials_per_evaluation: Option<usize>,
+    /// The simulation version that scored the elites, when the archive (or its run)
+    /// records it.
+    pub simulation_version: Option<u32>,
 }
 
 impl ReplaySource {
+    /// A warning, naming both versions, when the archive's elites were scored by another
+    /// simulation version than this build's.
+    pub fn version_warning(&self) -> Option<String> {
+        let v = self.simulation_version?;
+        version_warning(&self.archive_path.display().to_string(), v)
+    }
+
     /// `scene` overrides the scene of the run directory the archive is in.
     pub fn open(archive_path: &Path, scene: Option<&Path>) -> Result<Self> {
         let dir = archive_path.parent().unwrap_or(Path::new("."));
@@ -61,11 +72,16 @@ impl ReplaySource {
         // to what an archive is.
         let own_archive =
             archive_path.file_name() == Some(ARCHIVE.as_ref()) && run.file(EXPERIMENT).exists();
-        let (archive, trials_per_evaluation) = if own_archive {
+        let (archive, trials_per_evaluation, simulation_version) = if own_archive {
             let trials = run.experiment()?.settings.trials as usize;
-            (run.archive()?, Some(trials))
+            (
+                run.archive()?,
+                Some(trials),
+                Some(run.simulation_version()?),
+            )
         } else {
-            (load_archive(archive_path)?, None)
+            let (archive, version) = load_archive_recorded(archive_path)?;
+            (archive, None, version)
         };
         let (scene, scene_path) = match scene {
             Some(p) => (load_scene(p)?, p.to_path_buf()),
@@ -102,6 +118,7 @@ impl ReplaySource {
             scene_path,
             reference,
             trials_per_evaluation,
+            simulation_version,
         };
         for e in source.archive.elites() {
             source.check(e)?;

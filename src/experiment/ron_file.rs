@@ -121,6 +121,22 @@ pub fn read_ron_or_built_in<T: DeserializeOwned>(
     }
 }
 
+/// The first character of RON text that is not white space or a comment: `[` for a list,
+/// `(` for a struct.
+pub fn first_token(text: &str) -> Option<char> {
+    let mut rest = text;
+    loop {
+        rest = rest.trim_start();
+        if let Some(after) = rest.strip_prefix("//") {
+            rest = after.split_once('\n').map_or("", |(_, r)| r);
+        } else if let Some(after) = rest.strip_prefix("/*") {
+            rest = after.split_once("*/").map_or("", |(_, r)| r);
+        } else {
+            return rest.chars().next();
+        }
+    }
+}
+
 /// Parses RON text, naming the field where it fails.
 pub fn parse_ron<T: DeserializeOwned>(text: &str) -> Result<T, Problem> {
     let spanned = |e: ron::error::SpannedError, field: Option<String>| Problem {

@@ -76,6 +76,7 @@ impl Cluster {
              SlurmctldLogFile={d}/slurmctld.log\nSlurmdLogFile={d}/slurmd.log\n\
              SlurmctldPort={}\nSlurmdPort={}\nReturnToService=2\nKillWait=60\n\
              JobAcctGatherType=jobacct_gather/none\nAccountingStorageType=accounting_storage/none\n\
+             JobCompType=jobcomp/filetxt\nJobCompLoc={d}/jobcomp.log\n\
              NodeName={host} CPUs={cpus} State=UNKNOWN\n\
              PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP\n",
             free_port(),
@@ -153,6 +154,14 @@ impl Cluster {
         });
     }
 
+    /// Every job and array task that ended, as Slurm's job-completion log records it (what
+    /// `sacct` reports where a cluster keeps accounting, which needs a database daemon this
+    /// private cluster does not run).
+    pub fn completed(&self) -> Vec<Completed> {
+        let text = std::fs::read_to_string(self.dir.path().join("jobcomp.log")).unwrap_or_default();
+        text.lines().filter_map(Completed::parse).collect()
+    }
+
     pub fn log(&self) -> String {
         ["slurmctld.log", "slurmd.log"]
             .iter()
@@ -195,4 +204,61 @@ pub fn logs(out: &Path) -> String {
         .into_iter()
         .map(|(name, bytes)| format!("== {name}\n{}", String::from_utf8_lossy(&bytes)))
         .collect()
+}
+
+/// One line of the job-completion log: a job, or a task of an array.
+#[derive(Clone, Debug)]
+pub struct Completed {
+    /// The job's name without `sheepdog-`: the script's stem (`behaviour`, `report`, …).
+    pub name: String,
+    pub state: String,
+    /// Seconds since the epoch (the log's local times, read as UTC: only differences count).
+    pub start: i64,
+    pub end: i64,
+}
+
+impl Completed {
+    fn parse(line: &str) -> Option<Completed> {
+        let field = |key: &str| {
+            line.split_whitespace()
+                .find_map(|w| w.strip_prefix(key)?.strip_prefix('='))
+        };
+        Some(Completed {
+            name: field("Name")?
+                .strip_prefix("sheepdog-")
+                .unwrap_or(field("Name")?)
+                .to_string(),
+            state: field("JobState")?.to_string(),
+            start: seconds(field("StartTime")?)?,
+            end: seconds(field("EndTime")?)?,
+        })
+    }
+}
+
+/// `YYYY-MM-DDTHH:MM:SS` as seconds since 1970-01-01T00:00:00.
+fn seconds(time: &str) -> Option<i64> {
+    let (date, clock) = time.split_once('T')?;
+    let d: Vec<i64> = date
+        .split('-')
+        .map(|p| p.parse().ok())
+        .collect::<Option<_>>()?;
+    let c: Vec<i64> = clock
+        .split(':')
+        .map(|p| p.parse().ok())
+        .collect::<Option<_>>()?;
+    if d.len() != 3 || c.len() != 3 {
+        return None;
+    }
+    // Days from the civil date (Howard Hinnant's algorithm).
+    let (y, m) = if d[1] <= 2 {
+        (d[0] - 1, d[1] + 9)
+    } else {
+        (d[0], d[1] - 3)
+    };
+    let era = y.div_euclid(400);
+    let yoe = y - era * 400;
+    let doy = (153 * m + 2) / 5 + d[2] - 1;
+    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    let days = era * 146_097 + doe - 719_468;
+    Some(days * 86_400 + c[0] * 3600 + c[1] * 60 + c[2])
 }

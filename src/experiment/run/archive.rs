@@ -1,17 +1,67 @@
 //! `archive.ron`: a finished run's final archive (SSGA: its final population's
 //! projection), and any archive file read on its own (an export, a replay of an archive
-//! given by path). Its grid, its cells (inside the grid, unique, in order and where their
-//! elites' descriptors put them) and its elites are checked; a run's own archive is also
-//! held to the run's grid and trial seeds.
+//! given by path). It records the simulation version that scored its elites (files
+//! written before files recorded it have none), then the grid and the elites. Its grid,
+//! its cells (inside the grid, unique, in order and where their elites' descriptors put
+//! them) and its elites are checked; a run's own archive is also held to the run's grid
+//! and trial seeds.
 
 use super::individual::{SeedRule, scored_problems};
 use super::shape::{RunShape, SeedIndex};
-use crate::evo::Archive;
+use crate::evo::{Archive, Elite};
+use crate::experiment::atomic::{write_ron_atomic, write_ron_if_changed};
 use crate::experiment::checks::{Found, join, located};
 use crate::experiment::ron_file::{FileError, read_ron};
+use crate::sim::SIMULATION_VERSION;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 pub const ARCHIVE: &str = "archive.ron";
+
+/// An archive file as written: this build's simulation version, the grid, the elites.
+#[derive(Serialize)]
+struct Written<'a> {
+    simulation_version: u32,
+    bins: u32,
+    elites: &'a [Elite],
+}
+
+/// An archive file as read.
+#[derive(Deserialize)]
+struct Read {
+    #[serde(default, deserialize_with = "super::version::recorded")]
+    simulation_version: Option<u32>,
+    bins: u32,
+    elites: Vec<Elite>,
+}
+
+fn written(archive: &Archive) -> Written<'_> {
+    Written {
+        simulation_version: SIMULATION_VERSION,
+        bins: archive.bins,
+        elites: archive.elites(),
+    }
+}
+
+/// Writes `archive` to `path` atomically, as scored by this build's simulation.
+pub fn write_archive(path: &Path, archive: &Archive) -> anyhow::Result<()> {
+    write_ron_atomic(path, &written(archive))
+}
+
+/// `write_archive`, unless `path` holds what it would write already; whether it wrote.
+pub fn write_archive_if_changed(path: &Path, archive: &Archive) -> anyhow::Result<bool> {
+    write_ron_if_changed(path, &written(archive))
+}
+
+/// An archive file's archive, the simulation version it records, and its text.
+pub(super) fn read_archive_file(path: &Path) -> Result<(Archive, Option<u32>, String), FileError> {
+    let (file, text): (Read, String) = read_ron(path)?;
+    Ok((
+        Archive::from_parts(file.bins, file.elites),
+        file.simulation_version,
+        text,
+    ))
+}
 
 /// Problems with an archive at `field`: its grid, its cells, its elites. With a run's
 /// shape, the grid must be the run's and the elites' seeds must be of its first
@@ -90,17 +140,26 @@ pub fn archive_problems(
 /// Reads and checks an archive file that may belong to no run (an export, a replay of an
 /// archive given by path): its grid, cells and elites.
 pub fn load_archive(path: &Path) -> Result<Archive, FileError> {
-    let (archive, text): (Archive, String) = read_ron(path)?;
-    let found = archive_problems(&archive, "", None);
-    located(path, &text, found, archive)
+    load_archive_recorded(path).map(|(archive, _)| archive)
 }
 
-/// Reads and checks a run's final archive against the run.
-pub fn load_run_archive(path: &Path, shape: &RunShape) -> Result<Archive, FileError> {
-    let (archive, text): (Archive, String) = read_ron(path)?;
+/// `load_archive`, with the simulation version the file records.
+pub fn load_archive_recorded(path: &Path) -> Result<(Archive, Option<u32>), FileError> {
+    let (archive, version, text) = read_archive_file(path)?;
+    let found = archive_problems(&archive, "", None);
+    located(path, &text, found, (archive, version))
+}
+
+/// Reads and checks a run's final archive against the run, with the simulation version it
+/// records.
+pub fn load_run_archive(
+    path: &Path,
+    shape: &RunShape,
+) -> Result<(Archive, Option<u32>), FileError> {
+    let (archive, version, text) = read_archive_file(path)?;
     let index = SeedIndex::new(shape.experiment, shape.experiment.settings.generations);
     let found = archive_problems(&archive, "", Some((shape, &index)));
-    located(path, &text, found, archive)
+    located(path, &text, found, (archive, version))
 }
 
 #[cfg(test)]
@@ -109,7 +168,8 @@ mod tests {
     use crate::sim::network::GENES;
 
     fn archive(text: &str) -> Archive {
-        ron::from_str(text).unwrap()
+        let read: Read = ron::from_str(text).unwrap();
+        Archive::from_parts(read.bins, read.elites)
     }
 
     fn fields(found: &[Found]) -> Vec<&str> {

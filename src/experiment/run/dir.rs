@@ -99,9 +99,13 @@ impl RunDir {
             .settings
             .finished_after(evolution.generation, evolution.evaluations);
         let finished = self.file(ARCHIVE).exists();
+        let written_by = checkpoint.simulation_version;
+        let of_other_version =
+            |path: &Path, version: Option<u32>| one_version(path, version, written_by);
         if finished {
-            let archive = self.checked_archive(&shape)?;
+            let (archive, version) = self.checked_archive(&shape)?;
             let path = self.file(ARCHIVE);
+            of_other_version(&path, version)?;
             if !at_end {
                 return Err(FileError::whole(
                     &path,
@@ -126,7 +130,9 @@ impl RunDir {
                     "is missing: a finished run writes it before archive.ron",
                 ));
             }
-            if self.checked_population(&shape)? != evolution.population {
+            let (population, version) = self.checked_population(&shape)?;
+            of_other_version(&path, version)?;
+            if population != evolution.population {
                 return Err(FileError::whole(
                     &path,
                     "is not the final population that checkpoint.ron holds",
@@ -164,12 +170,21 @@ impl RunDir {
 
     /// The final archive, checked against the run's experiment and reference archive.
     pub fn archive(&self) -> Result<Archive, FileError> {
-        self.with_shape(|shape| self.checked_archive(shape))
+        self.with_shape(|shape| self.checked_archive(shape).map(|(a, _)| a))
     }
 
     /// The final population, checked against the run's experiment and reference archive.
     pub fn population(&self) -> Result<Vec<Individual>, FileError> {
-        self.with_shape(|shape| self.checked_population(shape))
+        self.with_shape(|shape| self.checked_population(shape).map(|(p, _)| p))
+    }
+
+    /// The simulation version of the build that wrote the finished run: as its final
+    /// archive records it, or, in a run written before archives recorded it, its checkpoint.
+    pub fn simulation_version(&self) -> Result<u32, FileError> {
+        let recorded = self.with_shape(|shape| self.checked_archive(shape).map(|(_, v)| v))?;
+        let written_by = self.checkpoint()?.simulation_version;
+        one_version(&self.file(ARCHIVE), recorded, written_by)?;
+        Ok(written_by)
     }
 
     /// `read` given what the run's files must fit: its experiment, and the size of its
@@ -193,11 +208,28 @@ impl RunDir {
         load_reference(&self.file(REFERENCE))
     }
 
-    fn checked_archive(&self, shape: &RunShape) -> Result<Archive, FileError> {
+    fn checked_archive(&self, shape: &RunShape) -> Result<(Archive, Option<u32>), FileError> {
         load_run_archive(&self.file(ARCHIVE), shape)
     }
 
-    fn checked_population(&self, shape: &RunShape) -> Result<Vec<Individual>, FileError> {
+    fn checked_population(
+        &self,
+        shape: &RunShape,
+    ) -> Result<(Vec<Individual>, Option<u32>), FileError> {
         load_run_population(&self.file(POPULATION), shape)
+    }
+}
+
+/// A final file that records another simulation version than the run's checkpoint is not
+/// of the run.
+fn one_version(path: &Path, recorded: Option<u32>, written_by: u32) -> Result<(), FileError> {
+    match recorded {
+        Some(v) if v != written_by => Err(FileError::whole(
+            path,
+            format!(
+                "records simulation version {v}, but checkpoint.ron was written by version {written_by}: they are not of one run"
+            ),
+        )),
+        _ => Ok(()),
     }
 }

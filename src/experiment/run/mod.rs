@@ -19,7 +19,7 @@
 //! Below the files: `shape`, what a run's files are held to (its experiment, its
 //! reference archive and its trial seeds); `individual`, the checks of the genomes and
 //! individuals the archive, population and checkpoint hold; `budget`, how many
-//! evaluations a run may have made.
+//! evaluations a run may have made; `version`, a run of another simulation version.
 
 pub mod archive;
 pub mod budget;
@@ -33,3 +33,4 @@ pub mod population;
 pub mod reference;
 pub mod running;
 pub mod shape;
+pub mod version;

@@ -1,15 +1,79 @@
 //! `population.ron`: a finished run's final population (MAP-Elites: the last offspring),
 //! held to the generation it is of; and a population file read on its own (an export),
-//! each individual held to what holds without its run.
+//! each individual held to what holds without its run. It records the simulation version
+//! that scored its individuals, then the individuals; a file written before files recorded
+//! the version is the bare list of individuals.
 
 use super::individual::{SeedRule, scored_problems};
 use super::shape::RunShape;
 use crate::evo::{Individual, trial_seed};
+use crate::experiment::atomic::write_ron_atomic;
 use crate::experiment::checks::{Found, join, located};
-use crate::experiment::ron_file::{FileError, read_ron};
+use crate::experiment::ron_file::{FileError, first_token, parse_ron};
+use crate::sim::SIMULATION_VERSION;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 pub const POPULATION: &str = "population.ron";
+
+#[derive(Serialize)]
+struct Written<'a> {
+    simulation_version: u32,
+    individuals: &'a [Individual],
+}
+
+#[derive(Deserialize)]
+struct Read {
+    #[serde(default, deserialize_with = "super::version::recorded")]
+    simulation_version: Option<u32>,
+    individuals: Vec<Individual>,
+}
+
+/// Whether a file's text is a population's rather than an archive's: a bare list, or a
+/// struct of individuals.
+pub fn is_population(text: &str) -> bool {
+    #[derive(Deserialize)]
+    struct Probe {
+        #[serde(default)]
+        individuals: Option<serde::de::IgnoredAny>,
+    }
+    match first_token(text) {
+        Some('[') => true,
+        Some('(') => ron::from_str::<Probe>(text).is_ok_and(|p| p.individuals.is_some()),
+        _ => false,
+    }
+}
+
+/// Writes `population` to `path` atomically, as scored by this build's simulation.
+pub fn write_population(path: &Path, population: &[Individual]) -> anyhow::Result<()> {
+    write_ron_atomic(
+        path,
+        &Written {
+            simulation_version: SIMULATION_VERSION,
+            individuals: population,
+        },
+    )
+}
+
+/// A population file's individuals and the simulation version it records, from its text.
+pub fn read_population_text(
+    path: &Path,
+    text: &str,
+) -> Result<(Vec<Individual>, Option<u32>), FileError> {
+    let parsed = if first_token(text) == Some('[') {
+        parse_ron::<Vec<Individual>>(text).map(|p| (p, None))
+    } else {
+        parse_ron::<Read>(text).map(|r| (r.individuals, r.simulation_version))
+    };
+    parsed.map_err(|p| FileError::single(path, p))
+}
+
+fn read_population_file(path: &Path) -> Result<(Vec<Individual>, Option<u32>, String), FileError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| FileError::whole(path, format!("cannot read the file: {e}")))?;
+    let (population, version) = read_population_text(path, &text)?;
+    Ok((population, version, text))
+}
 
 /// Problems with the population of generation `generation` of a run, at `field`.
 pub fn population_problems(
@@ -63,11 +127,15 @@ pub fn loose_population_problems(population: &[Individual]) -> Vec<Found> {
     found
 }
 
-/// Reads and checks a run's final population against the run.
-pub fn load_run_population(path: &Path, shape: &RunShape) -> Result<Vec<Individual>, FileError> {
-    let (population, text): (Vec<Individual>, String) = read_ron(path)?;
+/// Reads and checks a run's final population against the run, with the simulation version
+/// it records.
+pub fn load_run_population(
+    path: &Path,
+    shape: &RunShape,
+) -> Result<(Vec<Individual>, Option<u32>), FileError> {
+    let (population, version, text) = read_population_file(path)?;
     let found = population_problems(&population, "", shape, final_generation(shape, &population));
-    located(path, &text, found, population)
+    located(path, &text, found, (population, version))
 }
 
 /// The generation a run's final population is of: the last, unless a budget of

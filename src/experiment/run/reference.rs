@@ -1,11 +1,11 @@
 //! `reference.ron`: an allocation run's reference archive, whose elites its genomes index:
-//! an archive whose every elite is one controller. Its digest is what a run's checkpoints
+//! an archive file (`archive`) whose every elite is one controller. Its digest is what a run's checkpoints
 //! record of it, so that an edited copy is told.
 
-use super::archive::archive_problems;
+use super::archive::{archive_problems, read_archive_file};
 use crate::evo::{Archive, Genome};
 use crate::experiment::checks::{Found, located};
-use crate::experiment::ron_file::{FileError, read_ron};
+use crate::experiment::ron_file::FileError;
 use crate::sim::network::{GENES, Weights};
 use crate::sim::rng::mix;
 use anyhow::{Result, bail};
@@ -45,7 +45,7 @@ pub fn reference_problems(archive: &Archive) -> Vec<Found> {
 
 /// Reads and checks a reference archive: an archive of single controllers.
 pub fn load_reference(path: &Path) -> Result<Archive, FileError> {
-    let (archive, text): (Archive, String) = read_ron(path)?;
+    let (archive, _, text) = read_archive_file(path)?;
     let found = reference_problems(&archive);
     located(path, &text, found, archive)
 }

@@ -4,12 +4,12 @@
 //! A run is a pure function of the files it writes first (`experiment.ron`, and
 //! `reference.ron` for allocations), so a resumed run ends exactly as an uninterrupted one.
 
-use super::archive::ARCHIVE;
+use super::archive::{ARCHIVE, write_archive};
 use super::checkpoint::{CHECKPOINT, Checkpoint, Started, write_checkpoint};
 use super::dir::{RunDir, RunStatus, Stored};
 use super::experiment::{EXPERIMENT, difference, experiment_problems};
 use super::metrics::{METRICS, MetricsRow, write_metrics};
-use super::population::POPULATION;
+use super::population::{POPULATION, write_population};
 use super::reference::{REFERENCE, archive_digest, reference_controllers, reference_problems};
 use super::shape::RunShape;
 use crate::evo::{Archive, Evolution, Setup};
@@ -133,8 +133,8 @@ impl RunDir {
             self.save(&evolution, &history, &shape)?;
         }
         if !self.file(ARCHIVE).exists() || !self.file(POPULATION).exists() {
-            write_ron_atomic(&self.file(POPULATION), &evolution.population)?;
-            write_ron_atomic(&self.file(ARCHIVE), &evolution.archive)?;
+            write_population(&self.file(POPULATION), &evolution.population)?;
+            write_archive(&self.file(ARCHIVE), &evolution.archive)?;
         }
         Ok(RunOutcome::Finished)
     }
@@ -251,8 +251,8 @@ impl RunDir {
         self.save(evolution, history, &shape)?;
         let settings = &experiment.settings;
         if settings.finished_after(evolution.generation, evolution.evaluations) {
-            write_ron_atomic(&self.file(POPULATION), &evolution.population)?;
-            write_ron_atomic(&self.file(ARCHIVE), &evolution.archive)?;
+            write_population(&self.file(POPULATION), &evolution.population)?;
+            write_archive(&self.file(ARCHIVE), &evolution.archive)?;
         }
         Ok(())
     }
@@ -267,7 +267,7 @@ impl RunDir {
         }
         write_ron_atomic(&self.file(EXPERIMENT), experiment)?;
         if let Some(r) = reference {
-            write_ron_atomic(&self.file(REFERENCE), r)?;
+            write_archive(&self.file(REFERENCE), r)?;
         }
         Ok(())
     }

@@ -4,8 +4,8 @@
 
 use crate::evo::Evolution;
 use crate::evo::algorithm::GenomeKind;
-use crate::experiment::atomic::write_ron_if_changed;
 use crate::experiment::experiment_file::{Experiment, Study, StudyExperiment};
+use crate::experiment::run::archive::write_archive_if_changed;
 use crate::experiment::run::dir::{RunDir, RunStatus};
 use crate::experiment::run::merge::merge_runs;
 use crate::experiment::run::metrics::MetricsRow;
@@ -215,7 +215,7 @@ pub fn run_batch(
                     .with_context(|| format!("cannot create {}", experiment_dir.display()))?;
                 // The same for every run allocating from it: written only if it changed, so
                 // that the tasks of a cluster study never write the same file.
-                write_ron_if_changed(&experiment_dir.join(REFERENCE), &merged)?;
+                write_archive_if_changed(&experiment_dir.join(REFERENCE), &merged)?;
                 references.push((p.reference_runs.clone(), merged));
             }
             references
