@@ -187,6 +187,21 @@ fn a_batch_stopped_while_measuring_its_runs_resumes_to_the_same_bits() {
         "stopped by a signal once",
     );
     assert_eq!(measured(&whole), measured(&stopped));
+    // The same bits as the two measurements of the whole study, made after its runs.
+    let after = dir.path().join("after");
+    copy(&evolved, &after);
+    let a = after.to_str().unwrap();
+    run_ok(sheepdog().args(["corrected", "--quiet", "--trials", "200", a]));
+    run_ok(sheepdog().args([
+        "robustness",
+        "--quiet",
+        "--trials",
+        "30",
+        "--budget",
+        "2",
+        a,
+    ]));
+    assert_eq!(measured(&whole), measured(&after));
     // Each run measured as soon as it was finished, and the study's file their merge.
     assert_eq!(runs_with(&whole, "robustness.csv"), RUNS);
     assert_eq!(runs_with(&whole, "corrected.ron"), RUNS);

@@ -60,6 +60,15 @@ fn a_runs_final_files_record_its_simulation_version() {
             &text[..80.min(text.len())]
         );
     }
+    // Told apart by what they hold, each exports as what it is.
+    for (file, first_column) in [(ARCHIVE, "cell_d"), (POPULATION, "individual")] {
+        let o = run_ok(sheepdog().args(["export", "--csv"]).arg(run.join(file)));
+        assert!(
+            String::from_utf8_lossy(&o.stdout).starts_with(first_column),
+            "{file}: {}",
+            printed(&o)
+        );
+    }
     let replayed = json(&output(
         sheepdog()
             .args(["replay", "--headless", "--json", "--best", "--archive"])

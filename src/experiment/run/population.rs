@@ -30,16 +30,20 @@ struct Read {
 }
 
 /// Whether a file's text is a population's rather than an archive's: a bare list, or a
-/// struct of individuals.
+/// struct with individuals.
 pub fn is_population(text: &str) -> bool {
+    /// Whether a struct has an `individuals` field, whatever it holds.
     #[derive(Deserialize)]
     struct Probe {
-        #[serde(default)]
-        individuals: Option<serde::de::IgnoredAny>,
+        #[serde(default, deserialize_with = "present")]
+        individuals: bool,
+    }
+    fn present<'de, D: serde::Deserializer<'de>>(d: D) -> Result<bool, D::Error> {
+        serde::de::IgnoredAny::deserialize(d).map(|_| true)
     }
     match first_token(text) {
         Some('[') => true,
-        Some('(') => ron::from_str::<Probe>(text).is_ok_and(|p| p.individuals.is_some()),
+        Some('(') => ron::from_str::<Probe>(text).is_ok_and(|p| p.individuals),
         _ => false,
     }
 }
