@@ -38,7 +38,8 @@ struct Status {
 
 #[derive(Serialize, Default, Clone, Copy)]
 struct Counts {
-    runs: usize,
+    /// Runs planned (or, without a plan, found).
+    total: usize,
     finished: usize,
     started: usize,
     missing: usize,
@@ -145,7 +146,7 @@ fn gather(dir: &Path) -> Result<Status> {
             }
             runs.push(run);
         }
-        counts.runs = runs.len();
+        counts.total = runs.len();
         let measured = |asked: bool, pick: fn(&Run) -> Option<Measured>| -> Option<usize> {
             asked.then(|| {
                 runs.iter()
@@ -156,7 +157,7 @@ fn gather(dir: &Path) -> Result<Status> {
         let asks = |m: fn(&Measurements) -> bool| measurements.as_ref().is_some_and(m);
         counts.corrected = measured(asks(Measurements::asks_corrected), |r| r.corrected);
         counts.robustness = measured(asks(Measurements::asks_robustness), |r| r.robustness);
-        totals.runs += counts.runs;
+        totals.total += counts.total;
         totals.finished += counts.finished;
         totals.started += counts.started;
         totals.missing += counts.missing;
@@ -252,7 +253,7 @@ fn print_table(status: &Status) -> Result<()> {
         outln!(
             "{:width$}  {:>8}  {:>7}  {:>7}  {:>9}  {:>10}",
             e.name,
-            format!("{}/{}", c.finished, c.runs),
+            format!("{}/{}", c.finished, c.total),
             c.started,
             c.missing,
             fraction(c.corrected, c.finished),
@@ -290,7 +291,7 @@ fn print_table(status: &Status) -> Result<()> {
     outln!(
         "{} of {} runs finished, {} started, {} missing{}{}{}",
         t.finished,
-        t.runs,
+        t.total,
         t.started,
         t.missing,
         if t.damaged == 0 {

@@ -2,7 +2,7 @@
 //! `sheepdog status` says of it.
 
 use crate::common::files::temporary_files;
-use crate::common::spawn::{printed, run, run_ok, sheepdog};
+use crate::common::spawn::{json, printed, run, run_ok, sheepdog};
 use crate::common::started::start;
 use crate::study::{STUDY, assert_same_results, count_rows};
 use sheepdog::experiment::{RunDir, RunStatus};
@@ -61,6 +61,27 @@ fn sigterm_stops_a_batch_after_a_checkpoint_and_status_shows_where_it_is() {
         "{shown}"
     );
     assert!(shown.contains("mhet-easy missing runs: 1"), "{shown}");
+    let s = json(&run_ok(sheepdog().args(["status", "--json", o])));
+    assert_eq!(
+        (
+            &s["totals"]["total"],
+            &s["totals"]["finished"],
+            &s["totals"]["started"],
+            &s["totals"]["missing"],
+            &s["totals"]["corrected"]
+        ),
+        (&36.into(), &0.into(), &1.into(), &35.into(), &0.into()),
+        "{s}"
+    );
+    let mhet = s["experiments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["name"] == "mhet-easy")
+        .unwrap();
+    assert_eq!(mhet["runs"][0]["state"], "started", "{mhet}");
+    assert_eq!(mhet["runs"][0]["generation"], generation, "{mhet}");
+    assert_eq!(mhet["runs"][1]["state"], "missing", "{mhet}");
     // Resumed to the end, it is the run that was never stopped.
     run_ok(sheepdog().args(args));
     let whole = dir.path().join("whole");
