@@ -11,7 +11,7 @@ use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::{
     BASELINES_CSV, CSV, Row, read_baseline_rows, read_rows,
 };
-use sheepdog::analysis::robustness::{Observer, measure};
+use sheepdog::analysis::robustness::{Observer, Summary, measure};
 use sheepdog::analysis::runs::MeasuredRun;
 use sheepdog::evo::algorithm::Search;
 use sheepdog::evo::{Algorithm, Archive, Genome, Individual, trial_seed};
@@ -79,6 +79,17 @@ impl Observer for Seen {
     fn run_ended(&mut self, _: usize, _: usize, _: &[Row]) {
         self.measured += 1;
     }
+}
+
+/// The study in `study` measured into itself.
+fn measured_into_itself(
+    study: &Path,
+    pfile: &Path,
+    how: &Measure,
+    stop: &dyn Fn() -> bool,
+    observer: &mut dyn Observer,
+) -> Summary {
+    measure(study, study, Some(pfile), how, false, stop, observer).unwrap()
 }
 
 fn how(trials: u32, budget: u32) -> Measure {
@@ -186,16 +197,7 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
     evolve(&study.join("shom-easy/run-1"), 6);
     let pfile = perturbation_file(dir.path());
     let mut seen = Seen::default();
-    measure(
-        &study,
-        &study,
-        Some(&pfile),
-        &how(6, 2),
-        false,
-        &|| false,
-        &mut seen,
-    )
-    .unwrap();
+    measured_into_itself(&study, &pfile, &how(6, 2), &|| false, &mut seen);
     assert_eq!((seen.measured, seen.skipped), (2, 0));
     let csv = study.join(CSV);
     let whole = std::fs::read_to_string(&csv).unwrap();
@@ -225,16 +227,7 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
         .collect();
     std::fs::write(&csv, first.join("\n") + "\n").unwrap();
     let mut seen = Seen::default();
-    measure(
-        &study,
-        &study,
-        Some(&pfile),
-        &how(6, 2),
-        false,
-        &|| false,
-        &mut seen,
-    )
-    .unwrap();
+    measured_into_itself(&study, &pfile, &how(6, 2), &|| false, &mut seen);
     assert_eq!(
         (seen.measured, seen.skipped),
         (1, 1),
@@ -249,16 +242,7 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
         }
     }
     let mut seen = Seen::default();
-    measure(
-        &study,
-        &study,
-        Some(&pfile),
-        &how(6, 2),
-        false,
-        &|| false,
-        &mut seen,
-    )
-    .unwrap();
+    measured_into_itself(&study, &pfile, &how(6, 2), &|| false, &mut seen);
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), whole);
     assert_eq!(
         own(1),
@@ -273,31 +257,13 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
         stop_after_first.set(stop_after_first.get() + 1);
         stop_after_first.get() > 1
     };
-    let summary = measure(
-        &study,
-        &study,
-        Some(&pfile),
-        &how(6, 2),
-        false,
-        &stop,
-        &mut Seen::default(),
-    )
-    .unwrap();
+    let summary = measured_into_itself(&study, &pfile, &how(6, 2), &stop, &mut Seen::default());
     assert!(summary.stopped && summary.left == 1, "{}", summary.left);
     assert_eq!(
         std::fs::read_to_string(&csv).unwrap(),
         first.join("\n") + "\n"
     );
-    measure(
-        &study,
-        &study,
-        Some(&pfile),
-        &how(6, 2),
-        false,
-        &|| false,
-        &mut Seen::default(),
-    )
-    .unwrap();
+    measured_into_itself(&study, &pfile, &how(6, 2), &|| false, &mut Seen::default());
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), whole);
     // The baselines were measured once and kept on resuming; other baseline parameters
     // are measured again without measuring the runs again.
@@ -309,30 +275,12 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
     };
     h.gain = 2.0;
     let mut seen = Seen::default();
-    measure(
-        &study,
-        &study,
-        Some(&pfile),
-        &other,
-        false,
-        &|| false,
-        &mut seen,
-    )
-    .unwrap();
+    measured_into_itself(&study, &pfile, &other, &|| false, &mut seen);
     assert_eq!((seen.measured, seen.skipped), (0, 2));
     let remeasured = std::fs::read_to_string(&baselines_csv).unwrap();
     assert_ne!(remeasured, measured_baselines, "the herder's rows changed");
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), whole);
-    measure(
-        &study,
-        &study,
-        Some(&pfile),
-        &how(6, 2),
-        false,
-        &|| false,
-        &mut seen,
-    )
-    .unwrap();
+    measured_into_itself(&study, &pfile, &how(6, 2), &|| false, &mut seen);
     assert_eq!(
         std::fs::read_to_string(&baselines_csv).unwrap(),
         measured_baselines

@@ -51,6 +51,15 @@ fn evolved(dir: &Path) -> (PathBuf, PathBuf) {
     (study, out)
 }
 
+/// The study evolved, and two copies of it to measure: one whole, one stopped midway.
+fn evolved_twice(dir: &Path) -> (PathBuf, PathBuf, PathBuf, PathBuf) {
+    let (study, evolved) = evolved(dir);
+    let (whole, stopped) = (dir.join("whole"), dir.join("stopped"));
+    copy(&evolved, &whole);
+    copy(&evolved, &stopped);
+    (study, evolved, whole, stopped)
+}
+
 /// A copy of the study directory `from` in `to`.
 fn copy(from: &Path, to: &Path) {
     for (name, bytes) in snapshot(from) {
@@ -108,27 +117,13 @@ fn stop_and_resume(
 #[test]
 fn a_robustness_measurement_stopped_by_sigterm_resumes_to_the_same_bits() {
     let dir = tempfile::tempdir().unwrap();
-    let (_, evolved) = evolved(dir.path());
-    let (whole, stopped) = (dir.path().join("whole"), dir.path().join("stopped"));
-    copy(&evolved, &whole);
-    copy(&evolved, &stopped);
-    let args = |out: &Path| {
-        vec![
-            "robustness".to_string(),
-            "--quiet".into(),
-            "--trials".into(),
-            "30".into(),
-            "--budget".into(),
-            "2".into(),
-            out.to_str().unwrap().into(),
-        ]
-    };
-    let a = args(&whole);
-    run_ok(sheepdog().args(&a));
-    let a = args(&stopped);
-    let a: Vec<&str> = a.iter().map(String::as_str).collect();
+    let (_, _, whole, stopped) = evolved_twice(dir.path());
+    let measure = ["robustness", "--quiet", "--trials", "30", "--budget", "2"];
+    run_ok(sheepdog().args(measure).arg(&whole));
+    let mut args = measure.to_vec();
+    args.push(stopped.to_str().unwrap());
     stop_and_resume(
-        &a,
+        &args,
         &stopped,
         || runs_with(&stopped, "robustness.csv") >= 1,
         || runs_with(&stopped, "robustness.csv") < RUNS,
@@ -141,10 +136,7 @@ fn a_robustness_measurement_stopped_by_sigterm_resumes_to_the_same_bits() {
 #[test]
 fn corrected_metrics_stopped_by_sigterm_resume_to_the_same_bits() {
     let dir = tempfile::tempdir().unwrap();
-    let (_, evolved) = evolved(dir.path());
-    let (whole, stopped) = (dir.path().join("whole"), dir.path().join("stopped"));
-    copy(&evolved, &whole);
-    copy(&evolved, &stopped);
+    let (_, _, whole, stopped) = evolved_twice(dir.path());
     run_ok(
         sheepdog()
             .args(["corrected", "--quiet", "--trials", "200"])
@@ -165,10 +157,7 @@ fn corrected_metrics_stopped_by_sigterm_resume_to_the_same_bits() {
 #[test]
 fn a_batch_stopped_while_measuring_its_runs_resumes_to_the_same_bits() {
     let dir = tempfile::tempdir().unwrap();
-    let (study, evolved) = evolved(dir.path());
-    let (whole, stopped) = (dir.path().join("whole"), dir.path().join("stopped"));
-    copy(&evolved, &whole);
-    copy(&evolved, &stopped);
+    let (study, evolved, whole, stopped) = evolved_twice(dir.path());
     let s = study.to_str().unwrap();
     run_ok(sheepdog().args([
         "batch",

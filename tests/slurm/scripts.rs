@@ -14,6 +14,20 @@ fn dry_run(out: &Path, extra: &[&str]) -> String {
     String::from_utf8(o.stdout).unwrap()
 }
 
+/// `sheepdog batch` of the study into `out`, with `extra` arguments.
+fn batch(out: &Path, extra: &[&str]) {
+    let mut args = vec![
+        "batch",
+        "--study",
+        STUDY,
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    args.extend(extra);
+    run_ok(sheepdog().args(args));
+}
+
 fn script(out: &Path, name: &str) -> String {
     std::fs::read_to_string(out.join("slurm").join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
@@ -188,16 +202,7 @@ fn dry_run_scripts_state_the_task_rule_the_dependencies_and_the_throttle() {
 
     // With the easy SHOM and MHOM runs finished, a second submission leaves them out and
     // the easy merge waits for nothing.
-    run_ok(sheepdog().args([
-        "batch",
-        "--study",
-        STUDY,
-        "--out",
-        out.to_str().unwrap(),
-        "--only",
-        "shom-easy,mhom-easy",
-        "--quiet",
-    ]));
+    batch(&out, &["--only", "shom-easy,mhom-easy"]);
     let submit = dry_run(&out, &options);
     let behaviour = script(&out, "behaviour.sh");
     assert!(
@@ -219,18 +224,10 @@ fn dry_run_scripts_state_the_task_rule_the_dependencies_and_the_throttle() {
 
     // Runs evolved and not measured are measured by an array of their own that waits
     // for nothing; its tasks follow the study's order of every experiment.
-    run_ok(sheepdog().args([
-        "batch",
-        "--study",
-        STUDY,
-        "--out",
-        out.to_str().unwrap(),
-        "--only",
-        "shet-easy",
-        "--no-robustness",
-        "--no-corrected",
-        "--quiet",
-    ]));
+    batch(
+        &out,
+        &["--only", "shet-easy", "--no-robustness", "--no-corrected"],
+    );
     let submit = dry_run(&out, &options);
     let finished = script(&out, "measure-finished.sh");
     assert!(finished.contains("#SBATCH --array=2-3%3"), "{finished}");
