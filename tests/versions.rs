@@ -164,3 +164,31 @@ fn a_final_archive_of_another_version_than_its_checkpoint_is_damage() {
     let said = assert_refused(&replay(&run));
     assert!(said.contains("archive.ron"), "{said}");
 }
+
+#[test]
+fn a_measurement_of_another_version_is_refused_naming_both_until_forced() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run-0");
+    evolve(&run);
+    let measure = |extra: &[&str]| {
+        output(
+            sheepdog()
+                .args(["robustness", "--quiet", "--trials", "2", "--budget", "1"])
+                .args(extra)
+                .arg(&run),
+        )
+    };
+    assert_ok(&measure(&[]));
+    record_version(&run, "robustness.ron", SIMULATION_VERSION + 1);
+    let said = assert_refused(&measure(&[]));
+    assert!(
+        said.contains(&format!(
+            "simulation version ({} there, {SIMULATION_VERSION} here)",
+            SIMULATION_VERSION + 1
+        )) && said.contains("--force"),
+        "{said}"
+    );
+    assert_ok(&measure(&["--force"]));
+    let text = std::fs::read_to_string(run.join("robustness.ron")).unwrap();
+    assert!(text.contains(&recorded(SIMULATION_VERSION)), "{text}");
+}

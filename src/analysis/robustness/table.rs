@@ -83,19 +83,20 @@ impl MeasureSettings {
     pub fn difference(&self, other: &MeasureSettings) -> Option<String> {
         let mut parts = Vec::new();
         if self.simulation_version != other.simulation_version {
-            parts.push("simulation version");
+            parts.push(format!(
+                "simulation version ({} there, {} here)",
+                self.simulation_version, other.simulation_version
+            ));
         }
-        if self.seed != other.seed {
-            parts.push("seed");
-        }
-        if self.trials != other.trials {
-            parts.push("trials");
-        }
-        if self.budget != other.budget {
-            parts.push("budget");
-        }
-        if self.perturbations != other.perturbations {
-            parts.push("perturbations");
+        for (differs, what) in [
+            (self.seed != other.seed, "seed"),
+            (self.trials != other.trials, "trials"),
+            (self.budget != other.budget, "budget"),
+            (self.perturbations != other.perturbations, "perturbations"),
+        ] {
+            if differs {
+                parts.push(what.to_string());
+            }
         }
         (!parts.is_empty()).then(|| parts.join(", "))
     }
