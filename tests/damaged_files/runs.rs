@@ -36,7 +36,9 @@ fn small(algorithm: &str) -> Evolve {
 pub fn runs() -> &'static Runs {
     static RUNS: OnceLock<Runs> = OnceLock::new();
     RUNS.get_or_init(|| {
-        let tmp = tempfile::tempdir().unwrap();
+        // A static is never dropped, so the directory outlives the tests: in cargo's
+        // temporary directory for them under target/, it goes with the build.
+        let tmp = tempfile::tempdir_in(env!("CARGO_TARGET_TMPDIR")).unwrap();
         let at = |name: &str| tmp.path().join(name);
         let must = |run: Evolve| assert_ok(&run.run_within(SETUP_LIMIT));
         must(small("mhet").out(at("mhet")));
