@@ -73,7 +73,6 @@ impl Exported {
     }
 }
 
-/// The first character that is neither white space nor in a comment.
 /// One row: where it sits, fitness, descriptors, seeds, genome.
 #[derive(Serialize)]
 struct Row<'a> {

@@ -223,7 +223,7 @@ pub fn measure(
     let perturbations = load_perturbations(perturbation_file, &scenes)?;
     let settings = settings(how, &perturbations);
     std::fs::create_dir_all(out)
-        .map_err(|e| anyhow::anyhow!("cannot create {}", out.display()).context(e))?;
+        .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", out.display()))?;
     let csv = out.join(CSV);
     let old = read_settings(out)?;
     // Rows of a study-wide file measured the same way: before runs had files of their own,

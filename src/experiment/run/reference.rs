@@ -1,6 +1,6 @@
 //! `reference.ron`: an allocation run's reference archive, whose elites its genomes index:
-//! an archive file (`archive`) whose every elite is one controller. Its digest is what a run's checkpoints
-//! record of it, so that an edited copy is told.
+//! an archive file (`archive`) whose every elite is one controller. Its digest is what a
+//! run's checkpoints record of it, so that an edited copy is told.
 
 use super::archive::{archive_problems, read_archive_file};
 use crate::evo::{Archive, Genome};

@@ -1,7 +1,7 @@
 //! The scripts of a study's Slurm jobs: one array of runs per list of experiments and one
-//! measuring them, the merge of an allocation scene's reference archives, and the report. Each states the rule
-//! its task IDs follow, and every job stops its run ahead of its time limit and resumes it
-//! when requeued.
+//! measuring them, the merge of an allocation scene's reference archives, and the report.
+//! Each states the rule its task IDs follow, and every job stops its run ahead of its time
+//! limit and resumes it when requeued.
 
 use crate::experiment::experiment_file::Study;
 use crate::experiment::run::reference::REFERENCE;
