@@ -21,7 +21,7 @@ pub mod report;
 pub mod robustness;
 pub mod signals;
 pub mod slurm;
-pub mod squeue;
+pub mod slurm_tools;
 pub mod status;
 pub mod study_overrides;
 pub mod workbench;

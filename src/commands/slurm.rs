@@ -1,5 +1,6 @@
 //! `sheepdog slurm`: the study as Slurm jobs, written into OUT/slurm/ and submitted.
 
+use super::slurm_tools::{queued, tool_output};
 use anyhow::{Context, Result, bail};
 use sheepdog::analysis::measured::Measurements;
 use sheepdog::experiment::atomic::write_atomic;
@@ -197,25 +198,8 @@ fn make_executable(_: &Path) -> Result<()> {
     Ok(())
 }
 
-fn tool(name: &str) -> Command {
-    let mut c = Command::new(name);
-    c.stdin(std::process::Stdio::null());
-    c
-}
-
-fn ran(name: &str, output: std::io::Result<std::process::Output>) -> Result<String> {
-    let output = output.with_context(|| {
-        format!("cannot run {name}: is this a Slurm login node? (--dry-run writes the scripts without submitting)")
-    })?;
-    if !output.status.success() {
-        bail!(
-            "{name} failed ({}): {}",
-            output.status,
-            String::from_utf8_lossy(&output.stderr).trim()
-        );
-    }
-    Ok(String::from_utf8_lossy(&output.stdout).into_owned())
-}
+/// Where a Slurm tool cannot run: what to do instead.
+const NO_SLURM: &str = " (--dry-run writes the scripts without submitting)";
 
 /// Two submissions of one study at once would run the same runs twice into the same files.
 fn refuse_if_queued(dir: &Path) -> Result<()> {
@@ -223,7 +207,7 @@ fn refuse_if_queued(dir: &Path) -> Result<()> {
     if ids.is_empty() {
         return Ok(());
     }
-    let queued = super::squeue::queued(&ids)?;
+    let queued = queued(&ids, NO_SLURM)?;
     let mut still: Vec<&str> = Vec::new();
     for q in &queued {
         if !still.contains(&q.job.as_str()) {
@@ -245,7 +229,8 @@ fn submit_jobs(sub: &Submission, dir: &Path) -> Result<Vec<String>> {
     let mut record = String::new();
     for (k, job) in sub.jobs.iter().enumerate() {
         let args = sub.sbatch_args(k, &ids);
-        let submitted = ran("sbatch", tool("sbatch").args(&args).current_dir(dir).output())
+        let mut sbatch = Command::new("sbatch");
+        let submitted = tool_output("sbatch", sbatch.args(&args).current_dir(dir), NO_SLURM)
             .with_context(|| {
                 if ids.is_empty() {
                     format!("submitting {}.sh (nothing was submitted)", job.name)

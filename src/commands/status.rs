@@ -191,7 +191,7 @@ fn gather(dir: &Path) -> Result<Status> {
 
 fn queued_jobs(recorded: &[RecordedJob]) -> Result<Vec<Job>> {
     let ids: Vec<String> = recorded.iter().map(|j| j.id.clone()).collect();
-    let queued = super::squeue::queued(&ids)?;
+    let queued = super::slurm_tools::queued(&ids, "")?;
     Ok(recorded
         .iter()
         .map(|j| {
