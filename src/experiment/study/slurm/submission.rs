@@ -111,31 +111,25 @@ pub fn submission(
         .collect();
     behaviour_tasks.sort_unstable();
     if !behaviour_tasks.is_empty() {
-        jobs.push(Job {
-            name: "behaviour".to_string(),
-            script: writer.array_script(
-                "behaviour",
-                "the behaviour runs (SHOM, SHET, MHOM, MHET)",
-                &behaviour,
-                &behaviour_tasks,
-                Tasks::Evolve,
-            ),
-            tasks: Some(behaviour_tasks.clone()),
-            dependency: None,
-        });
+        jobs.push(array_job(
+            &writer,
+            "behaviour",
+            "the behaviour runs (SHOM, SHET, MHOM, MHET)",
+            &behaviour,
+            behaviour_tasks.clone(),
+            Tasks::Evolve,
+            None,
+        ));
         if measures {
-            jobs.push(Job {
-                name: "measure-behaviour".to_string(),
-                script: writer.array_script(
-                    "measure-behaviour",
-                    "the measurements of each behaviour run, once it is finished",
-                    &behaviour,
-                    &behaviour_tasks,
-                    Tasks::Measure,
-                ),
-                tasks: Some(behaviour_tasks),
-                dependency: Some(Dependency::AfterCorr(0)),
-            });
+            jobs.push(array_job(
+                &writer,
+                "measure-behaviour",
+                "the measurements of each behaviour run, once it is finished",
+                &behaviour,
+                behaviour_tasks,
+                Tasks::Measure,
+                Some(Dependency::AfterCorr(0)),
+            ));
         }
     }
     // Scenes in the order the study first names them.
@@ -179,35 +173,26 @@ pub fn submission(
             .collect();
         tasks.sort_unstable();
         let name = format!("allocation-{}", file_safe(scene));
-        jobs.push(Job {
-            script: writer.array_script(
-                &name,
-                &format!("the allocation runs (ASHET, AMHET) on {scene}"),
-                &list,
-                &tasks,
-                Tasks::Evolve,
-            ),
-            name: name.clone(),
-            tasks: Some(tasks.clone()),
-            dependency: Some(Dependency::AfterOk(merge_job)),
-        });
+        jobs.push(array_job(
+            &writer,
+            &name,
+            &format!("the allocation runs (ASHET, AMHET) on {scene}"),
+            &list,
+            tasks.clone(),
+            Tasks::Evolve,
+            Some(Dependency::AfterOk(merge_job)),
+        ));
         if measures {
             let allocation_job = jobs.len() - 1;
-            let name = format!("measure-{name}");
-            jobs.push(Job {
-                script: writer.array_script(
-                    &name,
-                    &format!(
-                        "the measurements of each allocation run on {scene}, once it is finished"
-                    ),
-                    &list,
-                    &tasks,
-                    Tasks::Measure,
-                ),
-                name,
-                tasks: Some(tasks),
-                dependency: Some(Dependency::AfterCorr(allocation_job)),
-            });
+            jobs.push(array_job(
+                &writer,
+                &format!("measure-{name}"),
+                &format!("the measurements of each allocation run on {scene}, once it is finished"),
+                &list,
+                tasks,
+                Tasks::Measure,
+                Some(Dependency::AfterCorr(allocation_job)),
+            ));
         }
     }
     if measures {
@@ -222,18 +207,15 @@ pub fn submission(
             .collect();
         tasks.sort_unstable();
         if !tasks.is_empty() {
-            jobs.push(Job {
-                name: "measure-finished".to_string(),
-                script: writer.array_script(
-                    "measure-finished",
-                    "the measurements of runs an earlier submission finished",
-                    &all,
-                    &tasks,
-                    Tasks::Measure,
-                ),
-                tasks: Some(tasks),
-                dependency: None,
-            });
+            jobs.push(array_job(
+                &writer,
+                "measure-finished",
+                "the measurements of runs an earlier submission finished",
+                &all,
+                tasks,
+                Tasks::Measure,
+                None,
+            ));
         }
     }
     if !jobs.is_empty() {
@@ -246,6 +228,25 @@ pub fn submission(
         });
     }
     Ok(Submission { jobs })
+}
+
+/// The array job `name`: `what` it runs (for its script's heading), and its `tasks` of
+/// `list`, which it evolves or measures (`does`).
+fn array_job(
+    writer: &Writer,
+    name: &str,
+    what: &str,
+    list: &ArrayList,
+    tasks: Vec<u32>,
+    does: Tasks,
+    dependency: Option<Dependency>,
+) -> Job {
+    Job {
+        name: name.to_string(),
+        script: writer.array_script(name, what, list, &tasks, does),
+        tasks: Some(tasks),
+        dependency,
+    }
 }
 
 /// The behaviour tasks whose runs the reference archives of allocation runs `runs` are
