@@ -74,11 +74,8 @@ impl ReplaySource {
             archive_path.file_name() == Some(ARCHIVE.as_ref()) && run.file(EXPERIMENT).exists();
         let (archive, trials_per_evaluation, simulation_version) = if own_archive {
             let trials = run.experiment()?.settings.trials as usize;
-            (
-                run.archive()?,
-                Some(trials),
-                Some(run.simulation_version()?),
-            )
+            let (archive, written_by) = run.archive_written_by()?;
+            (archive, Some(trials), Some(written_by))
         } else {
             let (archive, version) = load_archive_recorded(archive_path)?;
             (archive, None, version)

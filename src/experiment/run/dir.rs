@@ -178,13 +178,20 @@ impl RunDir {
         self.with_shape(|shape| self.checked_population(shape).map(|(p, _)| p))
     }
 
-    /// The simulation version of the build that wrote the finished run: as its final
-    /// archive records it, or, in a run written before archives recorded it, its checkpoint.
-    pub fn simulation_version(&self) -> Result<u32, FileError> {
-        let recorded = self.with_shape(|shape| self.checked_archive(shape).map(|(_, v)| v))?;
+    /// The final archive, as `archive`, and the simulation version of the build that wrote
+    /// the finished run: its checkpoint's, which the archive must match where it records
+    /// one.
+    pub fn archive_written_by(&self) -> Result<(Archive, u32), FileError> {
+        let (archive, recorded) = self.with_shape(|shape| self.checked_archive(shape))?;
         let written_by = self.checkpoint()?.simulation_version;
         one_version(&self.file(ARCHIVE), recorded, written_by)?;
-        Ok(written_by)
+        Ok((archive, written_by))
+    }
+
+    /// The simulation version of the build that wrote the finished run, as
+    /// `archive_written_by` checks it.
+    pub fn simulation_version(&self) -> Result<u32, FileError> {
+        self.archive_written_by().map(|(_, v)| v)
     }
 
     /// `read` given what the run's files must fit: its experiment, and the size of its
