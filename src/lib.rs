@@ -1,9 +1,11 @@
 //! `sheepdog`: evolved robot dogs herd boids sheep into a pen. See README.md.
 //!
 //! Dependencies point one way: `app` (feature `gui`) and `analysis` → `experiment` →
-//! `evo` → `sim`. Nothing below `app` knows that Bevy exists.
+//! `evo` → `animation` (trials drawn on the CPU) → `sim`. Nothing below `app` knows that
+//! Bevy exists.
 
 pub mod analysis;
+pub mod animation;
 #[cfg(feature = "gui")]
 pub mod app;
 pub mod evo;

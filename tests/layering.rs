@@ -8,8 +8,9 @@
 //! the deepest module file it reaches; through a folder's `mod.rs` (or `lib.rs`), whose
 //! `pub use` lines only re-export, it names the file the item is defined in.
 //!
-//! Layers point one way too: `sim/kernels` below the model of `sim`, then `evo`,
-//! `experiment`, `analysis`, `app` and the command line (`commands`).
+//! Layers point one way too: `sim/kernels` below the model of `sim`, then `animation`
+//! (drawing a trial), `evo`, `experiment`, `analysis`, `app` and the command line
+//! (`commands`).
 //!
 //! `cargo test --test layering` runs it; on failure it prints every circle with the names
 //! that tie each file to the next. The file is long because it holds its own small reader
@@ -533,14 +534,15 @@ fn no_file_of_src_imports_a_file_that_imports_it() {
 
 /// The folders of `src` from the bottom up: a file imports only from its own folder's rank
 /// or below.
-const LAYERS: [(&str, u32); 7] = [
+const LAYERS: [(&str, u32); 8] = [
     ("src/sim/kernels/", 0),
     ("src/sim/", 1),
-    ("src/evo/", 2),
-    ("src/experiment/", 3),
-    ("src/analysis/", 4),
-    ("src/app/", 5),
-    ("src/commands/", 6),
+    ("src/animation/", 2),
+    ("src/evo/", 3),
+    ("src/experiment/", 4),
+    ("src/analysis/", 5),
+    ("src/app/", 6),
+    ("src/commands/", 7),
 ];
 
 fn layer(file: &Path) -> Option<(&'static str, u32)> {

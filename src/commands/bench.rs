@@ -1,10 +1,14 @@
 //! `sheepdog bench`: simulation throughput on one thread and on many.
 
 use anyhow::Result;
+use sheepdog::animation::{Animation, Recording, Style};
 use sheepdog::evo::throughput::{Throughput, measure};
+use sheepdog::evo::trial_seed;
+use sheepdog::experiment::baseline_file::load_baseline;
 use sheepdog::experiment::scene_file::load_named_scene;
-use sheepdog::sim::Simulator;
-use std::time::Duration;
+use sheepdog::sim::perturbation::PerturbedScene;
+use sheepdog::sim::{Scene, Simulator, Team};
+use std::time::{Duration, Instant};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -20,6 +24,23 @@ pub struct Args {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+    /// Time animations instead: the Strömbom baseline's first trial on the scene recorded,
+    /// drawn and encoded as a GIF (in memory), --repeats times, on --threads threads.
+    #[arg(long)]
+    animation: bool,
+    /// With --animation: a frame every K steps.
+    #[arg(long, value_name = "K", default_value_t = Animation::DEFAULT_EVERY, requires = "animation")]
+    every: u32,
+    /// With --animation: the image's side, px.
+    #[arg(long, value_name = "PX", default_value_t = Style::DEFAULT_SIZE, requires = "animation",
+          value_parser = clap::value_parser!(u32).range(Style::MIN_SIZE as i64..=Style::MAX_SIZE as i64))]
+    size: u32,
+    /// With --animation: the trails' length in steps (0: none).
+    #[arg(long, value_name = "STEPS", default_value_t = Style::DEFAULT_TRAIL, requires = "animation")]
+    trail: u32,
+    /// With --animation: how many times to time it.
+    #[arg(long, default_value_t = 5, requires = "animation")]
+    repeats: u32,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -32,6 +53,12 @@ pub fn run(args: Args) -> Result<()> {
     let all = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = args.threads.unwrap_or(all);
     anyhow::ensure!(threads > 0, "--threads must be at least 1");
+    if args.animation {
+        return rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?
+            .install(|| bench_animation(&args, &scene, threads));
+    }
     let sim = Simulator::new(&scene);
     let budget = Duration::from_secs_f64(args.seconds);
     let mut runs: Vec<Throughput> = vec![measure(&sim, 1, budget).map_err(anyhow::Error::msg)?];
@@ -67,6 +94,80 @@ pub fn run(args: Args) -> Result<()> {
                 r.seconds
             );
         }
+    }
+    Ok(())
+}
+
+/// Whole seconds of recording a trial, and of drawing and encoding it, `--repeats` times.
+fn bench_animation(args: &Args, scene: &Scene, threads: usize) -> Result<()> {
+    anyhow::ensure!(args.repeats > 0, "--repeats must be at least 1");
+    let strombom = load_baseline(None, "strombom")?;
+    let dogs = scene.dogs.count as usize;
+    let seed = trial_seed(1, 0, 0, 0);
+    let nominal = PerturbedScene::nominal(scene);
+    let (mut record, mut encode, mut bytes) = (Vec::new(), Vec::new(), 0);
+    let mut frames = 0;
+    for _ in 0..args.repeats {
+        let t = Instant::now();
+        let recording = Recording::record(
+            &nominal,
+            Team::Baseline(&strombom),
+            seed,
+            vec![0; dogs],
+            "strombom".into(),
+        );
+        record.push(t.elapsed().as_secs_f64());
+        let animation = Animation {
+            panels: vec![recording],
+            style: Style {
+                size: args.size,
+                trail: args.trail,
+            },
+            every: args.every,
+        };
+        let t = Instant::now();
+        bytes = animation.gif()?.len();
+        encode.push(t.elapsed().as_secs_f64());
+        frames = animation.frame_steps().len();
+    }
+    let spread = |v: &[f64]| {
+        let mut v = v.to_vec();
+        v.sort_by(f64::total_cmp);
+        (v[0], v[v.len() / 2], v[v.len() - 1])
+    };
+    let (r, e) = (spread(&record), spread(&encode));
+    if args.json {
+        let out = serde_json::json!({
+            "scene": scene.name,
+            "threads": threads,
+            "frames": frames,
+            "size": args.size,
+            "every": args.every,
+            "trail": args.trail,
+            "bytes": bytes,
+            "record_seconds": record,
+            "encode_seconds": encode,
+        });
+        outln!("{out}");
+    } else {
+        outln!(
+            "animation of scene {} (Strömbom baseline, {} steps): {frames} frames at {}×{} px, trails {} steps, {:.2} MB",
+            scene.name,
+            scene.steps_per_trial,
+            args.size,
+            args.size,
+            args.trail,
+            bytes as f64 / 1e6
+        );
+        outln!(
+            "  on {threads} thread{}, {} repeats: record {:.3} s, draw and encode {:.3} s (median; min {:.3}, max {:.3})",
+            if threads == 1 { "" } else { "s" },
+            args.repeats,
+            r.1,
+            e.1,
+            e.0,
+            e.2
+        );
     }
     Ok(())
 }

@@ -1,11 +1,13 @@
 //! `sheepdog evaluate`: the fitness and descriptors of one swarm on a scene.
 
+use crate::commands::animation::AnimationArgs;
 use anyhow::Result;
 use rayon::prelude::*;
+use sheepdog::animation::Recording;
 use sheepdog::evo::{Evaluation, evaluate, trial_seed};
 use sheepdog::experiment::baseline_file::load_baseline;
 use sheepdog::experiment::genome_file::load_genome;
-use sheepdog::experiment::perturbation_file::load_perturbations;
+use sheepdog::experiment::perturbation_file::find_perturbation;
 use sheepdog::experiment::scene_file::load_named_scene;
 use sheepdog::sim::baseline::Baseline;
 use sheepdog::sim::network::{Weights, random_weights};
@@ -52,6 +54,11 @@ pub struct Args {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+    /// With --animation: the trial to draw, by its number among the trials.
+    #[arg(long, value_name = "K", default_value_t = 0, requires = "animation")]
+    animate_trial: u32,
+    #[command(flatten)]
+    animation: AnimationArgs,
 }
 
 /// The stream random genomes are drawn from, apart from the trials' streams.
@@ -79,24 +86,31 @@ pub fn run(args: Args) -> Result<()> {
     };
     let trials = args.trials.unwrap_or(scene.trials);
     anyhow::ensure!(trials > 0, "--trials must be at least 1");
+    args.animation.check()?;
+    anyhow::ensure!(
+        args.animate_trial < trials,
+        "--animate-trial {} is not one of the {trials} trials (0 to {})",
+        args.animate_trial,
+        trials - 1
+    );
     let seeds: Vec<u64> = (0..trials as u64)
         .map(|k| trial_seed(args.seed, 0, 0, k))
         .collect();
-    let (e, sheep, label) = match &args.perturbation {
+    let perturbation = match &args.perturbation {
+        Some(name) => Some(find_perturbation(
+            args.perturbations.as_deref(),
+            name,
+            &scene,
+        )?),
+        None => None,
+    };
+    let (e, sheep, label) = match &perturbation {
         None => (
             evaluate(&Simulator::new(&scene), team, &seeds),
             scene.sheep.count,
             String::new(),
         ),
-        Some(name) => {
-            let set = load_perturbations(args.perturbations.as_deref(), &[&scene])?;
-            let Some(p) = set.iter().find(|p| &p.name == name) else {
-                let names: Vec<&str> = set.iter().map(|p| p.name.as_str()).collect();
-                anyhow::bail!(
-                    "no perturbation named `{name}`; there are: {}",
-                    names.join(", ")
-                );
-            };
+        Some(p) => {
             let perturbed = PerturbedScene::new(&scene, p);
             let trials = seeds
                 .par_iter()
@@ -110,6 +124,37 @@ pub fn run(args: Args) -> Result<()> {
             )
         }
     };
+    let source = match (&args.genome, &baseline) {
+        (Some(p), _) => format!("genome {}", p.display()),
+        (None, Some(b)) => format!("baseline {}", b.name()),
+        (None, None) => format!("random genome from seed {}", args.seed),
+    };
+    if args.animation.animation.is_some() {
+        let k = args.animate_trial as usize;
+        let perturbed = match &perturbation {
+            Some(p) => PerturbedScene::new(&scene, p),
+            None => PerturbedScene::nominal(&scene),
+        };
+        let of_dog = match team {
+            Team::Heterogeneous(_) => (0..dogs).collect(),
+            _ => vec![0; dogs],
+        };
+        let title = format!(
+            "{source}, scene {}: trial {k}, seed {}",
+            scene.name, seeds[k]
+        );
+        let recording = Recording::record(&perturbed, team, seeds[k], of_dog, title);
+        anyhow::ensure!(
+            recording.outcome == e.trials[k],
+            "the animated trial (captured {}) is not the evaluator's (captured {}): a bug, please report it",
+            recording.outcome.captured,
+            e.trials[k].captured
+        );
+        args.animation.write(recording, args.json)?;
+        if !args.json {
+            return Ok(());
+        }
+    }
     let captured: Vec<u32> = e.trials.iter().map(|t| t.captured).collect();
     if args.json {
         let out = serde_json::json!({
@@ -122,14 +167,10 @@ pub fn run(args: Args) -> Result<()> {
             "controller": args.controller,
             "trial_seeds": seeds,
             "descriptors": e.descriptors,
+            "animation": args.animation.animation,
         });
         outln!("{out}");
     } else {
-        let source = match (&args.genome, &baseline) {
-            (Some(p), _) => format!("genome {}", p.display()),
-            (None, Some(b)) => format!("baseline {}", b.name()),
-            (None, None) => format!("random genome from seed {}", args.seed),
-        };
         outln!(
             "scene {} ({} dogs, {} sheep), {source}{label}",
             scene.name,

@@ -1,6 +1,8 @@
 //! `sheepdog replay`: an archived elite's trials again, exactly as they were evaluated.
 
+use crate::commands::animation::AnimationArgs;
 use anyhow::{Result, bail};
+use sheepdog::experiment::perturbation_file::find_perturbation;
 use sheepdog::experiment::replay::{Pick, ReplaySource};
 use std::path::PathBuf;
 
@@ -29,6 +31,16 @@ pub struct Args {
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    animation: AnimationArgs,
+    /// Animate the trial under this perturbation, by name (docs/MODEL.md §14) [default:
+    /// none].
+    #[arg(long, requires = "animation")]
+    perturbation: Option<String>,
+    /// Perturbation file (RON) to find `--perturbation` in [default: the shipped
+    /// scenes/perturbations.ron].
+    #[arg(long, requires = "perturbation")]
+    perturbations: Option<PathBuf>,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -38,6 +50,9 @@ pub fn run(args: Args) -> Result<()> {
         eprintln!("warning: {warning}");
     }
     let elite = source.pick(args.cell.unwrap_or(Pick::Best))?;
+    if args.animation.animation.is_some() {
+        return animate(&args, &source, elite);
+    }
     if !args.headless {
         return workbench(&source, elite, args.seed);
     }
@@ -113,6 +128,35 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The elite's trial from `--seed` (or its first recorded seed) as an animation, checked
+/// against the evaluator's score of the same trial.
+fn animate(args: &Args, source: &ReplaySource, elite: &sheepdog::evo::Elite) -> Result<()> {
+    args.animation.check()?;
+    let perturbation = match &args.perturbation {
+        Some(name) => Some(find_perturbation(
+            args.perturbations.as_deref(),
+            name,
+            &source.scene,
+        )?),
+        None => None,
+    };
+    let Some(seed) = args.seed.or(elite.seeds.first().copied()) else {
+        bail!("the elite records no trial seeds: give --seed");
+    };
+    let recording = source.record(elite, seed, perturbation.as_ref());
+    if perturbation.is_none() {
+        let scored = source.replay(elite, &[seed]).trials[0].clone();
+        if scored != recording.outcome {
+            bail!(
+                "the animated trial (captured {}) is not the evaluator's (captured {}): a bug, please report it",
+                recording.outcome.captured,
+                scored.captured
+            );
+        }
+    }
+    args.animation.write(recording, false)
 }
 
 #[cfg(feature = "gui")]

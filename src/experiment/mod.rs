@@ -7,8 +7,10 @@
 //!   (experiments and studies), `perturbation_file`, `baseline_file`;
 //! - `run/`: one run in its directory, each of its files, reading it and running it;
 //! - `study/`: a study's batch of runs, its plan, its status and its Slurm jobs;
-//! - `export`: archives and populations as CSV; `replay`: an archived elite to replay.
+//! - `export`: archives and populations as CSV; `replay`: an archived elite to replay;
+//!   `animation_file`: an animated trial and its sidecar.
 
+pub mod animation_file;
 pub mod atomic;
 pub mod baseline_file;
 pub mod checks;

@@ -29,6 +29,26 @@ pub fn load_perturbations(
     FileError::unless(&shown, problems, set.perturbations)
 }
 
+/// The perturbation named `name` in the set of `path` (or the shipped set), checked
+/// against `scene`; refused naming the ones there are.
+pub fn find_perturbation(
+    path: Option<&Path>,
+    name: &str,
+    scene: &Scene,
+) -> anyhow::Result<Perturbation> {
+    let set = load_perturbations(path, &[scene])?;
+    match set.iter().find(|p| p.name == name) {
+        Some(p) => Ok(p.clone()),
+        None => {
+            let names: Vec<&str> = set.iter().map(|p| p.name.as_str()).collect();
+            anyhow::bail!(
+                "no perturbation named `{name}`; there are: {}",
+                names.join(", ")
+            )
+        }
+    }
+}
+
 fn problems(set: &PerturbationSet, text: &str, scenes: &[&Scene]) -> Vec<Problem> {
     let mut list = Vec::new();
     let mut add = |field: String, message: String| {

@@ -8,11 +8,13 @@ use super::run::experiment::EXPERIMENT;
 use super::run::reference::{REFERENCE, load_reference, reference_controllers};
 use super::run::version::version_warning;
 use super::scene_file::load_scene;
+use crate::animation::Recording;
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::genome::{Decoder, team};
 use crate::evo::resampling::mean_of_evaluations;
 use crate::evo::{Archive, Elite, Evaluation, Genome, evaluate};
 use crate::sim::network::{GENES, Weights};
+use crate::sim::perturbation::{Perturbation, PerturbedScene};
 use crate::sim::{Descriptors, Scene, Simulator, TrialOutcome};
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
@@ -194,6 +196,44 @@ impl ReplaySource {
             }
             _ => (replayed.fitness, replayed.descriptors),
         }
+    }
+
+    /// For each dog, the controller it runs: its index in the genome, or in the reference
+    /// archive for an allocation (all 0 for a homogeneous swarm).
+    pub fn controller_of_dog(&self, elite: &Elite) -> Vec<usize> {
+        let dogs = self.scene.dogs.count as usize;
+        match &elite.genome {
+            Genome::Allocation(a) => a.iter().map(|&k| k as usize).collect(),
+            Genome::Weights(w) if w.len() == GENES => vec![0; dogs],
+            Genome::Weights(_) => (0..dogs).collect(),
+        }
+    }
+
+    /// One of the elite's trials recorded step by step for an animation: from `seed`,
+    /// under `perturbation` (None: the scene as it was evaluated on).
+    pub fn record(
+        &self,
+        elite: &Elite,
+        seed: u64,
+        perturbation: Option<&Perturbation>,
+    ) -> Recording {
+        let perturbed = match perturbation {
+            Some(p) => PerturbedScene::new(&self.scene, p),
+            None => PerturbedScene::nominal(&self.scene),
+        };
+        let [d, s, p] = elite.cell;
+        let title = format!(
+            "elite of cell ({d}, {s}, {p}), fitness {:.3}: seed {seed}",
+            elite.fitness
+        );
+        let controllers = self.controllers(elite);
+        Recording::record(
+            &perturbed,
+            team(&controllers),
+            seed,
+            self.controller_of_dog(elite),
+            title,
+        )
     }
 
     /// The elite's trials again, on the given seeds, by the evaluator.

@@ -96,15 +96,29 @@ impl PerturbedScene {
     /// actions are altered from each change's step. The score counts every sheep, extras
     /// included; the descriptors are normalised as in the unperturbed scene.
     pub fn run_trial(&self, team: Team, seed: u64) -> TrialOutcome {
+        self.run_trial_watched(team, seed, |_, _, _| {})
+    }
+
+    /// `run_trial`, with `watch` shown the world at the start and after every step, with
+    /// the trial's draws and the simulator of the step just taken (of step 0 at the
+    /// start): what an animation of the trial records, from the evaluator's own loop.
+    pub fn run_trial_watched(
+        &self,
+        team: Team,
+        seed: u64,
+        mut watch: impl FnMut(&World, &PerturbationState, &Simulator),
+    ) -> TrialOutcome {
         let controllers = Controllers::new(team);
         let (mut world, mut state) = self.start(seed);
         let mut buffers = StepBuffers::default();
         let mut means = DescriptorMeans::default();
         let first = self.simulator_at(0);
+        watch(&world, &state, first);
         for _ in 0..first.scene.steps_per_trial {
             let sim = self.before_step(&mut world, &mut state);
             sim.altered_step(&mut world, &controllers, &mut buffers, &mut state);
             means.add(sim.sample(&world));
+            watch(&world, &state, sim);
         }
         TrialOutcome {
             seed,
