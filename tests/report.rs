@@ -73,7 +73,43 @@ fn a_report_over_a_small_batch_writes_every_file_from_the_runs_numbers() {
         assert_eq!(&bytes[1..4], b"PNG", "{file} is a PNG");
         assert!(md.contains(&format!("]({file})")), "REPORT.md links {file}");
     }
-    assert_eq!(report.figures.len(), 8);
+    // The best champion's trial beside its experiment's archive, as an animation that
+    // decodes (tests/animation.rs checks its pixels).
+    let gif = out.join("champion-easy.gif");
+    let decoder = gif::DecodeOptions::new()
+        .read_info(std::fs::File::open(&gif).unwrap())
+        .unwrap();
+    assert_eq!((decoder.width(), decoder.height()), (360, 360));
+    assert_eq!(
+        decoder.into_iter().count(),
+        201,
+        "800 steps, a frame every 4"
+    );
+    assert!(
+        md.contains("](champion-easy.gif) | ![mhom-easy](archive-mhom-easy.png) |")
+            || md.contains("](champion-easy.gif) | !["),
+        "{md}"
+    );
+    let best = ["shom-easy", "mhom-easy", "ashet-easy", "amhet-easy"]
+        .into_iter()
+        .flat_map(|e| (0..2).map(move |k| (e, k)))
+        .map(|(e, k)| {
+            let archive = sheepdog::experiment::RunDir::new(&runs.join(e).join(format!("run-{k}")))
+                .archive()
+                .unwrap();
+            (e, k, archive.best().unwrap().fitness)
+        })
+        .max_by(|a, b| a.2.total_cmp(&b.2))
+        .unwrap();
+    assert!(
+        md.contains(&format!("| easy: {} (", best.0))
+            && md.contains(&format!(
+                "run {}, champion of recorded fitness {:.3}",
+                best.1, best.2
+            )),
+        "the champion shown is the best of all runs, {best:?}: {md}"
+    );
+    assert_eq!(report.figures.len(), 9);
     // The ranking names each algorithm with the mean of its runs' last rows.
     let mhom_size = final_mean(&runs, "mhom-easy", Metric::ArchiveSize);
     assert!(

@@ -321,6 +321,40 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
         "{md}"
     );
     assert!(dir.path().join("report/robustness-easy.png").exists());
+    // The perturbation of largest mean fault impact, its fault and recovery side by side.
+    let rows = sheepdog::analysis::robustness::table::read_rows(&csv).unwrap();
+    let impact = |name: &str| {
+        let mine: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.perturbation == name)
+            .map(|r| r.fault_impact())
+            .collect();
+        mine.iter().sum::<f64>() / mine.len() as f64
+    };
+    let mut names: Vec<&str> = rows
+        .iter()
+        .map(|r| r.perturbation.as_str())
+        .filter(|n| *n != "nominal")
+        .collect();
+    names.dedup();
+    let worst = names
+        .iter()
+        .copied()
+        .max_by(|a, b| impact(a).total_cmp(&impact(b)))
+        .unwrap();
+    assert!(
+        md.contains(&format!("**easy**: {worst} (")),
+        "{worst} has the largest fault impact: {md}"
+    );
+    assert!(md.contains("](recovery-easy.gif)"), "{md}");
+    let decoder = gif::DecodeOptions::new()
+        .read_info(std::fs::File::open(dir.path().join("report/recovery-easy.gif")).unwrap())
+        .unwrap();
+    assert_eq!(
+        (decoder.width(), decoder.height()),
+        (720, 360),
+        "two arenas side by side"
+    );
 }
 
 #[test]

@@ -4,9 +4,11 @@
 //! perturbations), `results` (every run's metrics, archive and corrected metrics, as the
 //! report compares them); `baselines`, the hand-designed baselines as yardsticks; `measured`,
 //! which of a study's runs are measured as its plan asks. Then the
-//! report: `stats`, the thesis' `tables` as Markdown and its figures (`plots`) as PNG, and
-//! `report`, which writes them.
+//! report: `stats`, the thesis' `tables` as Markdown, its figures (`plots`) as PNG, the
+//! champions' and recoveries' trials as animations (`animations`), and `report`, which
+//! writes them.
 
+pub mod animations;
 pub mod baselines;
 pub mod corrected;
 pub mod measured;

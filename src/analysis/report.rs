@@ -1,6 +1,7 @@
 //! `sheepdog report`: the thesis' chapter 5 for a batch of results, as PNG figures and one
 //! REPORT.md holding every table and linking every figure.
 
+use super::animations::{champions_section, recovery_section};
 use super::baselines::{SEED, TRIALS, Yardstick, yardsticks};
 use super::plots::{archive_figure, trend_figure};
 use super::results::{BatchResults, Metric, read_batch};
@@ -104,6 +105,10 @@ pub fn write_report_with(results_dir: &Path, out: &Path, baselines: &[Baseline])
         let _ = writeln!(md, "![{}]({file})\n", e.name);
         figures.push(path);
     }
+
+    let (section, mut written) = champions_section(&results, out)?;
+    md.push_str(&section);
+    figures.append(&mut written);
 
     if results.scope == Scope::Study || results.experiments.len() >= 2 {
         md.push_str("## Statistical tests at the final generation\n\n");
@@ -268,8 +273,12 @@ fn robustness_section(
             .find(|e| e.name == name)
             .map_or(Variant::from(algorithm), |e| e.variant())
     };
-    let (md, mut written) =
+    let (mut md, mut written) =
         super::robustness::report::section(&rows, &baselines, &settings, out, &variant_of)?;
+    figures.append(&mut written);
+    let (recovery, mut written) = recovery_section(results, &rows, &settings, out)?;
+    md.push('\n');
+    md.push_str(&recovery);
     figures.append(&mut written);
     Ok(md)
 }

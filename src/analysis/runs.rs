@@ -3,15 +3,17 @@
 //! them are finished, and a finished run read for measuring (its experiment, the
 //! candidates a measurement may choose from, and its reference controllers).
 
+use crate::animation::Recording;
 use crate::evo::Genome;
 use crate::evo::algorithm::{GenomeKind, Search};
-use crate::evo::genome::Decoder;
+use crate::evo::genome::{Decoder, team};
 use crate::experiment::Experiment;
 use crate::experiment::run::dir::{RunDir, RunStatus};
 use crate::experiment::run::experiment::EXPERIMENT;
 use crate::experiment::run::reference::reference_controllers;
 use crate::sim::Descriptors;
 use crate::sim::network::Weights;
+use crate::sim::perturbation::{Perturbation, PerturbedScene};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
@@ -230,6 +232,34 @@ impl MeasuredRun {
             dogs: self.experiment.scene.dogs.count as usize,
             reference: &self.reference,
         }
+    }
+
+    /// Candidate `c`'s trial from `seed`, under `perturbation` (None: the scene as it
+    /// evolved in), recorded for an animation.
+    pub fn record(
+        &self,
+        c: usize,
+        perturbation: Option<&Perturbation>,
+        seed: u64,
+        title: String,
+    ) -> Recording {
+        let scene = &self.experiment.scene;
+        let perturbed = match perturbation {
+            Some(p) => PerturbedScene::new(scene, p),
+            None => PerturbedScene::nominal(scene),
+        };
+        let genome = &self.candidates[c].genome;
+        let controllers = self.decoder().controllers(genome);
+        let of_dog = genome.controller_of_dog(scene.dogs.count as usize);
+        Recording::record(&perturbed, team(&controllers), seed, of_dog, title)
+    }
+
+    /// The candidate a robustness row names (`champion`, `cell D-S-P`, `member k`).
+    pub fn labelled(&self, label: &str) -> Option<usize> {
+        if label == "champion" {
+            return Some(self.champion());
+        }
+        self.candidates.iter().position(|c| c.label == label)
     }
 
     /// The champion: the candidate of highest recorded fitness, the first of equals.

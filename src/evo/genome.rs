@@ -67,6 +67,16 @@ pub fn team(controllers: &[Weights]) -> Team<'_> {
 }
 
 impl Genome {
+    /// For each of `dogs` dogs, the controller it runs: its block of the genome, or its
+    /// index into the reference archive for an allocation (all 0 for a homogeneous swarm).
+    pub fn controller_of_dog(&self, dogs: usize) -> Vec<usize> {
+        match self {
+            Genome::Allocation(a) => a.iter().map(|&k| k as usize).collect(),
+            Genome::Weights(w) if w.len() == GENES => vec![0; dogs],
+            Genome::Weights(_) => (0..dogs).collect(),
+        }
+    }
+
     /// Distinct controllers in an allocation; None for weights.
     pub fn unique_behaviours(&self) -> Option<usize> {
         match self {

@@ -198,17 +198,6 @@ impl ReplaySource {
         }
     }
 
-    /// For each dog, the controller it runs: its index in the genome, or in the reference
-    /// archive for an allocation (all 0 for a homogeneous swarm).
-    pub fn controller_of_dog(&self, elite: &Elite) -> Vec<usize> {
-        let dogs = self.scene.dogs.count as usize;
-        match &elite.genome {
-            Genome::Allocation(a) => a.iter().map(|&k| k as usize).collect(),
-            Genome::Weights(w) if w.len() == GENES => vec![0; dogs],
-            Genome::Weights(_) => (0..dogs).collect(),
-        }
-    }
-
     /// One of the elite's trials recorded step by step for an animation: from `seed`,
     /// under `perturbation` (None: the scene as it was evaluated on).
     pub fn record(
@@ -231,7 +220,9 @@ impl ReplaySource {
             &perturbed,
             team(&controllers),
             seed,
-            self.controller_of_dog(elite),
+            elite
+                .genome
+                .controller_of_dog(self.scene.dogs.count as usize),
             title,
         )
     }
