@@ -86,9 +86,8 @@ fn a_report_over_a_small_batch_writes_every_file_from_the_runs_numbers() {
         "800 steps, a frame every 4"
     );
     assert!(
-        md.contains("](champion-easy.gif) | ![mhom-easy](archive-mhom-easy.png) |")
-            || md.contains("](champion-easy.gif) | !["),
-        "{md}"
+        md.contains("](champion-easy.gif) | !["),
+        "beside an archive: {md}"
     );
     let best = ["shom-easy", "mhom-easy", "ashet-easy", "amhet-easy"]
         .into_iter()
