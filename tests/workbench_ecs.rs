@@ -189,3 +189,58 @@ fn a_pace_in_steps_per_second_does_not_depend_on_the_frame_rate() {
         Pace::StepsPerSecond(*Playback::SPEEDS.start())
     );
 }
+
+/// What the record button writes and what compare mode draws beside the arena: the trial
+/// shown, recorded by the evaluator's loop, is the ECS trial at every step; the compared
+/// trial starts from the same sheep, on the same seed, under the same perturbation.
+#[test]
+fn the_recorded_and_the_compared_trials_are_the_shown_trial() {
+    use sheepdog::app::compare::{CompareWith, Comparison};
+    use sheepdog::app::showing::{ShowMode, Showing};
+    let scene = common::setup::shipped_scene("easy");
+    let sim = Simulator::new(&scene);
+    let swarm = Swarm::Networks(vec![weights_from(8)]);
+    let stop = Perturbation {
+        name: "stop-2".into(),
+        about: String::new(),
+        changes: vec![TimedChange {
+            from_step: 100,
+            change: Change::DogsStop { dogs: 2 },
+        }],
+    };
+    let mut app = perturbed_trial_app(&sim, &swarm, 31, &stop);
+    let recording = app.world().resource::<Trial>().recording();
+    assert_eq!(recording.perturbation.as_deref(), Some("stop-2"));
+    let showing = Showing::new(scene.clone(), ShowMode::FollowBest);
+    let mut comparison = Comparison::default();
+    comparison.with = CompareWith::Baseline(1);
+    comparison.update(app.world().resource::<Trial>(), &showing);
+    let compared = comparison.recording.clone().expect("a second arena");
+    assert_eq!(compared.seed, 31);
+    assert_eq!(compared.perturbation.as_deref(), Some("stop-2"));
+    let (_, start_sheep) = read_agents(app.world_mut());
+    assert_eq!(
+        compared.moments[0].sheep, start_sheep,
+        "the same sheep start"
+    );
+    assert_eq!(recording.moments[0].sheep, start_sheep);
+    for step in 1..=sim.scene.steps_per_trial {
+        app.update();
+        let (dogs, sheep) = read_agents(app.world_mut());
+        let m = &recording.moments[step as usize];
+        assert_eq!((&m.dogs, &m.sheep), (&dogs, &sheep), "step {step}");
+        let trial = app.world().resource::<Trial>();
+        assert_eq!(m.captured, trial.captured);
+        let struck: Vec<bool> = (0..dogs.len())
+            .map(|i| !trial.effects_on(i).is_empty())
+            .collect();
+        let marked: Vec<bool> = m.effects.iter().map(|e| !e.is_empty()).collect();
+        assert_eq!(struck, marked, "the same dogs struck at step {step}");
+    }
+    // Another trial shown, another compared trial.
+    let before = comparison.recording.clone();
+    let mut other = perturbed_trial_app(&sim, &swarm, 32, &stop);
+    comparison.update(other.world_mut().resource::<Trial>(), &showing);
+    assert_ne!(comparison.recording, before);
+    assert_eq!(comparison.recording.as_ref().unwrap().seed, 32);
+}

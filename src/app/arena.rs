@@ -1,9 +1,13 @@
-//! The arena: cameras, where the arena sits in the window, and drawing walls, pen, dogs,
-//! sheep and (optionally) the dogs' radar rays with gizmos, every frame.
+//! The arena: cameras, where the arena sits in the window, and drawing walls, pen, trails,
+//! dogs, sheep and (optionally) the dogs' radar rays with gizmos, every frame; in compare
+//! mode, the compared trial beside the shown one, at the same step.
 
-use super::simulation::{Body, Dog, RadarView, Sheep, Trial};
+use super::compare::Comparison;
+use super::simulation::{Body, Dog, RadarView, Sheep, Trails, Trial};
+use crate::animation::colours::{self, Rgb};
+use crate::animation::recording::Moment;
 use crate::sim::geometry::Vec2 as SimVec2;
-use crate::sim::perturbation::DogEffect;
+use crate::sim::world::Pose;
 use bevy::camera::visibility::RenderLayers;
 use bevy::camera::{CameraOutputMode, ScalingMode, Viewport};
 use bevy::prelude::*;
@@ -22,25 +26,52 @@ pub struct ArenaCamera;
 pub struct ArenaRect(pub Option<Rect>);
 
 /// Arena display options.
-#[derive(Resource, Clone, Debug, Default)]
+#[derive(Resource, Clone, Debug)]
 pub struct ArenaStyle {
     pub show_rays: bool,
+    /// Each agent's path over the last `Trails::STEPS` steps.
+    pub show_trails: bool,
 }
 
-pub const DOG: Color = Color::srgb(0.98, 0.55, 0.15);
-pub const SHEEP: Color = Color::srgb(0.95, 0.95, 0.92);
-pub const PEN: Color = Color::srgb(0.25, 0.8, 0.35);
-pub const WALL: Color = Color::srgb(0.6, 0.6, 0.65);
-/// Faulty dogs (docs/MODEL.md §14): ringed, and coloured by their fault.
-pub const FAULT: Color = Color::srgb(0.95, 0.2, 0.2);
-pub const STOPPED: Color = Color::srgb(0.45, 0.45, 0.45);
-pub const AT_RANDOM: Color = Color::srgb(0.85, 0.3, 0.9);
-pub const BLIND: Color = Color::srgb(0.3, 0.45, 0.95);
-pub const BACKGROUND: Color = Color::srgb(0.10, 0.11, 0.13);
+impl Default for ArenaStyle {
+    fn default() -> Self {
+        ArenaStyle {
+            show_rays: false,
+            show_trails: true,
+        }
+    }
+}
 
-/// A distinct colour per controller, for heterogeneous and allocated swarms.
-pub fn controller_colour(k: usize) -> Color {
-    Color::hsl((k as f32 * 137.508) % 360.0, 0.75, 0.6)
+/// One of the arena's colours (`animation::colours`, which the animations share).
+pub fn colour(c: Rgb) -> Color {
+    let [r, g, b] = c.0;
+    Color::srgb_u8(r, g, b)
+}
+
+pub fn background() -> Color {
+    colour(colours::BACKGROUND)
+}
+
+/// The centre of arena `which` (0: the trial shown, 1: the compared one) in the world:
+/// side by side when comparing.
+pub fn arena_centre(comparing: bool, which: usize) -> Vec2 {
+    match (comparing, which) {
+        (false, _) => Vec2::ZERO,
+        (true, 0) => Vec2::new(-VIEW / 2.0, 0.0),
+        (true, _) => Vec2::new(VIEW / 2.0, 0.0),
+    }
+}
+
+/// The world's width the arena camera keeps in view.
+fn view_width(comparing: bool) -> f32 {
+    if comparing { 2.0 * VIEW } else { VIEW }
+}
+
+/// Where a world point is drawn in the window (logical px), the arena camera filling
+/// `rect` as its `AutoMin` scaling does.
+pub fn world_to_window(rect: Rect, comparing: bool, p: Vec2) -> Vec2 {
+    let scale = (rect.width() / view_width(comparing)).min(rect.height() / VIEW);
+    rect.center() + Vec2::new(p.x, -p.y) * scale
 }
 
 /// The model's frame (y down, origin at the top-left corner) to the world's (y up, origin
@@ -103,72 +134,192 @@ pub fn arena_viewport(rect: Rect, window: &Window) -> Viewport {
 
 pub fn place_arena(
     rect: Res<ArenaRect>,
+    comparison: Res<Comparison>,
     window: Single<&Window, With<PrimaryWindow>>,
-    mut camera: Single<&mut Camera, With<ArenaCamera>>,
+    mut camera: Single<(&mut Camera, &mut Projection), With<ArenaCamera>>,
 ) {
+    let (camera, projection) = &mut *camera;
     if let Some(r) = rect.0 {
         camera.viewport = Some(arena_viewport(r, &window));
     }
+    let width = view_width(comparison.active());
+    if let Projection::Orthographic(o) = &mut **projection
+        && !matches!(o.scaling_mode, ScalingMode::AutoMin { min_width, .. } if min_width == width)
+    {
+        o.scaling_mode = ScalingMode::AutoMin {
+            min_width: width,
+            min_height: VIEW,
+        };
+    }
 }
 
+/// A dog as an arena draws it.
+struct DogMark {
+    pose: Pose,
+    colour: Color,
+    struck: bool,
+}
+
+/// What both arenas draw the same way: walls, pen, trails, sheep and dogs, about `centre`.
+struct ArenaDrawing<'a> {
+    centre: Vec2,
+    arena: [f64; 2],
+    body_radius: f32,
+    /// Pen centre (model frame) and radius.
+    pen: (SimVec2, f32),
+    sheep: Vec<Pose>,
+    dogs: Vec<DogMark>,
+    /// Each dog's and each sheep's trail, oldest point first.
+    trails: Vec<(Color, Box<dyn Iterator<Item = SimVec2> + 'a>)>,
+}
+
+impl ArenaDrawing<'_> {
+    fn at(&self, p: SimVec2) -> Vec2 {
+        self.centre + to_world(p, self.arena[0], self.arena[1])
+    }
+
+    fn draw(mut self, gizmos: &mut Gizmos) {
+        let [w, h] = self.arena;
+        let r = self.body_radius;
+        gizmos.rect_2d(
+            self.centre,
+            Vec2::new(w as f32, h as f32),
+            colour(colours::WALL),
+        );
+        gizmos
+            .circle_2d(self.at(self.pen.0), self.pen.1, colour(colours::PEN))
+            .resolution(96);
+        for (c, points) in std::mem::take(&mut self.trails) {
+            let points: Vec<Vec2> = points.map(|p| self.centre + to_world(p, w, h)).collect();
+            gizmos.linestrip_2d(points, c);
+        }
+        let sheep = colour(colours::SHEEP);
+        for pose in &self.sheep {
+            let p = self.at(pose.position);
+            gizmos.circle_2d(p, r, sheep).resolution(12);
+            gizmos.line_2d(p, p + direction_to_world(pose.direction) * (r + 4.0), sheep);
+        }
+        for dog in &self.dogs {
+            let p = self.at(dog.pose.position);
+            if dog.struck {
+                gizmos
+                    .circle_2d(p, r + 5.0, colour(colours::FAULT))
+                    .resolution(16);
+            }
+            // A dog is drawn a little larger than its body, with a heading arrow, to be seen.
+            gizmos.circle_2d(p, r + 1.5, dog.colour).resolution(16);
+            gizmos
+                .arrow_2d(
+                    p,
+                    p + direction_to_world(dog.pose.direction) * (r + 9.0),
+                    dog.colour,
+                )
+                .with_tip_length(4.0);
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
 pub fn draw_arena(
     mut gizmos: Gizmos,
     trial: Option<Res<Trial>>,
     style: Res<ArenaStyle>,
+    trails: Res<Trails>,
+    comparison: Res<Comparison>,
     dogs: Query<(&Dog, &Body, &RadarView)>,
     sheep: Query<&Body, With<Sheep>>,
 ) {
     let Some(trial) = trial else { return };
     let scene = &trial.sim.scene;
-    let (w, h) = (scene.arena.width, scene.arena.height);
-    let r = scene.body_radius as f32;
-    gizmos.rect_2d(Vec2::ZERO, Vec2::new(w as f32, h as f32), WALL);
-    let pen = to_world(trial.sim.pen_centre, w, h);
-    gizmos
-        .circle_2d(pen, scene.pen.radius as f32, PEN)
-        .resolution(96);
-    for body in &sheep {
-        let p = to_world(body.0.position, w, h);
-        gizmos.circle_2d(p, r, SHEEP).resolution(12);
-        gizmos.line_2d(
-            p,
-            p + direction_to_world(body.0.direction) * (r + 4.0),
-            SHEEP,
-        );
-    }
-    let multi = trial.controllers_distinct();
-    for (dog, body, radar) in &dogs {
-        let p = to_world(body.0.position, w, h);
-        let colour = if multi {
-            controller_colour(trial.controller_of_dog[dog.index])
-        } else {
-            DOG
-        };
-        if style.show_rays {
-            draw_rays(&mut gizmos, &trial, body, radar, p);
-        }
-        // A struck dog is drawn in its fault's colour and ringed in red.
+    let comparing = comparison.active();
+    let distinct = trial.controllers_distinct();
+    let dog_trail = colours::DOG_TRAIL_OPACITY;
+    let sheep_trail = colour(colours::SHEEP).with_alpha(colours::SHEEP_TRAIL_OPACITY);
+    let mut shown = ArenaDrawing {
+        centre: arena_centre(comparing, 0),
+        arena: [scene.arena.width, scene.arena.height],
+        body_radius: scene.body_radius as f32,
+        pen: (trial.sim.pen_centre, scene.pen.radius as f32),
+        sheep: sheep.iter().map(|b| b.0).collect(),
+        dogs: Vec::new(),
+        trails: Vec::new(),
+    };
+    let mut by_index: Vec<(&Dog, &Body, &RadarView)> = dogs.iter().collect();
+    by_index.sort_by_key(|(d, _, _)| d.index);
+    for (dog, body, radar) in &by_index {
         let effects = trial.effects_on(dog.index);
-        let fault = effects.iter().find_map(|e| match e {
-            DogEffect::Stop => Some(STOPPED),
-            DogEffect::MoveAtRandom => Some(AT_RANDOM),
-            DogEffect::Blind => Some(BLIND),
-            DogEffect::Noise { .. } => None,
-        });
-        let colour = fault.unwrap_or(colour);
-        if fault.is_some() {
-            gizmos.circle_2d(p, r + 5.0, FAULT).resolution(16);
+        let c = colours::dog_colour(trial.controller_of_dog[dog.index], distinct, &effects);
+        if style.show_rays {
+            draw_rays(&mut gizmos, &trial, body, radar, shown.at(body.0.position));
         }
-        // A dog is drawn a little larger than its body, with a heading arrow, to be seen.
-        gizmos.circle_2d(p, r + 1.5, colour).resolution(16);
-        gizmos
-            .arrow_2d(
-                p,
-                p + direction_to_world(body.0.direction) * (r + 9.0),
-                colour,
-            )
-            .with_tip_length(4.0);
+        if style.show_trails
+            && let Some(t) = trails.dogs.get(dog.index)
+        {
+            let now = std::iter::once(body.0.position);
+            shown.trails.push((
+                colour(c).with_alpha(dog_trail),
+                Box::new(t.iter().copied().chain(now)),
+            ));
+        }
+        shown.dogs.push(DogMark {
+            pose: body.0,
+            colour: colour(c),
+            struck: colours::fault_colour(&effects).is_some(),
+        });
     }
+    if style.show_trails {
+        for t in trails.sheep.values() {
+            shown
+                .trails
+                .push((sheep_trail, Box::new(t.iter().copied())));
+        }
+    }
+    shown.draw(&mut gizmos);
+
+    // The compared trial, at the same step.
+    let Some(other) = &comparison.recording else {
+        return;
+    };
+    let m = other.at(trial.step);
+    let distinct = other.controllers_distinct();
+    let first = trial.step.saturating_sub(Trails::STEPS);
+    let past: Vec<&Moment> = (first..=trial.step)
+        .step_by(Trails::STRIDE as usize)
+        .map(|s| other.at(s))
+        .collect();
+    let mut beside = ArenaDrawing {
+        centre: arena_centre(true, 1),
+        arena: other.arena,
+        body_radius: other.body_radius as f32,
+        pen: (SimVec2::new(m.pen[0], m.pen[1]), m.pen[2] as f32),
+        sheep: m.sheep.iter().map(|(_, p)| *p).collect(),
+        dogs: Vec::new(),
+        trails: Vec::new(),
+    };
+    for (i, pose) in m.dogs.iter().enumerate() {
+        let c = colours::dog_colour(other.controller_of_dog[i], distinct, &m.effects[i]);
+        if style.show_trails {
+            let points = past.iter().map(move |p| p.dogs[i].position);
+            beside
+                .trails
+                .push((colour(c).with_alpha(dog_trail), Box::new(points)));
+        }
+        beside.dogs.push(DogMark {
+            pose: *pose,
+            colour: colour(c),
+            struck: colours::fault_colour(&m.effects[i]).is_some(),
+        });
+    }
+    if style.show_trails {
+        for &(id, _) in &m.sheep {
+            let points = past.iter().filter_map(move |p| {
+                let j = p.sheep.binary_search_by_key(&id, |(k, _)| *k).ok()?;
+                Some(p.sheep[j].1.position)
+            });
+            beside.trails.push((sheep_trail, Box::new(points)));
+        }
+    }
+    beside.draw(&mut gizmos);
 }
 
 fn draw_rays(gizmos: &mut Gizmos, trial: &Trial, body: &Body, radar: &RadarView, p: Vec2) {
@@ -182,16 +333,16 @@ fn draw_rays(gizmos: &mut Gizmos, trial: &Trial, body: &Body, radar: &RadarView,
         gizmos.line_2d(p, p + ray(angle) * range, Color::srgba(0.6, 0.7, 1.0, 0.10));
     }
     let reading = radar.0;
-    for (sighting, colour) in [
-        (reading.wall, WALL),
-        (reading.dog, DOG),
-        (reading.sheep, SHEEP),
+    for (sighting, c) in [
+        (reading.wall, colours::WALL),
+        (reading.dog, colours::DOG),
+        (reading.sheep, colours::SHEEP),
     ] {
         if let Some(hit) = sighting.hit() {
             gizmos.line_2d(
                 p,
                 p + ray(hit.angle) * hit.distance as f32,
-                colour.with_alpha(0.8),
+                colour(c).with_alpha(0.8),
             );
         }
     }

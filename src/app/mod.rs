@@ -3,13 +3,16 @@
 //! `SimulationPlugin` also runs headless (MinimalPlugins) for tests and replays.
 //! Exports `run`, which opens the window on a `Start` (with `WorkbenchOptions`), and its
 //! parts: `simulation` (the trial as ECS systems), `headless`, `arena` (drawing it),
-//! `showing` (which swarm it replays), `evolution` (the run in the background), `panels`
-//! (the egui panels) and `screenshot`.
+//! `showing` (which swarm it replays), `compare` (a second swarm beside it on the same
+//! trial), `recorder` (the shown trial written as an animation), `evolution` (the run in
+//! the background), `panels` (the egui panels) and `screenshot`.
 
 pub mod arena;
+pub mod compare;
 pub mod evolution;
 pub mod headless;
 pub mod panels;
+pub mod recorder;
 pub mod screenshot;
 pub mod showing;
 pub mod simulation;
@@ -17,12 +20,15 @@ pub mod simulation;
 use crate::evo::{Algorithm, Elite};
 use crate::experiment::Experiment;
 use crate::experiment::replay::ReplaySource;
-use arena::{ArenaRect, ArenaStyle, BACKGROUND};
+use anyhow::Context;
+use arena::{ArenaRect, ArenaStyle};
 use bevy::prelude::*;
 use bevy::window::WindowResolution;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
+use compare::{Comparison, keep_comparing};
 use evolution::{EvolutionView, poll_evolution};
 use panels::controls::Controls;
+use recorder::{Recorder, poll_recorder};
 use screenshot::ScreenshotPlan;
 use showing::{ShowMode, Showing};
 use simulation::SimulationPlugin;
@@ -55,6 +61,8 @@ pub enum Start {
 
 pub struct WorkbenchOptions {
     pub start: Start,
+    /// Open in compare mode beside this hand-designed baseline (by name).
+    pub compare: Option<String>,
     pub screenshot: Option<PathBuf>,
     pub exit_after_frames: Option<u32>,
 }
@@ -128,8 +136,18 @@ pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
         controls.reference = path;
     }
     let scene = experiment.scene.clone();
+    let showing = Showing::new(scene, mode);
+    let mut comparison = Comparison::default();
+    if let Some(name) = &options.compare {
+        let k = showing
+            .baselines
+            .iter()
+            .position(|b| b.name() == name)
+            .with_context(|| format!("no baseline named `{name}` to compare with"))?;
+        comparison.with = compare::CompareWith::Baseline(k);
+    }
     let mut app = App::new();
-    app.insert_resource(ClearColor(BACKGROUND))
+    app.insert_resource(ClearColor(arena::background()))
         .add_plugins(DefaultPlugins.set(WindowPlugin {
             primary_window: Some(Window {
                 title: "sheepdog: evolving herding swarms".into(),
@@ -147,9 +165,15 @@ pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
         .init_resource::<ArenaRect>()
         .init_resource::<ArenaStyle>()
         .insert_resource(controls)
-        .insert_resource(Showing::new(scene, mode))
+        .insert_resource(showing)
         .add_systems(Startup, arena::setup_cameras)
-        .add_systems(Update, (poll_evolution, showing::keep_showing).chain())
+        .insert_resource(comparison)
+        .init_resource::<Recorder>()
+        .add_systems(
+            Update,
+            (poll_evolution, showing::keep_showing, keep_comparing).chain(),
+        )
+        .add_systems(Update, poll_recorder)
         .add_systems(Update, (arena::place_arena, arena::draw_arena))
         .add_systems(EguiPrimaryContextPass, panels::panels);
     if let Some(link) = link {

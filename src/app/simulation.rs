@@ -3,8 +3,10 @@
 //! so what the arena shows is exactly what the evaluator computed. It runs windowed or in
 //! a headless app (MinimalPlugins) alike.
 
+use crate::animation::Recording;
 use crate::sim::action::DogAction;
 use crate::sim::descriptors::DescriptorMeans;
+use crate::sim::geometry::Vec2 as SimVec2;
 use crate::sim::perturbation::{DogEffect, Perturbation, PerturbationState, PerturbedScene};
 use crate::sim::radar::Reading;
 use crate::sim::team::Controllers;
@@ -12,6 +14,7 @@ use crate::sim::world::{Agents, Pose};
 use crate::sim::{Descriptors, Simulator, Swarm, World};
 use bevy::ecs::schedule::ScheduleLabel;
 use bevy::prelude::*;
+use std::collections::{HashMap, VecDeque};
 
 /// One synchronous step of the model: gather, sense and decide, move, capture, sample.
 #[derive(ScheduleLabel, Clone, Debug, PartialEq, Eq, Hash)]
@@ -52,6 +55,8 @@ pub struct Trial {
     pub perturbed: PerturbedScene,
     pub disturbance: PerturbationState,
     pub controllers: Controllers,
+    /// The swarm the controllers are made from (what a recording of the trial runs).
+    pub swarm: Swarm,
     /// For each dog, the controller it runs (its colour in the arena).
     pub controller_of_dog: Vec<usize>,
     pub seed: u64,
@@ -74,6 +79,7 @@ impl Trial {
         let disturbance = PerturbationState::new(&perturbed.perturbation, seed, &sim.scene);
         Trial {
             controllers: Controllers::new(swarm.team()),
+            swarm: swarm.clone(),
             sim,
             perturbed,
             disturbance,
@@ -124,6 +130,53 @@ impl Trial {
     /// Descriptors of the steps so far (normalised, clipped).
     pub fn descriptors(&self) -> Descriptors {
         self.means.normalised(&self.sim).clipped()
+    }
+
+    /// The whole trial recorded by the evaluator's loop, from its start, for an animation
+    /// or a comparison: the same scene, perturbation, seed and swarm as shown.
+    pub fn recording(&self) -> Recording {
+        Recording::record(
+            &self.perturbed,
+            self.swarm.team(),
+            self.seed,
+            self.controller_of_dog.clone(),
+            self.label.clone(),
+        )
+    }
+}
+
+/// Where each agent has been over the last `Trails::STEPS` steps of the trial shown, every
+/// `Trails::STRIDE`-th step: what the arena draws as trails.
+#[derive(Resource, Default, Clone, Debug)]
+pub struct Trails {
+    /// By dog index.
+    pub dogs: Vec<VecDeque<SimVec2>>,
+    /// By sheep id (index at the start of the trial).
+    pub sheep: HashMap<u32, VecDeque<SimVec2>>,
+}
+
+impl Trails {
+    /// As long as an animation's trails.
+    pub const STEPS: u32 = crate::animation::Style::DEFAULT_TRAIL;
+    pub const STRIDE: u32 = 2;
+
+    fn remember(&mut self, world: &World) {
+        let keep = (Self::STEPS / Self::STRIDE) as usize + 1;
+        let push = |q: &mut VecDeque<SimVec2>, p: SimVec2| {
+            q.push_back(p);
+            if q.len() > keep {
+                q.pop_front();
+            }
+        };
+        self.dogs.resize_with(world.dogs.len(), VecDeque::new);
+        for (q, &p) in self.dogs.iter_mut().zip(&world.dogs.position) {
+            push(q, p);
+        }
+        self.sheep
+            .retain(|id, _| world.sheep_ids.binary_search(id).is_ok());
+        for (&id, &p) in world.sheep_ids.iter().zip(&world.sheep.position) {
+            push(self.sheep.entry(id).or_default(), p);
+        }
     }
 }
 
@@ -214,6 +267,7 @@ pub struct SimulationPlugin;
 impl Plugin for SimulationPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<Snapshot>()
+            .init_resource::<Trails>()
             .init_resource::<Playback>()
             .init_schedule(SimStep)
             .add_systems(
@@ -226,6 +280,7 @@ impl Plugin for SimulationPlugin {
                     capture_sheep,
                     gather,
                     sample,
+                    remember_trails,
                 )
                     .chain(),
             )
@@ -265,6 +320,9 @@ pub fn spawn_trial(
     for j in 0..start.sheep.len() {
         commands.spawn(sheep_entity(start.sheep_ids[j], start.sheep.pose(j)));
     }
+    let mut trails = Trails::default();
+    trails.remember(&start);
+    commands.insert_resource(trails);
 }
 
 /// Runs the steps playback asks for this frame (after Update, so that a trial started
@@ -385,6 +443,13 @@ fn sample(mut trial: ResMut<Trial>, snapshot: Res<Snapshot>) {
     let s = trial.sim.sample(&snapshot.0);
     trial.means.add(s);
     trial.step += 1;
+}
+
+/// Every `Trails::STRIDE`-th step (and the start), where every agent now is.
+fn remember_trails(trial: Res<Trial>, snapshot: Res<Snapshot>, mut trails: ResMut<Trails>) {
+    if trial.step.is_multiple_of(Trails::STRIDE) {
+        trails.remember(&snapshot.0);
+    }
 }
 
 /// Puts a trial's start into a Bevy world directly (headless apps and tests).

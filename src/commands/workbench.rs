@@ -37,6 +37,10 @@ pub struct Args {
     /// --screenshot].
     #[arg(long)]
     exit_after_frames: Option<u32>,
+    /// Open in compare mode: beside the arena, a hand-designed baseline (`herder` or
+    /// `strombom`) on the same trial [default: no second arena].
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(sheepdog::sim::baseline::Baseline::NAMES))]
+    compare: Option<String>,
 }
 
 #[cfg(feature = "gui")]
@@ -96,6 +100,7 @@ pub fn run(args: Args) -> Result<()> {
     };
     sheepdog::app::run(WorkbenchOptions {
         start,
+        compare: args.compare,
         screenshot: args.screenshot,
         exit_after_frames: args.exit_after_frames,
     })
@@ -123,6 +128,7 @@ fn open_idle(
             message,
             reference: args.reference.clone(),
         },
+        compare: args.compare.clone(),
         screenshot: args.screenshot,
         exit_after_frames: args.exit_after_frames,
     })

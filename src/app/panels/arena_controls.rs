@@ -2,7 +2,8 @@
 //! rays, the legend, which swarm and which perturbation the arena shows, and the trial's
 //! progress.
 
-use crate::app::arena::{ArenaStyle, DOG, FAULT, PEN, SHEEP, WALL};
+use crate::animation::colours::{DOG, FAULT, PEN, SHEEP, WALL};
+use crate::app::arena::{ArenaStyle, colour};
 use crate::app::showing::{ShowMode, Showing};
 use crate::app::simulation::{Pace, Playback, Trial};
 use bevy::prelude::*;
@@ -190,10 +191,10 @@ fn legend(ui: &mut egui::Ui, style: &ArenaStyle) {
         Ring,
         Ray,
     }
-    let row = |ui: &mut egui::Ui, colour: Color, mark: Mark, text: &str| {
+    let row = |ui: &mut egui::Ui, c: crate::animation::colours::Rgb, mark: Mark, text: &str| {
         ui.horizontal(|ui| {
             let (rect, _) = ui.allocate_exact_size(egui::vec2(16.0, 14.0), egui::Sense::hover());
-            let c = colour.to_srgba();
+            let c = colour(c).to_srgba();
             let colour = egui::Color32::from_rgb(
                 (c.red * 255.0) as u8,
                 (c.green * 255.0) as u8,

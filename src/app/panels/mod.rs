@@ -2,21 +2,26 @@
 //! on the right, a status line at the bottom; the arena takes the space left in the middle.
 //! Exports `panels`, the system that lays them out each frame, and `controls`, whose
 //! `Controls` resource holds what the controls show between frames. One file a panel:
-//! `controls`, `arena_controls` (with the keyboard), `curves`, `heatmaps`, `status`.
+//! `controls`, `arena_controls` (with the keyboard), `compare` (compare mode, trails and
+//! recording), `curves`, `heatmaps`, `status`.
 
 mod arena_controls;
+mod compare;
 pub mod controls;
 mod curves;
 mod heatmaps;
 mod status;
 
 use crate::app::arena::{ArenaRect, ArenaStyle};
+use crate::app::compare::Comparison;
 use crate::app::evolution::{EvolutionLink, EvolutionView};
+use crate::app::recorder::Recorder;
 use crate::app::showing::Showing;
 use crate::app::simulation::{Playback, Trial};
 use arena_controls::{arena_controls, keyboard};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
+use compare::{arena_captions, compare_controls};
 use controls::{Controls, evolution_controls};
 use curves::curves;
 use heatmaps::{heatmaps, hidden_axis};
@@ -34,6 +39,8 @@ pub fn panels(
     mut style: ResMut<ArenaStyle>,
     mut arena: ResMut<ArenaRect>,
     trial: Option<Res<Trial>>,
+    mut comparison: ResMut<Comparison>,
+    mut recorder: ResMut<Recorder>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
     keyboard(ctx, &mut playback, &mut showing);
@@ -67,6 +74,16 @@ pub fn panels(
                     &mut showing,
                     trial.as_deref(),
                 );
+                ui.separator();
+                ui.heading("Compare and record");
+                compare_controls(
+                    ui,
+                    &mut comparison,
+                    &mut recorder,
+                    &mut style,
+                    &showing,
+                    trial.as_deref(),
+                );
                 hidden_axis(ui, &view, &controls, &mut showing);
             });
         });
@@ -81,5 +98,8 @@ pub fn panels(
         });
     let free = root.available_rect_before_wrap();
     arena.0 = Some(Rect::new(free.min.x, free.min.y, free.max.x, free.max.y));
+    if let Some(t) = &trial {
+        arena_captions(&root, free, t, &comparison);
+    }
     Ok(())
 }
