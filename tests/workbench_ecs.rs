@@ -244,3 +244,70 @@ fn the_recorded_and_the_compared_trials_are_the_shown_trial() {
     assert_ne!(comparison.recording, before);
     assert_eq!(comparison.recording.as_ref().unwrap().seed, 32);
 }
+
+/// A bar of the robustness panel replays its case: the champion on the measurement's test
+/// trials, under the bar's perturbation as measured, beside the recovered choice; their
+/// mean scores on those trials are the row's numbers, to the bit.
+#[test]
+fn a_robustness_bar_replays_the_case_it_measured() {
+    use common::setup::{experiment, run_experiment};
+    use common::spawn::{assert_ok, output, sheepdog};
+    use sheepdog::app::compare::{CompareWith, Comparison};
+    use sheepdog::app::robustness::{Bar, Robustness};
+    use sheepdog::app::showing::{ShowMode, Showing};
+    use sheepdog::evo::Algorithm;
+    use sheepdog::experiment::RunOptions;
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run-0");
+    let e = experiment(Algorithm::Mhom, "easy", 12, 3, 4);
+    run_experiment(&dir, &e, None, RunOptions::default());
+    assert_ok(&output(
+        sheepdog()
+            .args(["robustness", "--trials", "4", "--budget", "4"])
+            .arg(&dir),
+    ));
+    let robustness = Robustness::open(&dir);
+    let view = robustness.view.as_ref().expect("the measurement reads");
+    let rows = view.perturbed_rows();
+    let mean = |swarm: &Swarm, p: &Perturbation| {
+        let scene = PerturbedScene::new(&e.scene, p);
+        let scores: Vec<f64> = view
+            .seeds
+            .iter()
+            .map(|&s| scene.run_trial(swarm.team(), s).score)
+            .collect();
+        scores.iter().sum::<f64>() / scores.len() as f64
+    };
+    for (k, row) in rows.iter().enumerate().filter(|(k, _)| k % 5 == 0) {
+        let mut showing = Showing::new(e.scene.clone(), ShowMode::FollowBest);
+        let mut comparison = Comparison::default();
+        view.choose(Bar::Recovered(k), &mut showing, &mut comparison)
+            .unwrap();
+        let ShowMode::Case(case) = &showing.mode else {
+            panic!("a case is shown")
+        };
+        assert_eq!(case.seeds, view.seeds);
+        let p = &showing.perturbations[showing.perturbation.expect("perturbed")];
+        assert_eq!(p.name, row.perturbation);
+        assert_eq!(mean(&case.swarm, p), row.perturbed, "{}", row.perturbation);
+        let CompareWith::Swarm(recovered) = &comparison.with else {
+            panic!("the recovered choice beside it")
+        };
+        assert!(recovered.label.contains(&row.recovered_choice));
+        assert_eq!(
+            mean(&recovered.swarm, p),
+            row.recovered,
+            "{}",
+            row.perturbation
+        );
+
+        view.choose(Bar::Nominal, &mut showing, &mut comparison)
+            .unwrap();
+        assert_eq!(showing.perturbation, None);
+        assert_eq!(comparison.with, CompareWith::Nothing);
+        view.choose(Bar::Perturbed(k), &mut showing, &mut comparison)
+            .unwrap();
+        assert!(showing.perturbation.is_some());
+        assert_eq!(comparison.with, CompareWith::Nothing);
+    }
+}

@@ -4,8 +4,9 @@
 //! Exports `run`, which opens the window on a `Start` (with `WorkbenchOptions`), and its
 //! parts: `simulation` (the trial as ECS systems), `headless`, `arena` (drawing it),
 //! `showing` (which swarm it replays), `compare` (a second swarm beside it on the same
-//! trial), `recorder` (the shown trial written as an animation), `evolution` (the run in
-//! the background), `panels` (the egui panels) and `screenshot`.
+//! trial), `recorder` (the shown trial written as an animation), `robustness` (the opened
+//! run's measurement, whose cases it replays), `evolution` (the run in the background),
+//! `panels` (the egui panels) and `screenshot`.
 
 pub mod arena;
 pub mod compare;
@@ -13,6 +14,7 @@ pub mod evolution;
 pub mod headless;
 pub mod panels;
 pub mod recorder;
+pub mod robustness;
 pub mod screenshot;
 pub mod showing;
 pub mod simulation;
@@ -63,6 +65,9 @@ pub struct WorkbenchOptions {
     pub start: Start,
     /// Open in compare mode beside this hand-designed baseline (by name).
     pub compare: Option<String>,
+    /// Open on the opened run's robustness case under this perturbation (by name): its
+    /// champion beside the recovered choice.
+    pub case: Option<String>,
     pub screenshot: Option<PathBuf>,
     pub exit_after_frames: Option<u32>,
 }
@@ -84,6 +89,16 @@ fn placeholder_experiment() -> Experiment {
 pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
     let mut view = EvolutionView::default();
     let mut reference_field = None;
+    // The run a measurement may be beside: the one opened, or the replayed archive's.
+    let run_dir = match &options.start {
+        Start::Open(dir) => Some(dir.clone()),
+        Start::Replay { source, .. } => source.archive_path.parent().map(PathBuf::from),
+        _ => None,
+    };
+    let robustness = run_dir
+        .as_deref()
+        .map(robustness::Robustness::open)
+        .unwrap_or_default();
     let (experiment, link, mode) = match options.start {
         Start::Evolve {
             experiment,
@@ -136,8 +151,22 @@ pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
         controls.reference = path;
     }
     let scene = experiment.scene.clone();
-    let showing = Showing::new(scene, mode);
+    let mut showing = Showing::new(scene, mode);
     let mut comparison = Comparison::default();
+    if let Some(name) = &options.case {
+        let view = robustness.view.as_ref().with_context(|| match &robustness.error {
+            Some(e) => format!("--case {name}: {e}"),
+            None => format!("--case {name}: the run opened has no robustness.csv (`sheepdog robustness` measures it)"),
+        })?;
+        let k = view
+            .perturbed_rows()
+            .iter()
+            .position(|r| &r.perturbation == name)
+            .with_context(|| {
+                format!("--case: the run's robustness.csv has no perturbation `{name}`")
+            })?;
+        view.choose(robustness::Bar::Recovered(k), &mut showing, &mut comparison)?;
+    }
     if let Some(name) = &options.compare {
         let k = showing
             .baselines
@@ -168,6 +197,7 @@ pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
         .insert_resource(showing)
         .add_systems(Startup, arena::setup_cameras)
         .insert_resource(comparison)
+        .insert_resource(robustness)
         .init_resource::<Recorder>()
         .add_systems(
             Update,

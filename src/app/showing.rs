@@ -1,6 +1,6 @@
 //! What the arena replays: the running evolution's current best swarm (a new trial seed
 //! each time), an elite the user picked, on its recorded trial seeds, exactly as it was
-//! evaluated, or a hand-designed baseline.
+//! evaluated, a hand-designed baseline, or a robustness case on its test trials.
 
 use super::evolution::EvolutionView;
 use super::simulation::{Dog, Sheep, Trial, spawn_trial};
@@ -22,6 +22,17 @@ pub enum ShowMode {
     Elite(Box<Elite>),
     /// A hand-designed baseline (by index in `Showing::baselines`), on fresh seeds.
     Baseline(usize),
+    /// A robustness case: a run's candidate on the measurement's test trials in turn.
+    Case(Box<Case>),
+}
+
+/// A swarm to replay on given seeds, and what to call it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Case {
+    pub swarm: Swarm,
+    pub controller_of_dog: Vec<usize>,
+    pub label: String,
+    pub seeds: Vec<u64>,
 }
 
 #[derive(Resource)]
@@ -144,13 +155,33 @@ pub fn keep_showing(
     let picked = match &showing.mode {
         ShowMode::Elite(e) => Some((e.as_ref().clone(), true)),
         ShowMode::FollowBest => view.best().map(|e| (e.clone(), false)),
-        ShowMode::Baseline(_) => None,
+        ShowMode::Baseline(_) | ShowMode::Case(_) => None,
     };
     showing.shown_best = match (&showing.mode, &picked) {
         (ShowMode::FollowBest, Some((e, _))) => Some(e.fitness),
         _ => None,
     };
     let generation = view.history.last().map(|r| r.metrics.generation);
+    let case = match &showing.mode {
+        ShowMode::Case(c) if !c.seeds.is_empty() => {
+            let k = (n as usize) % c.seeds.len();
+            let seed = c.seeds[k];
+            let label = format!(
+                "{}: test trial {} of {}, seed {seed}",
+                c.label,
+                k + 1,
+                c.seeds.len()
+            );
+            Some(Trial::new(
+                Simulator::new(&scene),
+                &c.swarm,
+                c.controller_of_dog.clone(),
+                seed,
+                label,
+            ))
+        }
+        _ => None,
+    };
     let baseline = match showing.mode {
         ShowMode::Baseline(k) => showing.baselines.get(k).map(|b| {
             let label = format!(
@@ -194,7 +225,7 @@ pub fn keep_showing(
         }
         None => None,
     };
-    let trial = baseline.or(next).unwrap_or_else(|| {
+    let trial = case.or(baseline).or(next).unwrap_or_else(|| {
         let w = random_swarm(fresh);
         Trial::new(
             Simulator::new(&scene),

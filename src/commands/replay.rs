@@ -173,6 +173,7 @@ fn workbench(source: &ReplaySource, elite: &sheepdog::evo::Elite, seed: Option<u
     sheepdog::app::run(WorkbenchOptions {
         start,
         compare: None,
+        case: None,
         screenshot: None,
         exit_after_frames: None,
     })

@@ -41,6 +41,11 @@ pub struct Args {
     /// `strombom`) on the same trial [default: no second arena].
     #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(sheepdog::sim::baseline::Baseline::NAMES))]
     compare: Option<String>,
+    /// With --open, on a run `sheepdog robustness` has measured: open on its case under
+    /// this perturbation, the champion beside the recovered choice on the test trials
+    /// [default: follow the run's best].
+    #[arg(long, requires = "open", value_name = "PERTURBATION")]
+    case: Option<String>,
 }
 
 #[cfg(feature = "gui")]
@@ -101,6 +106,7 @@ pub fn run(args: Args) -> Result<()> {
     sheepdog::app::run(WorkbenchOptions {
         start,
         compare: args.compare,
+        case: args.case,
         screenshot: args.screenshot,
         exit_after_frames: args.exit_after_frames,
     })
@@ -129,6 +135,7 @@ fn open_idle(
             reference: args.reference.clone(),
         },
         compare: args.compare.clone(),
+        case: None,
         screenshot: args.screenshot,
         exit_after_frames: args.exit_after_frames,
     })

@@ -81,7 +81,7 @@ pub fn arena_controls(
     if let Some(problem) = &showing.perturbation_problem {
         ui.colored_label(egui::Color32::from_rgb(240, 120, 100), problem);
     }
-    if matches!(showing.mode, ShowMode::Elite(_))
+    if matches!(showing.mode, ShowMode::Elite(_) | ShowMode::Case(_))
         && ui
             .button("Follow the best swarm")
             .on_hover_text(
@@ -133,6 +133,7 @@ fn swarm_choice(ui: &mut egui::Ui, showing: &mut Showing) {
             e.cell[0], e.cell[1], e.cell[2]
         ),
         ShowMode::Baseline(k) => format!("baseline {}", showing.baselines[*k].name()),
+        ShowMode::Case(c) => c.label.clone(),
     };
     let mut chosen: Option<Option<usize>> = None;
     egui::ComboBox::from_label("swarm")

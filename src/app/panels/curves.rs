@@ -6,7 +6,6 @@ use bevy_egui::egui;
 use egui_plot::{Legend, Line, Plot};
 
 pub fn curves(ui: &mut egui::Ui, view: &EvolutionView) {
-    ui.heading("Curves");
     let series = |f: fn(&crate::evo::GenerationMetrics) -> Option<f64>| -> Vec<[f64; 2]> {
         view.history
             .iter()

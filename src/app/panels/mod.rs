@@ -3,19 +3,22 @@
 //! Exports `panels`, the system that lays them out each frame, and `controls`, whose
 //! `Controls` resource holds what the controls show between frames. One file a panel:
 //! `controls`, `arena_controls` (with the keyboard), `compare` (compare mode, trails and
-//! recording), `curves`, `heatmaps`, `status`.
+//! recording), `curves`, `heatmaps`, `robustness` (the opened run's, when measured),
+//! `status`.
 
 mod arena_controls;
 mod compare;
 pub mod controls;
 mod curves;
 mod heatmaps;
+mod robustness;
 mod status;
 
 use crate::app::arena::{ArenaRect, ArenaStyle};
 use crate::app::compare::Comparison;
 use crate::app::evolution::{EvolutionLink, EvolutionView};
 use crate::app::recorder::Recorder;
+use crate::app::robustness::Robustness;
 use crate::app::showing::Showing;
 use crate::app::simulation::{Playback, Trial};
 use arena_controls::{arena_controls, keyboard};
@@ -25,6 +28,7 @@ use compare::{arena_captions, compare_controls};
 use controls::{Controls, evolution_controls};
 use curves::curves;
 use heatmaps::{heatmaps, hidden_axis};
+use robustness::robustness_panel;
 use status::status_line;
 
 #[allow(clippy::too_many_arguments)]
@@ -41,6 +45,7 @@ pub fn panels(
     trial: Option<Res<Trial>>,
     mut comparison: ResMut<Comparison>,
     mut recorder: ResMut<Recorder>,
+    mut robustness: ResMut<Robustness>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
     keyboard(ctx, &mut playback, &mut showing);
@@ -91,7 +96,15 @@ pub fn panels(
         .exact_size(400.0)
         .show(&mut root, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
-                curves(ui, &view);
+                // A measured run's robustness comes before its curves, which fold away.
+                let measured = robustness.view.is_some() || robustness.error.is_some();
+                if measured {
+                    robustness_panel(ui, &mut robustness, &mut showing, &mut comparison);
+                    ui.separator();
+                }
+                egui::CollapsingHeader::new(egui::RichText::new("Curves").heading())
+                    .default_open(!measured)
+                    .show(ui, |ui| curves(ui, &view));
                 ui.separator();
                 heatmaps(ui, &view, &mut controls, &mut showing);
             });
