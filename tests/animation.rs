@@ -405,3 +405,39 @@ fn the_command_line_animates_an_evaluated_trial_and_refuses_a_name_that_is_not_g
     let message = assert_refused(&out);
     assert!(message.contains("--animate-trial 2"), "{message}");
 }
+
+#[test]
+fn a_heterogeneous_swarms_dogs_are_drawn_in_their_controllers_colours() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = shipped_scene("easy");
+    let dogs = scene.dogs.count as usize;
+    let controllers: Vec<_> = (0..dogs as u64).map(common::setup::weights_from).collect();
+    let r = Recording::record(
+        &PerturbedScene::nominal(&scene),
+        Team::Heterogeneous(&controllers),
+        3,
+        (0..dogs).collect(),
+        "heterogeneous".into(),
+    );
+    let path = dir.path().join("heterogeneous.gif");
+    let animation = Animation {
+        panels: vec![r],
+        style: Style {
+            size: 400,
+            trail: 0,
+        },
+        every: 20,
+    };
+    write_animation(&path, &animation).unwrap();
+    assert!(check_pixels(&path, false) > 100);
+    let sidecar: Value =
+        serde_json::from_slice(&std::fs::read(sidecar_path(&path)).unwrap()).unwrap();
+    let first = &sidecar["panels"][0]["frames"][0]["dogs"];
+    for i in 0..dogs {
+        assert_eq!(
+            hex(&first[i]["colour"]),
+            colours::controller_colour(i),
+            "dog {i}"
+        );
+    }
+}

@@ -55,6 +55,7 @@ impl Recorder {
         let mut panels = vec![trial.recording()];
         panels.extend(comparison.recording.clone());
         let path = self.path_for(trial, panels.len() > 1);
+        let path = std::path::absolute(&path).unwrap_or(path);
         let animation = Animation {
             panels,
             style: Style {
