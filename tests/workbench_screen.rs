@@ -175,3 +175,93 @@ fn the_workbench_draws_the_arena_where_the_simulation_says_and_its_panels() {
         "the results panel has text"
     );
 }
+
+/// Compare mode: two arenas side by side, the camera fitting both, each drawn where its
+/// trial has its agents; the compared one (the Strömbom baseline) at the shown one's step.
+#[test]
+fn compare_mode_draws_both_arenas_where_their_trials_say() {
+    let tmp = tempfile::tempdir().unwrap();
+    let shot = tmp.path().join("compare.png");
+    let scene = shipped_path("easy");
+    let out = try_output(
+        sheepdog_under("xvfb-run", &["-a", "-s", "-screen 0 1280x800x24"])
+            .args(["--scene", scene.to_str().unwrap(), "--population", "10", "--generations", "3"])
+            .args(["--compare", "strombom"])
+            .args(["--screenshot", shot.to_str().unwrap(), "--exit-after-frames", "200"])
+            .current_dir(tmp.path()),
+    )
+    .expect("xvfb-run runs (install the packages .ci/run installs: xvfb mesa-vulkan-drivers libvulkan1)");
+    let log = printed(&out);
+    assert_ok(&out);
+    assert!(!log.contains("panicked"), "the workbench panicked:\n{log}");
+    let img = Image::read(&shot);
+    let layout: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(tmp.path().join("compare.png.json")).unwrap(),
+    )
+    .unwrap();
+    let compared = &layout["compared"];
+    assert!(compared.is_object(), "a second arena: {layout}");
+    assert_eq!(compared["step"], layout["step"], "in lockstep");
+    let v = &layout["arena_viewport"];
+    let (vx, vy, vw, vh) = (
+        v["x"].as_f64().unwrap(),
+        v["y"].as_f64().unwrap(),
+        v["width"].as_f64().unwrap(),
+        v["height"].as_f64().unwrap(),
+    );
+    let width = layout["view_width"].as_f64().unwrap();
+    assert_eq!(width, 2.0 * layout["view_size"].as_f64().unwrap());
+    let scale = (vw / width).min(vh / layout["view_size"].as_f64().unwrap());
+    // A model point of the arena centred at world x `centre` on the screen.
+    let screen = |centre: f64, p: &serde_json::Value| {
+        (
+            vx + vw / 2.0 + (centre + p[0].as_f64().unwrap() - 300.0) * scale,
+            vy + vh / 2.0 + (p[1].as_f64().unwrap() - 300.0) * scale,
+        )
+    };
+    let centres = [
+        layout["centre"][0].as_f64().unwrap(),
+        compared["centre"][0].as_f64().unwrap(),
+    ];
+    assert!(
+        centres[0] < 0.0 && centres[1] > 0.0,
+        "side by side: {centres:?}"
+    );
+    let pen = &layout["pen"];
+    let green = |c: [u8; 3]| c[1] as i32 > c[0] as i32 + 40 && c[1] as i32 > c[2] as i32 + 40;
+    for centre in centres {
+        for k in 0..8 {
+            let a = k as f64 * std::f64::consts::TAU / 8.0;
+            let r = pen[2].as_f64().unwrap();
+            let p = serde_json::json!([
+                pen[0].as_f64().unwrap() + r * a.cos(),
+                pen[1].as_f64().unwrap() + r * a.sin()
+            ]);
+            let (x, y) = screen(centre, &p);
+            assert!(
+                img.near(x, y, 2, green),
+                "the pen of the arena at {centre} is drawn at {:.0}°",
+                a.to_degrees()
+            );
+        }
+    }
+    let orange = |c: [u8; 3]| c[0] > 170 && (70..=200).contains(&c[1]) && c[2] < 110;
+    for (centre, dogs) in [
+        (centres[0], &layout["dogs"]),
+        (centres[1], &compared["dogs"]),
+    ] {
+        let dogs = dogs.as_array().unwrap();
+        assert_eq!(dogs.len(), 20);
+        let seen = dogs
+            .iter()
+            .filter(|p| {
+                let (x, y) = screen(centre, p);
+                img.near(x, y, 3, orange)
+            })
+            .count();
+        assert!(
+            seen >= 18,
+            "{seen} of the dogs of the arena at {centre} are drawn where their trial has them"
+        );
+    }
+}

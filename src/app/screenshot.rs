@@ -1,8 +1,10 @@
 //! `--screenshot FILE --exit-after-frames N`: render N frames, save the whole window as a
-//! PNG (with FILE.json beside it: where the arena and every agent were), then exit. For
+//! PNG (with FILE.json beside it: where the arena and every agent were, and in compare
+//! mode the compared arena's), then exit. For
 //! figures, and to check the workbench on machines without a display (under Xvfb).
 
 use super::arena::ArenaCamera;
+use super::compare::Comparison;
 use super::evolution::EvolutionView;
 use super::simulation::{Body, Dog, Playback, Sheep, Trial};
 use bevy::prelude::*;
@@ -29,6 +31,7 @@ pub fn screenshot_after_frames(
     camera: Single<&Camera, With<ArenaCamera>>,
     dogs: Query<(&Dog, &Body)>,
     sheep: Query<(&Sheep, &Body)>,
+    comparison: Res<Comparison>,
 ) {
     *frame += 1;
     if *frame == plan.frames {
@@ -49,6 +52,18 @@ pub fn screenshot_after_frames(
             .map(|(sh, b)| (sh.id, [b.0.position.x, b.0.position.y]))
             .collect();
         s.sort_by_key(|x| x.0);
+        // The compared trial, at the shown trial's step, and where its arena is centred.
+        let compared = comparison.recording.as_ref().zip(trial.as_ref()).map(|(r, t)| {
+            let m = r.at(t.step);
+            serde_json::json!({
+                "centre": super::arena::arena_centre(true, 1).to_array(),
+                "step": m.step,
+                "captured": m.captured,
+                "dogs": m.dogs.iter().map(|p| [p.position.x, p.position.y]).collect::<Vec<_>>(),
+                "sheep": m.sheep.iter().map(|(_, p)| [p.position.x, p.position.y]).collect::<Vec<_>>(),
+            })
+        });
+        let comparing = comparison.active();
         let layout = serde_json::json!({
             "window": [window.physical_width(), window.physical_height()],
             "arena_viewport": {
@@ -56,6 +71,9 @@ pub fn screenshot_after_frames(
                 "width": viewport.physical_size.x, "height": viewport.physical_size.y,
             },
             "view_size": super::arena::VIEW,
+            "view_width": if comparing { 2.0 * super::arena::VIEW } else { super::arena::VIEW },
+            "centre": super::arena::arena_centre(comparing, 0).to_array(),
+            "compared": compared,
             "arena": trial.as_ref().map(|t| [t.sim.scene.arena.width, t.sim.scene.arena.height]),
             "pen": trial.as_ref().map(|t| [t.sim.scene.pen.x, t.sim.scene.pen.y, t.sim.scene.pen.radius]),
             "step": trial.as_ref().map(|t| t.step),
