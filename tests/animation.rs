@@ -157,10 +157,8 @@ fn check_pixels(path: &Path, trails: bool) -> usize {
 
 fn champion_recording(perturbation: Option<&str>, seed: u64) -> Recording {
     let scene = shipped_scene("easy");
-    let perturbed = match perturbation {
-        Some(name) => PerturbedScene::new(&scene, &find_perturbation(None, name, &scene).unwrap()),
-        None => PerturbedScene::nominal(&scene),
-    };
+    let perturbation = perturbation.map(|name| find_perturbation(None, name, &scene).unwrap());
+    let perturbed = PerturbedScene::of(&scene, perturbation.as_ref());
     let w = champion();
     let dogs = scene.dogs.count as usize;
     Recording::record(
@@ -204,38 +202,61 @@ fn an_animation_decodes_with_a_frame_every_k_steps_and_its_agents_in_their_colou
 fn trails_draw_each_dogs_past_path() {
     let dir = tempfile::tempdir().unwrap();
     let r = champion_recording(None, 11);
-    let path = dir.path().join("trails.gif");
-    let animation = Animation {
-        panels: vec![r.clone()],
-        style: Style {
-            size: 400,
-            trail: 200,
-        },
-        every: 4,
+    let decoded = |trail: u32| {
+        let path = dir.path().join(format!("trails-{trail}.gif"));
+        let animation = Animation {
+            panels: vec![r.clone()],
+            style: Style { size: 400, trail },
+            every: 4,
+        };
+        write_animation(&path, &animation).unwrap();
+        decode(&path)
     };
-    write_animation(&path, &animation).unwrap();
-    let (w, _, frames) = decode(&path);
+    let ((w, _, with), (_, _, without)) = (decoded(200), decoded(0));
     let layout = sheepdog::animation::draw::Layout::new(400, r.arena, r.body_radius);
-    // Frame 100 shows step 400; where each dog was at step 380 is on its trail, which is not
-    // the background unless an agent has since moved there (it would not be background
-    // either).
-    let mut drawn = 0;
+    // Frame 100 shows step 400. Where a dog that has since moved on was at step 380 (a
+    // point of its trail) is drawn with trails and is the plain background without them.
+    let (mut moved, mut drawn) = (0, 0);
     for i in 0..r.moments[380].dogs.len() {
         let p = r.moments[380].dogs[i].position;
-        let now = r.moments[400].dogs[i].position;
-        if (p - now).length() < 15.0 {
-            continue; // the dog is still drawn over it
+        let clear = r.moments[400]
+            .dogs
+            .iter()
+            .map(|d| d.position)
+            .chain(r.moments[400].sheep.iter().map(|(_, s)| s.position))
+            .all(|q| (p - q).length() > 20.0);
+        if !clear {
+            continue; // an agent is drawn over it
         }
         let (px, py) = layout.px(p.x, p.y);
-        drawn += (pixel(&frames[100].0, w, px as f64, py as f64) != colours::BACKGROUND) as usize;
+        let (px, py) = (px as f64, py as f64);
+        moved += 1;
+        if pixel(&without[100].0, w, px, py) == colours::BACKGROUND
+            && pixel(&with[100].0, w, px, py) != colours::BACKGROUND
+        {
+            drawn += 1;
+        }
     }
-    assert!(drawn > 0, "no trail behind any dog that moved");
+    assert!(moved >= 5, "only {moved} dogs moved clear of every agent");
+    assert!(
+        drawn * 10 >= moved * 8,
+        "{drawn} of {moved} dogs' trails pass where they were 20 steps ago"
+    );
 }
 
 #[test]
 fn struck_dogs_are_marked_only_from_the_perturbations_step_on() {
     let dir = tempfile::tempdir().unwrap();
     let r = champion_recording(Some("stop-2"), 11);
+    // Step by step: no dog marked before the fault's step, two from it on.
+    let struck_at = |s: usize| {
+        r.moments[s]
+            .effects
+            .iter()
+            .filter(|e| !e.is_empty())
+            .count()
+    };
+    assert_eq!((struck_at(199), struck_at(200), struck_at(800)), (0, 2, 2));
     let path = dir.path().join("stop-2.gif");
     let animation = Animation {
         panels: vec![r],
@@ -251,6 +272,8 @@ fn struck_dogs_are_marked_only_from_the_perturbations_step_on() {
         serde_json::from_slice(&std::fs::read(sidecar_path(&path)).unwrap()).unwrap();
     let (w, _, frames) = decode(&path);
     let stopped = colours::STOPPED.hex();
+    let ring = sidecar["panels"][0]["fault_ring_px"].as_f64().unwrap();
+    let mut rings = 0;
     for (k, f) in sidecar["panels"][0]["frames"]
         .as_array()
         .unwrap()
@@ -284,26 +307,31 @@ fn struck_dogs_are_marked_only_from_the_perturbations_step_on() {
             );
             for d in struck {
                 assert_eq!(d["colour"], stopped.as_str());
-                // The red ring: its pixels at the ring's radius left of the dog's centre, unless
-                // another dog is there.
-                let ring = sidecar["panels"][0]["dog_radius_px"].as_f64().unwrap() + 2.5;
+                // The red ring: its pixels at the ring's radius left of the dog's centre
+                // are red, unless another agent is near.
                 let (px, py) = (d["px"].as_f64().unwrap() - ring, d["py"].as_f64().unwrap());
-                let got = pixel(&frames[k].0, w, px, py);
+                let Rgb([red, green, blue]) = pixel(&frames[k].0, w, px, py);
                 let alone = f["dogs"]
                     .as_array()
                     .unwrap()
                     .iter()
+                    .chain(f["sheep"].as_array().unwrap())
                     .all(|o| o == d || distance(d, o) > 20.0);
                 if alone {
-                    assert_ne!(
-                        got,
-                        colours::BACKGROUND,
-                        "no ring around a struck dog at step {step}"
+                    assert!(
+                        red > 150 && green < 110 && blue < 110,
+                        "no red ring around a struck dog at step {step}: {:?}",
+                        [red, green, blue]
                     );
+                    rings += 1;
                 }
             }
         }
     }
+    assert!(
+        rings > 50,
+        "only {rings} struck dogs stood clear enough to see their rings"
+    );
 }
 
 #[test]
@@ -404,6 +432,20 @@ fn the_command_line_animates_an_evaluated_trial_and_refuses_a_name_that_is_not_g
     );
     let message = assert_refused(&out);
     assert!(message.contains("--animate-trial 2"), "{message}");
+    let out = output(
+        sheepdog()
+            .args([
+                "evaluate",
+                "--scene",
+                "easy",
+                "--controller",
+                "herder",
+                "--animation",
+            ])
+            .arg(dir.path().join(".gif")),
+    );
+    let message = assert_refused(&out);
+    assert!(message.contains("must end in .gif"), "{message}");
 }
 
 #[test]

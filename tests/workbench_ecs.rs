@@ -237,8 +237,13 @@ fn the_recorded_and_the_compared_trials_are_the_shown_trial() {
         let marked: Vec<bool> = m.effects.iter().map(|e| !e.is_empty()).collect();
         assert_eq!(struck, marked, "the same dogs struck at step {step}");
     }
-    // Another trial shown, another compared trial.
+    // Another trial shown (the workbench counts the trials it starts), another compared
+    // trial; the same trial shown again is not recorded again.
     let before = comparison.recording.clone();
+    comparison.update(app.world().resource::<Trial>(), &showing);
+    assert_eq!(comparison.recording, before);
+    let mut showing = showing;
+    showing.replays += 1;
     let mut other = perturbed_trial_app(&sim, &swarm, 32, &stop);
     comparison.update(other.world_mut().resource::<Trial>(), &showing);
     assert_ne!(comparison.recording, before);

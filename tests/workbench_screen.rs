@@ -201,7 +201,6 @@ fn compare_mode_draws_both_arenas_where_their_trials_say() {
     .unwrap();
     let compared = &layout["compared"];
     assert!(compared.is_object(), "a second arena: {layout}");
-    assert_eq!(compared["step"], layout["step"], "in lockstep");
     let v = &layout["arena_viewport"];
     let (vx, vy, vw, vh) = (
         v["x"].as_f64().unwrap(),

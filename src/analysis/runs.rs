@@ -244,10 +244,7 @@ impl MeasuredRun {
         title: String,
     ) -> Recording {
         let scene = &self.experiment.scene;
-        let perturbed = match perturbation {
-            Some(p) => PerturbedScene::new(scene, p),
-            None => PerturbedScene::nominal(scene),
-        };
+        let perturbed = PerturbedScene::of(scene, perturbation);
         let genome = &self.candidates[c].genome;
         let controllers = self.decoder().controllers(genome);
         let of_dog = genome.controller_of_dog(scene.dogs.count as usize);

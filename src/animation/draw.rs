@@ -71,6 +71,11 @@ impl Layout {
         }
     }
 
+    /// The radius of the red ring around a struck dog, px.
+    pub fn fault_ring_radius(&self) -> f32 {
+        self.dog_radius + (4.0 * self.scale).max(2.5)
+    }
+
     /// A point of the model's frame (y down, origin at the arena's top-left corner) in px.
     pub fn px(&self, x: f64, y: f64) -> (f32, f32) {
         (
@@ -186,18 +191,6 @@ fn trail(
     }
 }
 
-/// Steps between two points of a trail.
-const TRAIL_STRIDE: u32 = 2;
-
-/// The moments a trail ending at `step` passes through.
-fn trail_moments(r: &Recording, step: u32, trail: u32) -> impl Iterator<Item = &Moment> {
-    let first = step.saturating_sub(trail);
-    (first..step)
-        .step_by(TRAIL_STRIDE as usize)
-        .chain(std::iter::once(step))
-        .map(|s| r.at(s))
-}
-
 /// The caption's two lines for the moment after `step` steps.
 pub fn caption(r: &Recording, m: &Moment) -> [String; 2] {
     let struck = m
@@ -271,11 +264,10 @@ pub fn draw_moment(r: &Recording, step: u32, style: &Style) -> Pixmap {
     let dog_colour =
         |m: &Moment, i: usize| colours::dog_colour(r.controller_of_dog[i], distinct, &m.effects[i]);
     if style.trail > 0 {
-        let past: Vec<&Moment> = trail_moments(r, step, style.trail).collect();
+        let past = r.trail(step, style.trail);
         for &(id, _) in &m.sheep {
             let points = past.iter().filter_map(|p| {
-                let j = p.sheep.binary_search_by_key(&id, |(k, _)| *k).ok()?;
-                let pos = p.sheep[j].1.position;
+                let pos = p.sheep_with(id)?.position;
                 Some((pos.x, pos.y))
             });
             trail(
@@ -324,7 +316,7 @@ pub fn draw_moment(r: &Recording, step: u32, style: &Style) -> Pixmap {
             ring(
                 &mut pixmap,
                 at,
-                rd + (4.0 * layout.scale).max(2.5),
+                layout.fault_ring_radius(),
                 tick * 1.5,
                 colours::FAULT,
             );

@@ -2,7 +2,7 @@
 //! step from the evaluator's own loop (`recording`), each recorded moment drawn as the
 //! workbench's arena draws it (`draw`, with `colours` and `text`), and the frames encoded
 //! as a looping GIF (`encode`), with a JSON sidecar that says where every agent is drawn
-//! in every frame (`Animation::sidecar`). Several recordings of the same length play side
+//! in every frame (`sidecar`). Several recordings of the same length play side
 //! by side in one animation (a fault and its recovery, say). Writing the files is
 //! `experiment::animation_file`'s.
 
@@ -10,12 +10,11 @@ pub mod colours;
 pub mod draw;
 pub mod encode;
 pub mod recording;
+pub mod sidecar;
 pub mod text;
 
 pub use draw::Style;
 pub use recording::Recording;
-
-use serde::Serialize;
 
 /// An animation: one or more recorded trials side by side, a frame every `every` steps.
 #[derive(Clone, Debug)]
@@ -50,9 +49,11 @@ impl Animation {
         steps
     }
 
-    /// A frame's delay: `every` steps at `STEPS_PER_SECOND` (at least what browsers honour).
+    /// A frame's delay: `every` steps at `STEPS_PER_SECOND` (at least what browsers honour,
+    /// so that `every` 1 plays at half the pace).
     pub fn delay_cs(&self) -> u16 {
-        (self.every * 100 / STEPS_PER_SECOND).max(MIN_DELAY_CS) as u16
+        (self.every.saturating_mul(100) / STEPS_PER_SECOND).clamp(MIN_DELAY_CS, u16::MAX as u32)
+            as u16
     }
 
     pub fn width(&self) -> u32 {
@@ -60,7 +61,19 @@ impl Animation {
     }
 
     /// The animation as GIF bytes.
-    pub fn gif(&self) -> Result<Vec<u8>, gif::EncodingError> {
+    pub fn gif(&self) -> anyhow::Result<Vec<u8>> {
+        anyhow::ensure!(
+            !self.panels.is_empty(),
+            "an animation needs at least one trial"
+        );
+        anyhow::ensure!(
+            self.width() <= u16::MAX as u32 && self.style.size <= u16::MAX as u32,
+            "a GIF is at most {} px wide: {} panels of {} px are {} px",
+            u16::MAX,
+            self.panels.len(),
+            self.style.size,
+            self.width()
+        );
         let steps = self.frame_steps();
         let delay = self.delay_cs();
         let n = steps.len();
@@ -72,197 +85,6 @@ impl Animation {
             |k| if k + 1 == n { HOLD_LAST_CS } else { delay },
             |k| draw::draw_panels(&self.panels, steps[k], &self.style),
         )
+        .map_err(anyhow::Error::from)
     }
-
-    /// Where every agent and the pen are drawn in every frame, in the model's units and
-    /// in px, and the colours they are drawn in.
-    pub fn sidecar(&self) -> Sidecar {
-        let steps = self.frame_steps();
-        let panels = self
-            .panels
-            .iter()
-            .enumerate()
-            .map(|(k, r)| {
-                let layout = draw::Layout::new(self.style.size, r.arena, r.body_radius);
-                let offset = (k as u32 * self.style.size) as f32;
-                let at = |x: f64, y: f64| {
-                    let (px, py) = layout.px(x, y);
-                    [
-                        round2(x),
-                        round2(y),
-                        round2((px + offset) as f64),
-                        round2(py as f64),
-                    ]
-                };
-                let distinct = r.controllers_distinct();
-                let frames = steps
-                    .iter()
-                    .map(|&s| {
-                        let m = r.at(s);
-                        SidecarFrame {
-                            step: m.step,
-                            captured: m.captured,
-                            pen: {
-                                let [x, y, px, py] = at(m.pen[0], m.pen[1]);
-                                SidecarPen {
-                                    x,
-                                    y,
-                                    radius: m.pen[2],
-                                    px,
-                                    py,
-                                    radius_px: round2(m.pen[2] * layout.scale as f64),
-                                }
-                            },
-                            dogs: m
-                                .dogs
-                                .iter()
-                                .enumerate()
-                                .map(|(i, p)| {
-                                    let [x, y, px, py] = at(p.position.x, p.position.y);
-                                    let colour = colours::dog_colour(
-                                        r.controller_of_dog[i],
-                                        distinct,
-                                        &m.effects[i],
-                                    );
-                                    SidecarAgent {
-                                        id: i as u32,
-                                        x,
-                                        y,
-                                        px,
-                                        py,
-                                        colour: colour.hex(),
-                                        struck: colours::fault_colour(&m.effects[i]).is_some(),
-                                    }
-                                })
-                                .collect(),
-                            sheep: m
-                                .sheep
-                                .iter()
-                                .map(|(id, p)| {
-                                    let [x, y, px, py] = at(p.position.x, p.position.y);
-                                    SidecarAgent {
-                                        id: *id,
-                                        x,
-                                        y,
-                                        px,
-                                        py,
-                                        colour: colours::SHEEP.hex(),
-                                        struck: false,
-                                    }
-                                })
-                                .collect(),
-                        }
-                    })
-                    .collect();
-                SidecarPanel {
-                    title: r.title.clone(),
-                    seed: r.seed,
-                    perturbation: r.perturbation.clone(),
-                    left_px: offset,
-                    total_sheep: r.total_sheep,
-                    captured: r.outcome.captured,
-                    score: r.outcome.score,
-                    dog_radius_px: layout.dog_radius,
-                    sheep_radius_px: layout.sheep_radius,
-                    frames,
-                }
-            })
-            .collect();
-        Sidecar {
-            simulation_version: crate::sim::SIMULATION_VERSION,
-            width: self.width(),
-            height: self.style.size,
-            every: self.every,
-            delay_cs: self.delay_cs(),
-            frames: steps.len(),
-            colours: SidecarColours {
-                background: colours::BACKGROUND.hex(),
-                pen: colours::PEN.hex(),
-                pen_floor: colours::PEN_FLOOR.hex(),
-                sheep: colours::SHEEP.hex(),
-                dog: colours::DOG.hex(),
-                fault_ring: colours::FAULT.hex(),
-                wall: colours::WALL.hex(),
-            },
-            panels,
-        }
-    }
-}
-
-fn round2(v: f64) -> f64 {
-    (v * 100.0).round() / 100.0
-}
-
-/// The JSON beside an animation.
-#[derive(Serialize, Debug)]
-pub struct Sidecar {
-    pub simulation_version: u32,
-    pub width: u32,
-    pub height: u32,
-    pub every: u32,
-    pub delay_cs: u16,
-    pub frames: usize,
-    pub colours: SidecarColours,
-    pub panels: Vec<SidecarPanel>,
-}
-
-#[derive(Serialize, Debug)]
-pub struct SidecarColours {
-    pub background: String,
-    pub pen: String,
-    pub pen_floor: String,
-    pub sheep: String,
-    pub dog: String,
-    pub fault_ring: String,
-    pub wall: String,
-}
-
-#[derive(Serialize, Debug)]
-pub struct SidecarPanel {
-    pub title: String,
-    pub seed: u64,
-    pub perturbation: Option<String>,
-    /// The panel's left edge in the animation, px.
-    pub left_px: f32,
-    pub total_sheep: u32,
-    /// What the evaluator scored for the trial.
-    pub captured: u32,
-    pub score: f64,
-    pub dog_radius_px: f32,
-    pub sheep_radius_px: f32,
-    pub frames: Vec<SidecarFrame>,
-}
-
-#[derive(Serialize, Debug)]
-pub struct SidecarFrame {
-    pub step: u32,
-    pub captured: u32,
-    pub pen: SidecarPen,
-    pub dogs: Vec<SidecarAgent>,
-    pub sheep: Vec<SidecarAgent>,
-}
-
-#[derive(Serialize, Debug)]
-pub struct SidecarPen {
-    pub x: f64,
-    pub y: f64,
-    pub radius: f64,
-    pub px: f64,
-    pub py: f64,
-    pub radius_px: f64,
-}
-
-/// An agent in a frame: model coordinates, where its centre is drawn (px, in the whole
-/// animation) and the colour its body is drawn in.
-#[derive(Serialize, Debug)]
-pub struct SidecarAgent {
-    /// A dog's index, or a sheep's index at the start of the trial.
-    pub id: u32,
-    pub x: f64,
-    pub y: f64,
-    pub px: f64,
-    pub py: f64,
-    pub colour: String,
-    /// Whether a fault strikes the dog now (it is drawn in the fault's colour, ringed).
-    pub struck: bool,
 }

@@ -22,6 +22,17 @@ pub struct Moment {
     pub pen: [f64; 3],
 }
 
+impl Moment {
+    /// Where sheep `id` is, while it is in the arena.
+    pub fn sheep_with(&self, id: u32) -> Option<&Pose> {
+        let j = self.sheep.binary_search_by_key(&id, |(k, _)| *k).ok()?;
+        Some(&self.sheep[j].1)
+    }
+}
+
+/// Steps between two points of a trail.
+pub const TRAIL_STRIDE: u32 = 2;
+
 /// One trial, recorded.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Recording {
@@ -90,6 +101,17 @@ impl Recording {
         self.controller_of_dog
             .iter()
             .any(|&k| k != self.controller_of_dog[0])
+    }
+
+    /// The moments a trail over the last `trail` steps up to `step` passes through: every
+    /// `TRAIL_STRIDE`-th step, and `step` itself.
+    pub fn trail(&self, step: u32, trail: u32) -> Vec<&Moment> {
+        let first = step.saturating_sub(trail);
+        (first..step)
+            .step_by(TRAIL_STRIDE as usize)
+            .chain(std::iter::once(step))
+            .map(|s| self.at(s))
+            .collect()
     }
 
     /// The moment after `step` steps (the last, past the end).

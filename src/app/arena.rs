@@ -5,7 +5,6 @@
 use super::compare::Comparison;
 use super::simulation::{Body, Dog, RadarView, Sheep, Trails, Trial};
 use crate::animation::colours::{self, Rgb};
-use crate::animation::recording::Moment;
 use crate::sim::geometry::Vec2 as SimVec2;
 use crate::sim::world::Pose;
 use bevy::camera::visibility::RenderLayers;
@@ -227,7 +226,7 @@ pub fn draw_arena(
     trails: Res<Trails>,
     comparison: Res<Comparison>,
     dogs: Query<(&Dog, &Body, &RadarView)>,
-    sheep: Query<&Body, With<Sheep>>,
+    sheep: Query<(&Sheep, &Body)>,
 ) {
     let Some(trial) = trial else { return };
     let scene = &trial.sim.scene;
@@ -240,7 +239,7 @@ pub fn draw_arena(
         arena: [scene.arena.width, scene.arena.height],
         body_radius: scene.body_radius as f32,
         pen: (trial.sim.pen_centre, scene.pen.radius as f32),
-        sheep: sheep.iter().map(|b| b.0).collect(),
+        sheep: sheep.iter().map(|(_, b)| b.0).collect(),
         dogs: Vec::new(),
         trails: Vec::new(),
     };
@@ -268,10 +267,13 @@ pub fn draw_arena(
         });
     }
     if style.show_trails {
-        for t in trails.sheep.values() {
-            shown
-                .trails
-                .push((sheep_trail, Box::new(t.iter().copied())));
+        for (s, body) in &sheep {
+            if let Some(t) = trails.sheep.get(&s.id) {
+                let now = std::iter::once(body.0.position);
+                shown
+                    .trails
+                    .push((sheep_trail, Box::new(t.iter().copied().chain(now))));
+            }
         }
     }
     shown.draw(&mut gizmos);
@@ -282,11 +284,7 @@ pub fn draw_arena(
     };
     let m = other.at(trial.step);
     let distinct = other.controllers_distinct();
-    let first = trial.step.saturating_sub(Trails::STEPS);
-    let past: Vec<&Moment> = (first..=trial.step)
-        .step_by(Trails::STRIDE as usize)
-        .map(|s| other.at(s))
-        .collect();
+    let past = other.trail(trial.step, Trails::STEPS);
     let mut beside = ArenaDrawing {
         centre: arena_centre(true, 1),
         arena: other.arena,
@@ -312,10 +310,9 @@ pub fn draw_arena(
     }
     if style.show_trails {
         for &(id, _) in &m.sheep {
-            let points = past.iter().filter_map(move |p| {
-                let j = p.sheep.binary_search_by_key(&id, |(k, _)| *k).ok()?;
-                Some(p.sheep[j].1.position)
-            });
+            let points = past
+                .iter()
+                .filter_map(move |p| Some(p.sheep_with(id)?.position));
             beside.trails.push((sheep_trail, Box::new(points)));
         }
     }

@@ -36,8 +36,9 @@ pub struct Comparison {
     pub recording: Option<Recording>,
     /// Why there is no second arena although one was asked for.
     pub problem: Option<String>,
-    /// The trial (seed, label) and choice the recording was made for.
-    made_for: Option<(u64, String, CompareWith)>,
+    /// The trial (by `Showing::replays`, which counts the trials started) and the choice
+    /// the recording was made for.
+    made_for: Option<(u64, CompareWith)>,
 }
 
 impl Comparison {
@@ -52,7 +53,7 @@ impl Comparison {
             (self.recording, self.made_for, self.problem) = (None, None, None);
             return;
         }
-        let key = (trial.seed, trial.label.clone(), self.with.clone());
+        let key = (showing.replays, self.with.clone());
         if self.made_for.as_ref() == Some(&key) {
             return;
         }

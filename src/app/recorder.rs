@@ -35,16 +35,23 @@ impl Recorder {
     }
 
     /// The file a trial's animation goes to: its seed, its perturbation, and whether it
-    /// is compared.
+    /// is compared; a number after them where that name is taken, so that no recording
+    /// replaces another.
     pub fn path_for(&self, trial: &Trial, compared: bool) -> PathBuf {
         let mut name = format!("trial-{}", trial.seed);
         if !trial.perturbed.perturbation.changes.is_empty() {
-            name += &format!("-{}", trial.perturbed.perturbation.name);
+            name += &format!("-{}", file_safe(&trial.perturbed.perturbation.name));
         }
         if compared {
             name += "-compared";
         }
-        self.dir.join(format!("{name}.gif"))
+        (1..)
+            .map(|k| match k {
+                1 => self.dir.join(format!("{name}.gif")),
+                k => self.dir.join(format!("{name}-{k}.gif")),
+            })
+            .find(|p| !p.exists())
+            .expect("some number is free")
     }
 
     /// Starts writing the trial shown (from its start) and the compared one, if any.
@@ -95,6 +102,58 @@ impl Recorder {
     }
 }
 
+/// `name` with anything but letters, digits, `-`, `_` and `.` made `_`.
+fn file_safe(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "-_.".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
 pub fn poll_recorder(mut recorder: ResMut<Recorder>) {
     recorder.poll();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::network::random_weights;
+    use crate::sim::rng::Rng;
+    use crate::sim::test_support::easy_scene;
+    use crate::sim::{Simulator, Swarm};
+
+    #[test]
+    fn a_recording_never_takes_the_name_of_another() {
+        let dir = tempfile::tempdir().unwrap();
+        let recorder = Recorder {
+            dir: dir.path().to_path_buf(),
+            ..Recorder::default()
+        };
+        let scene = easy_scene();
+        let swarm = Swarm::Networks(vec![random_weights(&mut Rng::new(1))]);
+        let trial = Trial::new(
+            Simulator::new(&scene),
+            &swarm,
+            vec![0; 20],
+            7,
+            String::new(),
+        );
+        let first = recorder.path_for(&trial, false);
+        assert_eq!(first, dir.path().join("trial-7.gif"));
+        std::fs::write(&first, b"taken").unwrap();
+        assert_eq!(
+            recorder.path_for(&trial, false),
+            dir.path().join("trial-7-2.gif")
+        );
+        assert_eq!(
+            recorder.path_for(&trial, true),
+            dir.path().join("trial-7-compared.gif")
+        );
+        assert_eq!(file_safe("a/b c.d"), "a_b_c.d");
+    }
 }

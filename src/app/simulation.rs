@@ -158,7 +158,7 @@ pub struct Trails {
 impl Trails {
     /// As long as an animation's trails.
     pub const STEPS: u32 = crate::animation::Style::DEFAULT_TRAIL;
-    pub const STRIDE: u32 = 2;
+    pub const STRIDE: u32 = crate::animation::recording::TRAIL_STRIDE;
 
     fn remember(&mut self, world: &World) {
         let keep = (Self::STEPS / Self::STRIDE) as usize + 1;

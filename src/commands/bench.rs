@@ -29,7 +29,8 @@ pub struct Args {
     #[arg(long)]
     animation: bool,
     /// With --animation: a frame every K steps.
-    #[arg(long, value_name = "K", default_value_t = Animation::DEFAULT_EVERY, requires = "animation")]
+    #[arg(long, value_name = "K", default_value_t = Animation::DEFAULT_EVERY, requires = "animation",
+          value_parser = clap::value_parser!(u32).range(1..=1000))]
     every: u32,
     /// With --animation: the image's side, px.
     #[arg(long, value_name = "PX", default_value_t = Style::DEFAULT_SIZE, requires = "animation",
@@ -98,7 +99,8 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// Whole seconds of recording a trial, and of drawing and encoding it, `--repeats` times.
+/// The wall time, in seconds, of recording a trial and of drawing and encoding it, each
+/// `--repeats` times.
 fn bench_animation(args: &Args, scene: &Scene, threads: usize) -> Result<()> {
     anyhow::ensure!(args.repeats > 0, "--repeats must be at least 1");
     let strombom = load_baseline(None, "strombom")?;

@@ -104,6 +104,7 @@ pub fn run(args: Args) -> Result<()> {
         )?),
         None => None,
     };
+    let perturbed = PerturbedScene::of(&scene, perturbation.as_ref());
     let (e, sheep, label) = match &perturbation {
         None => (
             evaluate(&Simulator::new(&scene), team, &seeds),
@@ -111,7 +112,6 @@ pub fn run(args: Args) -> Result<()> {
             String::new(),
         ),
         Some(p) => {
-            let perturbed = PerturbedScene::new(&scene, p);
             let trials = seeds
                 .par_iter()
                 .map(|&s| perturbed.run_trial(team, s))
@@ -131,10 +131,6 @@ pub fn run(args: Args) -> Result<()> {
     };
     if args.animation.animation.is_some() {
         let k = args.animate_trial as usize;
-        let perturbed = match &perturbation {
-            Some(p) => PerturbedScene::new(&scene, p),
-            None => PerturbedScene::nominal(&scene),
-        };
         let of_dog = match team {
             Team::Heterogeneous(_) => (0..dogs).collect(),
             _ => vec![0; dogs],
@@ -151,9 +147,6 @@ pub fn run(args: Args) -> Result<()> {
             e.trials[k].captured
         );
         args.animation.write(recording, args.json)?;
-        if !args.json {
-            return Ok(());
-        }
     }
     let captured: Vec<u32> = e.trials.iter().map(|t| t.captured).collect();
     if args.json {

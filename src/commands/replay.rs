@@ -2,8 +2,10 @@
 
 use crate::commands::animation::AnimationArgs;
 use anyhow::{Result, bail};
+use sheepdog::evo::genome::team;
 use sheepdog::experiment::perturbation_file::find_perturbation;
 use sheepdog::experiment::replay::{Pick, ReplaySource};
+use sheepdog::sim::perturbation::PerturbedScene;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -26,10 +28,10 @@ pub struct Args {
     #[arg(long)]
     scene: Option<PathBuf>,
     /// Print the result instead of opening the workbench.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "animation")]
     headless: bool,
     /// Print one JSON object.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "animation")]
     json: bool,
     #[command(flatten)]
     animation: AnimationArgs,
@@ -146,15 +148,18 @@ fn animate(args: &Args, source: &ReplaySource, elite: &sheepdog::evo::Elite) -> 
         bail!("the elite records no trial seeds: give --seed");
     };
     let recording = source.record(elite, seed, perturbation.as_ref());
-    if perturbation.is_none() {
-        let scored = source.replay(elite, &[seed]).trials[0].clone();
-        if scored != recording.outcome {
-            bail!(
-                "the animated trial (captured {}) is not the evaluator's (captured {}): a bug, please report it",
-                recording.outcome.captured,
-                scored.captured
-            );
+    let scored = match &perturbation {
+        None => source.replay(elite, &[seed]).trials[0].clone(),
+        Some(p) => {
+            PerturbedScene::new(&source.scene, p).run_trial(team(&source.controllers(elite)), seed)
         }
+    };
+    if scored != recording.outcome {
+        bail!(
+            "the animated trial (captured {}) is not the evaluator's (captured {}): a bug, please report it",
+            recording.outcome.captured,
+            scored.captured
+        );
     }
     args.animation.write(recording, false)
 }

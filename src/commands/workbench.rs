@@ -44,7 +44,12 @@ pub struct Args {
     /// With --open, on a run `sheepdog robustness` has measured: open on its case under
     /// this perturbation, the champion beside the recovered choice on the test trials
     /// [default: follow the run's best].
-    #[arg(long, requires = "open", value_name = "PERTURBATION")]
+    #[arg(
+        long,
+        requires = "open",
+        conflicts_with = "compare",
+        value_name = "PERTURBATION"
+    )]
     case: Option<String>,
 }
 

@@ -1,7 +1,7 @@
 //! An animation's files: the GIF, and beside it its sidecar (`<name>.frames.json`) saying
-//! where every agent is drawn in every frame; both written atomically.
+//! where every agent is drawn in every frame; written together, atomically.
 
-use super::atomic::write_atomic;
+use super::atomic::write_all_atomic;
 use crate::animation::Animation;
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
@@ -25,7 +25,10 @@ pub fn check_animation_path(path: &Path) -> Result<()> {
     let gif = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("gif"));
-    if !gif {
+    let named = path
+        .file_stem()
+        .is_some_and(|s| !s.is_empty() && s != ".gif");
+    if !gif || !named {
         bail!(
             "{}: an animation is written as GIF, so its name must end in .gif",
             path.display()
@@ -42,11 +45,11 @@ pub fn write_animation(path: &Path, animation: &Animation) -> Result<WrittenAnim
     let bytes = animation
         .gif()
         .with_context(|| format!("cannot encode {}", path.display()))?;
-    write_atomic(path, &bytes).with_context(|| format!("cannot write {}", path.display()))?;
     let sidecar = sidecar_path(path);
     let sidecar_json = serde_json::to_vec(&animation.sidecar())?;
-    write_atomic(&sidecar, &sidecar_json)
-        .with_context(|| format!("cannot write {}", sidecar.display()))?;
+    // Both or neither: an animation never sits beside another one's sidecar.
+    write_all_atomic(&[(path, &bytes), (&sidecar, &sidecar_json)])
+        .with_context(|| format!("cannot write {} and {}", path.display(), sidecar.display()))?;
     Ok(WrittenAnimation {
         gif: path.to_path_buf(),
         sidecar,

@@ -55,6 +55,38 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
     result
 }
 
+/// Writes several files that belong together: every one to a temporary beside it first,
+/// then each renamed into place, so that a failure while writing leaves all the old ones.
+pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> std::io::Result<()> {
+    let tmp = |path: &Path| {
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy())
+            .unwrap_or_default();
+        dir.join(format!(".{name}.tmp-{}", std::process::id()))
+    };
+    let written = files.iter().try_for_each(|(path, contents)| {
+        let mut f = std::fs::File::create(tmp(path))?;
+        f.write_all(contents)?;
+        f.sync_all()
+    });
+    let result = written.and_then(|()| {
+        files
+            .iter()
+            .try_for_each(|(path, _)| std::fs::rename(tmp(path), path))
+    });
+    if result.is_err() {
+        for (path, _) in files {
+            let _ = std::fs::remove_file(tmp(path));
+        }
+    }
+    result
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -67,6 +99,20 @@ mod tests {
         write_atomic(&path, b"two").unwrap();
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "two");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn files_that_belong_together_are_written_together_or_not_at_all() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a.gif"), dir.path().join("a.json"));
+        write_all_atomic(&[(&a, b"one"), (&b, b"1")]).unwrap();
+        // The second cannot be written (its folder is missing): the first keeps its old
+        // contents, and no temporary is left behind.
+        let missing = dir.path().join("missing").join("a.json");
+        assert!(write_all_atomic(&[(&a, b"two"), (&missing, b"2")]).is_err());
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "one");
+        assert_eq!(std::fs::read_to_string(&b).unwrap(), "1");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
     }
 
     #[test]

@@ -206,10 +206,7 @@ impl ReplaySource {
         seed: u64,
         perturbation: Option<&Perturbation>,
     ) -> Recording {
-        let perturbed = match perturbation {
-            Some(p) => PerturbedScene::new(&self.scene, p),
-            None => PerturbedScene::nominal(&self.scene),
-        };
+        let perturbed = PerturbedScene::of(&self.scene, perturbation);
         let [d, s, p] = elite.cell;
         let title = format!(
             "elite of cell ({d}, {s}, {p}), fitness {:.3}: seed {seed}",

@@ -50,6 +50,11 @@ impl PerturbedScene {
         Self::new(scene, &Perturbation::none())
     }
 
+    /// `scene` under `perturbation`, or as it is when there is none.
+    pub fn of(scene: &Scene, perturbation: Option<&Perturbation>) -> Self {
+        Self::new(scene, perturbation.unwrap_or(&Perturbation::none()))
+    }
+
     /// The simulator of the scene in effect when step `step` is taken.
     pub fn simulator_at(&self, step: u32) -> &Simulator {
         let k = self.phases.partition_point(|(s, _)| *s <= step);
