@@ -90,26 +90,21 @@ fn check_pixels(path: &Path, trails: bool) -> usize {
             let frame = &frames[k].0;
             let dogs = f["dogs"].as_array().unwrap();
             let sheep = f["sheep"].as_array().unwrap();
+            // An agent's centre pixel has `colour`, unless something else can cover it.
+            let mut expect = |agent: &Value, alone: bool, colour: Rgb, what: String| {
+                if alone {
+                    let (px, py) = (agent["px"].as_f64().unwrap(), agent["py"].as_f64().unwrap());
+                    let got = pixel(frame, w, px, py);
+                    assert_eq!(got, colour, "{what} in frame {k} of {}", path.display());
+                    checked += 1;
+                }
+            };
             for (i, d) in dogs.iter().enumerate() {
                 let alone = dogs
                     .iter()
                     .enumerate()
                     .all(|(j, o)| j == i || distance(d, o) > dog_reach + dog_r);
-                if alone {
-                    let got = pixel(
-                        frame,
-                        w,
-                        d["px"].as_f64().unwrap(),
-                        d["py"].as_f64().unwrap(),
-                    );
-                    assert_eq!(
-                        got,
-                        hex(&d["colour"]),
-                        "dog {i} in frame {k} of {}",
-                        path.display()
-                    );
-                    checked += 1;
-                }
+                expect(d, alone, hex(&d["colour"]), format!("dog {i}"));
             }
             for (i, s) in sheep.iter().enumerate() {
                 let alone = dogs.iter().all(|o| distance(s, o) > dog_reach + sheep_r)
@@ -117,22 +112,7 @@ fn check_pixels(path: &Path, trails: bool) -> usize {
                         .iter()
                         .enumerate()
                         .all(|(j, o)| j == i || distance(s, o) > sheep_reach + sheep_r);
-                if alone {
-                    let got = pixel(
-                        frame,
-                        w,
-                        s["px"].as_f64().unwrap(),
-                        s["py"].as_f64().unwrap(),
-                    );
-                    assert_eq!(
-                        got,
-                        colours::SHEEP,
-                        "sheep {} in frame {k} of {}",
-                        s["id"],
-                        path.display()
-                    );
-                    checked += 1;
-                }
+                expect(s, alone, colours::SHEEP, format!("sheep {}", s["id"]));
             }
             if !trails {
                 let pen = &f["pen"];

@@ -65,14 +65,16 @@ impl Image {
     }
 }
 
-#[test]
-fn the_workbench_draws_the_arena_where_the_simulation_says_and_its_panels() {
+/// The workbench evolving a small run on the easy scene, with `extra` arguments, under
+/// Xvfb: its screenshot after 200 frames, and what the screenshot's JSON says it shows.
+fn screenshot(extra: &[&str]) -> (Image, serde_json::Value) {
     let tmp = tempfile::tempdir().unwrap();
     let shot = tmp.path().join("workbench.png");
     let scene = shipped_path("easy");
     let out = try_output(
         sheepdog_under("xvfb-run", &["-a", "-s", "-screen 0 1280x800x24"])
             .args(["--scene", scene.to_str().unwrap(), "--population", "10", "--generations", "3"])
+            .args(extra)
             .args(["--screenshot", shot.to_str().unwrap(), "--exit-after-frames", "200"])
             .current_dir(tmp.path()),
     )
@@ -85,6 +87,12 @@ fn the_workbench_draws_the_arena_where_the_simulation_says_and_its_panels() {
         &std::fs::read_to_string(tmp.path().join("workbench.png.json")).unwrap(),
     )
     .unwrap();
+    (img, layout)
+}
+
+#[test]
+fn the_workbench_draws_the_arena_where_the_simulation_says_and_its_panels() {
+    let (img, layout) = screenshot(&[]);
     assert_eq!((img.width, img.height), (1280, 800));
 
     // Not blank: a real picture has many colours.
@@ -180,25 +188,7 @@ fn the_workbench_draws_the_arena_where_the_simulation_says_and_its_panels() {
 /// trial has its agents; the compared one (the Strömbom baseline) at the shown one's step.
 #[test]
 fn compare_mode_draws_both_arenas_where_their_trials_say() {
-    let tmp = tempfile::tempdir().unwrap();
-    let shot = tmp.path().join("compare.png");
-    let scene = shipped_path("easy");
-    let out = try_output(
-        sheepdog_under("xvfb-run", &["-a", "-s", "-screen 0 1280x800x24"])
-            .args(["--scene", scene.to_str().unwrap(), "--population", "10", "--generations", "3"])
-            .args(["--compare", "strombom"])
-            .args(["--screenshot", shot.to_str().unwrap(), "--exit-after-frames", "200"])
-            .current_dir(tmp.path()),
-    )
-    .expect("xvfb-run runs (install the packages .ci/run installs: xvfb mesa-vulkan-drivers libvulkan1)");
-    let log = printed(&out);
-    assert_ok(&out);
-    assert!(!log.contains("panicked"), "the workbench panicked:\n{log}");
-    let img = Image::read(&shot);
-    let layout: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(tmp.path().join("compare.png.json")).unwrap(),
-    )
-    .unwrap();
+    let (img, layout) = screenshot(&["--compare", "strombom"]);
     let compared = &layout["compared"];
     assert!(compared.is_object(), "a second arena: {layout}");
     let v = &layout["arena_viewport"];

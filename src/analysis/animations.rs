@@ -49,9 +49,7 @@ pub fn champions_section(results: &BatchResults, out: &Path) -> Result<(String, 
         "For each difficulty, the champion of highest recorded fitness over its finished runs, on a fresh trial (seed {seed}: trial 0 of `sheepdog evaluate --seed {CHAMPION_SEED}`), beside its experiment's archive. {LEGEND}\n"
     );
     let mut figures = Vec::new();
-    let mut difficulties = results.difficulties();
-    difficulties.sort_by_key(|d| difficulty_rank(d));
-    for d in &difficulties {
+    for d in &results.difficulties() {
         let best = results
             .experiments
             .iter()

@@ -54,6 +54,12 @@ pub fn controller_colour(k: usize) -> Rgb {
     hsl(hue, 0.75, 0.6)
 }
 
+/// Whether a swarm whose dogs run these controllers (one entry per dog) is drawn in
+/// controller colours: whether they differ.
+pub fn controllers_differ(controller_of_dog: &[usize]) -> bool {
+    controller_of_dog.iter().any(|&k| k != controller_of_dog[0])
+}
+
 /// A dog's colour: its fault's, if a fault strikes it now, else its controller's where the
 /// swarm's dogs run different controllers, else the one dog colour.
 pub fn dog_colour(controller: usize, distinct: bool, effects: &[DogEffect]) -> Rgb {

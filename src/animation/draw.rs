@@ -7,7 +7,7 @@ use super::colours::{self, Rgb};
 use super::recording::{Moment, Recording};
 use super::text::{draw_text, text_width};
 use crate::sim::world::Pose;
-use tiny_skia::{FillRule, LineCap, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
+use tiny_skia::{FillRule, LineCap, Paint, Path, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
 /// How an animation is drawn.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,11 +93,21 @@ fn paint(colour: Rgb, opacity: f32) -> Paint<'static> {
     p
 }
 
-fn stroke(width: f32) -> Stroke {
-    Stroke {
-        width,
-        line_cap: LineCap::Round,
-        ..Stroke::default()
+/// `path`'s outline, `width` px wide with round ends, in `colour` at `opacity`.
+fn outline(pixmap: &mut Pixmap, path: Option<Path>, width: f32, colour: Rgb, opacity: f32) {
+    if let Some(path) = path {
+        let stroke = Stroke {
+            width,
+            line_cap: LineCap::Round,
+            ..Stroke::default()
+        };
+        pixmap.stroke_path(
+            &path,
+            &paint(colour, opacity),
+            &stroke,
+            Transform::identity(),
+            None,
+        );
     }
 }
 
@@ -114,30 +124,20 @@ fn disc(pixmap: &mut Pixmap, (x, y): (f32, f32), r: f32, colour: Rgb) {
 }
 
 fn ring(pixmap: &mut Pixmap, (x, y): (f32, f32), r: f32, width: f32, colour: Rgb) {
-    if let Some(path) = PathBuilder::from_circle(x, y, r) {
-        pixmap.stroke_path(
-            &path,
-            &paint(colour, 1.0),
-            &stroke(width),
-            Transform::identity(),
-            None,
-        );
-    }
+    outline(
+        pixmap,
+        PathBuilder::from_circle(x, y, r),
+        width,
+        colour,
+        1.0,
+    );
 }
 
 fn segment(pixmap: &mut Pixmap, a: (f32, f32), b: (f32, f32), width: f32, colour: Rgb) {
     let mut pb = PathBuilder::new();
     pb.move_to(a.0, a.1);
     pb.line_to(b.0, b.1);
-    if let Some(path) = pb.finish() {
-        pixmap.stroke_path(
-            &path,
-            &paint(colour, 1.0),
-            &stroke(width),
-            Transform::identity(),
-            None,
-        );
-    }
+    outline(pixmap, pb.finish(), width, colour, 1.0);
 }
 
 /// A heading tick: from the body's edge outward along its heading.
@@ -179,16 +179,8 @@ fn trail(
             any = true;
         }
     }
-    if let Some(path) = pb.finish() {
-        let width = (layout.scale * 1.2).max(1.0);
-        pixmap.stroke_path(
-            &path,
-            &paint(colour, opacity),
-            &stroke(width),
-            Transform::identity(),
-            None,
-        );
-    }
+    let width = (layout.scale * 1.2).max(1.0);
+    outline(pixmap, pb.finish(), width, colour, opacity);
 }
 
 /// The caption's two lines for the moment after `step` steps.
@@ -244,21 +236,15 @@ pub fn draw_moment(r: &Recording, step: u32, style: &Style) -> Pixmap {
     let line = (layout.scale * 1.5).max(1.2);
     ring(&mut pixmap, pen, pen_r, line, colours::PEN);
     let (x0, y0) = layout.px(0.0, 0.0);
-    if let Some(rect) = Rect::from_xywh(
-        x0,
-        y0,
-        r.arena[0] as f32 * layout.scale,
-        r.arena[1] as f32 * layout.scale,
-    ) {
-        let path = PathBuilder::from_rect(rect);
-        pixmap.stroke_path(
-            &path,
-            &paint(colours::WALL, 1.0),
-            &stroke(line),
-            Transform::identity(),
-            None,
-        );
-    }
+    let (w, h) = (r.arena[0] as f32, r.arena[1] as f32);
+    let walls = Rect::from_xywh(x0, y0, w * layout.scale, h * layout.scale);
+    outline(
+        &mut pixmap,
+        walls.map(PathBuilder::from_rect),
+        line,
+        colours::WALL,
+        1.0,
+    );
 
     let distinct = r.controllers_distinct();
     let dog_colour =

@@ -2,6 +2,7 @@
 //! after every step, recorded from the evaluator's own loop (`PerturbedScene::
 //! run_trial_watched`), so that an animation shows the trial exactly as it was scored.
 
+use super::colours;
 use crate::sim::perturbation::{DogEffect, PerturbedScene};
 use crate::sim::world::Pose;
 use crate::sim::{Team, TrialOutcome};
@@ -98,9 +99,7 @@ impl Recording {
 
     /// Whether the dogs run different controllers (and so are drawn in their colours).
     pub fn controllers_distinct(&self) -> bool {
-        self.controller_of_dog
-            .iter()
-            .any(|&k| k != self.controller_of_dog[0])
+        colours::controllers_differ(&self.controller_of_dog)
     }
 
     /// The moments a trail over the last `trail` steps up to `step` passes through: every

@@ -53,10 +53,15 @@ impl Comparison {
             (self.recording, self.made_for, self.problem) = (None, None, None);
             return;
         }
-        let key = (showing.replays, self.with.clone());
-        if self.made_for.as_ref() == Some(&key) {
+        // Called every frame: compare in place, clone (a swarm's weights) only to record.
+        let made = self
+            .made_for
+            .as_ref()
+            .is_some_and(|(n, with)| *n == showing.replays && *with == self.with);
+        if made {
             return;
         }
+        let key = (showing.replays, self.with.clone());
         let dogs = trial.controller_of_dog.len();
         let (swarm, of_dog, label) = match &self.with {
             CompareWith::Nothing => unreachable!("handled above"),

@@ -109,9 +109,7 @@ impl Trial {
 
     /// Whether the dogs run different controllers (and so are drawn in their colours).
     pub fn controllers_distinct(&self) -> bool {
-        self.controller_of_dog
-            .iter()
-            .any(|&k| k != self.controller_of_dog[0])
+        crate::animation::colours::controllers_differ(&self.controller_of_dog)
     }
 
     pub fn finished(&self) -> bool {

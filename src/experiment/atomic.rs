@@ -34,30 +34,13 @@ fn ron_text<T: Serialize>(path: &Path, value: &T) -> anyhow::Result<String> {
 }
 
 pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    write_all_atomic(&[(path, contents)])
 }
 
 /// Writes several files that belong together: every one to a temporary beside it first,
 /// then each renamed into place, so that a failure while writing leaves all the old ones.
 pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> std::io::Result<()> {
+    // The temporary is hidden beside its file (the same filesystem, so renaming is atomic).
     let tmp = |path: &Path| {
         let dir = path
             .parent()
