@@ -254,6 +254,41 @@ fn evaluate_runs_the_hand_designed_baselines_as_the_library_does() {
     assert_refused(&both);
 }
 
+#[test]
+fn bench_measures_a_perturbation_by_name_and_refuses_an_unknown_one() {
+    let args = |name: &'static str| {
+        [
+            "bench",
+            "--scene",
+            "easy",
+            "--seconds",
+            "0.2",
+            "--threads",
+            "1",
+            "--perturbation",
+            name,
+            "--json",
+        ]
+    };
+    let out = json(&run(&args("noise-0.1"), None));
+    assert_eq!(out["perturbation"], "noise-0.1");
+    assert_eq!(out["runs"].as_array().unwrap().len(), 1);
+    assert!(out["trials_per_second"].as_f64().unwrap() > 0.0);
+    let err = assert_refused(&run(&args("noise-9"), None));
+    assert!(
+        err.contains("no perturbation named `noise-9`") && err.contains("noise-0.1"),
+        "{err}"
+    );
+    let err = assert_refused(&run(
+        &["bench", "--animation", "--perturbation", "noise-0.1"],
+        None,
+    ));
+    assert!(
+        err.contains("--perturbation") && err.contains("--animation"),
+        "{err}"
+    );
+}
+
 /// Every argument of every command says in `--help` what it does, and every option that
 /// takes a value says its default (or that it is required).
 #[test]

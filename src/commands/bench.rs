@@ -2,12 +2,14 @@
 
 use anyhow::Result;
 use sheepdog::animation::{Animation, Recording, Style};
-use sheepdog::evo::throughput::{Throughput, measure};
+use sheepdog::evo::throughput::{Throughput, measure, measure_trials};
 use sheepdog::evo::trial_seed;
 use sheepdog::experiment::baseline_file::load_baseline;
+use sheepdog::experiment::perturbation_file::find_perturbation;
 use sheepdog::experiment::scene_file::load_named_scene;
 use sheepdog::sim::perturbation::PerturbedScene;
 use sheepdog::sim::{Scene, Simulator, Team};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 #[derive(clap::Args)]
@@ -21,6 +23,14 @@ pub struct Args {
     /// Seconds to run each measurement for.
     #[arg(long, default_value_t = 5.0)]
     seconds: f64,
+    /// Time trials under this perturbation, by name (docs/MODEL.md §14) [default: none,
+    /// the scene as it is].
+    #[arg(long, conflicts_with = "animation")]
+    perturbation: Option<String>,
+    /// Perturbation file (RON) to find `--perturbation` in [default: the shipped
+    /// scenes/perturbations.ron].
+    #[arg(long, requires = "perturbation")]
+    perturbations: Option<PathBuf>,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
@@ -60,16 +70,33 @@ pub fn run(args: Args) -> Result<()> {
             .build()?
             .install(|| bench_animation(&args, &scene, threads));
     }
-    let sim = Simulator::new(&scene);
     let budget = Duration::from_secs_f64(args.seconds);
-    let mut runs: Vec<Throughput> = vec![measure(&sim, 1, budget).map_err(anyhow::Error::msg)?];
-    if threads > 1 {
-        runs.push(measure(&sim, threads, budget).map_err(anyhow::Error::msg)?);
+    let perturbation = match &args.perturbation {
+        Some(name) => Some(find_perturbation(
+            args.perturbations.as_deref(),
+            name,
+            &scene,
+        )?),
+        None => None,
+    };
+    let mut runs: Vec<Throughput> = Vec::new();
+    for t in std::iter::once(1).chain((threads > 1).then_some(threads)) {
+        let run = match &perturbation {
+            None => measure(&Simulator::new(&scene), t, budget),
+            Some(p) => {
+                let perturbed = PerturbedScene::new(&scene, p);
+                measure_trials(&scene, t, budget, |team, seed| {
+                    perturbed.run_trial(team, seed)
+                })
+            }
+        };
+        runs.push(run.map_err(anyhow::Error::msg)?);
     }
     let last = runs.last().expect("at least one measurement");
     if args.json {
         let out = serde_json::json!({
             "scene": scene.name,
+            "perturbation": args.perturbation,
             "threads": last.threads,
             "trials_per_second": last.trials_per_second,
             "agent_steps_per_second": last.agent_steps_per_second,
@@ -78,8 +105,11 @@ pub fn run(args: Args) -> Result<()> {
         outln!("{out}");
     } else {
         outln!(
-            "scene {}: {} dogs, {} sheep, {} steps per trial",
+            "scene {}{}: {} dogs, {} sheep, {} steps per trial",
             scene.name,
+            args.perturbation
+                .as_ref()
+                .map_or(String::new(), |p| format!(" under {p}")),
             scene.dogs.count,
             scene.sheep.count,
             scene.steps_per_trial

@@ -3,7 +3,7 @@
 
 use crate::sim::network::{Weights, random_weights};
 use crate::sim::rng::{Rng, derive_seed};
-use crate::sim::{Simulator, Team};
+use crate::sim::{Scene, Simulator, Team, TrialOutcome};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
@@ -26,6 +26,19 @@ pub fn benchmark_weights() -> Weights {
 
 /// Runs homogeneous trials of `benchmark_weights` on `threads` threads for at least `budget`.
 pub fn measure(sim: &Simulator, threads: usize, budget: Duration) -> Result<Throughput, String> {
+    measure_trials(&sim.scene, threads, budget, |team, seed| {
+        sim.run_trial(team, seed)
+    })
+}
+
+/// `measure` of the trials `trial(team, seed)` runs in `scene` (a perturbed scene's, say):
+/// the same controller, seeds and batches.
+pub fn measure_trials(
+    scene: &Scene,
+    threads: usize,
+    budget: Duration,
+    trial: impl Fn(Team, u64) -> TrialOutcome + Sync,
+) -> Result<Throughput, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -39,14 +52,14 @@ pub fn measure(sim: &Simulator, threads: usize, budget: Duration) -> Result<Thro
         while start.elapsed() < budget {
             let captured: u32 = (trials..trials + batch)
                 .into_par_iter()
-                .map(|k| sim.run_trial(team, derive_seed(2, &[k])).captured)
+                .map(|k| trial(team, derive_seed(2, &[k])).captured)
                 .sum();
             std::hint::black_box(captured);
             trials += batch;
         }
     });
     let seconds = start.elapsed().as_secs_f64();
-    let s = &sim.scene;
+    let s = scene;
     let agent_steps = ((s.dogs.count + s.sheep.count) as u64 * s.steps_per_trial as u64) as f64;
     Ok(Throughput {
         threads,

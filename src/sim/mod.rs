@@ -48,5 +48,7 @@ pub use world::World;
 /// differently, to the last bit, bumps it: `tests/golden_trials.rs` pins a few trials'
 /// outcomes and refuses new ones under an old version. Run directories record it, and a
 /// run is only resumed by a build of the version that started it (docs/MODEL.md §13).
-/// Version 1 is every build before it was recorded.
-pub const SIMULATION_VERSION: u32 = 2;
+/// Version 1 is every build before it was recorded; version 3 draws sensor noise as
+/// Box–Muller pairs computed with the kernels' own ln, sin and cos (`kernels::gaussian`),
+/// which leaves every unperturbed trial as it was.
+pub const SIMULATION_VERSION: u32 = 3;

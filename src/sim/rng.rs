@@ -84,11 +84,28 @@ impl Rng {
     }
 
     /// A standard normal draw (Box–Muller; one of the pair is used, so every draw
-    /// consumes exactly two uniforms and streams stay easy to reason about).
+    /// consumes exactly two uniforms and streams stay easy to reason about), with the
+    /// library's ln and cos.
     pub fn normal(&mut self) -> f64 {
-        let u1 = 1.0 - self.unit(); // (0, 1]: ln is finite
-        let u2 = self.unit();
+        let (u1, u2) = self.normal_uniforms();
         (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+
+    /// Two independent standard normal draws from the same two uniforms (Box–Muller's
+    /// pair): √(−2 ln u₁) · (cos 2πu₂, sin 2πu₂), with the library's ln, cos and sin.
+    /// Sensor noise draws its normals this way (`kernels::gaussian` computes the same).
+    pub fn normal_pair(&mut self) -> (f64, f64) {
+        let (u1, u2) = self.normal_uniforms();
+        let radius = (-2.0 * u1.ln()).sqrt();
+        let (sin, cos) = (std::f64::consts::TAU * u2).sin_cos();
+        (radius * cos, radius * sin)
+    }
+
+    /// The two uniforms of a normal draw: u₁ = 1 − unit() in (0, 1], where ln is finite,
+    /// then u₂ = unit().
+    pub fn normal_uniforms(&mut self) -> (f64, f64) {
+        let u1 = 1.0 - self.unit();
+        (u1, self.unit())
     }
 }
 
@@ -147,5 +164,31 @@ mod tests {
         assert!((su / n - 0.5).abs() < 0.005);
         assert!((sn / n).abs() < 0.01);
         assert!((sn2 / n - 1.0).abs() < 0.01);
+    }
+
+    #[test]
+    fn a_normal_pair_is_two_uncorrelated_standard_normals_from_two_uniforms() {
+        let (mut rng, mut uniforms) = (Rng::new(12), Rng::new(12));
+        let n = 200_000;
+        let (mut s, mut s2, mut sxy) = ([0.0; 2], [0.0; 2], 0.0);
+        for _ in 0..n {
+            let (x, y) = rng.normal_pair();
+            let (u1, u2) = uniforms.normal_uniforms();
+            let radius = (-2.0 * u1.ln()).sqrt();
+            assert_eq!(x, radius * (std::f64::consts::TAU * u2).cos());
+            for (k, z) in [x, y].into_iter().enumerate() {
+                s[k] += z;
+                s2[k] += z * z;
+            }
+            sxy += x * y;
+        }
+        let n = n as f64;
+        // Standard errors: 1/√n ≈ 0.0022 for the means and the cross moment, √(2/n) for
+        // the second moments; the bounds are about 4.5 of them.
+        for k in 0..2 {
+            assert!((s[k] / n).abs() < 0.01, "mean {}", s[k] / n);
+            assert!((s2[k] / n - 1.0).abs() < 0.015, "variance {}", s2[k] / n);
+        }
+        assert!((sxy / n).abs() < 0.01, "correlation {}", sxy / n);
     }
 }

@@ -145,6 +145,10 @@ pub trait Real:
         + Not<Output = Self::Mask>;
     fn splat(x: f64) -> Self;
     fn abs(self) -> Self;
+    fn sqrt(self) -> Self;
+    /// For a positive normal number, (k, m) with self = 2^k · m and m in [√½, √2): both
+    /// exact.
+    fn exponent_and_fraction(self) -> (Self, Self);
     /// The magnitude of `self` with the sign of `sign`.
     fn copysign(self, sign: Self) -> Self;
     fn lt(self, o: Self) -> Self::Mask;
@@ -166,6 +170,21 @@ impl Real for f64 {
     #[inline(always)]
     fn abs(self) -> f64 {
         f64::abs(self)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn exponent_and_fraction(self) -> (f64, f64) {
+        const FRACTION: u64 = (1 << 52) - 1;
+        let bits = self.to_bits();
+        let k = ((bits >> 52) & 0x7ff) as i64 - 1023;
+        // The fraction's bits under the exponent of 1 (m in [1, 2)), or of ½ above √2.
+        let m = f64::from_bits((bits & FRACTION) | 1f64.to_bits());
+        let high = m > std::f64::consts::SQRT_2;
+        let m = f64::from_bits((bits & FRACTION) | if high { 0.5f64 } else { 1.0 }.to_bits());
+        ((k + high as i64) as f64, m)
     }
     #[inline(always)]
     fn copysign(self, sign: f64) -> f64 {
@@ -198,6 +217,15 @@ impl Real for F4 {
     #[inline(always)]
     fn abs(self) -> F4 {
         F4(map(self.0, f64::abs))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> F4 {
+        F4::sqrt(self)
+    }
+    #[inline(always)]
+    fn exponent_and_fraction(self) -> (F4, F4) {
+        let parts = map(self.0, f64::exponent_and_fraction);
+        (F4(parts.map(|p| p.0)), F4(parts.map(|p| p.1)))
     }
     #[inline(always)]
     fn copysign(self, sign: F4) -> F4 {

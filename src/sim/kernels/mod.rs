@@ -14,6 +14,7 @@
 //! | `lanes` | four f64 side by side, and `Real`: one source for one number and four | scalar f64 operations |
 //! | `branchless` | comparisons and choices with masks, not branches | `<`, `<=`, `==`, `if` |
 //! | `math` | sin and cos, atan2, tanh, a coarse atan2 | the library's functions |
+//! | `gaussian` | ln, and pairs of normal draws by Box–Muller | the library's ln, sin and cos (`Rng::normal_pair`) |
 //! | `ray_choice` | which rays can meet an object first | testing every ray |
 //! | `nearest_hit` | the nearest hit so far, and the tie rule | the plain rule |
 //! | `neighbours` | who is near whom, within what any sensor can react to | every pair (the reference) |
@@ -23,6 +24,7 @@
 
 pub mod branchless;
 pub mod dispatch;
+pub mod gaussian;
 pub mod lanes;
 pub mod math;
 pub mod moves;

@@ -6,6 +6,8 @@
 use super::change::{Change, DogEffect, Perturbation};
 use crate::sim::action::{DogAction, DogAlteration};
 use crate::sim::geometry::Vec2;
+use crate::sim::kernels::gaussian::box_muller;
+use crate::sim::kernels::lanes::{F4, LANES};
 use crate::sim::network::INPUTS;
 use crate::sim::rng::{Rng, derive_seed};
 use crate::sim::scene::Scene;
@@ -43,6 +45,25 @@ pub fn clamp_input(k: usize, v: f64) -> f64 {
         7 => v.min(1.0),
         _ => v.clamp(-1.0, 1.0),
     }
+}
+
+/// Eight standard normal draws from `rng`: four Box–Muller pairs, each from its two
+/// uniforms in turn (as `Rng::normal_pair` draws them), the first pair's two draws first;
+/// the four pairs computed at once in lanes.
+#[inline(always)]
+fn eight_normals(rng: &mut Rng) -> [f64; 8] {
+    let mut u = [(0.0, 0.0); LANES];
+    for pair in &mut u {
+        *pair = rng.normal_uniforms();
+    }
+    let (first, second) = box_muller(F4::from_fn(|l| u[l].0), F4::from_fn(|l| u[l].1));
+    std::array::from_fn(|k| {
+        if k % 2 == 0 {
+            first.0[k / 2]
+        } else {
+            second.0[k / 2]
+        }
+    })
 }
 
 /// One change's draws in one trial.
@@ -176,14 +197,17 @@ impl DogAlteration for PerturbationState {
     }
 
     /// Dog `dog`'s network inputs at step `step`, as its perturbed sensors give them:
-    /// blind inputs read 0; noise adds one normal draw per input 1–8, in input order.
+    /// blind inputs read 0; noise adds one normal draw per input 1–8, in input order, the
+    /// two draws of a Box–Muller pair to inputs 1 and 2, 3 and 4, and so on.
+    #[inline(always)]
     fn inputs(&mut self, step: u32, dog: usize, inputs: &mut [f64; INPUTS]) {
         for (effect, rng) in self.striking(step, dog) {
             match effect {
                 DogEffect::Blind => inputs[1..].fill(0.0),
                 DogEffect::Noise { sigma } => {
+                    let z = eight_normals(rng);
                     for (k, x) in inputs.iter_mut().enumerate().skip(1) {
-                        *x = clamp_input(k, *x + sigma * rng.normal());
+                        *x = clamp_input(k, *x + sigma * z[k - 1]);
                     }
                 }
                 DogEffect::Stop | DogEffect::MoveAtRandom => {}

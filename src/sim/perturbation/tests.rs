@@ -132,6 +132,38 @@ fn noise_is_added_to_inputs_one_to_eight_and_clamped_to_their_ranges() {
 }
 
 #[test]
+fn the_noisy_step_gives_the_same_bits_with_and_without_avx2() {
+    // `altered_step` takes the AVX2 build where the processor has it, `altered_step_body`
+    // is the baseline build: the normal draws, four at a time in lanes, must agree.
+    #[cfg(target_arch = "x86_64")]
+    if !std::arch::is_x86_feature_detected!("avx2") {
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
+            "SKIPPED the AVX2 comparison: this processor has no AVX2, so there is no AVX2 build to compare"
+        );
+        return;
+    }
+    let scene = easy_scene();
+    let perturbed = PerturbedScene::new(&scene, &only(Change::SensorNoise { sigma: 0.3 }, 0));
+    let team: Vec<Weights> = (0..scene.dogs.count)
+        .map(|k| random_weights(&mut Rng::new(40 + k as u64)))
+        .collect();
+    let controllers = Controllers::new(Team::Heterogeneous(&team));
+    let (mut fast, mut fast_draws) = perturbed.start(3);
+    let (mut plain, mut plain_draws) = perturbed.start(3);
+    let (mut a, mut b) = (StepBuffers::default(), StepBuffers::default());
+    for step in 0..300 {
+        let sim = perturbed.before_step(&mut fast, &mut fast_draws);
+        sim.altered_step(&mut fast, &controllers, &mut a, &mut fast_draws);
+        let sim = perturbed.before_step(&mut plain, &mut plain_draws);
+        sim.altered_step_body(&mut plain, &controllers, &mut b, &mut plain_draws);
+        // Debug prints every f64 exactly: the same text is the same bits.
+        assert_eq!(format!("{fast:?}"), format!("{plain:?}"), "step {step}");
+    }
+}
+
+#[test]
 fn a_dog_moving_at_random_goes_full_speed_and_turns_within_its_limit() {
     let scene = easy_scene();
     let sim = Simulator::new(&scene);

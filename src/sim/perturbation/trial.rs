@@ -148,7 +148,7 @@ impl Simulator {
     }
 
     #[inline(always)]
-    fn altered_step_body(
+    pub(super) fn altered_step_body(
         &self,
         world: &mut World,
         controllers: &Controllers,

@@ -111,7 +111,7 @@ impl Disturbance {
 
 /// Dog `i`'s step under the disturbance at step `t`: its inputs as its sensors give them
 /// (blind: inputs 1–8 read 0; noise: each of inputs 1–8 plus σ times one normal draw, in
-/// input order, clamped to its range), the network on those, then its action as its
+/// input order, a Box–Muller pair to inputs 1 and 2, 3 and 4, …, clamped to its range), the network on those, then its action as its
 /// actuators carry it out (stopped: no move, no turn; at random: full speed, a turn of
 /// one uniform draw in [−1, 1] of the max turn).
 fn disturbed_dog(
@@ -133,8 +133,12 @@ fn disturbed_dog(
                 }
             }
             Change::SensorNoise { sigma } => {
+                let mut z = [0.0; INPUTS];
+                for k in 0..4 {
+                    (z[1 + 2 * k], z[2 + 2 * k]) = c.rng.normal_pair();
+                }
                 for (k, v) in x.iter_mut().enumerate().skip(1) {
-                    let noisy = *v + sigma * c.rng.normal();
+                    let noisy = *v + sigma * z[k];
                     *v = match k {
                         1 | 3 | 5 => noisy.clamp(0.0, 1.0),
                         7 => noisy.min(1.0),
