@@ -280,6 +280,11 @@ fn bench_measures_a_perturbation_by_name_and_refuses_an_unknown_one() {
         "{err}"
     );
     let err = assert_refused(&run(
+        &["bench", "--perturbations", "scenes/perturbations.ron"],
+        None,
+    ));
+    assert!(err.contains("--perturbations names the file of"), "{err}");
+    let err = assert_refused(&run(
         &["bench", "--animation", "--perturbation", "noise-0.1"],
         None,
     ));
@@ -287,6 +292,52 @@ fn bench_measures_a_perturbation_by_name_and_refuses_an_unknown_one() {
         err.contains("--perturbation") && err.contains("--animation"),
         "{err}"
     );
+}
+
+#[test]
+fn bench_times_every_perturbation_against_the_unperturbed_scene() {
+    let out = json(&run(
+        &[
+            "bench",
+            "--scene",
+            "difficult",
+            "--every-perturbation",
+            "--seconds",
+            "0.05",
+            "--rounds",
+            "2",
+            "--json",
+        ],
+        None,
+    ));
+    assert_eq!(
+        (out["threads"].as_u64(), out["rounds"].as_u64()),
+        (Some(1), Some(2))
+    );
+    let rows = out["perturbations"].as_array().unwrap();
+    let shipped = std::fs::read_to_string(in_crate("scenes/perturbations.ron")).unwrap();
+    assert_eq!(
+        rows.len(),
+        shipped.matches("(name: \"").count(),
+        "one row per perturbation"
+    );
+    assert_eq!(rows[0]["name"], "nominal");
+    assert!(rows.iter().any(|r| r["name"] == "noise-0.3"));
+    for r in rows {
+        let ratios: Vec<f64> = r["ratios"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert_eq!(ratios.len(), 2, "{r}");
+        assert!(ratios.iter().all(|x| x.is_finite() && *x > 0.0), "{r}");
+        let ratio = r["ratio"].as_f64().unwrap();
+        assert!(
+            ratios.contains(&ratio),
+            "the ratio is one of the rounds' (the median): {r}"
+        );
+    }
 }
 
 /// Every argument of every command says in `--help` what it does, and every option that

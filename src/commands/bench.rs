@@ -5,7 +5,7 @@ use sheepdog::animation::{Animation, Recording, Style};
 use sheepdog::evo::throughput::{Throughput, measure, measure_trials};
 use sheepdog::evo::trial_seed;
 use sheepdog::experiment::baseline_file::load_baseline;
-use sheepdog::experiment::perturbation_file::find_perturbation;
+use sheepdog::experiment::perturbation_file::{find_perturbation, load_perturbations};
 use sheepdog::experiment::scene_file::load_named_scene;
 use sheepdog::sim::perturbation::PerturbedScene;
 use sheepdog::sim::{Scene, Simulator, Team};
@@ -27,9 +27,19 @@ pub struct Args {
     /// the scene as it is].
     #[arg(long, conflicts_with = "animation")]
     perturbation: Option<String>,
-    /// Perturbation file (RON) to find `--perturbation` in [default: the shipped
-    /// scenes/perturbations.ron].
-    #[arg(long, requires = "perturbation")]
+    /// Time trials under every perturbation of the file, each against the unperturbed
+    /// scene in turn (--rounds times, on one thread), and print how many times as long a
+    /// perturbed trial takes.
+    #[arg(long, conflicts_with_all = ["animation", "perturbation", "threads"])]
+    every_perturbation: bool,
+    /// With --every-perturbation: how many times to time each perturbation and the
+    /// unperturbed scene, alternating.
+    #[arg(long, default_value_t = 3, requires = "every_perturbation",
+          value_parser = clap::value_parser!(u32).range(1..=100))]
+    rounds: u32,
+    /// Perturbation file (RON) to find `--perturbation` in, or to time with
+    /// --every-perturbation [default: the shipped scenes/perturbations.ron].
+    #[arg(long)]
     perturbations: Option<PathBuf>,
     /// Print one JSON object instead of a table.
     #[arg(long)]
@@ -61,6 +71,13 @@ pub fn run(args: Args) -> Result<()> {
         "--seconds must be a positive number, not {}",
         args.seconds
     );
+    anyhow::ensure!(
+        args.perturbations.is_none() || args.perturbation.is_some() || args.every_perturbation,
+        "--perturbations names the file of --perturbation or --every-perturbation: give one of them"
+    );
+    if args.every_perturbation {
+        return bench_every_perturbation(&args, &scene);
+    }
     let all = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = args.threads.unwrap_or(all);
     anyhow::ensure!(threads > 0, "--threads must be at least 1");
@@ -129,6 +146,77 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
+/// Each perturbation's trials timed against the unperturbed scene's, alternating, on one
+/// thread: the ratio of their times (unperturbed trials per second over perturbed), per
+/// round, and its median.
+fn bench_every_perturbation(args: &Args, scene: &Scene) -> Result<()> {
+    let set = load_perturbations(args.perturbations.as_deref(), &[scene])?;
+    let budget = Duration::from_secs_f64(args.seconds);
+    let sim = Simulator::new(scene);
+    let mut rows = Vec::new();
+    if !args.json {
+        outln!(
+            "scene {}, one thread, {} round{} of {} s each way: a perturbed trial's time over an unperturbed one's",
+            scene.name,
+            args.rounds,
+            if args.rounds == 1 { "" } else { "s" },
+            args.seconds
+        );
+        outln!(
+            "  {:<20} {:>9} {:>7}  (min–max)",
+            "perturbation",
+            "trials/s",
+            "ratio"
+        );
+    }
+    for p in &set {
+        let perturbed = PerturbedScene::new(scene, p);
+        let (mut ratios, mut rates) = (Vec::new(), Vec::new());
+        for _ in 0..args.rounds {
+            let nominal = measure(&sim, 1, budget).map_err(anyhow::Error::msg)?;
+            let under = measure_trials(scene, 1, budget, |team, seed| {
+                perturbed.run_trial(team, seed)
+            })
+            .map_err(anyhow::Error::msg)?;
+            ratios.push(nominal.trials_per_second / under.trials_per_second);
+            rates.push(under.trials_per_second);
+        }
+        let (low, ratio, high) = spread(&ratios);
+        let rate = spread(&rates).1;
+        if args.json {
+            rows.push(serde_json::json!({
+                "name": p.name,
+                "trials_per_second": rate,
+                "ratio": ratio,
+                "ratios": ratios,
+            }));
+        } else {
+            outln!(
+                "  {:<20} {rate:>9.1} {ratio:>7.2}  ({low:.2}–{high:.2})",
+                p.name
+            );
+        }
+    }
+    if args.json {
+        let out = serde_json::json!({
+            "scene": scene.name,
+            "threads": 1,
+            "rounds": args.rounds,
+            "seconds": args.seconds,
+            "perturbations": rows,
+        });
+        outln!("{out}");
+    }
+    Ok(())
+}
+
+/// The least, the median and the greatest of `values` (not empty).
+fn spread(values: &[f64]) -> (f64, f64, f64) {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    (v[0], v[v.len() / 2], v[v.len() - 1])
+}
+
 /// The wall time, in seconds, of recording a trial and of drawing and encoding it, each
 /// `--repeats` times.
 fn bench_animation(args: &Args, scene: &Scene, threads: usize) -> Result<()> {
@@ -162,11 +250,6 @@ fn bench_animation(args: &Args, scene: &Scene, threads: usize) -> Result<()> {
         encode.push(t.elapsed().as_secs_f64());
         frames = animation.frame_steps().len();
     }
-    let spread = |v: &[f64]| {
-        let mut v = v.to_vec();
-        v.sort_by(f64::total_cmp);
-        (v[0], v[v.len() / 2], v[v.len() - 1])
-    };
     let (r, e) = (spread(&record), spread(&encode));
     if args.json {
         let out = serde_json::json!({

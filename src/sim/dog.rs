@@ -178,8 +178,8 @@ impl Simulator {
     /// What every dog does this step, into `actions`: exactly `dog_action` of each, four
     /// dogs at a time (`NetworkLanes`). `input_lanes` holds the groups' inputs between the
     /// two passes (kept by the caller so that stepping does not allocate).
-    /// `alteration` alters inputs and actions dog by dog in index order, as
-    /// `altered_dog_action_from` does one dog at a time.
+    /// `alteration` alters every dog's inputs (`DogAlteration::all_inputs`), then each
+    /// dog's action in index order, as `altered_dog_action_from` does one dog at a time.
     #[inline(always)]
     pub fn dog_actions(
         &self,
@@ -215,17 +215,10 @@ impl Simulator {
                 sighting_lanes([r0.dog, r1.dog, r2.dog, r3.dog]),
                 sighting_lanes([r0.sheep, r1.sheep, r2.sheep, r3.sheep]),
             ];
-            let mut inputs = self.inputs(sightings, self.pen_inputs(world, first));
-            if altered {
-                for l in 0..LANES.min(n - first) {
-                    let mut one: [f64; INPUTS] = std::array::from_fn(|k| inputs[k].0[l]);
-                    alteration.inputs(step, first + l, &mut one);
-                    for (lane, x) in inputs.iter_mut().zip(one) {
-                        lane.0[l] = x;
-                    }
-                }
-            }
-            input_lanes.push(inputs);
+            input_lanes.push(self.inputs(sightings, self.pen_inputs(world, first)));
+        }
+        if altered {
+            alteration.all_inputs(step, input_lanes, n);
         }
         // Every group's networks after every group's sensing: one group's network need
         // not wait for the next group's readings, nor the readings for a network.

@@ -7,8 +7,8 @@ use super::change::{Change, DogEffect, Perturbation};
 use crate::sim::action::{DogAction, DogAlteration};
 use crate::sim::geometry::Vec2;
 use crate::sim::kernels::gaussian::box_muller;
-use crate::sim::kernels::lanes::{F4, LANES};
-use crate::sim::network::INPUTS;
+use crate::sim::kernels::lanes::{F4, LANES, M4, Real};
+use crate::sim::network::{INPUTS, InputLanes};
 use crate::sim::rng::{Rng, derive_seed};
 use crate::sim::scene::Scene;
 use crate::sim::simulator::Simulator;
@@ -37,14 +37,37 @@ pub fn struck_dogs(rng: &mut Rng, dogs: usize, count: usize) -> Vec<bool> {
     struck
 }
 
-/// Clamps a noisy input to its range: distances (inputs 1, 3, 5) to [0, 1], angles
-/// (2, 4, 6, 8) to [−1, 1], the pen distance (7) to at most 1.
-pub fn clamp_input(k: usize, v: f64) -> f64 {
+/// Clamps a noisy input (of one dog, or of four in lanes) to its range: distances
+/// (inputs 1, 3, 5) to [0, 1], angles (2, 4, 6, 8) to [−1, 1], the pen distance (7) to at
+/// most 1. As `f64::clamp` and `f64::min` do, for any number but NaN.
+#[inline(always)]
+pub fn clamp_input<T: Real>(k: usize, v: T) -> T {
+    let c = T::splat;
+    let at_least = |v: T, low: f64| T::select(v.lt(c(low)), c(low), v);
+    let at_most = |v: T, high: f64| T::select(c(high).lt(v), c(high), v);
     match k {
-        1 | 3 | 5 => v.clamp(0.0, 1.0),
-        7 => v.min(1.0),
-        _ => v.clamp(-1.0, 1.0),
+        1 | 3 | 5 => at_most(at_least(v, 0.0), 1.0),
+        7 => at_most(v, 1.0),
+        _ => at_most(at_least(v, -1.0), 1.0),
     }
+}
+
+/// The noise of every dog of a group of lanes marked in `struck` (lane by lane, in lane
+/// order): each struck dog's eight normal draws as `eight_normals` makes them, laid out
+/// across the lanes, pair p's two draws for inputs 2p + 1 and 2p + 2; zero elsewhere.
+#[inline(always)]
+fn group_normals(rng: &mut Rng, struck: [bool; LANES]) -> [[F4; 2]; 4] {
+    let mut u1 = [[1.0; LANES]; 4];
+    let mut u2 = [[0.0; LANES]; 4];
+    for l in (0..LANES).filter(|&l| struck[l]) {
+        for p in 0..4 {
+            (u1[p][l], u2[p][l]) = rng.normal_uniforms();
+        }
+    }
+    std::array::from_fn(|p| {
+        let (first, second) = box_muller(F4(u1[p]), F4(u2[p]));
+        [first, second]
+    })
 }
 
 /// Eight standard normal draws from `rng`: four Box–Muller pairs, each from its two
@@ -211,6 +234,44 @@ impl DogAlteration for PerturbationState {
                     }
                 }
                 DogEffect::Stop | DogEffect::MoveAtRandom => {}
+            }
+        }
+    }
+
+    /// `inputs` of every dog, done change by change: each change draws from its own stream
+    /// in dog order, and what it does to a dog depends on that dog's inputs alone, so each
+    /// dog sees its changes in the order listed, with the same draws. The inputs stay in
+    /// lanes (a group's noise is drawn four dogs across, each lane computing what one
+    /// dog's draws compute), so the networks read them straight from the stores of
+    /// vectors, not of lanes one by one.
+    #[inline(always)]
+    fn all_inputs(&mut self, step: u32, groups: &mut [InputLanes], dogs: usize) {
+        for c in self.changes.iter_mut().filter(|c| c.from_step <= step) {
+            let ChangeDrawKind::Dogs { effect, struck } = &c.kind else {
+                continue;
+            };
+            for (g, inputs) in groups.iter_mut().enumerate() {
+                let struck: [bool; LANES] = std::array::from_fn(|l| {
+                    let dog = g * LANES + l;
+                    dog < dogs && struck[dog]
+                });
+                let mask = M4(struck.map(|s| if s { u64::MAX } else { 0 }));
+                match *effect {
+                    DogEffect::Blind => {
+                        for x in &mut inputs[1..] {
+                            *x = mask.select(F4::splat(0.0), *x);
+                        }
+                    }
+                    DogEffect::Noise { sigma } => {
+                        let z = group_normals(&mut c.rng, struck);
+                        for (k, x) in inputs.iter_mut().enumerate().skip(1) {
+                            let noise = z[(k - 1) / 2][(k - 1) % 2];
+                            let noisy = clamp_input(k, *x + F4::splat(sigma) * noise);
+                            *x = mask.select(noisy, *x);
+                        }
+                    }
+                    DogEffect::Stop | DogEffect::MoveAtRandom => {}
+                }
             }
         }
     }

@@ -164,6 +164,74 @@ fn the_noisy_step_gives_the_same_bits_with_and_without_avx2() {
 }
 
 #[test]
+fn every_dogs_inputs_altered_in_lanes_are_each_dogs_altered_in_turn() {
+    use crate::sim::kernels::lanes::{F4, LANES};
+    use crate::sim::network::InputLanes;
+    // Two changes striking some dogs twice, in an order that matters (blind then noise
+    // is not noise then blind), and a scene whose dogs do not fill the last group.
+    let p = Perturbation {
+        name: "all".into(),
+        about: String::new(),
+        changes: [
+            Change::DogsBlind { dogs: 4 },
+            Change::SensorNoise { sigma: 0.3 },
+            Change::DogsStop { dogs: 3 },
+            Change::DogsBlind { dogs: 2 },
+        ]
+        .into_iter()
+        .map(|change| TimedChange {
+            from_step: 0,
+            change,
+        })
+        .collect(),
+    };
+    for dogs in [20usize, 10, 7] {
+        let mut scene = easy_scene();
+        scene.dogs.count = dogs as u32;
+        let mut rng = Rng::new(77);
+        let mut in_lanes = PerturbationState::new(&p, 21, &scene);
+        let mut one_by_one = in_lanes.clone();
+        for step in 0..20 {
+            let inputs: Vec<[f64; INPUTS]> = (0..dogs)
+                .map(|_| std::array::from_fn(|k| [1.0, rng.uniform(-1.2, 1.2)][(k > 0) as usize]))
+                .collect();
+            let mut groups: Vec<InputLanes> = (0..dogs.div_ceil(LANES))
+                .map(|g| {
+                    std::array::from_fn(|k| {
+                        F4::from_fn(|l| inputs[(g * LANES + l).min(dogs - 1)][k])
+                    })
+                })
+                .collect();
+            in_lanes.all_inputs(step, &mut groups, dogs);
+            for (dog, &before) in inputs.iter().enumerate() {
+                let mut one = before;
+                one_by_one.inputs(step, dog, &mut one);
+                let lanes: [f64; INPUTS] =
+                    std::array::from_fn(|k| groups[dog / LANES][k].0[dog % LANES]);
+                // Debug prints every f64 exactly: the same text is the same bits.
+                assert_eq!(
+                    format!("{lanes:?}"),
+                    format!("{one:?}"),
+                    "{dogs} dogs, step {step}, dog {dog}"
+                );
+            }
+            // Lanes past the last dog are left as they were.
+            for l in dogs % LANES..LANES * (dogs % LANES != 0) as usize {
+                let last = groups.last().unwrap();
+                assert!(
+                    (0..INPUTS).all(|k| last[k].0[l] == inputs[dogs - 1][k]),
+                    "{dogs} dogs, lane {l}"
+                );
+            }
+        }
+        assert_eq!(
+            in_lanes, one_by_one,
+            "{dogs} dogs: the same draws were made"
+        );
+    }
+}
+
+#[test]
 fn a_dog_moving_at_random_goes_full_speed_and_turns_within_its_limit() {
     let scene = easy_scene();
     let sim = Simulator::new(&scene);
