@@ -88,14 +88,9 @@ pub fn run(args: Args) -> Result<()> {
             .install(|| bench_animation(&args, &scene, threads));
     }
     let budget = Duration::from_secs_f64(args.seconds);
-    let perturbation = match &args.perturbation {
-        Some(name) => Some(find_perturbation(
-            args.perturbations.as_deref(),
-            name,
-            &scene,
-        )?),
-        None => None,
-    };
+    let perturbation = (args.perturbation.as_deref())
+        .map(|name| find_perturbation(args.perturbations.as_deref(), name, &scene))
+        .transpose()?;
     let mut runs: Vec<Throughput> = Vec::new();
     for t in std::iter::once(1).chain((threads > 1).then_some(threads)) {
         let run = match &perturbation {

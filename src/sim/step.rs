@@ -87,7 +87,7 @@ mod tests {
     use crate::sim::geometry::Vec2;
     use crate::sim::network::{GENES, Weights};
     use crate::sim::team::Team;
-    use crate::sim::test_support::{easy_scene, world_with};
+    use crate::sim::test_support::{easy_scene, has_avx2_build, world_with};
 
     #[test]
     fn a_sheep_walking_into_the_pen_is_captured_once_and_removed() {
@@ -116,17 +116,8 @@ mod tests {
     #[test]
     fn the_step_gives_the_same_bits_with_and_without_avx2() {
         // `step` takes the AVX2 build where the processor has it; `step_body` here is the
-        // baseline build. Two teams, 400 steps each, every state compared. Without AVX2
-        // both are the baseline: nothing to compare (the golden pins still hold either
-        // build to the same bits).
-        #[cfg(target_arch = "x86_64")]
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            // Straight to standard error, so that `cargo test` shows it uncaptured.
-            use std::io::Write;
-            let _ = writeln!(
-                std::io::stderr(),
-                "SKIPPED the AVX2 comparison: this processor has no AVX2, so there is no AVX2 build to compare"
-            );
+        // baseline build. Two teams, 400 steps each, every state compared.
+        if !has_avx2_build() {
             return;
         }
         let sim = Simulator::new(&easy_scene());

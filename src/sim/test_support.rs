@@ -7,6 +7,23 @@ use super::scene::Scene;
 use super::simulator::Simulator;
 use super::world::{Agents, World};
 
+/// Whether a comparison of the AVX2 build with the baseline one can be made: false, said
+/// straight to standard error (which `cargo test` shows uncaptured), on an x86-64
+/// processor without AVX2, where both builds are the baseline (the golden pins still hold
+/// either build to the same bits).
+pub fn has_avx2_build() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if !std::arch::is_x86_feature_detected!("avx2") {
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
+            "SKIPPED the AVX2 comparison: this processor has no AVX2, so there is no AVX2 build to compare"
+        );
+        return false;
+    }
+    true
+}
+
 pub fn easy_scene() -> Scene {
     ron::from_str(include_str!("../../scenes/easy.ron")).expect("scenes/easy.ron parses")
 }

@@ -9,7 +9,7 @@ use crate::sim::rng::Rng;
 use crate::sim::simulator::Simulator;
 use crate::sim::step::StepBuffers;
 use crate::sim::team::{Controllers, Team};
-use crate::sim::test_support::{easy_scene, world_with};
+use crate::sim::test_support::{easy_scene, has_avx2_build, world_with};
 use crate::sim::world::World;
 
 fn only(change: Change, from_step: u32) -> Perturbation {
@@ -134,14 +134,8 @@ fn noise_is_added_to_inputs_one_to_eight_and_clamped_to_their_ranges() {
 #[test]
 fn the_noisy_step_gives_the_same_bits_with_and_without_avx2() {
     // `altered_step` takes the AVX2 build where the processor has it, `altered_step_body`
-    // is the baseline build: the normal draws, four at a time in lanes, must agree.
-    #[cfg(target_arch = "x86_64")]
-    if !std::arch::is_x86_feature_detected!("avx2") {
-        use std::io::Write;
-        let _ = writeln!(
-            std::io::stderr(),
-            "SKIPPED the AVX2 comparison: this processor has no AVX2, so there is no AVX2 build to compare"
-        );
+    // is the baseline build: the normal draws, computed in lanes, must agree.
+    if !has_avx2_build() {
         return;
     }
     let scene = easy_scene();
