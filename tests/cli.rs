@@ -305,14 +305,14 @@ fn bench_times_every_perturbation_against_the_unperturbed_scene() {
             "--seconds",
             "0.05",
             "--rounds",
-            "2",
+            "3",
             "--json",
         ],
         None,
     ));
     assert_eq!(
         (out["threads"].as_u64(), out["rounds"].as_u64()),
-        (Some(1), Some(2))
+        (Some(1), Some(3))
     );
     let rows = out["perturbations"].as_array().unwrap();
     let shipped = std::fs::read_to_string(in_crate("scenes/perturbations.ron")).unwrap();
@@ -330,12 +330,14 @@ fn bench_times_every_perturbation_against_the_unperturbed_scene() {
             .iter()
             .map(|x| x.as_f64().unwrap())
             .collect();
-        assert_eq!(ratios.len(), 2, "{r}");
+        assert_eq!(ratios.len(), 3, "{r}");
         assert!(ratios.iter().all(|x| x.is_finite() && *x > 0.0), "{r}");
         let ratio = r["ratio"].as_f64().unwrap();
+        let below = ratios.iter().filter(|&&x| x < ratio).count();
+        let above = ratios.iter().filter(|&&x| x > ratio).count();
         assert!(
-            ratios.contains(&ratio),
-            "the ratio is one of the rounds' (the median): {r}"
+            ratios.contains(&ratio) && below <= 1 && above <= 1,
+            "the ratio is the rounds' median: {r}"
         );
     }
 }

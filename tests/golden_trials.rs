@@ -1,5 +1,6 @@
-//! Golden pins: a few trials of each scene whose outcomes, to the last bit, are checked
-//! in (`tests/data/golden-trials.ron`), so that a change of the simulation's results is
+//! Golden pins: a few trials of each scene, unperturbed and under perturbations that draw
+//! (noise, random turns, extra sheep) or fault dogs, whose outcomes, to the last bit, are
+//! checked in (`tests/data/golden-trials.ron`), so that a change of the simulation's results is
 //! always deliberate. Such a change bumps `sim::SIMULATION_VERSION` (run directories record
 //! it, and `--resume` refuses another version's run) and re-pins the trials:
 //!
@@ -14,9 +15,11 @@ mod common;
 use common::files::in_crate;
 use common::setup::{champion, herder, shipped_scene};
 use serde::{Deserialize, Serialize};
+use sheepdog::experiment::perturbation_file::find_perturbation;
 use sheepdog::sim::network::{Weights, random_weights};
+use sheepdog::sim::perturbation::PerturbedScene;
 use sheepdog::sim::rng::Rng;
-use sheepdog::sim::{SIMULATION_VERSION, Simulator, Team};
+use sheepdog::sim::{SIMULATION_VERSION, Simulator, Team, TrialOutcome};
 
 const PINS: &str = "tests/data/golden-trials.ron";
 
@@ -30,6 +33,9 @@ struct Pins {
 struct Pin {
     scene: String,
     team: String,
+    /// The shipped perturbation the trial ran under (none: the scene as it is).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    perturbation: Option<String>,
     seed: u64,
     captured: u32,
     dog_dog: f64,
@@ -49,14 +55,27 @@ impl Pin {
                 p.dog_pen.to_bits(),
             )
         };
-        (&self.scene, &self.team, self.seed) == (&other.scene, &other.team, other.seed)
-            && bits(self) == bits(other)
+        self.is_trial_of(other) && bits(self) == bits(other)
+    }
+
+    /// The same trial (scene, team, perturbation and seed), whatever its outcome.
+    fn is_trial_of(&self, other: &Pin) -> bool {
+        let trial = |p: &Pin| {
+            (
+                p.scene.clone(),
+                p.team.clone(),
+                p.perturbation.clone(),
+                p.seed,
+            )
+        };
+        trial(self) == trial(other)
     }
 }
 
 /// The pinned trials, as this build computes them: per scene, the evolved champion on two
 /// seeds, the hand-built herder on one, and a heterogeneous team of random controllers
-/// on one.
+/// on one; then, on the easy and the difficult scene, the champion under four shipped
+/// perturbations.
 fn computed() -> Vec<Pin> {
     let (champion, herder) = (champion(), herder());
     let mut pins = Vec::new();
@@ -74,19 +93,38 @@ fn computed() -> Vec<Pin> {
             ("random heterogeneous", Team::Heterogeneous(&mixed), 4),
         ];
         for (team, t, seed) in teams {
-            let outcome = sim.run_trial(t, seed);
-            pins.push(Pin {
-                scene: name.into(),
-                team: team.into(),
-                seed,
-                captured: outcome.captured,
-                dog_dog: outcome.descriptors.dog_dog,
-                dog_sheep: outcome.descriptors.dog_sheep,
-                dog_pen: outcome.descriptors.dog_pen,
-            });
+            pins.push(pin(name, team, None, seed, sim.run_trial(t, seed)));
+        }
+    }
+    for name in ["easy", "difficult"] {
+        let scene = shipped_scene(name);
+        for perturbation in ["noise-0.3", "random-2", "stop-5", "more-sheep-5"] {
+            let p = find_perturbation(None, perturbation, &scene).expect("a shipped perturbation");
+            let outcome =
+                PerturbedScene::new(&scene, &p).run_trial(Team::Homogeneous(&champion), 1);
+            pins.push(pin(name, "champion", Some(perturbation), 1, outcome));
         }
     }
     pins
+}
+
+fn pin(
+    scene: &str,
+    team: &str,
+    perturbation: Option<&str>,
+    seed: u64,
+    outcome: TrialOutcome,
+) -> Pin {
+    Pin {
+        scene: scene.into(),
+        team: team.into(),
+        perturbation: perturbation.map(Into::into),
+        seed,
+        captured: outcome.captured,
+        dog_dog: outcome.descriptors.dog_dog,
+        dog_sheep: outcome.descriptors.dog_sheep,
+        dog_pen: outcome.descriptors.dog_pen,
+    }
 }
 
 fn pinned() -> Pins {
@@ -122,14 +160,16 @@ fn pinned_trials_come_out_to_the_last_bit() {
     );
 }
 
-/// Writes this build's outcomes as the pins, unless they differ from pins of the same
-/// version.
+/// Writes this build's outcomes as the pins, unless a trial pinned under this version
+/// comes out differently (trials may be added to the pins or left out of them).
 fn bless(now: &[Pin]) {
     if let Ok(text) = std::fs::read_to_string(in_crate(PINS))
         && let Ok(old) = ron::from_str::<Pins>(&text)
     {
-        let same =
-            old.trials.len() == now.len() && old.trials.iter().zip(now).all(|(a, b)| a.same(b));
+        let same = old
+            .trials
+            .iter()
+            .all(|a| now.iter().all(|b| !a.is_trial_of(b) || a.same(b)));
         assert!(
             same || old.simulation_version != SIMULATION_VERSION,
             "the outcomes changed but the simulation version is still {SIMULATION_VERSION}: bump sim::SIMULATION_VERSION first"

@@ -205,11 +205,18 @@ fn bench_every_perturbation(args: &Args, scene: &Scene) -> Result<()> {
     Ok(())
 }
 
-/// The least, the median and the greatest of `values` (not empty).
+/// The least, the median (the mean of the middle two of an even count) and the greatest
+/// of `values` (not empty).
 fn spread(values: &[f64]) -> (f64, f64, f64) {
     let mut v = values.to_vec();
     v.sort_by(f64::total_cmp);
-    (v[0], v[v.len() / 2], v[v.len() - 1])
+    let n = v.len();
+    let median = if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        (v[n / 2 - 1] + v[n / 2]) / 2.0
+    };
+    (v[0], median, v[n - 1])
 }
 
 /// The wall time, in seconds, of recording a trial and of drawing and encoding it, each

@@ -175,7 +175,8 @@ mod tests {
             let (x, y) = rng.normal_pair();
             let (u1, u2) = uniforms.normal_uniforms();
             let radius = (-2.0 * u1.ln()).sqrt();
-            assert_eq!(x, radius * (std::f64::consts::TAU * u2).cos());
+            let (sin, cos) = (std::f64::consts::TAU * u2).sin_cos();
+            assert_eq!((x, y), (radius * cos, radius * sin));
             for (k, z) in [x, y].into_iter().enumerate() {
                 s[k] += z;
                 s2[k] += z * z;

@@ -26,9 +26,11 @@ const LG: [f64; 7] = [
 ];
 
 /// The natural logarithm of a positive, normal, finite number (of each lane), within an
-/// ulp of the library's: x = 2^k · m with m in [√½, √2), and ln m = 2·atanh(s) with
-/// s = (m − 1)/(m + 1), as in fdlibm's `log`, without its branches for special values
-/// (none reaches it: `box_muller` takes u₁ in (0, 1], at least 2⁻⁵³).
+/// ulp of the library's: x = 2^k · m with m in (√½, √2], and ln m = 2·atanh(s) with
+/// s = (m − 1)/(m + 1), by fdlibm's polynomial, always in the form with ½f² (as musl's
+/// `log` has it), without fdlibm's branches for special values and small |m − 1| (none
+/// is needed: `box_muller` takes u₁ in (0, 1], at least 2⁻⁵³). Zero, subnormal, negative
+/// and non-finite numbers give meaningless results.
 #[inline(always)]
 pub fn ln<T: Real>(x: T) -> T {
     let c = T::splat;
@@ -50,7 +52,8 @@ pub fn ln<T: Real>(x: T) -> T {
 pub fn box_muller<T: Real>(u1: T, u2: T) -> (T, T) {
     let c = T::splat;
     let radius = (c(-2.0) * ln(u1)).sqrt();
-    // 2π u₂ is within [0, 2π): sin_cos_near's reduction is exact there.
+    // 2π u₂ is within [0, 2π), where sin_cos_near's reduction holds (its n·π/2 is exact
+    // for far larger angles).
     let (sin, cos) = sin_cos_near(c(TAU) * u2);
     (radius * cos, radius * sin)
 }

@@ -146,8 +146,8 @@ pub trait Real:
     fn splat(x: f64) -> Self;
     fn abs(self) -> Self;
     fn sqrt(self) -> Self;
-    /// For a positive normal number, (k, m) with self = 2^k · m and m in [√½, √2): both
-    /// exact.
+    /// For a positive normal number, (k, m) with self = 2^k · m and m in (√½, √2] (the
+    /// doubles nearest √½ and √2 included): both exact.
     fn exponent_and_fraction(self) -> (Self, Self);
     /// The magnitude of `self` with the sign of `sign`.
     fn copysign(self, sign: Self) -> Self;

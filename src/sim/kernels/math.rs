@@ -29,7 +29,8 @@ pub fn sin_cos(angle: f64) -> (f64, f64) {
     sin_cos_near(angle)
 }
 
-/// `sin_cos` of an angle within ±4 rad (of each lane), by the same operations.
+/// `sin_cos` of an angle within ±4 rad (of each lane), by the same operations; as exact
+/// up to ±2π, where the noise's Box–Muller pairs take it (`kernels::gaussian`).
 #[inline(always)]
 pub fn sin_cos_near<T: Real>(angle: T) -> (T, T) {
     let k = T::splat;

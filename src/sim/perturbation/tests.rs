@@ -154,6 +154,7 @@ fn the_noisy_step_gives_the_same_bits_with_and_without_avx2() {
         sim.altered_step_body(&mut plain, &controllers, &mut b, &mut plain_draws);
         // Debug prints every f64 exactly: the same text is the same bits.
         assert_eq!(format!("{fast:?}"), format!("{plain:?}"), "step {step}");
+        assert_eq!(fast_draws, plain_draws, "step {step}: the same draws");
     }
 }
 
@@ -173,8 +174,10 @@ fn every_dogs_inputs_altered_in_lanes_are_each_dogs_altered_in_turn() {
             Change::DogsBlind { dogs: 2 },
         ]
         .into_iter()
-        .map(|change| TimedChange {
-            from_step: 0,
+        .enumerate()
+        .map(|(k, change)| TimedChange {
+            // The last change only from step 5.
+            from_step: if k == 3 { 5 } else { 0 },
             change,
         })
         .collect(),
