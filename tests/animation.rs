@@ -375,56 +375,26 @@ fn the_command_line_animates_an_evaluated_trial_and_refuses_a_name_that_is_not_g
     assert_eq!((w, h, frames.len()), (200, 200, 51));
     check_pixels(&gif, true);
 
+    // The herder baseline animated into `path`, with `extra` options: refused, its message.
+    let refused = |extra: &[&str], path: &Path| {
+        assert_refused(&output(
+            sheepdog()
+                .args(["evaluate", "--scene", "easy", "--controller", "herder"])
+                .args(extra)
+                .arg("--animation")
+                .arg(path),
+        ))
+    };
     let png = dir.path().join("herder.png");
-    let out = output(
-        sheepdog()
-            .args([
-                "evaluate",
-                "--scene",
-                "easy",
-                "--controller",
-                "herder",
-                "--animation",
-            ])
-            .arg(&png),
-    );
-    let message = assert_refused(&out);
+    let message = refused(&[], &png);
     assert!(
         message.contains("herder.png") && message.contains(".gif"),
         "{message}"
     );
     assert!(!png.exists());
-    let out = output(
-        sheepdog()
-            .args([
-                "evaluate",
-                "--scene",
-                "easy",
-                "--controller",
-                "herder",
-                "--trials",
-                "2",
-                "--animate-trial",
-                "2",
-                "--animation",
-            ])
-            .arg(&gif),
-    );
-    let message = assert_refused(&out);
+    let message = refused(&["--trials", "2", "--animate-trial", "2"], &gif);
     assert!(message.contains("--animate-trial 2"), "{message}");
-    let out = output(
-        sheepdog()
-            .args([
-                "evaluate",
-                "--scene",
-                "easy",
-                "--controller",
-                "herder",
-                "--animation",
-            ])
-            .arg(dir.path().join(".gif")),
-    );
-    let message = assert_refused(&out);
+    let message = refused(&[], &dir.path().join(".gif"));
     assert!(message.contains("must end in .gif"), "{message}");
 }
 

@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use sheepdog::animation::{Animation, Recording, Style};
-use sheepdog::evo::throughput::{Throughput, measure, measure_trials};
+use sheepdog::evo::throughput::{Throughput, measure, measure_perturbed};
 use sheepdog::evo::trial_seed;
 use sheepdog::experiment::baseline_file::load_baseline;
 use sheepdog::experiment::perturbation_file::{find_perturbation, load_perturbations};
@@ -91,16 +91,13 @@ pub fn run(args: Args) -> Result<()> {
     let perturbation = (args.perturbation.as_deref())
         .map(|name| find_perturbation(args.perturbations.as_deref(), name, &scene))
         .transpose()?;
+    let perturbed = perturbation.map(|p| PerturbedScene::new(&scene, &p));
+    let sim = Simulator::new(&scene);
     let mut runs: Vec<Throughput> = Vec::new();
     for t in std::iter::once(1).chain((threads > 1).then_some(threads)) {
-        let run = match &perturbation {
-            None => measure(&Simulator::new(&scene), t, budget),
-            Some(p) => {
-                let perturbed = PerturbedScene::new(&scene, p);
-                measure_trials(&scene, t, budget, |team, seed| {
-                    perturbed.run_trial(team, seed)
-                })
-            }
+        let run = match &perturbed {
+            None => measure(&sim, t, budget),
+            Some(p) => measure_perturbed(p, t, budget),
         };
         runs.push(run.map_err(anyhow::Error::msg)?);
     }
@@ -169,10 +166,7 @@ fn bench_every_perturbation(args: &Args, scene: &Scene) -> Result<()> {
         let (mut ratios, mut rates) = (Vec::new(), Vec::new());
         for _ in 0..args.rounds {
             let nominal = measure(&sim, 1, budget).map_err(anyhow::Error::msg)?;
-            let under = measure_trials(scene, 1, budget, |team, seed| {
-                perturbed.run_trial(team, seed)
-            })
-            .map_err(anyhow::Error::msg)?;
+            let under = measure_perturbed(&perturbed, 1, budget).map_err(anyhow::Error::msg)?;
             ratios.push(nominal.trials_per_second / under.trials_per_second);
             rates.push(under.trials_per_second);
         }

@@ -2,6 +2,7 @@
 //! `sheepdog bench`; a measurement, never a test.
 
 use crate::sim::network::{Weights, random_weights};
+use crate::sim::perturbation::PerturbedScene;
 use crate::sim::rng::{Rng, derive_seed};
 use crate::sim::{Scene, Simulator, Team, TrialOutcome};
 use rayon::prelude::*;
@@ -31,9 +32,21 @@ pub fn measure(sim: &Simulator, threads: usize, budget: Duration) -> Result<Thro
     })
 }
 
-/// `measure` of the trials `trial(team, seed)` runs in `scene` (a perturbed scene's, say):
-/// the same controller, seeds and batches.
-pub fn measure_trials(
+/// `measure` of trials under a perturbation: the same controller, seeds and batches
+/// (agent-steps count the scene's own dogs and sheep, not extra sheep).
+pub fn measure_perturbed(
+    perturbed: &PerturbedScene,
+    threads: usize,
+    budget: Duration,
+) -> Result<Throughput, String> {
+    let scene = &perturbed.simulator_at(0).scene;
+    measure_trials(scene, threads, budget, |team, seed| {
+        perturbed.run_trial(team, seed)
+    })
+}
+
+/// The trials `trial(team, seed)` runs in `scene`, measured as `measure` measures them.
+fn measure_trials(
     scene: &Scene,
     threads: usize,
     budget: Duration,
