@@ -86,6 +86,7 @@ impl PyEvolution {
             evaluations,
             resampling,
             seed,
+            training: None,
         };
         let experiment = overrides
             .apply(base)

@@ -92,6 +92,7 @@ impl PyRun {
                 algorithm,
                 resampling: Resampling::Never,
                 search: Some(self.search),
+                training: Default::default(),
                 seed: self.seed,
                 settings,
                 scene: self.scene.clone(),

@@ -11,7 +11,7 @@ use sheepdog::experiment::run::checkpoint::CHECKPOINT;
 use sheepdog::experiment::run::dir::RunDir;
 use sheepdog::experiment::run::metrics::{MetricsRow, metrics_csv};
 use sheepdog::experiment::run::reference::reference_controllers;
-use sheepdog::sim::Simulator;
+use sheepdog::sim::environment::TrialScenes;
 use sheepdog::sim::network::Weights;
 use std::path::Path;
 use std::time::Instant;
@@ -20,7 +20,7 @@ pub struct RunState {
     pub experiment: Experiment,
     pub reference: Option<Archive>,
     pub controllers: Vec<Weights>,
-    pub sim: Simulator,
+    pub scenes: TrialScenes,
     pub evolution: Evolution,
     pub history: Vec<MetricsRow>,
     clock: Instant,
@@ -34,8 +34,8 @@ impl RunState {
         reference: Option<Archive>,
         controllers: Vec<Weights>,
     ) -> PyResult<Self> {
-        let sim = Simulator::new(&experiment.scene);
-        let setup = setup_of(&experiment, &sim, &controllers);
+        let scenes = TrialScenes::new(&experiment.scene, &experiment.training);
+        let setup = setup_of(&experiment, &scenes, &controllers);
         if let Some(problem) = setup.problem() {
             return Err(bad("experiment", problem));
         }
@@ -44,7 +44,7 @@ impl RunState {
             experiment,
             reference,
             controllers,
-            sim,
+            scenes,
             evolution,
             history: Vec::new(),
             clock: Instant::now(),
@@ -68,13 +68,13 @@ impl RunState {
     }
 
     pub fn setup(&self) -> Setup<'_> {
-        setup_of(&self.experiment, &self.sim, &self.controllers)
+        setup_of(&self.experiment, &self.scenes, &self.controllers)
     }
 
     /// Tells `ask` its scores; once the generation is done, records its metrics.
     /// Returns the generation's next ask, if it has one.
     pub fn tell(&mut self, ask: Ask, scores: &[Score]) -> PyResult<Option<Ask>> {
-        let setup = setup_of(&self.experiment, &self.sim, &self.controllers);
+        let setup = setup_of(&self.experiment, &self.scenes, &self.controllers);
         let next = self
             .evolution
             .tell(&setup, ask, scores)
@@ -131,7 +131,7 @@ impl RunState {
 
 fn setup_of<'a>(
     experiment: &'a Experiment,
-    sim: &'a Simulator,
+    scenes: &'a TrialScenes,
     controllers: &'a [Weights],
 ) -> Setup<'a> {
     Setup {
@@ -139,7 +139,7 @@ fn setup_of<'a>(
         settings: &experiment.settings,
         seed: experiment.seed,
         resampling: experiment.resampling,
-        sim,
+        scenes,
         reference: controllers,
     }
 }

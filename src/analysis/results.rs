@@ -41,6 +41,8 @@ pub struct ExperimentResults {
     pub resampling: Resampling,
     /// A search run elsewhere that the experiment's runs record (docs/MODEL.md §17).
     pub search: Option<SearchName>,
+    /// Whether its runs trained in random environments (docs/MODEL.md §19).
+    pub randomised: bool,
     pub difficulty: String,
     /// The scene its runs evolved in (named `difficulty`).
     pub scene: Scene,
@@ -57,6 +59,7 @@ impl ExperimentResults {
             algorithm: self.algorithm,
             resampling: self.resampling,
             search: self.search,
+            randomised: self.randomised,
         }
     }
 
@@ -288,6 +291,7 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
                     algorithm: e.algorithm,
                     resampling: e.resampling,
                     search: e.search,
+                    randomised: !e.training.is_fixed(),
                     difficulty: e.scene.name.clone(),
                     scene: e.scene.clone(),
                     generations: e.settings.generations,

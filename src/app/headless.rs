@@ -32,9 +32,14 @@ pub fn perturbed_trial_app(
 }
 
 /// Runs one whole trial of networks (one for every dog, or one per dog) in a headless
-/// Bevy app.
-pub fn run_trial(sim: &Simulator, swarm: &[Weights], seed: u64) -> TrialOutcome {
-    let mut app = trial_app(sim, &Swarm::Networks(swarm.to_vec()), seed);
+/// Bevy app, under `perturbation` (`Perturbation::none()` for the scene as it is).
+pub fn run_trial(
+    sim: &Simulator,
+    swarm: &[Weights],
+    seed: u64,
+    perturbation: &Perturbation,
+) -> TrialOutcome {
+    let mut app = perturbed_trial_app(sim, &Swarm::Networks(swarm.to_vec()), seed, perturbation);
     while !app.world().resource::<Trial>().finished() {
         app.update();
     }

@@ -148,6 +148,7 @@ pub fn keep_showing(
         .as_ref()
         .map_or(&showing.scene, |e| &e.scene)
         .clone();
+    let training = view.experiment.as_ref().and_then(|e| e.training.grid());
     let dogs = scene.dogs.count as usize;
     let n = showing.replays;
     showing.replays += 1;
@@ -220,7 +221,18 @@ pub fn keep_showing(
                     elite.cell[0], elite.cell[1], elite.cell[2], elite.fitness
                 );
                 let swarm = Swarm::Networks(controllers);
-                Trial::new(Simulator::new(&scene), &swarm, of_dog, seed, label)
+                let trial = Trial::new(Simulator::new(&scene), &swarm, of_dog, seed, label);
+                // As evaluated: under randomised training, in the environment the seed drew.
+                match training.filter(|_| recorded).and_then(|g| {
+                    let p = g.perturbation(&g.draw(seed));
+                    (!p.changes.is_empty()).then_some(p)
+                }) {
+                    Some(p) => Trial {
+                        label: format!("{} in training environment {}", trial.label, p.name),
+                        ..trial.perturbed_by(&p)
+                    },
+                    None => trial,
+                }
             })
         }
         None => None,

@@ -4,11 +4,13 @@ use super::progress::RunBar;
 use anyhow::{Result, bail};
 use sheepdog::evo::algorithm::GenomeKind;
 use sheepdog::evo::{Algorithm, Resampling};
+use sheepdog::experiment::environment_file::load_environments;
 use sheepdog::experiment::experiment_file::{Overrides, default_settings};
 use sheepdog::experiment::run::dir::RunDir;
 use sheepdog::experiment::run::reference::load_reference;
 use sheepdog::experiment::scene_file::load_named_scene;
 use sheepdog::experiment::{Experiment, RunOptions, RunOutcome, load_experiment};
+use sheepdog::sim::environment::Training;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -42,6 +44,11 @@ pub struct Args {
     /// Master seed [default: the experiment's, or 1].
     #[arg(long)]
     seed: Option<u64>,
+    /// Randomised training: every trial in an environment drawn from this environment
+    /// file's grid (scenes/environments.ron is the shipped one; docs/MODEL.md §19)
+    /// [default: the experiment's, or every trial in the scene as it is].
+    #[arg(long, value_name = "FILE")]
+    training: Option<PathBuf>,
     /// Reference archive for ashet/amhet (made by `sheepdog reference`) [default: none;
     /// required by those two, and kept in the run for --resume].
     #[arg(long)]
@@ -149,12 +156,13 @@ pub fn run(args: Args) -> Result<()> {
 
 /// The experiment the arguments describe, or None to take the one stored in --out.
 fn experiment(args: &Args) -> Result<Option<Experiment>> {
-    let overrides = Overrides {
+    let mut overrides = Overrides {
         population: args.population,
         generations: args.generations,
         evaluations: args.evaluations,
         resampling: args.resampling,
         seed: args.seed,
+        training: None,
     };
     let e = match (&args.experiment, &args.scene, args.algorithm) {
         (Some(path), _, _) => load_experiment(path)?,
@@ -164,18 +172,34 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
             Experiment::named(algorithm, resampling, 1, default_settings(), scene)
         }
         _ if args.resume => {
-            if !overrides.is_empty() {
+            if !overrides.is_empty() || args.training.is_some() {
                 bail!(
-                    "--population, --generations, --evaluations, --resampling and --seed change an experiment: give it with --experiment or --scene and --algorithm"
+                    "--population, --generations, --evaluations, --resampling, --seed and --training change an experiment: give it with --experiment or --scene and --algorithm"
                 );
             }
             return Ok(None);
         }
         _ => bail!("give --experiment FILE, or --scene FILE and --algorithm NAME"),
     };
+    if let Some(path) = &args.training {
+        let grid = load_environments(Some(path), &[&e.scene])?;
+        overrides.training = Some(Training::Randomised(grid));
+    }
     // An experiment file keeps its name; one built from --scene was named with its
-    // re-sampling.
-    match overrides.apply(e) {
+    // re-sampling, and its training.
+    let trained = args.experiment.is_none() && args.training.is_some();
+    let e = match overrides.apply(e) {
+        Ok(e) if trained => {
+            let scene = format!("-{}", e.scene.name);
+            let stem = e.name.strip_suffix(&scene).unwrap_or(&e.name);
+            Ok(Experiment {
+                name: format!("{stem}-rt{scene}"),
+                ..e
+            })
+        }
+        other => other,
+    };
+    match e {
         Ok(e) => Ok(Some(e)),
         Err((field, message)) => bail!("--{}: {message}", field.replace('_', "-")),
     }

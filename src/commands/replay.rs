@@ -73,6 +73,7 @@ pub fn run(args: Args) -> Result<()> {
             "captured": e.trials.iter().map(|t| t.captured).collect::<Vec<_>>(),
             "descriptors": e.descriptors,
             "seeds": seeds,
+            "environments": seeds.iter().map(|&s| source.environment_of(s).map(|p| p.name)).collect::<Vec<_>>(),
             "recorded_fitness": elite.fitness,
             "recorded_descriptors": elite.descriptors,
             "matches_record": recorded.then_some(matches),
@@ -93,12 +94,21 @@ pub fn run(args: Args) -> Result<()> {
     );
     outln!("replayed by the {driver}");
     for t in &e.trials {
-        outln!(
-            "  trial seed {}: captured {}/{}",
-            t.seed,
-            t.captured,
-            source.scene.sheep.count
-        );
+        match source.environment_of(t.seed) {
+            None => outln!(
+                "  trial seed {}: captured {}/{}",
+                t.seed,
+                t.captured,
+                source.scene.sheep.count
+            ),
+            Some(p) => outln!(
+                "  trial seed {}: captured {}/{} in training environment {}",
+                t.seed,
+                t.captured,
+                p.total_sheep(&source.scene),
+                p.name
+            ),
+        }
     }
     let d = e.descriptors;
     outln!(

@@ -7,7 +7,7 @@
 use super::algorithm::{Algorithm, GenomeKind, Search};
 use super::archive::{Archive, Individual};
 use super::ask::{Ask, Score, Stage};
-use super::evaluation::{Evaluation, evaluate_all, trial_seed};
+use super::evaluation::{Evaluation, evaluate_all_with, trial_seed};
 use super::genome::{Decoder, Genome, team};
 use super::metrics::GenerationMetrics;
 use super::operators::{Variation, tournament, vary};
@@ -15,9 +15,10 @@ use super::resampling::{
     Resampling, chosen, evaluations_of, fold_evaluation, rebuilt, resample_seed,
 };
 use super::settings::Settings;
+use crate::sim::Team;
+use crate::sim::environment::TrialScenes;
 use crate::sim::network::Weights;
 use crate::sim::rng::{Rng, derive_seed};
-use crate::sim::{Simulator, Team};
 use serde::{Deserialize, Serialize};
 
 /// Distinguishes the operators' stream from the trials' streams of a master seed.
@@ -30,7 +31,8 @@ pub struct Setup<'a> {
     pub seed: u64,
     /// MAP-Elites only: whether and which elites are re-evaluated.
     pub resampling: Resampling,
-    pub sim: &'a Simulator,
+    /// The scenes its trials run in: its scene, or the environments its training draws.
+    pub scenes: &'a TrialScenes,
     /// For allocation algorithms, the reference archive's controllers in cell order.
     pub reference: &'a [Weights],
 }
@@ -39,7 +41,7 @@ impl Setup<'_> {
     pub fn decoder(&self) -> Decoder<'_> {
         Decoder {
             kind: self.algorithm.genome_kind(),
-            dogs: self.sim.scene.dogs.count as usize,
+            dogs: self.scenes.simulator().scene.dogs.count as usize,
             reference: self.reference,
         }
     }
@@ -330,14 +332,18 @@ fn generation_seeds(setup: &Setup, generation: u32, swarms: usize) -> Vec<Vec<u6
         .collect()
 }
 
-/// Evaluates what `ask` asks here, swarm i on the trial seeds `ask.seeds()[i]`, every
-/// trial in parallel.
+/// Evaluates what `ask` asks here, swarm i on the trial seeds `ask.seeds()[i]`, each in
+/// the scene its training gives it, every trial in parallel.
 pub fn evaluate_asked(setup: &Setup, ask: &Ask) -> Vec<Evaluation> {
     let decoder = setup.decoder();
     let controllers: Vec<Vec<Weights>> =
         ask.genomes.iter().map(|g| decoder.controllers(g)).collect();
     let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
-    evaluate_all(setup.sim, &teams, |i| ask.seeds[i].clone())
+    evaluate_all_with(
+        |team, seed| setup.scenes.run_trial(team, seed),
+        &teams,
+        |i| ask.seeds[i].clone(),
+    )
 }
 
 #[cfg(test)]
@@ -366,7 +372,7 @@ mod tests {
     fn setup<'a>(
         algorithm: Algorithm,
         resampling: Resampling,
-        sim: &'a Simulator,
+        scenes: &'a TrialScenes,
         settings: &'a Settings,
     ) -> Setup<'a> {
         Setup {
@@ -374,7 +380,7 @@ mod tests {
             settings,
             seed: 7,
             resampling,
-            sim,
+            scenes,
             reference: &[],
         }
     }
@@ -397,8 +403,8 @@ mod tests {
 
     #[test]
     fn asking_changes_nothing_and_telling_moves_one_generation_on() {
-        let (sim, settings) = (Simulator::new(&easy_scene()), settings());
-        let setup = setup(Algorithm::Shom, Resampling::Never, &sim, &settings);
+        let (scenes, settings) = (TrialScenes::fixed(&easy_scene()), settings());
+        let setup = setup(Algorithm::Shom, Resampling::Never, &scenes, &settings);
         let mut evolution = Evolution::new(&setup);
         let before = evolution.clone();
         let first = evolution.ask(&setup);
@@ -422,8 +428,8 @@ mod tests {
 
     #[test]
     fn a_tell_that_does_not_fit_its_ask_is_refused_and_changes_nothing() {
-        let (sim, settings) = (Simulator::new(&easy_scene()), settings());
-        let setup = setup(Algorithm::Mhom, Resampling::Never, &sim, &settings);
+        let (scenes, settings) = (TrialScenes::fixed(&easy_scene()), settings());
+        let setup = setup(Algorithm::Mhom, Resampling::Never, &scenes, &settings);
         let mut evolution = Evolution::new(&setup);
         let ask = evolution.ask(&setup);
         let before = evolution.clone();
@@ -457,8 +463,8 @@ mod tests {
 
     #[test]
     fn adaptive_resampling_asks_again_for_the_challenged_elite_before_the_offspring_go_in() {
-        let (sim, settings) = (Simulator::new(&easy_scene()), settings());
-        let setup = setup(Algorithm::Mhom, Resampling::Adaptive, &sim, &settings);
+        let (scenes, settings) = (TrialScenes::fixed(&easy_scene()), settings());
+        let setup = setup(Algorithm::Mhom, Resampling::Adaptive, &scenes, &settings);
         let mut evolution = Evolution::new(&setup);
         let first = evolution.ask(&setup);
         assert_eq!(

@@ -1,5 +1,5 @@
-//! What the report compares side by side: an algorithm with its re-sampling ("MHOM",
-//! "MHOM-AS"), or a search run elsewhere whose archive was recorded as the algorithm's
+//! What the report compares side by side: an algorithm with its re-sampling and its
+//! training ("MHOM", "MHOM-AS", "SHOM-RT": randomised training), or a search run elsewhere whose archive was recorded as the algorithm's
 //! (docs/MODEL.md §17: "CMA-ME", recorded as MHOM).
 
 use super::algorithm::Algorithm;
@@ -13,6 +13,8 @@ pub struct Variant {
     pub resampling: Resampling,
     /// The search that chose the genomes, when it is not the algorithm's own.
     pub search: Option<SearchName>,
+    /// Whether its trials were drawn in random environments (docs/MODEL.md §19).
+    pub randomised: bool,
 }
 
 impl Variant {
@@ -21,11 +23,13 @@ impl Variant {
             algorithm,
             resampling,
             search: None,
+            randomised: false,
         }
     }
 
-    /// The study's order: by algorithm, each followed by its re-sampling variants; the
-    /// searches run elsewhere after all of them, by name.
+    /// The study's order: by algorithm, each followed by its re-sampling variants, each
+    /// of those by its randomised training; the searches run elsewhere after all of them,
+    /// by name.
     pub fn rank(self) -> (usize, Option<SearchName>) {
         let a = Algorithm::ALL
             .iter()
@@ -35,10 +39,10 @@ impl Variant {
             .iter()
             .position(|&x| x == self.resampling)
             .unwrap_or(0);
-        let own = a * Resampling::ALL.len() + r;
+        let own = 2 * (a * Resampling::ALL.len() + r) + self.randomised as usize;
         match self.search {
             None => (own, None),
-            Some(name) => (Algorithm::ALL.len() * Resampling::ALL.len(), Some(name)),
+            Some(name) => (2 * Algorithm::ALL.len() * Resampling::ALL.len(), Some(name)),
         }
     }
 }
@@ -53,7 +57,13 @@ impl fmt::Display for Variant {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.search {
             Some(name) => write!(f, "{name}"),
-            None => write!(f, "{}{}", self.algorithm, self.resampling.suffix()),
+            None => write!(
+                f,
+                "{}{}{}",
+                self.algorithm,
+                self.resampling.suffix(),
+                if self.randomised { "-RT" } else { "" }
+            ),
         }
     }
 }
@@ -132,6 +142,14 @@ mod tests {
         };
         assert_eq!(outside.to_string(), "CMA-ME");
         assert!(outside.rank() > Variant::from(Algorithm::Amhet).rank());
+        let trained = Variant {
+            randomised: true,
+            ..Variant::new(Algorithm::Mhom, Resampling::Archive)
+        };
+        assert_eq!(trained.to_string(), "MHOM-AS-RT");
+        let plain = Variant::new(Algorithm::Mhom, Resampling::Archive);
+        assert!(plain.rank() < trained.rank());
+        assert!(trained.rank() < Variant::new(Algorithm::Mhom, Resampling::Adaptive).rank());
         let text = ron::to_string(&Some(SearchName::new("CMA-ME").unwrap())).unwrap();
         assert_eq!(
             ron::from_str::<Option<SearchName>>(&text)

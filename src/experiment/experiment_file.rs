@@ -1,10 +1,12 @@
 //! Experiment and study files (RON): what to evolve, on which scene, with which settings.
 //! Scene paths are relative to the file that names them.
 
+use super::environment_file::load_environments;
 use super::ron_file::{FileError, Problem, read_ron};
 use super::scene_file::load_scene;
 use crate::evo::{Algorithm, Resampling, SearchName, Settings, Variant};
 use crate::sim::Scene;
+use crate::sim::environment::Training;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -19,8 +21,28 @@ pub struct ExperimentFile {
     /// thesis].
     #[serde(default, skip_serializing_if = "Resampling::is_never")]
     pub resampling: Resampling,
+    /// How its trials are set (docs/MODEL.md §19) [default: fixed, in its scene].
+    #[serde(default, skip_serializing_if = "TrainingFile::is_fixed")]
+    pub training: TrainingFile,
     pub seed: u64,
     pub settings: Settings,
+}
+
+/// How an experiment's trials are set, as a file names it.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum TrainingFile {
+    /// Every trial in the experiment's scene, as the thesis.
+    #[default]
+    Fixed,
+    /// Every trial in an environment drawn from the grid of this environment file
+    /// (relative to the file that names it).
+    Randomised(PathBuf),
+}
+
+impl TrainingFile {
+    pub fn is_fixed(&self) -> bool {
+        *self == TrainingFile::Fixed
+    }
 }
 
 /// An experiment with its scene read in: everything a run is a pure function of (with the
@@ -38,6 +60,10 @@ pub struct Experiment {
     /// elsewhere, recorded as a run of `algorithm` (docs/MODEL.md §17) [default: none].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub search: Option<SearchName>,
+    /// How its trials are set: in its scene, or in environments drawn from a grid
+    /// (docs/MODEL.md §19) [default: fixed].
+    #[serde(default, skip_serializing_if = "Training::is_fixed")]
+    pub training: Training,
     pub seed: u64,
     pub settings: Settings,
     pub scene: Scene,
@@ -51,6 +77,7 @@ impl Experiment {
             algorithm: self.algorithm,
             resampling: self.resampling,
             search: self.search,
+            randomised: !self.training.is_fixed(),
         }
     }
 
@@ -73,6 +100,7 @@ impl Experiment {
             algorithm,
             resampling,
             search: None,
+            training: Training::Fixed,
             seed,
             settings,
             scene,
@@ -126,6 +154,9 @@ pub struct StudyEntry {
     /// thesis].
     #[serde(default, skip_serializing_if = "Resampling::is_never")]
     pub resampling: Resampling,
+    /// How its trials are set (docs/MODEL.md §19) [default: fixed, in its scene].
+    #[serde(default, skip_serializing_if = "TrainingFile::is_fixed")]
+    pub training: TrainingFile,
 }
 
 /// A study with its scenes read in.
@@ -145,6 +176,7 @@ pub struct StudyExperiment {
     pub name: String,
     pub algorithm: Algorithm,
     pub resampling: Resampling,
+    pub training: Training,
     pub scene: Scene,
     pub scene_path: PathBuf,
 }
@@ -158,6 +190,8 @@ pub struct Overrides {
     pub evaluations: Option<u64>,
     pub resampling: Option<Resampling>,
     pub seed: Option<u64>,
+    /// Randomised training in this grid (`evolve --training FILE`).
+    pub training: Option<Training>,
 }
 
 impl Overrides {
@@ -167,6 +201,7 @@ impl Overrides {
             && self.evaluations.is_none()
             && self.resampling.is_none()
             && self.seed.is_none()
+            && self.training.is_none()
     }
 
     /// `experiment` so changed (it keeps its name), or the first (field, problem) the
@@ -186,6 +221,9 @@ impl Overrides {
         }
         if let Some(s) = self.seed {
             e.seed = s;
+        }
+        if let Some(t) = &self.training {
+            e.training = t.clone();
         }
         if let Some(message) = e.resampling.problem_for(e.algorithm) {
             return Err(("resampling".into(), message));
@@ -232,6 +270,21 @@ fn resolve(base: &Path, scene: &Path) -> PathBuf {
     }
 }
 
+/// The training a file names, its environment file read and checked against `scene`.
+fn load_training(
+    base: &Path,
+    training: &TrainingFile,
+    scene: &Scene,
+) -> Result<Training, FileError> {
+    match training {
+        TrainingFile::Fixed => Ok(Training::Fixed),
+        TrainingFile::Randomised(p) => Ok(Training::Randomised(load_environments(
+            Some(&resolve(base, p)),
+            &[scene],
+        )?)),
+    }
+}
+
 pub fn load_experiment(path: &Path) -> Result<Experiment, FileError> {
     let (file, text): (ExperimentFile, String) = read_ron(path)?;
     let mut problems = settings_problems(&file.settings, "settings.", &text);
@@ -246,11 +299,13 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, FileError> {
         });
     }
     let scene = load_scene(&resolve(path, &file.scene))?;
+    let training = load_training(path, &file.training, &scene)?;
     Ok(Experiment {
         name: file.name,
         algorithm: file.algorithm,
         resampling: file.resampling,
         search: None,
+        training,
         seed: file.seed,
         settings: file.settings,
         scene,
@@ -304,10 +359,12 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
     for e in file.experiments {
         let scene_path = resolve(path, &e.scene);
         let scene = load_scene(&scene_path)?;
+        let training = load_training(path, &e.training, &scene)?;
         experiments.push(StudyExperiment {
             name: e.name,
             algorithm: e.algorithm,
             resampling: e.resampling,
+            training,
             scene,
             scene_path,
         });
@@ -334,6 +391,7 @@ impl Study {
             algorithm: e.algorithm,
             resampling: e.resampling,
             search: None,
+            training: e.training.clone(),
             seed: self.seed + k as u64,
             settings: self.settings.clone(),
             scene: e.scene.clone(),

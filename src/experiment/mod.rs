@@ -15,6 +15,7 @@ pub mod atomic;
 pub mod baseline_file;
 pub mod checks;
 pub mod csv_file;
+pub mod environment_file;
 pub mod experiment_file;
 pub mod export;
 pub mod genome_file;

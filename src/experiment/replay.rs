@@ -1,6 +1,6 @@
-//! Picking an archived elite to replay: the archive, the scene it was evaluated on, and
-//! for allocations the reference archive its genome indexes — found beside the archive in
-//! its run directory, or given.
+//! Picking an archived elite to replay: the archive, the scene it was evaluated on (with
+//! the environments its run's training drew), and for allocations the reference archive
+//! its genome indexes — found beside the archive in its run directory, or given.
 
 use super::run::archive::{ARCHIVE, load_archive_recorded};
 use super::run::dir::RunDir;
@@ -12,11 +12,13 @@ use crate::animation::Recording;
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::genome::{Decoder, team};
 use crate::evo::resampling::mean_of_evaluations;
-use crate::evo::{Archive, Elite, Evaluation, Genome, evaluate};
+use crate::evo::{Archive, Elite, Evaluation, Genome};
+use crate::sim::environment::{Training, TrialScenes};
 use crate::sim::network::{GENES, Weights};
 use crate::sim::perturbation::{Perturbation, PerturbedScene};
 use crate::sim::{Descriptors, Scene, Simulator, TrialOutcome};
 use anyhow::{Context, Result, bail};
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// Which elite of an archive.
@@ -49,6 +51,9 @@ pub struct ReplaySource {
     pub scene: Scene,
     /// The file the scene was read from: a scene file, or the run's experiment.ron.
     pub scene_path: PathBuf,
+    /// How the run's trials were set (fixed when the scene is given): under randomised
+    /// training each recorded seed replays in the environment it drew.
+    pub training: Training,
     /// The reference controllers, for an archive of allocations.
     pub reference: Vec<Weights>,
     /// Trials per evaluation of the run the archive is from, when it is a run's own.
@@ -82,8 +87,8 @@ impl ReplaySource {
             let (archive, version) = load_archive_recorded(archive_path)?;
             (archive, None, version)
         };
-        let (scene, scene_path) = match scene {
-            Some(p) => (load_scene(p)?, p.to_path_buf()),
+        let (scene, scene_path, training) = match scene {
+            Some(p) => (load_scene(p)?, p.to_path_buf(), Training::Fixed),
             None => {
                 if !run.file(EXPERIMENT).exists() {
                     bail!(
@@ -91,7 +96,8 @@ impl ReplaySource {
                         archive_path.display()
                     );
                 }
-                (run.experiment()?.scene, run.file(EXPERIMENT))
+                let e = run.experiment()?;
+                (e.scene, run.file(EXPERIMENT), e.training)
             }
         };
         let allocations = archive
@@ -115,6 +121,7 @@ impl ReplaySource {
             archive,
             scene,
             scene_path,
+            training,
             reference,
             trials_per_evaluation,
             simulation_version,
@@ -198,20 +205,36 @@ impl ReplaySource {
         }
     }
 
+    /// What the trial of `seed` was run under when the run evaluated it: the environment
+    /// its seed draws under randomised training; None for the scene as it is.
+    pub fn environment_of(&self, seed: u64) -> Option<Perturbation> {
+        let grid = self.training.grid()?;
+        let p = grid.perturbation(&grid.draw(seed));
+        (!p.changes.is_empty()).then_some(p)
+    }
+
     /// One of the elite's trials recorded step by step for an animation: from `seed`,
-    /// under `perturbation` (None: the scene as it was evaluated on).
+    /// under `perturbation` (None: as the run evaluated it, in the environment its
+    /// training drew for the seed).
     pub fn record(
         &self,
         elite: &Elite,
         seed: u64,
         perturbation: Option<&Perturbation>,
     ) -> Recording {
-        let perturbed = PerturbedScene::of(&self.scene, perturbation);
+        let drawn = match perturbation {
+            Some(_) => None,
+            None => self.environment_of(seed),
+        };
+        let perturbed = PerturbedScene::of(&self.scene, perturbation.or(drawn.as_ref()));
         let [d, s, p] = elite.cell;
-        let title = format!(
+        let mut title = format!(
             "elite of cell ({d}, {s}, {p}), fitness {:.3}: seed {seed}",
             elite.fitness
         );
+        if let Some(environment) = &drawn {
+            title.push_str(&format!(", in training environment {}", environment.name));
+        }
         let controllers = self.controllers(elite);
         Recording::record(
             &perturbed,
@@ -224,26 +247,38 @@ impl ReplaySource {
         )
     }
 
-    /// The elite's trials again, on the given seeds, by the evaluator.
+    /// The elite's trials again, on the given seeds, by the evaluator, each in the scene
+    /// the run's training gave it.
     pub fn replay(&self, elite: &Elite, seeds: &[u64]) -> Evaluation {
         let controllers = self.controllers(elite);
-        evaluate(&Simulator::new(&self.scene), team(&controllers), seeds)
+        let scenes = TrialScenes::new(&self.scene, &self.training);
+        let team = team(&controllers);
+        Evaluation::from_trials(
+            seeds
+                .par_iter()
+                .map(|&s| scenes.run_trial(team, s))
+                .collect(),
+        )
     }
 
     /// The elite's trials again, each run by `trial` (another driver of the same model,
-    /// such as the workbench's headless ECS app).
+    /// such as the workbench's headless ECS app) under the environment the run's training
+    /// drew for it (`Perturbation::none()` for the scene as it is).
     pub fn replay_with(
         &self,
         elite: &Elite,
         seeds: &[u64],
-        trial: impl Fn(&Simulator, &[Weights], u64) -> TrialOutcome,
+        trial: impl Fn(&Simulator, &[Weights], u64, &Perturbation) -> TrialOutcome,
     ) -> Evaluation {
         let controllers = self.controllers(elite);
         let sim = Simulator::new(&self.scene);
         Evaluation::from_trials(
             seeds
                 .iter()
-                .map(|&s| trial(&sim, &controllers, s))
+                .map(|&s| {
+                    let environment = self.environment_of(s).unwrap_or_else(Perturbation::none);
+                    trial(&sim, &controllers, s, &environment)
+                })
                 .collect(),
         )
     }

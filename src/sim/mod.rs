@@ -7,8 +7,9 @@
 //! placement, motion), `simulator` (a scene made ready: radars, bounds, the pen), `action`
 //! (what a dog does, and what may alter it), `baseline` (the hand-designed shepherds,
 //! §16), `team` (a swarm's controllers), `dog` (§5) and `sheep` (§6), `step` (§1, §7: sense,
-//! decide, move, capture), `descriptors` (§7), `trial`, and `perturbation` (§14, with its
-//! perturbed step and trial). What makes them fast lives below them in `kernels`, each
+//! decide, move, capture), `descriptors` (§7), `trial`, `perturbation` (§14, with its
+//! perturbed step and trial) and `environment` (§19: grids of perturbations that
+//! randomised training draws a trial's scene from). What makes them fast lives below them in `kernels`, each
 //! kernel beside the plain twin its tests hold it to, importing nothing of the model.
 //! `reference` is the whole model written the plain way, a file per concept, which the
 //! fast code is tested against (`tests/differential/`): to change the model, change it
@@ -18,6 +19,7 @@ pub mod action;
 pub mod baseline;
 pub mod descriptors;
 pub mod dog;
+pub mod environment;
 pub mod geometry;
 pub mod kernels;
 pub mod network;

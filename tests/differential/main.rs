@@ -12,7 +12,8 @@
 //! - `one_step`: one step from every state, every quantity compared;
 //! - `exact`: what both codes compute alike to the last bit (placement, ties);
 //! - `trials`: whole trials, compared statistically;
-//! - `perturbed`: the perturbed step and trials against the reference's own twin.
+//! - `perturbed`: the perturbed step and trials against the reference's own twin;
+//! - `randomised`: the environment draw of randomised training and its trials.
 
 #[path = "../common/mod.rs"]
 mod common;
@@ -20,6 +21,7 @@ mod common;
 mod exact;
 mod one_step;
 mod perturbed;
+mod randomised;
 mod states;
 mod tolerance;
 mod trials;

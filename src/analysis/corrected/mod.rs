@@ -12,12 +12,13 @@
 pub mod report;
 
 use super::runs::MeasuredRun;
-use crate::evo::evaluation::{Evaluation, evaluate_all};
+use crate::evo::evaluation::{Evaluation, evaluate_all_with};
 use crate::evo::genome::team;
 use crate::evo::{Archive, Genome, Individual};
 use crate::experiment::atomic::write_ron_atomic;
 use crate::experiment::checks::shown;
 use crate::experiment::ron_file::{FileError, Problem, read_ron};
+use crate::sim::environment::TrialScenes;
 use crate::sim::network::Weights;
 use crate::sim::rng::derive_seed;
 use crate::sim::{SIMULATION_VERSION, Team};
@@ -137,15 +138,20 @@ pub fn reinserted(bins: u32, genomes: &[Genome], evaluations: &[Evaluation]) -> 
 }
 
 /// Re-evaluates a finished run's candidates on `trials` fresh trials each, every trial in
-/// parallel, and returns the grid they fill and its metrics.
+/// parallel and in the scene the run's training gives it, and returns the grid they fill
+/// and its metrics.
 pub fn correct(run: &MeasuredRun, trials: u32) -> (Archive, CorrectedMetrics) {
     let decoder = run.decoder();
     let genomes: Vec<Genome> = run.candidates.iter().map(|c| c.genome.clone()).collect();
     let controllers: Vec<Vec<Weights>> = genomes.iter().map(|g| decoder.controllers(g)).collect();
     let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
     let seeds = corrected_seeds(run.experiment.seed, trials);
-    let sim = crate::sim::Simulator::new(&run.experiment.scene);
-    let evaluations = evaluate_all(&sim, &teams, |_| seeds.clone());
+    let scenes = TrialScenes::new(&run.experiment.scene, &run.experiment.training);
+    let evaluations = evaluate_all_with(
+        |team, seed| scenes.run_trial(team, seed),
+        &teams,
+        |_| seeds.clone(),
+    );
     let archive = reinserted(run.experiment.settings.bins, &genomes, &evaluations);
     let metrics = CorrectedMetrics::of(&archive, trials, genomes.len());
     (archive, metrics)

@@ -132,6 +132,7 @@ impl Measure {
                     difficulty: scene.name.clone(),
                     archive_fitness: m.candidates[champion].fitness,
                     recovered_choice: choice,
+                    seen: m.experiment.training.covers(p),
                 }
             })
             .collect()

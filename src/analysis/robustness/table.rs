@@ -40,6 +40,12 @@ pub struct Row {
     pub archive_fitness: f64,
     /// What the search chose: `champion`, `cell D-S-P` or `member k`.
     pub recovered_choice: String,
+    /// Whether the run's training covered the perturbation (docs/MODEL.md §19): an
+    /// environment its randomised training could draw, or the unperturbed scene. Rows
+    /// measured before there was training read false: their runs were all evolved in one
+    /// scene, so only their unperturbed row would have read true.
+    #[serde(default)]
+    pub seen: bool,
 }
 
 impl Row {

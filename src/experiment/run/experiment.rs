@@ -25,6 +25,13 @@ pub fn experiment_problems(e: &Experiment) -> Vec<Found> {
     for p in e.scene.problems() {
         found.push((join("scene", &p.field), p.message));
     }
+    if let Some(grid) = e.training.grid()
+        && found.is_empty()
+    {
+        for p in grid.problems(&e.scene) {
+            found.push((join("training.Randomised", &p.field), p.message));
+        }
+    }
     found
 }
 
@@ -43,6 +50,7 @@ pub fn difference(a: &Experiment, b: &Experiment) -> Option<String> {
         algorithm,
         resampling,
         search,
+        training,
         seed,
         settings,
         scene,
@@ -52,6 +60,7 @@ pub fn difference(a: &Experiment, b: &Experiment) -> Option<String> {
         (algorithm != &b.algorithm, "algorithm"),
         (resampling != &b.resampling, "resampling"),
         (search != &b.search, "search"),
+        (training != &b.training, "training"),
         (seed != &b.seed, "seed"),
         (settings != &b.settings, "settings"),
         (scene != &b.scene, "scene"),

@@ -15,7 +15,8 @@ use super::shape::RunShape;
 use crate::evo::{Archive, Evolution, Setup};
 use crate::experiment::atomic::write_ron_atomic;
 use crate::experiment::experiment_file::Experiment;
-use crate::sim::{SIMULATION_VERSION, Simulator};
+use crate::sim::SIMULATION_VERSION;
+use crate::sim::environment::TrialScenes;
 use anyhow::{Context, Result, anyhow, bail};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -72,13 +73,13 @@ impl RunDir {
                 .with_context(|| format!("the reference archive of {shown}"))?,
             None => Vec::new(),
         };
-        let sim = Simulator::new(&experiment.scene);
+        let scenes = TrialScenes::new(&experiment.scene, &experiment.training);
         let setup = Setup {
             algorithm: experiment.algorithm,
             settings: &experiment.settings,
             seed: experiment.seed,
             resampling: experiment.resampling,
-            sim: &sim,
+            scenes: &scenes,
             reference: &controllers,
         };
         if let Some(problem) = setup.problem() {

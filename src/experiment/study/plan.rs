@@ -1,13 +1,15 @@
 //! The study as a batch runs it, kept in `OUT/plan/`: the study file with the command
-//! line's overrides applied, and copies of its scenes and perturbations beside it. The jobs
+//! line's overrides applied, and copies of its scenes, training environments and
+//! perturbations beside it. The jobs
 //! of a cluster study all read it, so none depends on the files the study was submitted
 //! from; `sheepdog status` knows from it which runs are missing.
 
 use crate::experiment::atomic::{write_if_changed, write_ron_if_changed};
 use crate::experiment::experiment_file::{
-    RobustnessPhase, Study, StudyEntry, StudyFile, load_study,
+    RobustnessPhase, Study, StudyEntry, StudyFile, TrainingFile, load_study,
 };
 use crate::experiment::ron_file::FileError;
+use crate::sim::environment::{EnvironmentGrid, Training};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
@@ -16,6 +18,8 @@ pub const PLAN_DIR: &str = "plan";
 const STUDY: &str = "study.ron";
 /// The copy of the study's perturbation file in the plan.
 pub const PLAN_PERTURBATIONS: &str = "perturbations.ron";
+/// The copies of the study's training grids are `environments.ron`, `environments-2.ron`…
+const PLAN_ENVIRONMENTS_STEM: &str = "environments";
 
 /// Where the plan's study file of the study in `out` is.
 pub fn plan_path(out: &Path) -> PathBuf {
@@ -31,6 +35,8 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
     // Scenes keep their file names; two different scenes of the same name are told apart
     // by a suffix.
     let mut scenes: Vec<(String, &crate::sim::Scene)> = Vec::new();
+    // Training grids likewise, `environments.ron`, `environments-2.ron`…
+    let mut grids: Vec<(String, &EnvironmentGrid)> = Vec::new();
     let mut experiments = Vec::new();
     for e in &study.experiments {
         let name = match scenes.iter().find(|(_, s)| **s == e.scene) {
@@ -42,7 +48,10 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
                     .map(|s| s.to_string_lossy().into_owned())
                     .unwrap_or_else(|| "scene".to_string());
                 let taken = |n: &str| {
-                    n == STUDY || n == PLAN_PERTURBATIONS || scenes.iter().any(|(t, _)| t == n)
+                    n == STUDY
+                        || n == PLAN_PERTURBATIONS
+                        || n.starts_with(PLAN_ENVIRONMENTS_STEM)
+                        || scenes.iter().any(|(t, _)| t == n)
                 };
                 let mut name = format!("{stem}.ron");
                 let mut k = 2;
@@ -55,11 +64,30 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
                 name
             }
         };
+        let training = match &e.training {
+            Training::Fixed => TrainingFile::Fixed,
+            Training::Randomised(grid) => {
+                let name = match grids.iter().find(|(_, g)| *g == grid) {
+                    Some((name, _)) => name.clone(),
+                    None => {
+                        let name = match grids.len() {
+                            0 => format!("{PLAN_ENVIRONMENTS_STEM}.ron"),
+                            k => format!("{PLAN_ENVIRONMENTS_STEM}-{}.ron", k + 1),
+                        };
+                        write_ron_if_changed(&dir.join(&name), grid)?;
+                        grids.push((name.clone(), grid));
+                        name
+                    }
+                };
+                TrainingFile::Randomised(PathBuf::from(name))
+            }
+        };
         experiments.push(StudyEntry {
             name: e.name.clone(),
             algorithm: e.algorithm,
             scene: PathBuf::from(name),
             resampling: e.resampling,
+            training,
         });
     }
     let robustness = match &study.robustness {

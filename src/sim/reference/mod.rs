@@ -12,12 +12,14 @@
 //! Its files mirror the fast code's, concept by concept: `world` (state, placement,
 //! motion), `radar` (§4), `dog` and `network` (§5), `sheep` (§6), `step` (the synchronous
 //! step, §1), `descriptors` (§7), `trial` (a whole trial, plain or perturbed),
-//! `perturbation` (§14), `baseline` (§16), and `geometry` (angles and the pen). This file
+//! `perturbation` (§14), `environment` (§19: the environment a trial draws), `baseline`
+//! (§16), and `geometry` (angles and the pen). This file
 //! exports what the tests drive.
 
 mod baseline;
 mod descriptors;
 mod dog;
+mod environment;
 mod geometry;
 mod network;
 mod perturbation;
@@ -32,6 +34,7 @@ mod world;
 pub use baseline::baseline_action;
 pub use descriptors::{Sample, sample};
 pub use dog::{DogStep, dog_inputs, dog_step};
+pub use environment::{environment_levels, run_environment_trial};
 pub use geometry::{pen_edge_distance, wrap};
 pub use network::network;
 pub use perturbation::{Disturbance, perturbed_scene, perturbed_step};

@@ -1,0 +1,71 @@
+//! The scenes a run's trials are run in: its own, or under randomised training the
+//! environment each trial's seed draws (docs/MODEL.md §19), each environment made ready
+//! (a `PerturbedScene`) the first time a trial draws it and kept for the rest.
+
+use super::{EnvironmentGrid, Training};
+use crate::sim::perturbation::{Perturbation, PerturbedScene};
+use crate::sim::scene::Scene;
+use crate::sim::simulator::Simulator;
+use crate::sim::team::Team;
+use crate::sim::trial::TrialOutcome;
+use std::sync::OnceLock;
+
+pub struct TrialScenes {
+    nominal: Simulator,
+    training: Training,
+    /// Randomised training: environment `i` of the grid once a trial has drawn it.
+    ready: Vec<OnceLock<PerturbedScene>>,
+}
+
+impl TrialScenes {
+    /// `training`'s grid must apply to `scene` (`EnvironmentGrid::problems` is empty).
+    pub fn new(scene: &Scene, training: &Training) -> Self {
+        let count = training.grid().map_or(0, EnvironmentGrid::count) as usize;
+        TrialScenes {
+            nominal: Simulator::new(scene),
+            training: training.clone(),
+            ready: (0..count).map(|_| OnceLock::new()).collect(),
+        }
+    }
+
+    /// Every trial in `scene` as it is.
+    pub fn fixed(scene: &Scene) -> Self {
+        Self::new(scene, &Training::Fixed)
+    }
+
+    /// The unperturbed scene's simulator.
+    pub fn simulator(&self) -> &Simulator {
+        &self.nominal
+    }
+
+    pub fn training(&self) -> &Training {
+        &self.training
+    }
+
+    /// The levels the trial of seed `seed` is run at, under randomised training.
+    pub fn environment_of(&self, seed: u64) -> Option<Vec<u32>> {
+        self.training.grid().map(|g| g.draw(seed))
+    }
+
+    /// What the trial of seed `seed` is run under: None for the scene as it is.
+    pub fn perturbation_of(&self, seed: u64) -> Option<Perturbation> {
+        let grid = self.training.grid()?;
+        let p = grid.perturbation(&grid.draw(seed));
+        (!p.changes.is_empty()).then_some(p)
+    }
+
+    /// The trial of seed `seed`, in the scene its training gives it. A trial that draws
+    /// level 0 of every dimension is the unperturbed trial, to the bit.
+    pub fn run_trial(&self, team: Team, seed: u64) -> TrialOutcome {
+        let Some(grid) = self.training.grid() else {
+            return self.nominal.run_trial(team, seed);
+        };
+        let levels = grid.draw(seed);
+        if levels.iter().all(|&l| l == 0) {
+            return self.nominal.run_trial(team, seed);
+        }
+        self.ready[grid.index_of(&levels)]
+            .get_or_init(|| PerturbedScene::new(&self.nominal.scene, &grid.perturbation(&levels)))
+            .run_trial(team, seed)
+    }
+}

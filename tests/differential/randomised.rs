@@ -1,0 +1,78 @@
+//! Randomised training (docs/MODEL.md §19): the environment each trial's seed draws, and
+//! whole trials in drawn environments, against the reference's own draw and its perturbed
+//! trial.
+
+use crate::common::files::in_crate;
+use crate::common::setup::{champion, shipped_scene};
+use crate::trials::paired;
+use rayon::prelude::*;
+use sheepdog::experiment::environment_file::load_environments;
+use sheepdog::sim::Team;
+use sheepdog::sim::environment::{EnvironmentGrid, Training, TrialScenes};
+use sheepdog::sim::reference;
+
+fn shipped_grid() -> EnvironmentGrid {
+    let scene = shipped_scene("easy");
+    load_environments(Some(&in_crate("scenes/environments.ron")), &[&scene]).unwrap()
+}
+
+#[test]
+fn both_codes_draw_the_same_environment_from_every_seed() {
+    let grid = shipped_grid();
+    for seed in 0..5000u64 {
+        let fast: Vec<usize> = grid.draw(seed).iter().map(|&l| l as usize).collect();
+        assert_eq!(
+            fast,
+            reference::environment_levels(&grid, seed),
+            "seed {seed}"
+        );
+    }
+}
+
+/// Whole trials in the environments the shipped grid draws: the captured fraction and
+/// each descriptor of the fast code and the reference, paired by seed (so by
+/// environment), agree within 4 standard errors, as the perturbed trials do.
+#[test]
+fn whole_randomised_trials_agree_with_the_reference_statistically() {
+    const TRIALS: u64 = 60;
+    let scene = shipped_scene("easy");
+    let grid = shipped_grid();
+    let scenes = TrialScenes::new(&scene, &Training::Randomised(grid.clone()));
+    let w = champion();
+    let team = Team::Homogeneous(&w);
+    let pairs: Vec<_> = (0..TRIALS)
+        .into_par_iter()
+        .map(|seed| {
+            (
+                scenes.run_trial(team, seed),
+                reference::run_environment_trial(&scene, &grid, team, seed),
+            )
+        })
+        .collect();
+    let environments: std::collections::BTreeSet<usize> =
+        (0..TRIALS).map(|s| grid.index_of(&grid.draw(s))).collect();
+    assert!(
+        environments.len() >= 20,
+        "60 trials draw most of the 27 environments: {}",
+        environments.len()
+    );
+    let mut failures = Vec::new();
+    for (what, f) in [
+        (
+            "captured",
+            (|t: &sheepdog::sim::TrialOutcome| t.score) as fn(&_) -> f64,
+        ),
+        ("D", |t| t.descriptors.dog_dog),
+        ("S", |t| t.descriptors.dog_sheep),
+        ("P", |t| t.descriptors.dog_pen),
+    ] {
+        let diffs: Vec<f64> = pairs.iter().map(|(a, b)| f(a) - f(b)).collect();
+        let mean = pairs.iter().map(|(a, _)| f(a)).sum::<f64>() / TRIALS as f64;
+        let (diff, se) = paired(&diffs);
+        println!("randomised {what:<8} fast mean {mean:.4}  fast − reference {diff:+.5} ± {se:.5}");
+        if diff.abs() > 4.0 * se + 1e-12 {
+            failures.push(format!("{what}: {diff:+} > 4 × {se}"));
+        }
+    }
+    assert!(failures.is_empty(), "disagreements: {failures:#?}");
+}
