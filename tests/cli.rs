@@ -410,3 +410,30 @@ fn every_option_in_help_says_what_it_does_and_its_default() {
         undocumented.join("\n")
     );
 }
+
+#[test]
+fn bench_times_randomised_training_against_the_unperturbed_scene() {
+    let environments = in_crate("scenes/environments.ron");
+    let out = json(&run(
+        &[
+            "bench",
+            "--training",
+            environments.to_str().unwrap(),
+            "--seconds",
+            "0.05",
+            "--rounds",
+            "2",
+            "--json",
+        ],
+        None,
+    ));
+    assert_eq!(
+        (out["environments"].as_u64(), out["rounds"].as_u64()),
+        (Some(27), Some(2))
+    );
+    let ratios = out["ratios"].as_array().unwrap();
+    assert_eq!(ratios.len(), 2);
+    assert!(ratios.iter().all(|r| r.as_f64().unwrap() > 0.0), "{out}");
+    let err = assert_refused(&run(&["bench", "--rounds", "2"], None));
+    assert!(err.contains("--rounds"), "{err}");
+}

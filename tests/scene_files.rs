@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::setup::shipped_path;
+use common::setup::{shipped_path, shipped_scene};
 use sheepdog::experiment::load_scene;
 use std::path::{Path, PathBuf};
 
@@ -140,4 +140,39 @@ fn the_quick_study_is_the_study_shrunk() {
     let (q, f) = (quick.robustness.unwrap(), full.robustness.unwrap());
     assert_eq!((q.trials, q.budget), (10, 4));
     assert_eq!((q.perturbations, q.seed), (f.perturbations, f.seed));
+}
+
+/// The quick robust study is the robust study, smaller, and both train their randomised
+/// experiments in the shipped environments.
+#[test]
+fn the_quick_robust_study_is_the_robust_study_shrunk() {
+    use sheepdog::experiment::environment_file::load_environments;
+    use sheepdog::experiment::load_study;
+    use sheepdog::sim::environment::Training;
+    let full = load_study(&shipped_path("study-robust")).unwrap();
+    let quick = load_study(&shipped_path("study-robust-quick")).unwrap();
+    assert_eq!(quick.experiments, full.experiments);
+    assert_eq!((quick.runs, full.runs), (5, 20));
+    let mut settings = quick.settings.clone();
+    settings.population = full.settings.population;
+    settings.generations = full.settings.generations;
+    assert_eq!(settings, full.settings, "the same operators and trials");
+    let easy = shipped_scene("easy");
+    let shipped = Training::Randomised(load_environments(None, &[&easy]).unwrap());
+    let randomised: Vec<&str> = full
+        .experiments
+        .iter()
+        .filter(|e| e.training == shipped)
+        .map(|e| e.name.as_str())
+        .collect();
+    assert_eq!(
+        randomised,
+        [
+            "shom-rt-easy",
+            "mhom-rt-easy",
+            "shom-rt-difficult",
+            "mhom-rt-difficult"
+        ]
+    );
+    assert!(full.robustness.is_some() && quick.robustness.is_some());
 }

@@ -195,6 +195,26 @@ fn a_bad_training_file_is_refused_before_any_run_starts() {
         load_experiment(&file).unwrap().training,
         Training::Randomised(shipped_grid())
     );
+
+    // A run's experiment.ron is held to the same checks when it is read back.
+    let run_dir = tmp.path().join("stopped");
+    let e = trained(experiment(Algorithm::Shom, "easy", 6, 3, 1), shipped_grid());
+    run_experiment(&run_dir, &e, None, stopping_after(1));
+    let stored = read(&run_dir, "experiment.ron");
+    let damaged = stored.replacen("sigma: 0.3", "sigma: -0.3", 1);
+    assert_ne!(damaged, stored);
+    std::fs::write(run_dir.join("experiment.ron"), &damaged).unwrap();
+    let err = assert_refused(&evolve().out(&run_dir).resume().run());
+    let line = damaged[..damaged.find("sigma: -0.3").unwrap()]
+        .matches('\n')
+        .count()
+        + 1;
+    assert!(
+        err.contains(&format!("experiment.ron:{line}:"))
+            && err.contains("training.dimensions[1].levels[2].changes[0].change.sigma"),
+        "{err}"
+    );
+    assert_eq!(read(&run_dir, "experiment.ron"), damaged, "left as it was");
 }
 
 /// Which shipped perturbations the shipped training covers: the six that are levels of
@@ -293,4 +313,26 @@ fn robustness_marks_each_row_seen_by_the_runs_training() {
     assert_eq!(seen, expected);
     let csv = read(&study, "robustness.csv");
     assert!(csv.lines().next().unwrap().ends_with(",seen"), "{csv}");
+
+    // The report compares them on the changes held in and held out.
+    run_ok(sheepdog().args(["report", study.to_str().unwrap()]));
+    let md = read(&study.join("report"), "REPORT.md");
+    let section = md
+        .split("## Evolving for robustness")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no section on evolving for robustness:\n{md}"));
+    assert!(
+        section.contains("On easy, held in: noise-0.1, both; held out: blind-2."),
+        "{section}"
+    );
+    assert!(section.contains("| easy | SHOM-RT | 1 |"), "{section}");
+    assert!(
+        section.contains("One scene vs randomised SHOM vs SHOM-RT"),
+        "{section}"
+    );
+    assert!(
+        section.contains("### Did evolving for robustness pay?"),
+        "{section}"
+    );
+    assert!(study.join("report/training-easy.png").exists());
 }

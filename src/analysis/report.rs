@@ -280,5 +280,12 @@ fn robustness_section(
     md.push('\n');
     md.push_str(&recovery);
     figures.append(&mut written);
+    if let Some((training, mut written)) =
+        super::robustness::training::section(&rows, &settings, out, &variant_of)?
+    {
+        md.push('\n');
+        md.push_str(&training);
+        figures.append(&mut written);
+    }
     Ok(md)
 }

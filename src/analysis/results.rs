@@ -105,6 +105,14 @@ pub enum Metric {
     FaultImpact,
     /// Per run, the median over perturbations of the recovered fitness.
     RecoveredFitness,
+    /// Per run, the median perturbed fitness over the perturbations some run of its
+    /// difficulty was trained in (docs/MODEL.md §19).
+    HeldInFitness,
+    /// Per run, the median perturbed fitness over the perturbations no run of its
+    /// difficulty was trained in.
+    HeldOutFitness,
+    /// Per run, the median recovered fitness over those held-out perturbations.
+    HeldOutRecovered,
     /// The three archive metrics of the final candidates re-evaluated on fresh trials and
     /// re-inserted into an empty grid (docs/MODEL.md §18), from corrected.ron.
     CorrectedArchiveSize,
@@ -165,6 +173,9 @@ impl Metric {
             Metric::ReevaluatedFitness => "Re-evaluated max fitness",
             Metric::FaultImpact => "Fault impact (median)",
             Metric::RecoveredFitness => "Recovered fitness (median)",
+            Metric::HeldInFitness => "Held-in perturbed fitness (median)",
+            Metric::HeldOutFitness => "Held-out perturbed fitness (median)",
+            Metric::HeldOutRecovered => "Held-out recovered fitness (median)",
             Metric::CorrectedArchiveSize => "Corrected archive size",
             Metric::CorrectedMaxFitness => "Corrected max fitness",
             Metric::CorrectedQdScore => "Corrected QD score",
@@ -181,6 +192,9 @@ impl Metric {
             Metric::ReevaluatedFitness => "champion's fitness on fresh trials",
             Metric::FaultImpact => "fault impact (nominal − perturbed fitness)",
             Metric::RecoveredFitness => "recovered fitness (fraction of sheep penned)",
+            Metric::HeldInFitness => "perturbed fitness, changes trained in",
+            Metric::HeldOutFitness => "perturbed fitness, changes never trained in",
+            Metric::HeldOutRecovered => "recovered fitness, changes never trained in",
             Metric::CorrectedArchiveSize => "corrected archive size (filled cells)",
             Metric::CorrectedMaxFitness => "corrected max fitness (fresh trials)",
             Metric::CorrectedQdScore => "corrected QD score (fresh trials)",
@@ -196,6 +210,9 @@ impl Metric {
             Metric::ReevaluatedFitness => "reevaluated_fitness",
             Metric::FaultImpact => "fault_impact",
             Metric::RecoveredFitness => "recovered_fitness",
+            Metric::HeldInFitness => "held_in_fitness",
+            Metric::HeldOutFitness => "held_out_fitness",
+            Metric::HeldOutRecovered => "held_out_recovered",
             Metric::CorrectedArchiveSize => "corrected_archive_size",
             Metric::CorrectedMaxFitness => "corrected_max_fitness",
             Metric::CorrectedQdScore => "corrected_qd_score",

@@ -2,17 +2,20 @@
 
 use anyhow::Result;
 use sheepdog::animation::{Animation, Recording, Style};
-use sheepdog::evo::throughput::{Throughput, measure, measure_perturbed};
+use sheepdog::evo::throughput::{Throughput, measure, measure_perturbed, measure_training};
 use sheepdog::evo::trial_seed;
 use sheepdog::experiment::baseline_file::load_baseline;
+use sheepdog::experiment::environment_file::load_environments;
 use sheepdog::experiment::perturbation_file::{find_perturbation, load_perturbations};
 use sheepdog::experiment::scene_file::load_named_scene;
+use sheepdog::sim::environment::{Training, TrialScenes};
 use sheepdog::sim::perturbation::PerturbedScene;
 use sheepdog::sim::{Scene, Simulator, Team};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 #[derive(clap::Args)]
+#[command(group(clap::ArgGroup::new("ratios").args(["every_perturbation", "training"])))]
 pub struct Args {
     /// Scene: a file, or easy, medium, difficult.
     #[arg(long, default_value = "easy")]
@@ -32,9 +35,15 @@ pub struct Args {
     /// perturbed trial takes.
     #[arg(long, conflicts_with_all = ["animation", "perturbation", "threads"])]
     every_perturbation: bool,
-    /// With --every-perturbation: how many times to time each perturbation and the
+    /// Time trials of randomised training in this environment file's grid (each in the
+    /// environment its seed draws, docs/MODEL.md §19) against the unperturbed scene's, in
+    /// turn (--rounds times, on one thread), and print how many times as long they take.
+    #[arg(long, value_name = "FILE",
+          conflicts_with_all = ["animation", "perturbation", "threads", "every_perturbation"])]
+    training: Option<PathBuf>,
+    /// With --every-perturbation or --training: how many times to time each and the
     /// unperturbed scene, alternating.
-    #[arg(long, default_value_t = 3, requires = "every_perturbation",
+    #[arg(long, default_value_t = 3, requires = "ratios",
           value_parser = clap::value_parser!(u32).range(1..=100))]
     rounds: u32,
     /// Perturbation file (RON) to find `--perturbation` in, or to time with
@@ -77,6 +86,9 @@ pub fn run(args: Args) -> Result<()> {
     );
     if args.every_perturbation {
         return bench_every_perturbation(&args, &scene);
+    }
+    if let Some(path) = &args.training {
+        return bench_training(&args, &scene, path);
     }
     let all = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = args.threads.unwrap_or(all);
@@ -195,6 +207,52 @@ fn bench_every_perturbation(args: &Args, scene: &Scene) -> Result<()> {
             "perturbations": rows,
         });
         outln!("{out}");
+    }
+    Ok(())
+}
+
+/// Trials of randomised training timed against the unperturbed scene's, alternating, on
+/// one thread, as `bench_every_perturbation` times a perturbation's.
+fn bench_training(args: &Args, scene: &Scene, path: &std::path::Path) -> Result<()> {
+    let grid = load_environments(Some(path), &[scene])?;
+    let environments = grid.count();
+    let scenes = TrialScenes::new(scene, &Training::Randomised(grid));
+    let budget = Duration::from_secs_f64(args.seconds);
+    let sim = Simulator::new(scene);
+    let (mut ratios, mut rates) = (Vec::new(), Vec::new());
+    for _ in 0..args.rounds {
+        let nominal = measure(&sim, 1, budget).map_err(anyhow::Error::msg)?;
+        let drawn = measure_training(&scenes, 1, budget).map_err(anyhow::Error::msg)?;
+        ratios.push(nominal.trials_per_second / drawn.trials_per_second);
+        rates.push(drawn.trials_per_second);
+    }
+    let (low, ratio, high) = spread(&ratios);
+    let rate = spread(&rates).1;
+    if args.json {
+        let out = serde_json::json!({
+            "scene": scene.name,
+            "training": path,
+            "environments": environments,
+            "threads": 1,
+            "rounds": args.rounds,
+            "seconds": args.seconds,
+            "trials_per_second": rate,
+            "ratio": ratio,
+            "ratios": ratios,
+        });
+        outln!("{out}");
+    } else {
+        outln!(
+            "scene {}, one thread, {} round{} of {} s each way: randomised training in {} ({environments} environments)",
+            scene.name,
+            args.rounds,
+            if args.rounds == 1 { "" } else { "s" },
+            args.seconds,
+            path.display()
+        );
+        outln!(
+            "  {rate:.1} trials/s, {ratio:.2} times an unperturbed trial's time ({low:.2}–{high:.2})"
+        );
     }
     Ok(())
 }

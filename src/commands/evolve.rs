@@ -189,14 +189,7 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
     // re-sampling, and its training.
     let trained = args.experiment.is_none() && args.training.is_some();
     let e = match overrides.apply(e) {
-        Ok(e) if trained => {
-            let scene = format!("-{}", e.scene.name);
-            let stem = e.name.strip_suffix(&scene).unwrap_or(&e.name);
-            Ok(Experiment {
-                name: format!("{stem}-rt{scene}"),
-                ..e
-            })
-        }
+        Ok(e) if trained => Ok(e.named_as_randomised()),
         other => other,
     };
     match e {

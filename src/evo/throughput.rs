@@ -1,6 +1,7 @@
 //! How fast the simulation runs: trials per second on a given number of threads. Used by
 //! `sheepdog bench`; a measurement, never a test.
 
+use crate::sim::environment::TrialScenes;
 use crate::sim::network::{Weights, random_weights};
 use crate::sim::perturbation::PerturbedScene;
 use crate::sim::rng::{Rng, derive_seed};
@@ -42,6 +43,18 @@ pub fn measure_perturbed(
     let scene = &perturbed.simulator_at(0).scene;
     measure_trials(scene, threads, budget, |team, seed| {
         perturbed.run_trial(team, seed)
+    })
+}
+
+/// `measure` of trials each in the scene its training gives it (an environment drawn from
+/// the trial's seed, under randomised training).
+pub fn measure_training(
+    scenes: &TrialScenes,
+    threads: usize,
+    budget: Duration,
+) -> Result<Throughput, String> {
+    measure_trials(&scenes.simulator().scene, threads, budget, |team, seed| {
+        scenes.run_trial(team, seed)
     })
 }
 

@@ -81,6 +81,17 @@ impl Experiment {
         }
     }
 
+    /// A named experiment (`Experiment::named`) with its name marked as randomised
+    /// training's: "mhom-easy" becomes "mhom-rt-easy".
+    pub fn named_as_randomised(self) -> Self {
+        let scene = format!("-{}", self.scene.name);
+        let stem = self.name.strip_suffix(&scene).unwrap_or(&self.name);
+        Experiment {
+            name: format!("{stem}-rt{scene}"),
+            ..self
+        }
+    }
+
     /// An experiment named as the command line and the workbench name theirs: the
     /// algorithm, its re-sampling suffix and the scene ("mhom-easy", "mhom-as-easy").
     pub fn named(

@@ -13,7 +13,9 @@ const SETUP_LIMIT: Duration = Duration::from_secs(600);
 /// The run directories every case starts from, written once.
 pub struct Runs {
     _tmp: tempfile::TempDir,
-    /// MAP-Elites, heterogeneous: finished, and the same run stopped one generation early.
+    /// MAP-Elites, heterogeneous, with randomised training in the shipped environments (so
+    /// that its experiment.ron holds a grid to damage): finished, and the same run stopped
+    /// one generation early.
     pub mhet: PathBuf,
     pub mhet_stopped: PathBuf,
     /// SSGA, homogeneous, finished: the source of the reference archive.
@@ -41,8 +43,13 @@ pub fn runs() -> &'static Runs {
         let tmp = tempfile::tempdir_in(env!("CARGO_TARGET_TMPDIR")).unwrap();
         let at = |name: &str| tmp.path().join(name);
         let must = |run: Evolve| assert_ok(&run.run_within(SETUP_LIMIT));
-        must(small("mhet").out(at("mhet")));
-        must(small("mhet").out(at("mhet-stopped")).stop_after(2));
+        let trained = || {
+            small("mhet")
+                .arg("--training")
+                .arg("scenes/environments.ron")
+        };
+        must(trained().out(at("mhet")));
+        must(trained().out(at("mhet-stopped")).stop_after(2));
         must(small("shom").out(at("shom")));
         let reference = at("reference.ron");
         assert_ok(&output_within(

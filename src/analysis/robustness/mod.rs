@@ -4,12 +4,13 @@
 //! measures it.
 //!
 //! `measure` scores one run, `recovery` is the search, `table` the files it writes,
-//! `report` the report's section.
+//! `report` the report's section, `training` its section on evolving for robustness.
 
 pub mod measure;
 pub mod recovery;
 pub mod report;
 pub mod table;
+pub mod training;
 
 use super::baselines::under_perturbations;
 use super::runs::{MeasuredRun, find_runs};

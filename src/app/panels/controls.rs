@@ -1,4 +1,4 @@
-//! The Controls panel: the experiment to evolve (scene, algorithm, re-sampling,
+//! The Controls panel: the experiment to evolve (scene, algorithm, re-sampling, training,
 //! population, generations, seed, reference archive), start, pause and stop, and opening a
 //! run directory; and the building of an `Experiment` from what the controls hold.
 
@@ -7,9 +7,11 @@ use crate::app::showing::{ShowMode, Showing};
 use crate::evo::algorithm::Search;
 use crate::evo::{Algorithm, Resampling};
 use crate::experiment::Experiment;
+use crate::experiment::environment_file::load_environments;
 use crate::experiment::experiment_file::default_settings;
 use crate::experiment::run::reference::load_reference;
 use crate::experiment::scene_file::load_named_scene;
+use crate::sim::environment::Training;
 use bevy::prelude::*;
 use bevy_egui::egui;
 use std::path::PathBuf;
@@ -23,6 +25,10 @@ pub struct Controls {
     pub scene_file: String,
     pub algorithm: Algorithm,
     pub resampling: Resampling,
+    /// Randomised training (docs/MODEL.md §19): in the shipped environments, or in the
+    /// environment file given.
+    pub randomised: bool,
+    pub environments: String,
     pub population: u32,
     pub generations: u32,
     pub seed: u64,
@@ -46,6 +52,8 @@ impl Controls {
             scene_file: String::new(),
             algorithm: e.algorithm,
             resampling: e.resampling,
+            randomised: !e.training.is_fixed(),
+            environments: String::new(),
             population: e.settings.population,
             generations: e.settings.generations,
             seed: e.seed,
@@ -70,13 +78,15 @@ impl Controls {
             Search::MapElites => self.resampling,
             Search::Ssga => Resampling::Never,
         };
-        Ok(Experiment::named(
-            self.algorithm,
-            resampling,
-            self.seed,
-            settings,
-            scene,
-        ))
+        let mut e = Experiment::named(self.algorithm, resampling, self.seed, settings, scene);
+        if self.randomised {
+            let file = self.environments.trim();
+            let path = (!file.is_empty()).then(|| std::path::Path::new(file));
+            let grid = load_environments(path, &[&e.scene])?;
+            e.training = Training::Randomised(grid);
+            e = e.named_as_randomised();
+        }
+        Ok(e)
     }
 }
 
@@ -161,6 +171,20 @@ pub fn evolution_controls(
                     })
                     .response
                     .on_hover_text("Never: the thesis' MAP-Elites, an elite is evaluated once. Archive: every elite re-evaluated each generation. Adaptive: an elite re-evaluated when an offspring challenges it (docs/MODEL.md §9)");
+                ui.end_row();
+            }
+            ui.label("Training");
+            ui.checkbox(&mut controls.randomised, "randomised")
+                .on_hover_text("Every trial of every evaluation in an environment drawn from a grid of changes: stopped dogs, sensor noise, slower dogs (scenes/environments.ron), or the environment file below (docs/MODEL.md §19). Off: every trial in the scene as it is, as the thesis");
+            ui.end_row();
+            if controls.randomised {
+                ui.label("environment file");
+                ui.add(
+                    egui::TextEdit::singleline(&mut controls.environments)
+                        .desired_width(150.0)
+                        .hint_text("the shipped environments"),
+                )
+                .on_hover_text("An environment file (RON) to train in instead of scenes/environments.ron");
                 ui.end_row();
             }
             ui.label("Population");

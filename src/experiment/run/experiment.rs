@@ -29,7 +29,7 @@ pub fn experiment_problems(e: &Experiment) -> Vec<Found> {
         && found.is_empty()
     {
         for p in grid.problems(&e.scene) {
-            found.push((join("training.Randomised", &p.field), p.message));
+            found.push((join("training", &p.field), p.message));
         }
     }
     found

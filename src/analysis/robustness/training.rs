@@ -1,0 +1,329 @@
+//! The report's section on evolving for robustness (docs/MODEL.md §19): swarms trained in
+//! random environments beside those evolved in one scene, on the changes some run was
+//! trained in (held in) and on those none was (held out), with the tests of the rest of
+//! the report and what the numbers say.
+
+use super::table::{MeasureSettings, Row};
+use crate::analysis::plots::{BoxPanel, box_figure};
+use crate::analysis::results::{Metric, difficulty_rank};
+use crate::analysis::stats;
+use crate::analysis::tables::{Pairing, TableSpec, TestRow, comparison_markdown, table_rows_of};
+use crate::evo::algorithm::GenomeKind;
+use crate::evo::{Algorithm, Resampling, Variant};
+use anyhow::Result;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// One run's values under the perturbations of its difficulty.
+struct RunValues {
+    variant: Variant,
+    difficulty: String,
+    nominal: f64,
+    held_in: Option<f64>,
+    held_out: Option<f64>,
+    held_out_recovered: Option<f64>,
+}
+
+/// The perturbations (other than the unperturbed scene) that some run of difficulty `d`
+/// was trained in, and those that none was, in file order.
+fn held_in_and_out<'a>(
+    rows: &[Row],
+    settings: &'a MeasureSettings,
+    d: &str,
+) -> (Vec<&'a str>, Vec<&'a str>) {
+    settings
+        .perturbations
+        .iter()
+        .filter(|p| !p.changes.is_empty())
+        .map(|p| p.name.as_str())
+        .filter(|name| {
+            rows.iter()
+                .any(|r| r.difficulty == d && r.perturbation == *name)
+        })
+        .partition(|name| {
+            rows.iter()
+                .any(|r| r.difficulty == d && r.perturbation == *name && r.seen)
+        })
+}
+
+fn run_values(
+    rows: &[Row],
+    settings: &MeasureSettings,
+    variant_of: &dyn Fn(&str, Algorithm) -> Variant,
+) -> Vec<RunValues> {
+    let mut keys: Vec<(&str, u32)> = rows
+        .iter()
+        .map(|r| (r.experiment.as_str(), r.run))
+        .collect();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter()
+        .map(|(e, run)| {
+            let mine: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.experiment == e && r.run == run)
+                .collect();
+            let d = &mine[0].difficulty;
+            let (held_in, held_out) = held_in_and_out(rows, settings, d);
+            let median = |names: &[&str], f: fn(&Row) -> f64| {
+                let v: Vec<f64> = mine
+                    .iter()
+                    .filter(|r| names.contains(&r.perturbation.as_str()))
+                    .map(|r| f(r))
+                    .collect();
+                stats::median(&v)
+            };
+            RunValues {
+                variant: variant_of(e, mine[0].algorithm),
+                difficulty: d.clone(),
+                nominal: mine[0].nominal,
+                held_in: median(&held_in, |r| r.perturbed),
+                held_out: median(&held_out, |r| r.perturbed),
+                held_out_recovered: median(&held_out, |r| r.recovered),
+            }
+        })
+        .collect()
+}
+
+fn values(runs: &[RunValues], metric: Metric, v: Variant, d: &str) -> Vec<f64> {
+    runs.iter()
+        .filter(|r| r.variant == v && r.difficulty == d)
+        .filter_map(|r| match metric {
+            Metric::ReevaluatedFitness => Some(r.nominal),
+            Metric::HeldInFitness => r.held_in,
+            Metric::HeldOutFitness => r.held_out,
+            Metric::HeldOutRecovered => r.held_out_recovered,
+            _ => None,
+        })
+        .collect()
+}
+
+const METRICS: [Metric; 4] = [
+    Metric::ReevaluatedFitness,
+    Metric::HeldInFitness,
+    Metric::HeldOutFitness,
+    Metric::HeldOutRecovered,
+];
+
+/// The comparisons among the variants measured: each randomised one against the same
+/// algorithm evolved in one scene, and each randomised SSGA against MAP-Elites of its
+/// genome kind evolved in one scene (evolving for robustness against evolving for
+/// behavioural diversity).
+fn pairings(variants: &[Variant]) -> Vec<Pairing> {
+    let mut found = Vec::new();
+    for &v in variants
+        .iter()
+        .filter(|v| v.randomised && v.search.is_none())
+    {
+        let twin = Variant {
+            randomised: false,
+            ..v
+        };
+        if variants.contains(&twin) {
+            found.push(Pairing {
+                label: "One scene vs randomised",
+                a: twin,
+                b: v,
+            });
+        }
+        let map_elites = match (v.algorithm, v.resampling) {
+            (Algorithm::Shom, Resampling::Never) => Some(Algorithm::Mhom),
+            (Algorithm::Shet, Resampling::Never) => Some(Algorithm::Mhet),
+            _ => None,
+        };
+        if let Some(m) = map_elites.map(Variant::from)
+            && variants.contains(&m)
+        {
+            found.push(Pairing {
+                label: match v.algorithm.genome_kind() {
+                    GenomeKind::Homogeneous => "Diversity vs randomised, homogeneous",
+                    _ => "Diversity vs randomised, heterogeneous",
+                },
+                a: m,
+                b: v,
+            });
+        }
+    }
+    found
+}
+
+fn mean_text(v: &[f64]) -> String {
+    stats::mean(v).map_or("—".into(), |m| format!("{m:.3}"))
+}
+
+/// The section, or None when no run was trained in random environments; its figures are
+/// written into `out`.
+pub fn section(
+    rows: &[Row],
+    settings: &MeasureSettings,
+    out: &Path,
+    variant_of: &dyn Fn(&str, Algorithm) -> Variant,
+) -> Result<Option<(String, Vec<PathBuf>)>> {
+    let runs = run_values(rows, settings, variant_of);
+    if !runs.iter().any(|r| r.variant.randomised) {
+        return Ok(None);
+    }
+    let mut difficulties: Vec<String> = runs.iter().map(|r| r.difficulty.clone()).collect();
+    difficulties.sort_by_key(|d| difficulty_rank(d));
+    difficulties.dedup();
+    let mut variants: Vec<Variant> = runs.iter().map(|r| r.variant).collect();
+    variants.sort_by_key(|v| v.rank());
+    variants.dedup();
+    let mut md = String::from("## Evolving for robustness\n\n");
+    md.push_str("Experiments marked -RT were evolved with randomised training: every trial of every evaluation in an environment drawn from a grid of changes (docs/MODEL.md §19). A perturbation is *held in* on a difficulty when some run of that difficulty was trained in it (robustness.csv's `seen`), and *held out* when none was: the question is whether evolving for robustness helps on changes the swarm never saw. Per run, each value is its champion's median over the perturbations of that kind (recovered: the recovery search's choice, on the held-out ones); nominal is its fitness on the test trials, unperturbed.\n\n");
+    for d in &difficulties {
+        let (held_in, held_out) = held_in_and_out(rows, settings, d);
+        let _ = writeln!(
+            md,
+            "On {d}, held in: {}; held out: {}.\n",
+            list_or_none(&held_in),
+            list_or_none(&held_out)
+        );
+    }
+    md.push_str("| Difficulty | Algorithm | Runs | Nominal | Held-in perturbed | Held-out perturbed | Held-out recovered |\n|---|---|---|---|---|---|---|\n");
+    for d in &difficulties {
+        for &v in &variants {
+            let nominal = values(&runs, Metric::ReevaluatedFitness, v, d);
+            if nominal.is_empty() {
+                continue;
+            }
+            let _ = writeln!(
+                md,
+                "| {d} | {v} | {} | {} | {} | {} | {} |",
+                nominal.len(),
+                mean_text(&nominal),
+                mean_text(&values(&runs, Metric::HeldInFitness, v, d)),
+                mean_text(&values(&runs, Metric::HeldOutFitness, v, d)),
+                mean_text(&values(&runs, Metric::HeldOutRecovered, v, d)),
+            );
+        }
+    }
+    md.push_str("\nMeans over runs.\n\n");
+
+    let mut figures = Vec::new();
+    for d in &difficulties {
+        let panel = |metric: Metric, title: &str| BoxPanel {
+            paired: false,
+            title: title.to_string(),
+            axis: metric.axis().to_string(),
+            boxes: variants
+                .iter()
+                .map(|&v| (v.to_string(), values(&runs, metric, v, d)))
+                .collect(),
+        };
+        let file = format!("training-{d}.png");
+        let path = out.join(&file);
+        box_figure(
+            &path,
+            &format!(
+                "Evolving for robustness on {d}: a dot per run, medians over each kind of perturbation"
+            ),
+            &[
+                panel(Metric::ReevaluatedFitness, "nominal"),
+                panel(Metric::HeldInFitness, "held-in perturbed"),
+                panel(Metric::HeldOutFitness, "held-out perturbed"),
+                panel(Metric::HeldOutRecovered, "held-out recovered"),
+            ],
+        )?;
+        let _ = writeln!(md, "![Evolving for robustness on {d}]({file})\n");
+        figures.push(path);
+    }
+
+    let spec = TableSpec {
+        number: "R.1",
+        title: "Randomised training against one scene and against behavioural diversity (beyond the thesis)",
+        pairings: pairings(&variants),
+        metrics: METRICS.to_vec(),
+    };
+    let lookup = |m: Metric, v: Variant, d: &str| values(&runs, m, v, d);
+    let tests = table_rows_of(&spec, &difficulties, &lookup);
+    if spec.pairings.is_empty() {
+        md.push_str("No experiment trained in random environments has a counterpart evolved in one scene to be compared with.\n\n");
+    } else {
+        md.push_str(&comparison_markdown(&spec, &tests, &difficulties));
+        md.push('\n');
+    }
+    md.push_str(&verdict(&tests));
+    Ok(Some((md, figures)))
+}
+
+fn list_or_none(names: &[&str]) -> String {
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
+    }
+}
+
+/// What the tests say, comparison by comparison: on held-out changes, did the randomised
+/// side do better, worse, or no differently (Mann–Whitney, Holm-corrected within the
+/// table), and what did it cost in nominal fitness.
+fn verdict(tests: &[TestRow]) -> String {
+    let mut md = String::from("### Did evolving for robustness pay?\n\n");
+    let find = |metric: Metric, p: &Pairing, d: &str| {
+        tests.iter().find(|t| {
+            t.metric == metric && t.pairing.a == p.a && t.pairing.b == p.b && t.difficulty == d
+        })
+    };
+    let mut wins = 0;
+    let mut losses = 0;
+    let mut lines = Vec::new();
+    for t in tests.iter().filter(|t| t.metric == Metric::HeldOutFitness) {
+        let said = |row: Option<&TestRow>| -> String {
+            let Some(r) = row else {
+                return "not measured".into();
+            };
+            let (ma, mb) = (mean_text(&r.a), mean_text(&r.b));
+            match (r.mann_whitney_holm, r.higher()) {
+                (Some(p), Some(h)) if p < 0.05 => {
+                    format!(
+                        "{} {mb} vs {ma}, {} (p = {p:.3})",
+                        r.pairing.b,
+                        if h == r.pairing.b { "higher" } else { "lower" }
+                    )
+                }
+                (Some(p), _) => format!(
+                    "{} {mb} vs {ma}, no significant difference (p = {p:.3})",
+                    r.pairing.b
+                ),
+                (None, _) => format!("{} {mb} vs {ma}, too few runs to test", r.pairing.b),
+            }
+        };
+        if let (Some(p), Some(h)) = (t.mann_whitney_holm, t.higher())
+            && p < 0.05
+        {
+            if h == t.pairing.b {
+                wins += 1;
+            } else {
+                losses += 1;
+            }
+        }
+        lines.push(format!(
+            "- On {}, {} vs {}: held out {}; nominal {}; held in {}.",
+            t.difficulty,
+            t.pairing.b,
+            t.pairing.a,
+            said(Some(t)),
+            said(find(Metric::ReevaluatedFitness, &t.pairing, &t.difficulty)),
+            said(find(Metric::HeldInFitness, &t.pairing, &t.difficulty)),
+        ));
+    }
+    let compared = lines.len();
+    let _ = write!(
+        md,
+        "Of {compared} comparisons on held-out changes, randomised training was significantly better in {wins} and significantly worse in {losses} (Mann–Whitney, Holm-corrected within table R.1). "
+    );
+    md.push_str(match (wins, losses) {
+        _ if compared == 0 => "There is nothing to compare.",
+        (0, 0) => "On these runs, evolving for robustness neither helped nor hurt measurably on changes the swarms never saw.",
+        (_, 0) => "On these runs, evolving for robustness paid on changes the swarms never saw.",
+        (0, _) => "On these runs, evolving for robustness did worse on changes the swarms never saw.",
+        _ => "The evidence is mixed.",
+    });
+    md.push_str(" Each comparison, with what it cost in nominal fitness and what it did on the changes it was trained in:\n\n");
+    for l in lines {
+        let _ = writeln!(md, "{l}");
+    }
+    md.push('\n');
+    md
+}
