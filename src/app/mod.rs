@@ -154,6 +154,7 @@ pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
     }
     let scene = experiment.scene.clone();
     let mut showing = Showing::new(scene, mode);
+    showing.training = experiment.training.clone();
     let mut comparison = Comparison::default();
     if let Some(name) = &options.case {
         let view = robustness.view.as_ref().with_context(|| match &robustness.error {

@@ -8,6 +8,7 @@ use crate::evo::{Elite, Genome};
 use crate::experiment::baseline_file::load_baselines;
 use crate::experiment::perturbation_file::load_perturbations;
 use crate::sim::baseline::Baseline;
+use crate::sim::environment::Training;
 use crate::sim::network::{GENES, Weights, random_weights};
 use crate::sim::perturbation::Perturbation;
 use crate::sim::rng::{Rng, derive_seed};
@@ -44,6 +45,9 @@ pub struct Showing {
     pub replays: u64,
     /// The scene shown before any run says otherwise.
     pub scene: Scene,
+    /// How the trials of the archive shown were set, before any run says otherwise: an
+    /// elite is replayed as evaluated, in the environment each of its seeds drew.
+    pub training: Training,
     /// Frames a finished trial stays on screen before the next starts.
     pub hold: u32,
     /// The perturbations the arena can replay under (the shipped set).
@@ -66,6 +70,7 @@ impl Showing {
             restart: true,
             replays: 0,
             scene,
+            training: Training::Fixed,
             hold: 0,
             perturbations: shipped_perturbations(),
             perturbation: None,
@@ -148,7 +153,12 @@ pub fn keep_showing(
         .as_ref()
         .map_or(&showing.scene, |e| &e.scene)
         .clone();
-    let training = view.experiment.as_ref().and_then(|e| e.training.grid());
+    let training = view
+        .experiment
+        .as_ref()
+        .map_or(&showing.training, |e| &e.training)
+        .grid()
+        .cloned();
     let dogs = scene.dogs.count as usize;
     let n = showing.replays;
     showing.replays += 1;
@@ -223,7 +233,7 @@ pub fn keep_showing(
                 let swarm = Swarm::Networks(controllers);
                 let trial = Trial::new(Simulator::new(&scene), &swarm, of_dog, seed, label);
                 // As evaluated: under randomised training, in the environment the seed drew.
-                match training.filter(|_| recorded).and_then(|g| {
+                match training.as_ref().filter(|_| recorded).and_then(|g| {
                     let p = g.perturbation(&g.draw(seed));
                     (!p.changes.is_empty()).then_some(p)
                 }) {

@@ -74,16 +74,16 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 4, "{text}");
         assert!(
-            lines[0].contains(":3:22: field `dimensions[0].levels[0].changes`: level 0 must be the unperturbed scene"),
+            lines[0].contains(":3:20: field `dimensions[0].levels[0].changes`: level 0 must be the unperturbed scene"),
             "{text}"
         );
         assert!(
             lines[1]
-                .contains(":4:69: field `dimensions[0].levels[1].changes[0].change.dogs`: 40 dogs"),
+                .contains(":4:67: field `dimensions[0].levels[1].changes[0].change.dogs`: 40 dogs"),
             "{text}"
         );
         assert!(
-            lines[2].contains(":6:10: field `dimensions[1].name`: `stop` names two dimensions"),
+            lines[2].contains(":6:4: field `dimensions[1].name`: `stop` names two dimensions"),
             "{text}"
         );
         assert!(

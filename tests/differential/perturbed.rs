@@ -4,7 +4,7 @@
 use crate::common::files::in_crate;
 use crate::common::setup::{champion, shipped_scene};
 use crate::states::random_state;
-use crate::trials::paired;
+use crate::trials::compare_paired;
 use rayon::prelude::*;
 use sheepdog::experiment::perturbation_file::load_perturbations;
 use sheepdog::sim::network::{Weights, random_weights};
@@ -119,26 +119,7 @@ fn whole_perturbed_trials_agree_with_the_reference_statistically() {
                 )
             })
             .collect();
-        for (what, f) in [
-            (
-                "captured",
-                (|t: &sheepdog::sim::TrialOutcome| t.score) as fn(&_) -> f64,
-            ),
-            ("D", |t| t.descriptors.dog_dog),
-            ("S", |t| t.descriptors.dog_sheep),
-            ("P", |t| t.descriptors.dog_pen),
-        ] {
-            let diffs: Vec<f64> = pairs.iter().map(|(a, b)| f(a) - f(b)).collect();
-            let mean = pairs.iter().map(|(a, _)| f(a)).sum::<f64>() / TRIALS as f64;
-            let (diff, se) = paired(&diffs);
-            println!(
-                "{:<16} {what:<8} fast mean {mean:.4}  fast − reference {diff:+.5} ± {se:.5}",
-                p.name
-            );
-            if diff.abs() > 4.0 * se + 1e-12 {
-                failures.push(format!("{} {what}: {diff:+} > 4 × {se}", p.name));
-            }
-        }
+        compare_paired(&format!("{:<16}", p.name), &pairs, 4.0, &mut failures);
     }
     assert!(failures.is_empty(), "disagreements: {failures:#?}");
 }

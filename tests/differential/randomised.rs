@@ -4,7 +4,7 @@
 
 use crate::common::files::in_crate;
 use crate::common::setup::{champion, shipped_scene};
-use crate::trials::paired;
+use crate::trials::compare_paired;
 use rayon::prelude::*;
 use sheepdog::experiment::environment_file::load_environments;
 use sheepdog::sim::Team;
@@ -57,22 +57,6 @@ fn whole_randomised_trials_agree_with_the_reference_statistically() {
         environments.len()
     );
     let mut failures = Vec::new();
-    for (what, f) in [
-        (
-            "captured",
-            (|t: &sheepdog::sim::TrialOutcome| t.score) as fn(&_) -> f64,
-        ),
-        ("D", |t| t.descriptors.dog_dog),
-        ("S", |t| t.descriptors.dog_sheep),
-        ("P", |t| t.descriptors.dog_pen),
-    ] {
-        let diffs: Vec<f64> = pairs.iter().map(|(a, b)| f(a) - f(b)).collect();
-        let mean = pairs.iter().map(|(a, _)| f(a)).sum::<f64>() / TRIALS as f64;
-        let (diff, se) = paired(&diffs);
-        println!("randomised {what:<8} fast mean {mean:.4}  fast − reference {diff:+.5} ± {se:.5}");
-        if diff.abs() > 4.0 * se + 1e-12 {
-            failures.push(format!("{what}: {diff:+} > 4 × {se}"));
-        }
-    }
+    compare_paired("randomised", &pairs, 4.0, &mut failures);
     assert!(failures.is_empty(), "disagreements: {failures:#?}");
 }

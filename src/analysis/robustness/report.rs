@@ -192,29 +192,19 @@ pub fn section(
 
     // Figures.
     for d in &difficulties {
-        let panel = |metric: Metric, title: &str| BoxPanel {
-            paired: false,
-            title: title.to_string(),
-            axis: metric.axis().to_string(),
-            boxes: algorithms
-                .iter()
-                .map(|&a| (a.to_string(), values(&runs, metric, a, d)))
-                .collect(),
-        };
-        let file = format!("robustness-{d}.png");
-        let path = out.join(&file);
-        box_figure(
-            &path,
-            &format!(
+        let figure = VariantFigure {
+            file: format!("robustness-{d}.png"),
+            alt: format!("Robustness on {d}"),
+            caption: format!(
                 "Robustness on {d}: a dot per run; fault impact and recovered fitness are its medians over the perturbations"
             ),
-            &[
-                panel(Metric::ReevaluatedFitness, "nominal fitness (re-evaluated)"),
-                panel(Metric::FaultImpact, "fault impact"),
-                panel(Metric::RecoveredFitness, "recovered fitness"),
+            panels: &[
+                (Metric::ReevaluatedFitness, "nominal fitness (re-evaluated)"),
+                (Metric::FaultImpact, "fault impact"),
+                (Metric::RecoveredFitness, "recovered fitness"),
             ],
-        )?;
-        let _ = writeln!(md, "![Robustness on {d}]({file})\n");
+        };
+        let path = figure.draw(out, &algorithms, &|m, a| values(&runs, m, a, d), &mut md)?;
         figures.push(path);
     }
 
@@ -307,6 +297,45 @@ pub fn section(
     }
     md.push_str(&verdict(&all_rows));
     Ok((md, figures))
+}
+
+/// A figure of box plots, a panel per metric and a box per variant, embedded in the report.
+pub(super) struct VariantFigure<'a> {
+    pub file: String,
+    pub alt: String,
+    pub caption: String,
+    /// Each panel's metric and title.
+    pub panels: &'a [(Metric, &'a str)],
+}
+
+impl VariantFigure<'_> {
+    /// Draws it into `out` from `values(metric, variant)` (a value per run), embeds it in
+    /// `md`, and returns its path.
+    pub fn draw(
+        &self,
+        out: &Path,
+        variants: &[Variant],
+        values: &dyn Fn(Metric, Variant) -> Vec<f64>,
+        md: &mut String,
+    ) -> Result<PathBuf> {
+        let panels: Vec<BoxPanel> = self
+            .panels
+            .iter()
+            .map(|&(metric, title)| BoxPanel {
+                paired: false,
+                title: title.to_string(),
+                axis: metric.axis().to_string(),
+                boxes: variants
+                    .iter()
+                    .map(|&v| (v.to_string(), values(metric, v)))
+                    .collect(),
+            })
+            .collect();
+        let path = out.join(&self.file);
+        box_figure(&path, &self.caption, &panels)?;
+        let _ = writeln!(md, "![{}]({})\n", self.alt, self.file);
+        Ok(path)
+    }
 }
 
 /// Which side a pairing's diversity is on: MAP-Elites against SSGA, heterogeneous

@@ -3,8 +3,8 @@
 //! trained in (held in) and on those none was (held out), with the tests of the rest of
 //! the report and what the numbers say.
 
+use super::report::VariantFigure;
 use super::table::{MeasureSettings, Row};
-use crate::analysis::plots::{BoxPanel, box_figure};
 use crate::analysis::results::{Metric, difficulty_rank};
 use crate::analysis::stats;
 use crate::analysis::tables::{Pairing, TableSpec, TestRow, comparison_markdown, table_rows_of};
@@ -202,30 +202,20 @@ pub fn section(
 
     let mut figures = Vec::new();
     for d in &difficulties {
-        let panel = |metric: Metric, title: &str| BoxPanel {
-            paired: false,
-            title: title.to_string(),
-            axis: metric.axis().to_string(),
-            boxes: variants
-                .iter()
-                .map(|&v| (v.to_string(), values(&runs, metric, v, d)))
-                .collect(),
-        };
-        let file = format!("training-{d}.png");
-        let path = out.join(&file);
-        box_figure(
-            &path,
-            &format!(
+        let figure = VariantFigure {
+            file: format!("training-{d}.png"),
+            alt: format!("Evolving for robustness on {d}"),
+            caption: format!(
                 "Evolving for robustness on {d}: a dot per run, medians over each kind of perturbation"
             ),
-            &[
-                panel(Metric::ReevaluatedFitness, "nominal"),
-                panel(Metric::HeldInFitness, "held-in perturbed"),
-                panel(Metric::HeldOutFitness, "held-out perturbed"),
-                panel(Metric::HeldOutRecovered, "held-out recovered"),
+            panels: &[
+                (Metric::ReevaluatedFitness, "nominal"),
+                (Metric::HeldInFitness, "held-in perturbed"),
+                (Metric::HeldOutFitness, "held-out perturbed"),
+                (Metric::HeldOutRecovered, "held-out recovered"),
             ],
-        )?;
-        let _ = writeln!(md, "![Evolving for robustness on {d}]({file})\n");
+        };
+        let path = figure.draw(out, &variants, &|m, v| values(&runs, m, v, d), &mut md)?;
         figures.push(path);
     }
 
