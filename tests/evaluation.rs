@@ -4,6 +4,7 @@ mod common;
 
 use common::setup::{in_pool, shipped_scene, weights_from};
 use sheepdog::evo::{evaluate, evaluate_all, trial_seed};
+use sheepdog::sim::environment::TrialScenes;
 use sheepdog::sim::{Simulator, Team, Weights};
 
 fn simulator(name: &str) -> Simulator {
@@ -45,8 +46,9 @@ fn results_are_identical_on_one_and_two_threads() {
     let genomes: Vec<Weights> = (0..6).map(weights_from).collect();
     let teams: Vec<Team> = genomes.iter().map(Team::Homogeneous).collect();
     let seeds = |i: usize| (0..3).map(|t| trial_seed(9, 1, i as u64, t)).collect();
-    let one = in_pool(1, || evaluate_all(&sim, &teams, seeds));
-    let two = in_pool(2, || evaluate_all(&sim, &teams, seeds));
+    let scenes = TrialScenes::fixed(&sim.scene);
+    let one = in_pool(1, || evaluate_all(&scenes, &teams, seeds));
+    let two = in_pool(2, || evaluate_all(&scenes, &teams, seeds));
     assert_eq!(one, two);
     // And evaluating one swarm alone gives what it got among the others.
     let alone = in_pool(2, || evaluate(&sim, teams[4], &seeds(4)));

@@ -4,6 +4,7 @@
 //! Each trial is a pure function of its seed and results are gathered in a fixed order, so
 //! the numbers are bit-identical whatever the number of threads.
 
+use crate::sim::environment::TrialScenes;
 use crate::sim::rng::derive_seed;
 use crate::sim::{Descriptors, Simulator, Team, TrialOutcome};
 use rayon::prelude::*;
@@ -58,14 +59,15 @@ pub fn evaluate(sim: &Simulator, team: Team, seeds: &[u64]) -> Evaluation {
     Evaluation::from_trials(trials)
 }
 
-/// Evaluates many swarms, swarm `i` on the seeds `seeds(i)`, with every trial of every swarm
-/// one parallel task (a generation's 300 trials keep all cores busy, where 3 would not).
+/// Evaluates many swarms, swarm `i` on the seeds `seeds(i)`, each trial in the scene its
+/// training gives it, with every trial of every swarm one parallel task (a generation's
+/// 300 trials keep all cores busy, where 3 would not).
 pub fn evaluate_all(
-    sim: &Simulator,
+    scenes: &TrialScenes,
     teams: &[Team],
     seeds: impl Fn(usize) -> Vec<u64> + Sync,
 ) -> Vec<Evaluation> {
-    evaluate_all_with(|team, seed| sim.run_trial(team, seed), teams, seeds)
+    evaluate_all_with(|team, seed| scenes.run_trial(team, seed), teams, seeds)
 }
 
 /// `evaluate_all` with trials run by `run_trial` (a perturbed scene's, say).

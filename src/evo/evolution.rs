@@ -7,7 +7,7 @@
 use super::algorithm::{Algorithm, GenomeKind, Search};
 use super::archive::{Archive, Individual};
 use super::ask::{Ask, Score, Stage};
-use super::evaluation::{Evaluation, evaluate_all_with, trial_seed};
+use super::evaluation::{Evaluation, evaluate_all, trial_seed};
 use super::genome::{Decoder, Genome, team};
 use super::metrics::GenerationMetrics;
 use super::operators::{Variation, tournament, vary};
@@ -15,10 +15,9 @@ use super::resampling::{
     Resampling, chosen, evaluations_of, fold_evaluation, rebuilt, resample_seed,
 };
 use super::settings::Settings;
-use crate::sim::Team;
-use crate::sim::environment::TrialScenes;
 use crate::sim::network::Weights;
 use crate::sim::rng::{Rng, derive_seed};
+use crate::sim::{Team, environment::TrialScenes};
 use serde::{Deserialize, Serialize};
 
 /// Distinguishes the operators' stream from the trials' streams of a master seed.
@@ -339,11 +338,7 @@ pub fn evaluate_asked(setup: &Setup, ask: &Ask) -> Vec<Evaluation> {
     let controllers: Vec<Vec<Weights>> =
         ask.genomes.iter().map(|g| decoder.controllers(g)).collect();
     let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
-    evaluate_all_with(
-        |team, seed| setup.scenes.run_trial(team, seed),
-        &teams,
-        |i| ask.seeds[i].clone(),
-    )
+    evaluate_all(setup.scenes, &teams, |i| ask.seeds[i].clone())
 }
 
 #[cfg(test)]

@@ -51,6 +51,10 @@ fn whole_randomised_trials_agree_with_the_reference_statistically() {
         .collect();
     let environments: std::collections::BTreeSet<usize> =
         (0..TRIALS).map(|s| grid.index_of(&grid.draw(s))).collect();
+    println!(
+        "randomised: {TRIALS} trials in {} environments",
+        environments.len()
+    );
     assert!(
         environments.len() >= 20,
         "60 trials draw most of the 27 environments: {}",

@@ -12,7 +12,7 @@
 pub mod report;
 
 use super::runs::MeasuredRun;
-use crate::evo::evaluation::{Evaluation, evaluate_all_with};
+use crate::evo::evaluation::{Evaluation, evaluate_all};
 use crate::evo::genome::team;
 use crate::evo::{Archive, Genome, Individual};
 use crate::experiment::atomic::write_ron_atomic;
@@ -147,11 +147,7 @@ pub fn correct(run: &MeasuredRun, trials: u32) -> (Archive, CorrectedMetrics) {
     let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
     let seeds = corrected_seeds(run.experiment.seed, trials);
     let scenes = TrialScenes::new(&run.experiment.scene, &run.experiment.training);
-    let evaluations = evaluate_all_with(
-        |team, seed| scenes.run_trial(team, seed),
-        &teams,
-        |_| seeds.clone(),
-    );
+    let evaluations = evaluate_all(&scenes, &teams, |_| seeds.clone());
     let archive = reinserted(run.experiment.settings.bins, &genomes, &evaluations);
     let metrics = CorrectedMetrics::of(&archive, trials, genomes.len());
     (archive, metrics)

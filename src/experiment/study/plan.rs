@@ -164,4 +164,22 @@ mod tests {
         assert_eq!(modified(&path), before);
         assert_eq!(load_plan(out.path()).unwrap().unwrap(), back);
     }
+
+    #[test]
+    fn the_plan_keeps_each_experiments_training_grid() {
+        let study = load_study(Path::new("scenes/study-robust-quick.ron")).unwrap();
+        let out = tempfile::tempdir().unwrap();
+        let path = write_plan(&study, out.path()).unwrap();
+        let back = load_plan(out.path()).unwrap().unwrap();
+        assert_eq!(back.experiments.len(), study.experiments.len());
+        for (a, b) in back.experiments.iter().zip(&study.experiments) {
+            assert_eq!((&a.name, &a.training), (&b.name, &b.training));
+        }
+        let dir = path.parent().unwrap();
+        assert!(dir.join("environments.ron").exists());
+        assert!(
+            !dir.join("environments-2.ron").exists(),
+            "one grid, one copy"
+        );
+    }
 }

@@ -2,7 +2,7 @@
 //! environment each trial's seed draws (docs/MODEL.md §19), each environment made ready
 //! (a `PerturbedScene`) the first time a trial draws it and kept for the rest.
 
-use super::{EnvironmentGrid, Training};
+use super::grid::{EnvironmentGrid, Training};
 use crate::sim::perturbation::{Perturbation, PerturbedScene};
 use crate::sim::scene::Scene;
 use crate::sim::simulator::Simulator;

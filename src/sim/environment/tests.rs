@@ -1,7 +1,11 @@
+use super::grid::ENVIRONMENT_STREAM;
 use super::*;
 use crate::sim::Team;
 use crate::sim::network::random_weights;
 use crate::sim::perturbation::{Change, PerturbedScene};
+use crate::sim::perturbation::{Perturbation, TimedChange};
+use crate::sim::rng::{Rng, derive_seed};
+use crate::sim::scene::Scene;
 use crate::sim::test_support::easy_scene;
 
 fn level(name: &str, changes: Vec<TimedChange>) -> Perturbation {

@@ -1,0 +1,260 @@
+//! The environment grid (docs/MODEL.md §19): its dimensions and levels, the environment a
+//! trial's seed draws, its perturbation and place in the grid, whether the grid covers a
+//! perturbation, every check of it; and `Training`, how a run's trials are set.
+
+use crate::sim::perturbation::{Perturbation, TimedChange};
+use crate::sim::rng::{Rng, derive_seed};
+use crate::sim::scene::{FieldProblem, Scene};
+use serde::{Deserialize, Serialize};
+
+/// Distinguishes the environment draw from the other streams of a trial's seed.
+pub(super) const ENVIRONMENT_STREAM: u64 = 0x0065_6e76_6972_6f6e; // "environ"
+
+/// The most environments a grid may hold (the product of its dimensions' levels): 4⁶, the
+/// grid of the QED study's swarm tasks.
+pub const MAX_ENVIRONMENTS: u64 = 4096;
+
+/// Named dimensions of change, each with its levels.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "EnvironmentGrid")]
+pub struct EnvironmentGrid {
+    pub dimensions: Vec<Dimension>,
+}
+
+/// One kind of change at its levels: level 0 changes nothing, the others are
+/// perturbations (their names label the level: "noise-0.1").
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Dimension {
+    pub name: String,
+    /// What it varies, in words.
+    #[serde(default)]
+    pub about: String,
+    pub levels: Vec<Perturbation>,
+}
+
+/// How a run's trials are set (docs/MODEL.md §19).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum Training {
+    /// Every trial in the run's scene, as the thesis.
+    #[default]
+    Fixed,
+    /// Every trial in an environment of the grid, drawn from the trial's seed.
+    Randomised(EnvironmentGrid),
+}
+
+impl Training {
+    pub fn is_fixed(&self) -> bool {
+        *self == Training::Fixed
+    }
+
+    /// The grid trials are drawn from, if they are.
+    pub fn grid(&self) -> Option<&EnvironmentGrid> {
+        match self {
+            Training::Fixed => None,
+            Training::Randomised(grid) => Some(grid),
+        }
+    }
+
+    /// Whether the run's training covers `p`: the unperturbed scene always; under
+    /// randomised training, every perturbation the grid holds as an environment.
+    pub fn covers(&self, p: &Perturbation) -> bool {
+        match self {
+            Training::Fixed => p.changes.is_empty(),
+            Training::Randomised(grid) => grid.covers(p),
+        }
+    }
+}
+
+impl EnvironmentGrid {
+    /// How many environments the grid holds.
+    pub fn count(&self) -> u64 {
+        self.dimensions
+            .iter()
+            .map(|d| d.levels.len() as u64)
+            .product()
+    }
+
+    /// The environment of the trial with seed `seed`: one level per dimension, in
+    /// dimension order, each uniform, from the stream derive_seed(seed, ["environ"]).
+    pub fn draw(&self, seed: u64) -> Vec<u32> {
+        let mut rng = Rng::new(derive_seed(seed, &[ENVIRONMENT_STREAM]));
+        self.dimensions
+            .iter()
+            .map(|d| rng.below(d.levels.len() as u64) as u32)
+            .collect()
+    }
+
+    /// The environment's place in the grid, the first dimension varying slowest.
+    pub fn index_of(&self, levels: &[u32]) -> usize {
+        self.dimensions
+            .iter()
+            .zip(levels)
+            .fold(0, |i, (d, &l)| i * d.levels.len() + l as usize)
+    }
+
+    /// The environment at `index` of the grid (`index_of`'s inverse).
+    pub fn levels_at(&self, mut index: usize) -> Vec<u32> {
+        let mut levels = vec![0; self.dimensions.len()];
+        for (k, d) in self.dimensions.iter().enumerate().rev() {
+            levels[k] = (index % d.levels.len()) as u32;
+            index /= d.levels.len();
+        }
+        levels
+    }
+
+    /// The environment of `levels` as a perturbation: its levels' changes in dimension
+    /// order, named by the levels that change something ("stop-2+noise-0.1"; "nominal"
+    /// when none does).
+    pub fn perturbation(&self, levels: &[u32]) -> Perturbation {
+        let chosen: Vec<&Perturbation> = self
+            .dimensions
+            .iter()
+            .zip(levels)
+            .map(|(d, &l)| &d.levels[l as usize])
+            .filter(|level| !level.changes.is_empty())
+            .collect();
+        if chosen.is_empty() {
+            return Perturbation::none();
+        }
+        let names: Vec<&str> = chosen.iter().map(|l| l.name.as_str()).collect();
+        let abouts: Vec<&str> = chosen.iter().map(|l| l.about.as_str()).collect();
+        Perturbation {
+            name: names.join("+"),
+            about: abouts.join("; "),
+            changes: chosen.iter().flat_map(|l| l.changes.clone()).collect(),
+        }
+    }
+
+    /// Whether some environment of the grid makes exactly `p`'s changes (in any order).
+    pub fn covers(&self, p: &Perturbation) -> bool {
+        let wanted = sorted_changes(&p.changes);
+        (0..self.count() as usize)
+            .any(|i| sorted_changes(&self.perturbation(&self.levels_at(i)).changes) == wanted)
+    }
+
+    /// Every way in which the grid cannot set `scene`'s trials, with the dotted path of the
+    /// field (`dimensions[1].levels[2].changes[0].change.sigma`); empty when it can. Every
+    /// environment of the grid is checked, since levels that each apply may not together.
+    pub fn problems(&self, scene: &Scene) -> Vec<FieldProblem> {
+        let mut list = Vec::new();
+        let mut add = |field: String, message: String| {
+            let p = FieldProblem { field, message };
+            if !list.contains(&p) {
+                list.push(p);
+            }
+        };
+        if self.dimensions.is_empty() {
+            add("dimensions".into(), "lists no dimension".into());
+        }
+        for (i, d) in self.dimensions.iter().enumerate() {
+            let at = format!("dimensions[{i}]");
+            if !is_name(&d.name) {
+                add(
+                    format!("{at}.name"),
+                    format!(
+                        "`{}` names a column and a figure's axis: use letters, digits, -, _ and .",
+                        d.name
+                    ),
+                );
+            }
+            if self.dimensions[..i].iter().any(|o| o.name == d.name) {
+                add(
+                    format!("{at}.name"),
+                    format!("`{}` names two dimensions", d.name),
+                );
+            }
+            if d.levels.is_empty() {
+                add(
+                    format!("{at}.levels"),
+                    "lists no level: level 0, the unperturbed scene, comes first".into(),
+                );
+            }
+            if let Some(first) = d.levels.first()
+                && !first.changes.is_empty()
+            {
+                add(
+                    format!("{at}.levels[0].changes"),
+                    "level 0 must be the unperturbed scene: no changes".into(),
+                );
+            }
+            for (l, level) in d.levels.iter().enumerate() {
+                if !is_name(&level.name) {
+                    add(
+                        format!("{at}.levels[{l}].name"),
+                        format!(
+                            "`{}` labels a cell: use letters, digits, -, _ and .",
+                            level.name
+                        ),
+                    );
+                }
+                if d.levels[..l].iter().any(|o| o.name == level.name) {
+                    add(
+                        format!("{at}.levels[{l}].name"),
+                        format!("`{}` names two levels", level.name),
+                    );
+                }
+                if l > 0 && level.changes.is_empty() {
+                    add(
+                        format!("{at}.levels[{l}].changes"),
+                        "only level 0 is the unperturbed scene: this level must change something"
+                            .into(),
+                    );
+                }
+                for p in level.problems(scene) {
+                    add(format!("{at}.levels[{l}].{}", p.field), p.message);
+                }
+            }
+        }
+        let count = self.count();
+        if count > MAX_ENVIRONMENTS {
+            add(
+                "dimensions".into(),
+                format!(
+                    "{count} environments: at most {MAX_ENVIRONMENTS} (the product of the levels)"
+                ),
+            );
+        }
+        if list.is_empty() {
+            list.extend(self.impossible_environment(scene));
+        }
+        list
+    }
+}
+
+impl EnvironmentGrid {
+    /// The first environment whose levels, each possible alone, are impossible together.
+    fn impossible_environment(&self, scene: &Scene) -> Option<FieldProblem> {
+        let (levels, problem) = (0..self.count() as usize)
+            .map(|i| self.levels_at(i))
+            .find_map(|l| self.perturbation(&l).problems(scene).pop().map(|p| (l, p)))?;
+        let named: Vec<String> = self
+            .dimensions
+            .iter()
+            .zip(&levels)
+            .map(|(d, &l)| format!("{} = {}", d.name, d.levels[l as usize].name))
+            .collect();
+        Some(FieldProblem {
+            field: "dimensions".into(),
+            message: format!(
+                "the environment {} cannot apply: {}",
+                named.join(", "),
+                problem.message
+            ),
+        })
+    }
+}
+
+/// A file's name for a thing, as a column value or a figure's label.
+fn is_name(s: &str) -> bool {
+    !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+}
+
+/// Changes in an order that does not depend on how they were listed.
+fn sorted_changes(changes: &[TimedChange]) -> Vec<String> {
+    let mut keys: Vec<String> = changes.iter().map(|c| format!("{c:?}")).collect();
+    keys.sort();
+    keys
+}
