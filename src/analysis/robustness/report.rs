@@ -3,7 +3,7 @@
 //! as box plots, per-perturbation means, the same pairwise tests as the rest of the
 //! report, and what the numbers say about diversity and robustness.
 
-use super::table::{BaselineRow, MeasureSettings, Row};
+use super::table::{BaselineRow, MeasureSettings, Row, rows_by_run};
 use crate::analysis::plots::{BoxPanel, box_figure};
 use crate::analysis::results::{Metric, difficulty_rank};
 use crate::analysis::stats;
@@ -37,18 +37,9 @@ fn run_values(
         .filter(|p| p.changes.is_empty())
         .map(|p| p.name.as_str())
         .collect();
-    let mut keys: Vec<(&str, u32)> = rows
-        .iter()
-        .map(|r| (r.experiment.as_str(), r.run))
-        .collect();
-    keys.sort();
-    keys.dedup();
-    keys.into_iter()
-        .map(|(e, run)| {
-            let mine: Vec<&Row> = rows
-                .iter()
-                .filter(|r| r.experiment == e && r.run == run)
-                .collect();
+    rows_by_run(rows)
+        .into_iter()
+        .map(|mine| {
             let perturbed: Vec<&&Row> = mine
                 .iter()
                 .filter(|r| !unperturbed.contains(&r.perturbation.as_str()))
@@ -56,7 +47,7 @@ fn run_values(
             let impacts: Vec<f64> = perturbed.iter().map(|r| r.fault_impact()).collect();
             let recovered: Vec<f64> = perturbed.iter().map(|r| r.recovered).collect();
             RunValues {
-                algorithm: variant_of(e, mine[0].algorithm),
+                algorithm: variant_of(&mine[0].experiment, mine[0].algorithm),
                 difficulty: mine[0].difficulty.clone(),
                 archive: mine[0].archive_fitness,
                 nominal: mine[0].nominal,

@@ -48,6 +48,24 @@ pub struct Row {
     pub seen: bool,
 }
 
+/// The rows of each run, runs in the order of (experiment, run), each run's rows in their
+/// order in `rows`.
+pub fn rows_by_run(rows: &[Row]) -> Vec<Vec<&Row>> {
+    let mut keys: Vec<(&str, u32)> = rows
+        .iter()
+        .map(|r| (r.experiment.as_str(), r.run))
+        .collect();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter()
+        .map(|(e, run)| {
+            rows.iter()
+                .filter(|r| r.experiment == e && r.run == run)
+                .collect()
+        })
+        .collect()
+}
+
 impl Row {
     /// Nominal − perturbed: what the perturbation cost the champion.
     pub fn fault_impact(&self) -> f64 {

@@ -4,7 +4,7 @@
 //! the report and what the numbers say.
 
 use super::report::VariantFigure;
-use super::table::{MeasureSettings, Row};
+use super::table::{MeasureSettings, Row, rows_by_run};
 use crate::analysis::results::{Metric, difficulty_rank};
 use crate::analysis::stats;
 use crate::analysis::tables::{Pairing, TableSpec, TestRow, comparison_markdown, table_rows_of};
@@ -51,18 +51,9 @@ fn run_values(
     settings: &MeasureSettings,
     variant_of: &dyn Fn(&str, Algorithm) -> Variant,
 ) -> Vec<RunValues> {
-    let mut keys: Vec<(&str, u32)> = rows
-        .iter()
-        .map(|r| (r.experiment.as_str(), r.run))
-        .collect();
-    keys.sort();
-    keys.dedup();
-    keys.into_iter()
-        .map(|(e, run)| {
-            let mine: Vec<&Row> = rows
-                .iter()
-                .filter(|r| r.experiment == e && r.run == run)
-                .collect();
+    rows_by_run(rows)
+        .into_iter()
+        .map(|mine| {
             let d = &mine[0].difficulty;
             let (held_in, held_out) = held_in_and_out(rows, settings, d);
             let median = |names: &[&str], f: fn(&Row) -> f64| {
@@ -74,7 +65,7 @@ fn run_values(
                 stats::median(&v)
             };
             RunValues {
-                variant: variant_of(e, mine[0].algorithm),
+                variant: variant_of(&mine[0].experiment, mine[0].algorithm),
                 difficulty: d.clone(),
                 nominal: mine[0].nominal,
                 held_in: median(&held_in, |r| r.perturbed),
