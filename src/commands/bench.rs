@@ -37,7 +37,8 @@ pub struct Args {
     every_perturbation: bool,
     /// Time trials of randomised training in this environment file's grid (each in the
     /// environment its seed draws, docs/MODEL.md §19) against the unperturbed scene's, in
-    /// turn (--rounds times, on one thread), and print how many times as long they take.
+    /// turn (--rounds times, on one thread), and print how many times as long they take
+    /// [default: none].
     #[arg(long, value_name = "FILE",
           conflicts_with_all = ["animation", "perturbation", "threads", "every_perturbation"])]
     training: Option<PathBuf>,
