@@ -18,11 +18,27 @@ pub struct Mutation {
     pub breaks: bool,
 }
 
-/// Positions of the numbers in `text`: (start, end).
+/// Positions of the numbers in `text`: (start, end). Digits inside a quoted string are
+/// part of a name ("slow-dogs-0.5"), not a number.
 pub fn numbers(text: &[u8]) -> Vec<(usize, usize)> {
     let mut found = Vec::new();
     let mut k = 0;
+    let mut in_string = false;
     while k < text.len() {
+        if in_string {
+            match text[k] {
+                b'\\' => k += 1,
+                b'"' => in_string = false,
+                _ => {}
+            }
+            k += 1;
+            continue;
+        }
+        if text[k] == b'"' {
+            in_string = true;
+            k += 1;
+            continue;
+        }
         let starts = text[k].is_ascii_digit()
             || (text[k] == b'-' && text.get(k + 1).is_some_and(u8::is_ascii_digit));
         let after_word = k > 0 && (text[k - 1].is_ascii_alphanumeric() || text[k - 1] == b'_');
