@@ -157,8 +157,7 @@ pub fn keep_showing(
         .experiment
         .as_ref()
         .map_or(&showing.training, |e| &e.training)
-        .grid()
-        .cloned();
+        .clone();
     let dogs = scene.dogs.count as usize;
     let n = showing.replays;
     showing.replays += 1;
@@ -233,10 +232,7 @@ pub fn keep_showing(
                 let swarm = Swarm::Networks(controllers);
                 let trial = Trial::new(Simulator::new(&scene), &swarm, of_dog, seed, label);
                 // As evaluated: under randomised training, in the environment the seed drew.
-                match training.as_ref().filter(|_| recorded).and_then(|g| {
-                    let p = g.perturbation(&g.draw(seed));
-                    (!p.changes.is_empty()).then_some(p)
-                }) {
+                match recorded.then(|| training.environment_of(seed)).flatten() {
                     Some(p) => Trial {
                         label: format!("{} in training environment {}", trial.label, p.name),
                         ..trial.perturbed_by(&p)

@@ -176,13 +176,9 @@ fn bench_every_perturbation(args: &Args, scene: &Scene) -> Result<()> {
     }
     for p in &set {
         let perturbed = PerturbedScene::new(scene, p);
-        let (mut ratios, mut rates) = (Vec::new(), Vec::new());
-        for _ in 0..args.rounds {
-            let nominal = measure(&sim, 1, budget).map_err(anyhow::Error::msg)?;
-            let under = measure_perturbed(&perturbed, 1, budget).map_err(anyhow::Error::msg)?;
-            ratios.push(nominal.trials_per_second / under.trials_per_second);
-            rates.push(under.trials_per_second);
-        }
+        let (ratios, rates) = alternating(args.rounds, &sim, budget, || {
+            measure_perturbed(&perturbed, 1, budget)
+        })?;
         let (low, ratio, high) = spread(&ratios);
         let rate = spread(&rates).1;
         if args.json {
@@ -220,13 +216,9 @@ fn bench_training(args: &Args, scene: &Scene, path: &std::path::Path) -> Result<
     let scenes = TrialScenes::new(scene, &Training::Randomised(grid));
     let budget = Duration::from_secs_f64(args.seconds);
     let sim = Simulator::new(scene);
-    let (mut ratios, mut rates) = (Vec::new(), Vec::new());
-    for _ in 0..args.rounds {
-        let nominal = measure(&sim, 1, budget).map_err(anyhow::Error::msg)?;
-        let drawn = measure_training(&scenes, 1, budget).map_err(anyhow::Error::msg)?;
-        ratios.push(nominal.trials_per_second / drawn.trials_per_second);
-        rates.push(drawn.trials_per_second);
-    }
+    let (ratios, rates) = alternating(args.rounds, &sim, budget, || {
+        measure_training(&scenes, 1, budget)
+    })?;
     let (low, ratio, high) = spread(&ratios);
     let rate = spread(&rates).1;
     if args.json {
@@ -256,6 +248,25 @@ fn bench_training(args: &Args, scene: &Scene, path: &std::path::Path) -> Result<
         );
     }
     Ok(())
+}
+
+/// `rounds` times, the unperturbed scene then `other` on one thread, each for `budget`:
+/// per round, the ratio of their times (unperturbed trials per second over `other`'s),
+/// and `other`'s trials per second.
+fn alternating(
+    rounds: u32,
+    sim: &Simulator,
+    budget: Duration,
+    other: impl Fn() -> Result<Throughput, String>,
+) -> Result<(Vec<f64>, Vec<f64>)> {
+    let (mut ratios, mut rates) = (Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        let nominal = measure(sim, 1, budget).map_err(anyhow::Error::msg)?;
+        let under = other().map_err(anyhow::Error::msg)?;
+        ratios.push(nominal.trials_per_second / under.trials_per_second);
+        rates.push(under.trials_per_second);
+    }
+    Ok((ratios, rates))
 }
 
 /// The least, the median (the mean of the middle two of an even count) and the greatest

@@ -208,9 +208,7 @@ impl ReplaySource {
     /// What the trial of `seed` was run under when the run evaluated it: the environment
     /// its seed draws under randomised training; None for the scene as it is.
     pub fn environment_of(&self, seed: u64) -> Option<Perturbation> {
-        let grid = self.training.grid()?;
-        let p = grid.perturbation(&grid.draw(seed));
-        (!p.changes.is_empty()).then_some(p)
+        self.training.environment_of(seed)
     }
 
     /// One of the elite's trials recorded step by step for an animation: from `seed`,

@@ -56,6 +56,14 @@ impl Training {
         }
     }
 
+    /// What the trial of seed `seed` is run under: the environment it draws under
+    /// randomised training; None when that is the scene as it is, or training is fixed.
+    pub fn environment_of(&self, seed: u64) -> Option<Perturbation> {
+        let grid = self.grid()?;
+        let p = grid.perturbation(&grid.draw(seed));
+        (!p.changes.is_empty()).then_some(p)
+    }
+
     /// Whether the run's training covers `p`: the unperturbed scene always; under
     /// randomised training, every perturbation the grid holds as an environment.
     pub fn covers(&self, p: &Perturbation) -> bool {

@@ -3,7 +3,7 @@
 //! (a `PerturbedScene`) the first time a trial draws it and kept for the rest.
 
 use super::grid::{EnvironmentGrid, Training};
-use crate::sim::perturbation::{Perturbation, PerturbedScene};
+use crate::sim::perturbation::PerturbedScene;
 use crate::sim::scene::Scene;
 use crate::sim::simulator::Simulator;
 use crate::sim::team::Team;
@@ -36,22 +36,6 @@ impl TrialScenes {
     /// The unperturbed scene's simulator.
     pub fn simulator(&self) -> &Simulator {
         &self.nominal
-    }
-
-    pub fn training(&self) -> &Training {
-        &self.training
-    }
-
-    /// The levels the trial of seed `seed` is run at, under randomised training.
-    pub fn environment_of(&self, seed: u64) -> Option<Vec<u32>> {
-        self.training.grid().map(|g| g.draw(seed))
-    }
-
-    /// What the trial of seed `seed` is run under: None for the scene as it is.
-    pub fn perturbation_of(&self, seed: u64) -> Option<Perturbation> {
-        let grid = self.training.grid()?;
-        let p = grid.perturbation(&grid.draw(seed));
-        (!p.changes.is_empty()).then_some(p)
     }
 
     /// The trial of seed `seed`, in the scene its training gives it. A trial that draws

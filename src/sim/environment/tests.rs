@@ -210,7 +210,8 @@ fn a_grid_of_more_than_4096_environments_is_refused() {
 fn each_trial_runs_in_the_environment_its_seed_draws() {
     let scene = easy_scene();
     let g = grid();
-    let scenes = TrialScenes::new(&scene, &Training::Randomised(g.clone()));
+    let training = Training::Randomised(g.clone());
+    let scenes = TrialScenes::new(&scene, &training);
     let weights = random_weights(&mut Rng::new(3));
     let team = Team::Homogeneous(&weights);
     let mut drawn = [false; 6];
@@ -220,7 +221,7 @@ fn each_trial_runs_in_the_environment_its_seed_draws() {
         let expected = PerturbedScene::new(&scene, &g.perturbation(&levels)).run_trial(team, seed);
         assert_eq!(scenes.run_trial(team, seed), expected, "seed {seed}");
         let nominal = levels == [0, 0];
-        assert_eq!(scenes.perturbation_of(seed).is_none(), nominal);
+        assert_eq!(training.environment_of(seed).is_none(), nominal);
         if nominal {
             assert_eq!(
                 scenes.run_trial(team, seed),
