@@ -24,6 +24,7 @@ fn individuals(n: usize, genome: impl Fn(&mut Rng) -> Genome) -> Vec<Individual>
             },
             // Seeds above 2⁶³ too: they must survive as unsigned integers.
             seeds: (0..3).map(|_| rng.next_u64()).collect(),
+            environment: vec![],
         })
         .collect()
 }

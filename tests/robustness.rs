@@ -118,6 +118,7 @@ fn a_swarm_that_never_moves_is_scored_by_fresh_trials_not_by_its_record() {
                 dog_pen: 0.5,
             },
             seeds: (0..3).map(|t| trial_seed(4, 2, k, t)).collect(),
+            environment: vec![],
         })
         .collect();
     forge_final_population(&run, still);

@@ -143,7 +143,7 @@ fn the_quick_study_is_the_study_shrunk() {
 }
 
 /// The quick robust study is the robust study, smaller, and both train their randomised
-/// experiments in the shipped environments.
+/// and QED experiments in the shipped environments.
 #[test]
 fn the_quick_robust_study_is_the_robust_study_shrunk() {
     use sheepdog::experiment::environment_file::load_environments;
@@ -174,5 +174,16 @@ fn the_quick_robust_study_is_the_robust_study_shrunk() {
             "mhom-rt-difficult"
         ]
     );
+    let Training::Randomised(grid) = shipped else {
+        unreachable!()
+    };
+    let qed = Training::Qed(grid);
+    let by_environment: Vec<&str> = full
+        .experiments
+        .iter()
+        .filter(|e| e.training == qed)
+        .map(|e| e.name.as_str())
+        .collect();
+    assert_eq!(by_environment, ["mhom-qed-easy", "mhom-qed-difficult"]);
     assert!(full.robustness.is_some() && quick.robustness.is_some());
 }

@@ -70,6 +70,9 @@ class Ask:
     """(n, trials) uint64 trial seeds each swarm is to be evaluated on."""
     reevaluation: bool
     """True when it re-samples archived elites rather than new offspring."""
+    environments: np.ndarray
+    """(n, dimensions) under QED the levels of the environment every trial of swarm i
+    runs in; (n, 0) otherwise. ``advance`` runs each swarm where its training puts it."""
 
 
 def _evaluation(d: dict) -> Evaluation:
@@ -238,8 +241,11 @@ class Evolution(_RunFiles):
     Give an experiment file, or `scene` (a Scene or a name) and `algorithm` (shom, shet,
     mhom, mhet, ashet, amhet) with the study's settings; `seed`, `population`,
     `generations`, `evaluations` and `resampling` change them as ``sheepdog evolve``'s
-    flags do; `reference` is the reference archive ASHET and AMHET allocate from. Evaluated
-    on the seeds it asks with, it makes the same run as ``sheepdog evolve``, bit for bit.
+    flags do; `reference` is the reference archive ASHET and AMHET allocate from;
+    `training` (randomised training) or `qed` (QED, for mhom and mhet) is an environment
+    file, as ``--training`` and ``--qed`` take (docs/MODEL.md §19). Evaluated on the seeds
+    it asks with (and, under training or QED, by ``advance``, which runs every trial in its
+    environment), it makes the same run as ``sheepdog evolve``, bit for bit.
     """
 
     def __init__(
@@ -254,6 +260,8 @@ class Evolution(_RunFiles):
         generations: Optional[int] = None,
         evaluations: Optional[int] = None,
         resampling: Optional[str] = None,
+        training: Optional[PathLike] = None,
+        qed: Optional[PathLike] = None,
     ):
         fspath = lambda p: None if p is None else os.fspath(p)  # noqa: E731
         if scene is not None and not isinstance(scene, Scene):
@@ -268,6 +276,8 @@ class Evolution(_RunFiles):
             generations=_whole(generations, "generations", 0, 2**32 - 1),
             evaluations=_whole(evaluations, "evaluations"),
             resampling=resampling,
+            training=fspath(training),
+            qed=fspath(qed),
         )
 
     @classmethod
@@ -281,7 +291,9 @@ class Evolution(_RunFiles):
     def ask(self) -> Ask:
         """What the generation under way asks to have evaluated (the same until told)."""
         d = self._native.ask()
-        return Ask(d["generation"], d["genomes"], d["seeds"], d["reevaluation"])
+        return Ask(
+            d["generation"], d["genomes"], d["seeds"], d["reevaluation"], d["environments"]
+        )
 
     def tell(self, fitness, descriptors) -> bool:
         """The last ask's evaluations, row i swarm i's. True once the generation is done;

@@ -10,11 +10,13 @@ use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use sheepdog::evo::{Algorithm, Ask, Resampling, Score, evaluate_asked};
+use sheepdog::experiment::environment_file::load_environments;
 use sheepdog::experiment::experiment_file::{Overrides, default_settings};
 use sheepdog::experiment::run::reference::{load_reference, reference_controllers};
 use sheepdog::experiment::scene_file::load_named_scene;
 use sheepdog::experiment::{Experiment, load_experiment};
 use sheepdog::sim::Descriptors;
+use sheepdog::sim::environment::Training;
 use std::path::PathBuf;
 
 #[pyclass(module = "sheepdog", name = "Evolution")]
@@ -27,9 +29,10 @@ pub struct PyEvolution {
 #[pymethods]
 impl PyEvolution {
     /// An experiment file, or a scene and an algorithm (with the study's settings), and
-    /// the changes `sheepdog evolve`'s flags make.
+    /// the changes `sheepdog evolve`'s flags make: `training` (an environment file:
+    /// randomised training) or `qed` (an environment file: QED, for mhom and mhet).
     #[new]
-    #[pyo3(signature = (experiment=None, *, scene=None, algorithm=None, reference=None, seed=None, population=None, generations=None, evaluations=None, resampling=None))]
+    #[pyo3(signature = (experiment=None, *, scene=None, algorithm=None, reference=None, seed=None, population=None, generations=None, evaluations=None, resampling=None, training=None, qed=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         experiment: Option<PathBuf>,
@@ -41,10 +44,13 @@ impl PyEvolution {
         generations: Option<u32>,
         evaluations: Option<u64>,
         resampling: Option<&str>,
+        training: Option<PathBuf>,
+        qed: Option<PathBuf>,
     ) -> PyResult<Self> {
         let resampling = resampling
             .map(|r| r.parse::<Resampling>().map_err(|e| bad("resampling", e)))
             .transpose()?;
+        let named = experiment.is_none();
         let base = match (experiment, scene, algorithm) {
             (Some(path), None, None) => {
                 load_experiment(&path).map_err(|e| refused("experiment", e))?
@@ -80,17 +86,32 @@ impl PyEvolution {
                 ));
             }
         };
+        let grid = |argument: &str, path: &PathBuf| {
+            load_environments(Some(path), &[&base.scene]).map_err(|e| refused(argument, e))
+        };
+        let training = match (training, qed) {
+            (Some(_), Some(_)) => {
+                return Err(bad("qed", "give training (randomised) or qed, not both"));
+            }
+            (Some(path), None) => Some(Training::Randomised(grid("training", &path)?)),
+            (None, Some(path)) => Some(Training::Qed(grid("qed", &path)?)),
+            (None, None) => None,
+        };
+        let trained = named && training.is_some();
         let overrides = Overrides {
             population,
             generations,
             evaluations,
             resampling,
             seed,
-            training: None,
+            training,
         };
-        let experiment = overrides
+        let mut experiment = overrides
             .apply(base)
             .map_err(|(field, message)| bad(&field, message))?;
+        if trained {
+            experiment = experiment.named_by_training();
+        }
         let reference = reference
             .map(|p| load_reference(&p).map_err(|e| refused("reference", e)))
             .transpose()?;
@@ -116,8 +137,9 @@ impl PyEvolution {
 
     /// What the generation under way asks to have evaluated: a dict of `generation`,
     /// `genomes` (n, 110 × controllers: each swarm's controllers, decoded),
-    /// `seeds` (n, trials) and `reevaluation` (re-sampled elites rather than offspring).
-    /// Asking again before telling asks the same.
+    /// `seeds` (n, trials), `environments` (n, dimensions: under QED the levels every trial
+    /// of swarm i runs in; (n, 0) otherwise) and `reevaluation` (re-sampled elites rather
+    /// than offspring). Asking again before telling asks the same.
     fn ask<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         if self.finished() {
             return Err(bad("ask", "the run is finished"));
@@ -141,6 +163,13 @@ impl PyEvolution {
         d.set_item("reevaluation", ask.is_reevaluation())?;
         set_matrix(&d, "genomes", (n, width), swarms.concat())?;
         set_matrix(&d, "seeds", (n, trials), ask.seeds().concat())?;
+        let dimensions = ask.environments().first().map_or(0, Vec::len);
+        set_matrix(
+            &d,
+            "environments",
+            (n, dimensions),
+            ask.environments().concat(),
+        )?;
         self.pending = Some(ask);
         Ok(d)
     }

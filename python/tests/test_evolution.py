@@ -3,6 +3,7 @@ evaluated by `sheepdog.evaluate` on the seeds they give."""
 
 import csv
 import io
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -97,3 +98,31 @@ def test_a_run_stopped_by_evolve_resumes_in_python_to_the_same_end(tmp_path, cli
     )
     with pytest.raises(ValueError, match="^dir: .*holds no run to resume"):
         sheepdog.Evolution.resume(tmp_path / "empty")
+
+
+@pytest.mark.parametrize("flag, name, dimensions", [("training", "mhom-rt-easy", 0), ("qed", "mhom-qed-easy", 3)])
+def test_training_and_qed_make_the_runs_evolve_makes(tmp_path, cli, flag, name, dimensions):
+    environments = Path(__file__).resolve().parents[2] / "scenes" / "environments.ron"
+    flags = dict(population=6, generations=3, seed=4)
+    theirs = tmp_path / "evolve"
+    args = ["evolve", "--scene", "easy", "--algorithm", "mhom", f"--{flag}", environments]
+    args += [a for k, v in flags.items() for a in (f"--{k}", v)]
+    cli(*args, "--quiet", "--out", theirs)
+
+    evo = sheepdog.Evolution(scene="easy", algorithm="mhom", **flags, **{flag: environments})
+    assert evo.name == name
+    assert evo.ask().environments.shape == (6, dimensions)
+    while not evo.finished:
+        evo.advance()
+    ours = tmp_path / "python"
+    evo.save(ours)
+    for f in ["experiment.ron", "archive.ron", "population.ron"]:
+        assert (ours / f).read_text() == (theirs / f).read_text(), f
+
+
+def test_qed_on_an_ssga_is_refused_with_its_reason():
+    environments = Path(__file__).resolve().parents[2] / "scenes" / "environments.ron"
+    with pytest.raises(ValueError, match="QED indexes a MAP-Elites archive"):
+        sheepdog.Evolution(scene="easy", algorithm="shom", qed=environments)
+    with pytest.raises(ValueError, match="not both"):
+        sheepdog.Evolution(scene="easy", algorithm="mhom", qed=environments, training=environments)

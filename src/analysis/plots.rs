@@ -4,7 +4,7 @@
 use super::baselines::Yardstick;
 use super::results::{BatchResults, ExperimentResults, Metric};
 use super::stats;
-use crate::evo::archive::PLANES;
+use crate::evo::axis_names::AxisNames;
 use crate::evo::{Archive, Variant};
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
@@ -224,13 +224,14 @@ pub fn trend_figure(
     Ok(())
 }
 
-/// A flattened plane: its name, its (x, y) axes (0 = D, 1 = S, 2 = P) and, for each x then
-/// y bin, the best fitness along the hidden axis (None where no cell is filled).
-pub type Plane = (&'static str, [usize; 2], Vec<Vec<Option<f64>>>);
+/// A flattened plane: its name, its (x, y) axes (0 = D, 1 = S, 2 = P; under QED the
+/// environment axes first) and, for each x then y bin, the best fitness along the hidden
+/// axis (None where no cell is filled).
+pub type Plane = (String, [usize; 2], Vec<Vec<Option<f64>>>);
 
 /// The three flattened planes of an archive.
-pub fn flatten(archive: &Archive) -> [Plane; 3] {
-    PLANES.map(|(name, axes)| {
+pub fn flatten(archive: &Archive, names: &AxisNames) -> [Plane; 3] {
+    names.planes().map(|(name, axes)| {
         let grid = archive
             .plane(axes[0], axes[1])
             .into_iter()
@@ -240,10 +241,14 @@ pub fn flatten(archive: &Archive) -> [Plane; 3] {
     })
 }
 
-const AXIS_NAMES: [&str; 3] = ["D (dog–dog)", "S (dog–sheep)", "P (dog–pen)"];
-
-/// An experiment's merged archive as three heatmaps on one colour scale [0, 1], with a legend.
-pub fn archive_figure(path: &Path, title: &str, archive: &Archive) -> Result<()> {
+/// An experiment's merged archive as three heatmaps on one colour scale [0, 1], with a
+/// legend; `names` names its axes.
+pub fn archive_figure(
+    path: &Path,
+    title: &str,
+    archive: &Archive,
+    names: &AxisNames,
+) -> Result<()> {
     fonts()?;
     let err = draw_err(path);
     let root = BitMapBackend::new(path, (1240, 440)).into_drawing_area();
@@ -252,10 +257,18 @@ pub fn archive_figure(path: &Path, title: &str, archive: &Archive) -> Result<()>
     head.draw_text(title, &(FONT, 20).into_font().color(&BLACK), (20, 12))
         .map_err(&err)?;
     let (maps, legend) = body.split_horizontally(1110);
-    let b = archive.bins as f64;
-    for (area, (name, axes, grid)) in maps.split_evenly((1, 3)).iter().zip(flatten(archive)) {
+    for (area, (name, axes, grid)) in maps
+        .split_evenly((1, 3))
+        .iter()
+        .zip(flatten(archive, names))
+    {
+        let (bx, by) = (
+            archive.axis_bins(axes[0]) as f64,
+            archive.axis_bins(axes[1]) as f64,
+        );
+        let ticks = |axis: usize| archive.descriptor_of_axis(axis).map_or(0, |_| 4);
         let mut chart = ChartBuilder::on(area)
-            .caption(name, (FONT, 16))
+            .caption(&name, (FONT, 16))
             .margin(14)
             .x_label_area_size(40)
             .y_label_area_size(44)
@@ -264,10 +277,11 @@ pub fn archive_figure(path: &Path, title: &str, archive: &Archive) -> Result<()>
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc(AXIS_NAMES[axes[0]])
-            .y_desc(AXIS_NAMES[axes[1]])
-            .x_labels(4)
-            .y_labels(4)
+            .x_desc(names.long(axes[0]))
+            .y_desc(names.long(axes[1]))
+            // An environment axis has no scale: its description lists its levels in order.
+            .x_labels(ticks(axes[0]))
+            .y_labels(ticks(axes[1]))
             .label_style((FONT, 11))
             .axis_desc_style((FONT, 12))
             .draw()
@@ -278,8 +292,8 @@ pub fn archive_figure(path: &Path, title: &str, archive: &Archive) -> Result<()>
                     Some(f) => ViridisRGB::get_color(f.clamp(0.0, 1.0)).filled(),
                     None => RGBColor(235, 235, 235).filled(),
                 };
-                let (x, y) = (x as f64 / b, y as f64 / b);
-                Rectangle::new([(x, y), (x + 1.0 / b, y + 1.0 / b)], colour)
+                let (x, y) = (x as f64 / bx, y as f64 / by);
+                Rectangle::new([(x, y), (x + 1.0 / bx, y + 1.0 / by)], colour)
             })
         });
         chart.draw_series(cells).map_err(&err)?;

@@ -11,6 +11,7 @@ use super::tables::{
     thesis_comparison_markdown,
 };
 use crate::evo::algorithm::GenomeKind;
+use crate::evo::axis_names::AxisNames;
 use crate::evo::{Algorithm, Variant};
 use crate::experiment::atomic::write_atomic;
 use crate::experiment::baseline_file::load_baselines;
@@ -101,7 +102,12 @@ pub fn write_report_with(results_dir: &Path, out: &Path, baselines: &[Baseline])
             archive.size(),
             archive.qd_score()
         );
-        archive_figure(&path, &title, &archive)?;
+        archive_figure(
+            &path,
+            &title,
+            &archive,
+            &AxisNames::new(&archive, &e.training),
+        )?;
         let _ = writeln!(md, "![{}]({file})\n", e.name);
         figures.push(path);
     }

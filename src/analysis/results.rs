@@ -11,6 +11,7 @@ use crate::experiment::run::dir::RunDir;
 use crate::experiment::run::experiment::EXPERIMENT;
 use crate::experiment::run::metrics::METRICS;
 use crate::sim::Scene;
+use crate::sim::environment::Training;
 use anyhow::{Result, bail};
 use std::path::{Path, PathBuf};
 
@@ -41,8 +42,8 @@ pub struct ExperimentResults {
     pub resampling: Resampling,
     /// A search run elsewhere that the experiment's runs record (docs/MODEL.md §17).
     pub search: Option<SearchName>,
-    /// Whether its runs trained in random environments (docs/MODEL.md §19).
-    pub randomised: bool,
+    /// How its runs were trained: in one scene, randomised, QED (docs/MODEL.md §19).
+    pub training: Training,
     pub difficulty: String,
     /// The scene its runs evolved in (named `difficulty`).
     pub scene: Scene,
@@ -59,7 +60,7 @@ impl ExperimentResults {
             algorithm: self.algorithm,
             resampling: self.resampling,
             search: self.search,
-            randomised: self.randomised,
+            training: self.training.kind(),
         }
     }
 
@@ -308,7 +309,7 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
                     algorithm: e.algorithm,
                     resampling: e.resampling,
                     search: e.search,
-                    randomised: !e.training.is_fixed(),
+                    training: e.training.clone(),
                     difficulty: e.scene.name.clone(),
                     scene: e.scene.clone(),
                     generations: e.settings.generations,

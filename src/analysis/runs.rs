@@ -4,9 +4,9 @@
 //! candidates a measurement may choose from, and its reference controllers).
 
 use crate::animation::Recording;
-use crate::evo::Genome;
 use crate::evo::algorithm::{GenomeKind, Search};
 use crate::evo::genome::{Decoder, team};
+use crate::evo::{Archive, Genome};
 use crate::experiment::Experiment;
 use crate::experiment::run::dir::{RunDir, RunStatus};
 use crate::experiment::run::experiment::EXPERIMENT;
@@ -153,6 +153,8 @@ pub struct Candidate {
     pub genome: Genome,
     pub fitness: f64,
     pub descriptors: Descriptors,
+    /// Under QED, its cell's environment (docs/MODEL.md §19); empty otherwise.
+    pub environment: Vec<u32>,
     pub label: String,
 }
 
@@ -176,6 +178,7 @@ impl MeasuredRun {
                     genome: e.genome.clone(),
                     fitness: e.fitness,
                     descriptors: e.descriptors,
+                    environment: e.environment.clone(),
                     label: format!("cell {}-{}-{}", e.cell[0], e.cell[1], e.cell[2]),
                 })
                 .collect(),
@@ -187,6 +190,7 @@ impl MeasuredRun {
                     genome: i.genome.clone(),
                     fitness: i.fitness,
                     descriptors: i.descriptors,
+                    environment: Vec::new(),
                     label: format!("member {k}"),
                 })
                 .collect(),
@@ -226,6 +230,11 @@ impl MeasuredRun {
         Ok(measured)
     }
 
+    /// An empty archive of the run's grid (under QED, indexed by its environments).
+    pub fn empty_archive(&self) -> Archive {
+        Archive::for_training(self.experiment.settings.bins, &self.experiment.training)
+    }
+
     pub fn decoder(&self) -> Decoder<'_> {
         Decoder {
             kind: self.experiment.algorithm.genome_kind(),
@@ -260,10 +269,19 @@ impl MeasuredRun {
     }
 
     /// The champion: the candidate of highest recorded fitness, the first of equals.
+    /// Under QED, of those whose cell is the unperturbed environment (level 0 of every
+    /// dimension), unless no elite holds it (docs/MODEL.md §19).
     pub fn champion(&self) -> usize {
-        let mut best = 0;
-        for (k, c) in self.candidates.iter().enumerate() {
-            if c.fitness > self.candidates[best].fitness {
+        let unperturbed = |c: &Candidate| c.environment.iter().all(|&l| l == 0);
+        let eligible: Vec<usize> = match self.experiment.training.qed_grid() {
+            Some(_) if self.candidates.iter().any(unperturbed) => (0..self.candidates.len())
+                .filter(|&k| unperturbed(&self.candidates[k]))
+                .collect(),
+            _ => (0..self.candidates.len()).collect(),
+        };
+        let mut best = eligible[0];
+        for &k in &eligible {
+            if self.candidates[k].fitness > self.candidates[best].fitness {
                 best = k;
             }
         }

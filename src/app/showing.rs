@@ -231,8 +231,12 @@ pub fn keep_showing(
                 );
                 let swarm = Swarm::Networks(controllers);
                 let trial = Trial::new(Simulator::new(&scene), &swarm, of_dog, seed, label);
-                // As evaluated: under randomised training, in the environment the seed drew.
-                match recorded.then(|| training.environment_of(seed)).flatten() {
+                // As evaluated: under randomised training in the environment the seed drew,
+                // under QED in the elite's own.
+                match recorded
+                    .then(|| training.environment_of(seed, &elite.environment))
+                    .flatten()
+                {
                     Some(p) => Trial {
                         label: format!("{} in training environment {}", trial.label, p.name),
                         ..trial.perturbed_by(&p)

@@ -49,6 +49,11 @@ pub struct Args {
     /// [default: the experiment's, or every trial in the scene as it is].
     #[arg(long, value_name = "FILE")]
     training: Option<PathBuf>,
+    /// QED, with mhom or mhet: every evaluation in one environment drawn from this
+    /// environment file's grid, and the archive's cells the environments (at most three
+    /// dimensions; docs/MODEL.md §19) [default: the experiment's, or none].
+    #[arg(long, value_name = "FILE", conflicts_with = "training")]
+    qed: Option<PathBuf>,
     /// Reference archive for ashet/amhet (made by `sheepdog reference`) [default: none;
     /// required by those two, and kept in the run for --resume].
     #[arg(long)]
@@ -172,9 +177,9 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
             Experiment::named(algorithm, resampling, 1, default_settings(), scene)
         }
         _ if args.resume => {
-            if !overrides.is_empty() || args.training.is_some() {
+            if !overrides.is_empty() || args.training.is_some() || args.qed.is_some() {
                 bail!(
-                    "--population, --generations, --evaluations, --resampling, --seed and --training change an experiment: give it with --experiment or --scene and --algorithm"
+                    "--population, --generations, --evaluations, --resampling, --seed, --training and --qed change an experiment: give it with --experiment or --scene and --algorithm"
                 );
             }
             return Ok(None);
@@ -185,11 +190,15 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
         let grid = load_environments(Some(path), &[&e.scene])?;
         overrides.training = Some(Training::Randomised(grid));
     }
+    if let Some(path) = &args.qed {
+        let grid = load_environments(Some(path), &[&e.scene])?;
+        overrides.training = Some(Training::Qed(grid));
+    }
     // An experiment file keeps its name; one built from --scene was named with its
     // re-sampling, and its training.
-    let trained = args.experiment.is_none() && args.training.is_some();
+    let trained = args.experiment.is_none() && overrides.training.is_some();
     let e = match overrides.apply(e) {
-        Ok(e) if trained => Ok(e.named_as_randomised()),
+        Ok(e) if trained => Ok(e.named_by_training()),
         other => other,
     };
     match e {

@@ -14,7 +14,8 @@ pub struct Args {
     /// An archive file (archive.ron of a run, or a reference archive) (required).
     #[arg(long)]
     archive: PathBuf,
-    /// The elite of this cell: bin indices D,S,P, e.g. 3,4,1. It or --best is required.
+    /// The elite of this cell: bin indices D,S,P, e.g. 3,4,1 (under QED the levels of its
+    /// environment first). It or --best is required.
     #[arg(long)]
     cell: Option<Pick>,
     /// The fittest elite.
@@ -73,7 +74,7 @@ pub fn run(args: Args) -> Result<()> {
             "captured": e.trials.iter().map(|t| t.captured).collect::<Vec<_>>(),
             "descriptors": e.descriptors,
             "seeds": seeds,
-            "environments": seeds.iter().map(|&s| source.environment_of(s).map(|p| p.name)).collect::<Vec<_>>(),
+            "environments": seeds.iter().map(|&s| source.environment_of(elite, s).map(|p| p.name)).collect::<Vec<_>>(),
             "recorded_fitness": elite.fitness,
             "recorded_descriptors": elite.descriptors,
             "matches_record": recorded.then_some(matches),
@@ -94,7 +95,7 @@ pub fn run(args: Args) -> Result<()> {
     );
     outln!("replayed by the {driver}");
     for t in &e.trials {
-        match source.environment_of(t.seed) {
+        match source.environment_of(elite, t.seed) {
             None => outln!(
                 "  trial seed {}: captured {}/{}",
                 t.seed,

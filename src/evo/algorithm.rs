@@ -1,5 +1,6 @@
 //! The six algorithms of the study (docs/MODEL.md §9): a genome kind and a search.
 
+use crate::sim::environment::{QED_MAX_DIMENSIONS, Training};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -72,6 +73,23 @@ impl Algorithm {
             Algorithm::Amhet => Some(Algorithm::Mhom),
             _ => None,
         }
+    }
+
+    /// Why it cannot be trained as `training` says, if it cannot: QED indexes a MAP-Elites
+    /// archive, by at most three environment dimensions (one per axis).
+    pub fn training_problem(self, training: &Training) -> Option<String> {
+        let grid = training.qed_grid()?;
+        if self.search() != Search::MapElites {
+            return Some(format!(
+                "QED indexes a MAP-Elites archive by environment: {self} keeps no archive (use MHOM or MHET)"
+            ));
+        }
+        let n = grid.dimensions.len();
+        (n > QED_MAX_DIMENSIONS).then(|| {
+            format!(
+                "QED's archive has {QED_MAX_DIMENSIONS} axes, one per environment dimension at most: this grid has {n} dimensions"
+            )
+        })
     }
 
     pub fn name(self) -> &'static str {

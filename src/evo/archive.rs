@@ -1,8 +1,11 @@
 //! The grid archive of MAP-Elites (docs/MODEL.md §9): one elite per cell of a grid over
-//! the three behaviour descriptors. It only stores and answers.
+//! the three behaviour descriptors, or under QED (§19) over the levels of the environment
+//! its evaluation ran in and, on the axes left, the behaviour descriptors. It only stores
+//! and answers.
 
 use super::genome::Genome;
 use crate::sim::Descriptors;
+use crate::sim::environment::Training;
 use serde::{Deserialize, Serialize};
 
 /// A genome with what its evaluation gave and the seeds of its trials (to replay it).
@@ -12,9 +15,13 @@ pub struct Individual {
     pub fitness: f64,
     pub descriptors: Descriptors,
     pub seeds: Vec<u64>,
+    /// Under QED, the levels of the environment every trial of its evaluation ran in, one
+    /// per dimension of the grid; empty otherwise.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub environment: Vec<u32>,
 }
 
-/// An archived individual and its cell (bins along D, S, P).
+/// An archived individual and its cell (bins along D, S, P; under QED, levels first).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Elite {
     pub cell: [u32; 3],
@@ -22,6 +29,9 @@ pub struct Elite {
     pub fitness: f64,
     pub descriptors: Descriptors,
     pub seeds: Vec<u64>,
+    /// As `Individual::environment`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub environment: Vec<u32>,
 }
 
 impl Elite {
@@ -31,6 +41,7 @@ impl Elite {
             fitness: self.fitness,
             descriptors: self.descriptors,
             seeds: self.seeds.clone(),
+            environment: self.environment.clone(),
         }
     }
 }
@@ -40,32 +51,84 @@ impl Elite {
 pub const PLANES: [(&str, [usize; 2]); 3] =
     [("D × S", [0, 1]), ("P × S", [2, 1]), ("P × D", [2, 0])];
 
-/// The elites in cell order (D, then S, then P), filled cells only.
+/// The elites in cell order (first axis slowest), filled cells only.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Archive {
+    /// Bins per behaviour axis.
     pub bins: u32,
+    /// Under QED, the level counts of the environment dimensions that index the first
+    /// axes, in dimension order; empty when every axis is a behaviour descriptor.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub levels: Vec<u32>,
     elites: Vec<Elite>,
 }
 
 impl Archive {
     /// An archive of `elites` as a file holds them, taken as they are: the file's checks
     /// hold them to the grid, in order, one per cell.
-    pub fn from_parts(bins: u32, elites: Vec<Elite>) -> Self {
-        Archive { bins, elites }
+    pub fn from_parts(bins: u32, levels: Vec<u32>, elites: Vec<Elite>) -> Self {
+        Archive {
+            bins,
+            levels,
+            elites,
+        }
     }
 
     pub fn new(bins: u32) -> Self {
+        Self::indexed(bins, Vec::new())
+    }
+
+    /// An empty archive whose first axes are environment dimensions of `levels` levels
+    /// each (QED; at most three), the rest behaviour descriptors of `bins` bins.
+    pub fn indexed(bins: u32, levels: Vec<u32>) -> Self {
+        debug_assert!(levels.len() <= 3);
         Archive {
             bins,
+            levels,
             elites: Vec::new(),
         }
     }
 
-    /// The cell of a descriptor vector: bin = min(⌊bins · v⌋, bins − 1) on each axis.
-    pub fn cell_of(&self, d: &Descriptors) -> [u32; 3] {
+    /// The empty archive of a run of `bins` bins trained as `training`: under QED indexed
+    /// by the grid's dimensions (at most three) first, otherwise over the descriptors.
+    pub fn for_training(bins: u32, training: &Training) -> Self {
+        let levels = training.qed_grid().map_or(Vec::new(), |g| {
+            g.dimensions.iter().map(|d| d.levels.len() as u32).collect()
+        });
+        Self::indexed(bins, levels)
+    }
+
+    /// An empty archive of the same grid.
+    pub fn empty_like(&self) -> Self {
+        Self::indexed(self.bins, self.levels.clone())
+    }
+
+    /// How many cells axis `axis` has.
+    pub fn axis_bins(&self, axis: usize) -> u32 {
+        self.levels.get(axis).copied().unwrap_or(self.bins)
+    }
+
+    /// The behaviour descriptor axis `axis` bins (0 = D, 1 = S, 2 = P), or None for an
+    /// environment axis: behaviour fills the axes the environment leaves, from D on.
+    pub fn descriptor_of_axis(&self, axis: usize) -> Option<usize> {
+        axis.checked_sub(self.levels.len())
+    }
+
+    /// The cell of an evaluation with descriptors `d` in environment `environment` (its
+    /// levels, under QED): on an environment axis the level, on a behaviour axis
+    /// bin = min(⌊bins · v⌋, bins − 1).
+    pub fn cell_of(&self, d: &Descriptors, environment: &[u32]) -> [u32; 3] {
         let b = self.bins;
-        d.as_array()
-            .map(|v| ((v * b as f64).floor().max(0.0) as u32).min(b - 1))
+        let v = d.as_array();
+        std::array::from_fn(|axis| match self.descriptor_of_axis(axis) {
+            None => environment.get(axis).copied().unwrap_or(0),
+            Some(k) => ((v[k] * b as f64).floor().max(0.0) as u32).min(b - 1),
+        })
+    }
+
+    /// How many cells the grid has.
+    pub fn cells(&self) -> u64 {
+        (0..3).map(|a| self.axis_bins(a) as u64).product()
     }
 
     fn position(&self, cell: [u32; 3]) -> Result<usize, usize> {
@@ -81,12 +144,14 @@ impl Archive {
             fitness: ind.fitness,
             descriptors: ind.descriptors,
             seeds: ind.seeds.clone(),
+            environment: ind.environment.clone(),
         })
     }
 
-    /// `insert` for an elite (of this grid or another), placed by its descriptors.
+    /// `insert` for an elite (of this grid or another), placed by its descriptors and
+    /// environment.
     pub fn insert_elite(&mut self, mut elite: Elite) -> bool {
-        let cell = self.cell_of(&elite.descriptors);
+        let cell = self.cell_of(&elite.descriptors, &elite.environment);
         elite.cell = cell;
         match self.position(cell) {
             Ok(k) if elite.fitness > self.elites[k].fitness => {
@@ -103,19 +168,24 @@ impl Archive {
 
     /// A fresh archive holding the best of `population` in each cell (ties: the first).
     pub fn projection<'a>(bins: u32, population: impl IntoIterator<Item = &'a Individual>) -> Self {
-        let mut a = Archive::new(bins);
+        Archive::new(bins).filled(population)
+    }
+
+    /// This archive with `population` inserted, one by one.
+    pub fn filled<'a>(mut self, population: impl IntoIterator<Item = &'a Individual>) -> Self {
         for ind in population {
-            a.insert(ind);
+            self.insert(ind);
         }
-        a
+        self
     }
 
     /// Takes, cell by cell, the other archive's elite where it is strictly better.
     pub fn merge(&mut self, other: &Archive) -> Result<(), String> {
-        if other.bins != self.bins {
+        if other.bins != self.bins || other.levels != self.levels {
             return Err(format!(
-                "cannot merge an archive of {} bins per axis into one of {}",
-                other.bins, self.bins
+                "cannot merge an archive of {} into one of {}",
+                other.grid_name(),
+                self.grid_name()
             ));
         }
         for e in &other.elites {
@@ -155,12 +225,26 @@ impl Archive {
             })
     }
 
-    /// The archive flattened onto the plane of two descriptor axes (0 = D, 1 = S, 2 = P):
-    /// for each bin of `x` then of `y`, the fittest elite along the hidden axis (the first
-    /// in cell order among equals), None where no cell is filled.
+    /// The grid in words: "9 bins per axis", "3 × 3 × 3 environment levels".
+    pub fn grid_name(&self) -> String {
+        if self.levels.is_empty() {
+            return format!("{} bins per axis", self.bins);
+        }
+        let sizes: Vec<String> = (0..3).map(|a| self.axis_bins(a).to_string()).collect();
+        format!(
+            "{} cells ({} environment axes, {} bins per behaviour axis)",
+            sizes.join(" × "),
+            self.levels.len(),
+            self.bins
+        )
+    }
+
+    /// The archive flattened onto the plane of two axes (0, 1, 2; for a behaviour archive
+    /// D, S, P): for each bin of `x` then of `y`, the fittest elite along the hidden axis
+    /// (the first in cell order among equals), None where no cell is filled.
     pub fn plane(&self, x: usize, y: usize) -> Vec<Vec<Option<&Elite>>> {
-        let b = self.bins as usize;
-        let mut grid: Vec<Vec<Option<&Elite>>> = vec![vec![None; b]; b];
+        let (bx, by) = (self.axis_bins(x) as usize, self.axis_bins(y) as usize);
+        let mut grid: Vec<Vec<Option<&Elite>>> = vec![vec![None; by]; bx];
         for e in &self.elites {
             let slot = &mut grid[e.cell[x] as usize][e.cell[y] as usize];
             if slot.is_none_or(|best| e.fitness > best.fitness) {
@@ -185,6 +269,7 @@ mod tests {
                 dog_pen: d[2],
             },
             seeds: vec![1, 2, 3],
+            environment: vec![],
         }
     }
 
@@ -192,9 +277,41 @@ mod tests {
     fn cells_split_the_unit_cube_and_one_lands_in_the_last_bin() {
         let a = Archive::new(9);
         let d = |v: [f64; 3]| ind(0.0, v).descriptors;
-        assert_eq!(a.cell_of(&d([0.0, 0.5, 1.0])), [0, 4, 8]);
-        assert_eq!(a.cell_of(&d([0.111, 0.1112, 0.999])), [0, 1, 8]);
-        assert_eq!(a.cell_of(&d([8.0 / 9.0, 1.0 / 9.0, 0.2222])), [8, 1, 1]);
+        assert_eq!(a.cell_of(&d([0.0, 0.5, 1.0]), &[]), [0, 4, 8]);
+        assert_eq!(a.cell_of(&d([0.111, 0.1112, 0.999]), &[]), [0, 1, 8]);
+        assert_eq!(
+            a.cell_of(&d([8.0 / 9.0, 1.0 / 9.0, 0.2222]), &[]),
+            [8, 1, 1]
+        );
+        assert_eq!(a.cells(), 729);
+    }
+
+    #[test]
+    fn a_qed_cell_is_the_environment_then_the_first_descriptors() {
+        let d = ind(0.0, [0.5, 0.95, 0.0]).descriptors;
+        let all = Archive::indexed(9, vec![3, 4, 2]);
+        assert_eq!(all.cell_of(&d, &[2, 3, 1]), [2, 3, 1], "descriptors unused");
+        assert_eq!(all.cells(), 24);
+        let two = Archive::indexed(9, vec![3, 4]);
+        assert_eq!(two.cell_of(&d, &[1, 0]), [1, 0, 4], "then D");
+        assert_eq!((two.axis_bins(1), two.axis_bins(2)), (4, 9));
+        let one = Archive::indexed(9, vec![5]);
+        assert_eq!(one.cell_of(&d, &[4]), [4, 4, 8], "then D and S");
+        assert_eq!(one.descriptor_of_axis(0), None);
+        assert_eq!(one.descriptor_of_axis(2), Some(1));
+        let mut a = Archive::indexed(9, vec![3, 3, 3]);
+        let mut x = ind(0.4, [0.1, 0.1, 0.1]);
+        x.environment = vec![0, 2, 1];
+        assert!(a.insert(&x));
+        let mut y = ind(0.3, [0.9, 0.9, 0.9]);
+        y.environment = vec![0, 2, 1];
+        assert!(!a.insert(&y), "the same environment is the same cell");
+        y.environment = vec![0, 0, 0];
+        assert!(a.insert(&y));
+        assert_eq!(a.get([0, 0, 0]).unwrap().fitness, 0.3);
+        assert_eq!(a.plane(1, 2).len(), 3);
+        assert!(a.merge(&Archive::new(9)).is_err());
+        assert_eq!(a.empty_like().levels, vec![3, 3, 3]);
     }
 
     #[test]

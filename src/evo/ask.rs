@@ -15,6 +15,9 @@ pub struct Ask {
     pub(super) generation: u32,
     pub(super) genomes: Vec<Genome>,
     pub(super) seeds: Vec<Vec<u64>>,
+    /// Under QED, the levels of the environment swarm i's trials all run in; empty
+    /// otherwise (docs/MODEL.md §19).
+    pub(super) environments: Vec<Vec<u32>>,
     pub(super) stage: Stage,
 }
 
@@ -43,6 +46,11 @@ impl Ask {
 
     pub fn seeds(&self) -> &[Vec<u64>] {
         &self.seeds
+    }
+
+    /// Swarm i's environment, under QED: the levels every one of its trials runs in.
+    pub fn environments(&self) -> &[Vec<u32>] {
+        &self.environments
     }
 
     /// Whether it re-evaluates archived elites rather than new genomes.

@@ -67,7 +67,25 @@ pub fn evaluate_all(
     teams: &[Team],
     seeds: impl Fn(usize) -> Vec<u64> + Sync,
 ) -> Vec<Evaluation> {
-    evaluate_all_with(|team, seed| scenes.run_trial(team, seed), teams, seeds)
+    evaluate_all_in(scenes, teams, |i| (seeds(i), Vec::new()))
+}
+
+/// `evaluate_all` with swarm `i` on the seeds and in the evaluation environment (QED; empty
+/// otherwise) `job(i)` gives.
+pub fn evaluate_all_in(
+    scenes: &TrialScenes,
+    teams: &[Team],
+    job: impl Fn(usize) -> (Vec<u64>, Vec<u32>) + Sync,
+) -> Vec<Evaluation> {
+    let jobs: Vec<(Vec<u64>, Vec<u32>)> = (0..teams.len()).map(job).collect();
+    let trials: Vec<(usize, u64)> = jobs
+        .iter()
+        .enumerate()
+        .flat_map(|(i, (seeds, _))| seeds.iter().map(move |&s| (i, s)))
+        .collect();
+    gathered(teams.len(), &trials, |i, s| {
+        scenes.run_trial(teams[i], s, &jobs[i].1)
+    })
 }
 
 /// `evaluate_all` with trials run by `run_trial` (a perturbed scene's, say).
@@ -79,13 +97,20 @@ pub fn evaluate_all_with(
     let jobs: Vec<(usize, u64)> = (0..teams.len())
         .flat_map(|i| seeds(i).into_iter().map(move |s| (i, s)))
         .collect();
-    let outcomes: Vec<(usize, TrialOutcome)> = jobs
-        .par_iter()
-        .map(|&(i, s)| (i, run_trial(teams[i], s)))
-        .collect();
-    let mut per_team: Vec<Vec<TrialOutcome>> = vec![Vec::new(); teams.len()];
+    gathered(teams.len(), &jobs, |i, s| run_trial(teams[i], s))
+}
+
+/// Runs every (swarm, seed) trial of `jobs` in parallel and gathers each swarm's in order.
+fn gathered(
+    swarms: usize,
+    jobs: &[(usize, u64)],
+    run: impl Fn(usize, u64) -> TrialOutcome + Sync,
+) -> Vec<Evaluation> {
+    let outcomes: Vec<(usize, TrialOutcome)> =
+        jobs.par_iter().map(|&(i, s)| (i, run(i, s))).collect();
+    let mut per_swarm: Vec<Vec<TrialOutcome>> = vec![Vec::new(); swarms];
     for (i, t) in outcomes {
-        per_team[i].push(t);
+        per_swarm[i].push(t);
     }
-    per_team.into_iter().map(Evaluation::from_trials).collect()
+    per_swarm.into_iter().map(Evaluation::from_trials).collect()
 }

@@ -4,77 +4,22 @@
 //! Python caller may run its own), and the state between generations is plain data, so a
 //! checkpoint is the state itself and a resumed run continues bit for bit.
 
-use super::algorithm::{Algorithm, GenomeKind, Search};
+use super::algorithm::Search;
 use super::archive::{Archive, Individual};
 use super::ask::{Ask, Score, Stage};
-use super::evaluation::{Evaluation, evaluate_all, trial_seed};
-use super::genome::{Decoder, Genome, team};
+use super::evaluation::{Evaluation, evaluate_all_in, trial_seed};
+use super::genome::{Genome, team};
 use super::metrics::GenerationMetrics;
-use super::operators::{Variation, tournament, vary};
-use super::resampling::{
-    Resampling, chosen, evaluations_of, fold_evaluation, rebuilt, resample_seed,
-};
-use super::settings::Settings;
+use super::operators::{tournament, vary};
+use super::resampling::{chosen, evaluations_of, fold_evaluation, rebuilt, resample_seed};
+use super::setup::Setup;
+use crate::sim::Team;
 use crate::sim::network::Weights;
 use crate::sim::rng::{Rng, derive_seed};
-use crate::sim::{Team, environment::TrialScenes};
 use serde::{Deserialize, Serialize};
 
 /// Distinguishes the operators' stream from the trials' streams of a master seed.
 const OPERATOR_STREAM: u64 = 0x6f70_6572_6174_6f72; // "operator"
-
-/// Everything a run needs besides its state: what to evolve, how, and where.
-pub struct Setup<'a> {
-    pub algorithm: Algorithm,
-    pub settings: &'a Settings,
-    pub seed: u64,
-    /// MAP-Elites only: whether and which elites are re-evaluated.
-    pub resampling: Resampling,
-    /// The scenes its trials run in: its scene, or the environments its training draws.
-    pub scenes: &'a TrialScenes,
-    /// For allocation algorithms, the reference archive's controllers in cell order.
-    pub reference: &'a [Weights],
-}
-
-impl Setup<'_> {
-    pub fn decoder(&self) -> Decoder<'_> {
-        Decoder {
-            kind: self.algorithm.genome_kind(),
-            dogs: self.scenes.simulator().scene.dogs.count as usize,
-            reference: self.reference,
-        }
-    }
-
-    /// Why this setup cannot run, if it cannot.
-    pub fn problem(&self) -> Option<String> {
-        let allocation = self.algorithm.genome_kind() == GenomeKind::Allocation;
-        if allocation && self.reference.is_empty() {
-            return Some(format!(
-                "{} allocates archived controllers: it needs a reference archive with at least one elite",
-                self.algorithm
-            ));
-        }
-        if !allocation && !self.reference.is_empty() {
-            return Some(format!(
-                "{} evolves its own controllers: it takes no reference archive",
-                self.algorithm
-            ));
-        }
-        self.resampling.problem_for(self.algorithm)
-    }
-
-    fn variation(&self) -> Variation {
-        let s = self.settings;
-        Variation {
-            crossover_probability: s.crossover_probability,
-            mutation_probability: s.mutation_probability,
-            weight_gene_probability: s.weight_gene_probability,
-            weight_sigma: s.weight_sigma,
-            allocation_gene_probability: s.allocation_gene_probability,
-            reference_size: self.reference.len() as u32,
-        }
-    }
-}
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evolution {
@@ -96,7 +41,7 @@ impl Evolution {
             evaluations: 0,
             rng: Rng::new(derive_seed(setup.seed, &[OPERATOR_STREAM])),
             population: Vec::new(),
-            archive: Archive::new(setup.settings.bins),
+            archive: setup.empty_archive(),
         }
     }
 
@@ -174,10 +119,16 @@ impl Evolution {
     fn offspring_ask(&self, setup: &Setup, genomes: Vec<Genome>, rng: Rng) -> Ask {
         let generation = self.generation + 1;
         let seeds = generation_seeds(setup, generation, genomes.len());
+        let training = setup.scenes.training();
+        let environments = seeds
+            .iter()
+            .map(|s| training.evaluation_environment(s))
+            .collect();
         Ask {
             generation,
             genomes,
             seeds,
+            environments,
             stage: Stage::Offspring { rng },
         }
     }
@@ -216,19 +167,21 @@ impl Evolution {
             .genomes
             .into_iter()
             .zip(ask.seeds)
+            .zip(ask.environments)
             .zip(scores)
-            .map(|((genome, seeds), s)| Individual {
+            .map(|(((genome, seeds), environment), s)| Individual {
                 genome,
                 fitness: s.fitness,
                 descriptors: s.descriptors,
                 seeds,
+                environment,
             })
             .collect();
         match ask.stage {
             Stage::Offspring { rng } => {
                 self.rng = rng;
                 if self.generation == 0 || setup.algorithm.search() == Search::Ssga {
-                    self.archive = Archive::projection(setup.settings.bins, &scored);
+                    self.archive = setup.empty_archive().filled(&scored);
                     self.finish_generation(scored, 0);
                     return Ok(None);
                 }
@@ -251,7 +204,7 @@ impl Evolution {
                         &e.seeds,
                     );
                 }
-                self.archive = rebuilt(self.archive.bins, elites);
+                self.archive = rebuilt(self.archive.empty_like(), elites);
                 self.insert_offspring(offspring, chosen.len() as u64);
                 Ok(None)
             }
@@ -273,10 +226,16 @@ impl Evolution {
                 (e.genome.clone(), seeds)
             })
             .unzip();
+        // Under QED an elite is re-evaluated in its cell's environment.
+        let environments = chosen
+            .iter()
+            .map(|&k| elites[k].environment.clone())
+            .collect();
         Ask {
             generation: self.generation + 1,
             genomes,
             seeds,
+            environments,
             stage: Stage::Reevaluation { offspring, chosen },
         }
     }
@@ -331,20 +290,25 @@ fn generation_seeds(setup: &Setup, generation: u32, swarms: usize) -> Vec<Vec<u6
         .collect()
 }
 
-/// Evaluates what `ask` asks here, swarm i on the trial seeds `ask.seeds()[i]`, each in
-/// the scene its training gives it, every trial in parallel.
+/// Evaluates what `ask` asks here, swarm i on the trial seeds `ask.seeds()[i]` in the
+/// environment `ask.environments()[i]` (QED), each trial in the scene its training gives
+/// it, every trial in parallel.
 pub fn evaluate_asked(setup: &Setup, ask: &Ask) -> Vec<Evaluation> {
     let decoder = setup.decoder();
     let controllers: Vec<Vec<Weights>> =
         ask.genomes.iter().map(|g| decoder.controllers(g)).collect();
     let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
-    evaluate_all(setup.scenes, &teams, |i| ask.seeds[i].clone())
+    evaluate_all_in(setup.scenes, &teams, |i| {
+        (ask.seeds[i].clone(), ask.environments[i].clone())
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::evo::{Algorithm, Resampling, Settings};
     use crate::sim::Descriptors;
+    use crate::sim::environment::TrialScenes;
     use crate::sim::test_support::easy_scene;
 
     fn settings() -> Settings {

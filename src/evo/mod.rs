@@ -5,6 +5,7 @@
 pub mod algorithm;
 pub mod archive;
 pub mod ask;
+pub mod axis_names;
 pub mod evaluation;
 pub mod evolution;
 pub mod genome;
@@ -12,16 +13,20 @@ pub mod metrics;
 pub mod operators;
 pub mod resampling;
 pub mod settings;
+pub mod setup;
 pub mod throughput;
 pub mod variant;
 
 pub use algorithm::Algorithm;
 pub use archive::{Archive, Elite, Individual};
 pub use ask::{Ask, Score};
-pub use evaluation::{Evaluation, evaluate, evaluate_all, evaluate_all_with, trial_seed};
-pub use evolution::{Evolution, Setup, evaluate_asked};
+pub use evaluation::{
+    Evaluation, evaluate, evaluate_all, evaluate_all_in, evaluate_all_with, trial_seed,
+};
+pub use evolution::{Evolution, evaluate_asked};
 pub use genome::Genome;
 pub use metrics::GenerationMetrics;
 pub use resampling::Resampling;
 pub use settings::Settings;
+pub use setup::Setup;
 pub use variant::{SearchName, Variant};

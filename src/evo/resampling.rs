@@ -101,7 +101,7 @@ pub fn chosen(resampling: Resampling, archive: &Archive, offspring: &[Individual
         Resampling::Adaptive => (0..elites.len())
             .filter(|&k| {
                 offspring.iter().any(|o| {
-                    archive.cell_of(&o.descriptors) == elites[k].cell
+                    archive.cell_of(&o.descriptors, &o.environment) == elites[k].cell
                         && o.fitness > elites[k].fitness
                 })
             })
@@ -161,8 +161,8 @@ pub fn mean_of_evaluations(evaluations: &[Evaluation]) -> (f64, Descriptors) {
 /// The archive rebuilt after its elites' values changed: each re-inserted, in its old cell
 /// order, into an empty grid by the usual rule, so an elite whose mean descriptors left its
 /// cell moves, and of two that meet the strictly fitter stays (of equals, the first).
-pub fn rebuilt(bins: u32, elites: Vec<Elite>) -> Archive {
-    let mut archive = Archive::new(bins);
+pub fn rebuilt(empty: Archive, elites: Vec<Elite>) -> Archive {
+    let mut archive = empty;
     for e in elites {
         archive.insert_elite(e);
     }
@@ -185,6 +185,7 @@ mod tests {
                 dog_pen: d[2],
             },
             seeds,
+            environment: vec![],
         }
     }
 
@@ -229,12 +230,12 @@ mod tests {
         b.cell = [1, 1, 1];
         let mut moved = b.clone();
         moved.descriptors.dog_dog = 0.2; // now in a's column, cell [0, 1, 1]
-        let archive = rebuilt(2, vec![a.clone(), moved]);
+        let archive = rebuilt(Archive::new(2), vec![a.clone(), moved]);
         let cells: Vec<[u32; 3]> = archive.elites().iter().map(|e| e.cell).collect();
         assert_eq!(cells, vec![[0, 0, 0], [0, 1, 1]]);
         let mut onto_a = b;
         onto_a.descriptors = a.descriptors;
-        let archive = rebuilt(2, vec![a, onto_a]);
+        let archive = rebuilt(Archive::new(2), vec![a, onto_a]);
         assert_eq!(archive.size(), 1);
         assert_eq!(
             archive.elites()[0].fitness,

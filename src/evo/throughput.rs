@@ -54,7 +54,8 @@ pub fn measure_training(
     budget: Duration,
 ) -> Result<Throughput, String> {
     measure_trials(&scenes.simulator().scene, threads, budget, |team, seed| {
-        scenes.run_trial(team, seed)
+        let environment = scenes.training().evaluation_environment(&[seed]);
+        scenes.run_trial(team, seed, &environment)
     })
 }
 

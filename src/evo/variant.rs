@@ -1,9 +1,11 @@
 //! What the report compares side by side: an algorithm with its re-sampling and its
-//! training ("MHOM", "MHOM-AS", "SHOM-RT": randomised training), or a search run elsewhere whose archive was recorded as the algorithm's
-//! (docs/MODEL.md §17: "CMA-ME", recorded as MHOM).
+//! training ("MHOM", "MHOM-AS", "SHOM-RT": randomised training, "MHOM-QED"), or a search
+//! run elsewhere whose archive was recorded as the algorithm's (docs/MODEL.md §17:
+//! "CMA-ME", recorded as MHOM).
 
 use super::algorithm::Algorithm;
 use super::resampling::Resampling;
+use crate::sim::environment::TrainingKind;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::fmt;
 
@@ -13,8 +15,9 @@ pub struct Variant {
     pub resampling: Resampling,
     /// The search that chose the genomes, when it is not the algorithm's own.
     pub search: Option<SearchName>,
-    /// Whether its trials were drawn in random environments (docs/MODEL.md §19).
-    pub randomised: bool,
+    /// How its trials were set: in one scene, in random environments, or QED
+    /// (docs/MODEL.md §19).
+    pub training: TrainingKind,
 }
 
 impl Variant {
@@ -23,13 +26,13 @@ impl Variant {
             algorithm,
             resampling,
             search: None,
-            randomised: false,
+            training: TrainingKind::OneScene,
         }
     }
 
     /// The study's order: by algorithm, each followed by its re-sampling variants, each
-    /// of those by its randomised training; the searches run elsewhere after all of them,
-    /// by name.
+    /// of those by its training (one scene, randomised, QED); the searches run elsewhere
+    /// after all of them, by name.
     pub fn rank(self) -> (usize, Option<SearchName>) {
         let a = Algorithm::ALL
             .iter()
@@ -39,10 +42,18 @@ impl Variant {
             .iter()
             .position(|&x| x == self.resampling)
             .unwrap_or(0);
-        let own = 2 * (a * Resampling::ALL.len() + r) + self.randomised as usize;
+        let kinds = TrainingKind::ALL.len();
+        let t = TrainingKind::ALL
+            .iter()
+            .position(|&x| x == self.training)
+            .unwrap_or(0);
+        let own = kinds * (a * Resampling::ALL.len() + r) + t;
         match self.search {
             None => (own, None),
-            Some(name) => (2 * Algorithm::ALL.len() * Resampling::ALL.len(), Some(name)),
+            Some(name) => (
+                kinds * Algorithm::ALL.len() * Resampling::ALL.len(),
+                Some(name),
+            ),
         }
     }
 }
@@ -62,7 +73,7 @@ impl fmt::Display for Variant {
                 "{}{}{}",
                 self.algorithm,
                 self.resampling.suffix(),
-                if self.randomised { "-RT" } else { "" }
+                self.training.suffix()
             ),
         }
     }
@@ -143,10 +154,17 @@ mod tests {
         assert_eq!(outside.to_string(), "CMA-ME");
         assert!(outside.rank() > Variant::from(Algorithm::Amhet).rank());
         let trained = Variant {
-            randomised: true,
+            training: TrainingKind::Randomised,
             ..Variant::new(Algorithm::Mhom, Resampling::Archive)
         };
         assert_eq!(trained.to_string(), "MHOM-AS-RT");
+        let qed = Variant {
+            training: TrainingKind::Qed,
+            ..Variant::from(Algorithm::Mhom)
+        };
+        assert_eq!(qed.to_string(), "MHOM-QED");
+        assert!(Variant::from(Algorithm::Mhom).rank() < qed.rank());
+        assert!(qed.rank() < Variant::new(Algorithm::Mhom, Resampling::Archive).rank());
         let plain = Variant::new(Algorithm::Mhom, Resampling::Archive);
         assert!(plain.rank() < trained.rank());
         assert!(trained.rank() < Variant::new(Algorithm::Mhom, Resampling::Adaptive).rank());

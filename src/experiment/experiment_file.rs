@@ -37,6 +37,9 @@ pub enum TrainingFile {
     /// Every trial in an environment drawn from the grid of this environment file
     /// (relative to the file that names it).
     Randomised(PathBuf),
+    /// QED: every evaluation in one environment drawn from this file's grid, and the
+    /// MAP-Elites archive indexed by it (MHOM and MHET only).
+    Qed(PathBuf),
 }
 
 impl TrainingFile {
@@ -77,17 +80,20 @@ impl Experiment {
             algorithm: self.algorithm,
             resampling: self.resampling,
             search: self.search,
-            randomised: !self.training.is_fixed(),
+            training: self.training.kind(),
         }
     }
 
-    /// A named experiment (`Experiment::named`) with its name marked as randomised
-    /// training's: "mhom-easy" becomes "mhom-rt-easy".
-    pub fn named_as_randomised(self) -> Self {
+    /// A named experiment (`Experiment::named`) with its name marked by its training:
+    /// "mhom-easy" becomes "mhom-rt-easy" (randomised) or "mhom-qed-easy".
+    pub fn named_by_training(self) -> Self {
         let scene = format!("-{}", self.scene.name);
         let stem = self.name.strip_suffix(&scene).unwrap_or(&self.name);
         Experiment {
-            name: format!("{stem}-rt{scene}"),
+            name: format!(
+                "{stem}{}{scene}",
+                self.training.kind().suffix().to_lowercase()
+            ),
             ..self
         }
     }
@@ -239,6 +245,9 @@ impl Overrides {
         if let Some(message) = e.resampling.problem_for(e.algorithm) {
             return Err(("resampling".into(), message));
         }
+        if let Some(message) = e.algorithm.training_problem(&e.training) {
+            return Err(("training".into(), message));
+        }
         match e.settings.problems().into_iter().next() {
             Some(problem) => Err(problem),
             None => Ok(e),
@@ -281,18 +290,32 @@ fn resolve(base: &Path, scene: &Path) -> PathBuf {
     }
 }
 
-/// The training a file names, its environment file read and checked against `scene`.
+/// The training a file names for `algorithm`, its environment file read and checked
+/// against `scene`; `field` is where the file names it (`training`, `experiments[2].training`).
 fn load_training(
     base: &Path,
+    field: &str,
+    algorithm: Algorithm,
     training: &TrainingFile,
     scene: &Scene,
 ) -> Result<Training, FileError> {
-    match training {
-        TrainingFile::Fixed => Ok(Training::Fixed),
-        TrainingFile::Randomised(p) => Ok(Training::Randomised(load_environments(
-            Some(&resolve(base, p)),
-            &[scene],
-        )?)),
+    let grid = |p: &Path| load_environments(Some(&resolve(base, p)), &[scene]);
+    let training = match training {
+        TrainingFile::Fixed => Training::Fixed,
+        TrainingFile::Randomised(p) => Training::Randomised(grid(p)?),
+        TrainingFile::Qed(p) => Training::Qed(grid(p)?),
+    };
+    match algorithm.training_problem(&training) {
+        None => Ok(training),
+        Some(message) => Err(FileError {
+            path: base.to_path_buf(),
+            problems: vec![Problem {
+                line: 0,
+                column: 0,
+                field: Some(field.into()),
+                message,
+            }],
+        }),
     }
 }
 
@@ -310,7 +333,7 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, FileError> {
         });
     }
     let scene = load_scene(&resolve(path, &file.scene))?;
-    let training = load_training(path, &file.training, &scene)?;
+    let training = load_training(path, "training", file.algorithm, &file.training, &scene)?;
     Ok(Experiment {
         name: file.name,
         algorithm: file.algorithm,
@@ -367,10 +390,11 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
         });
     }
     let mut experiments = Vec::new();
-    for e in file.experiments {
+    for (k, e) in file.experiments.into_iter().enumerate() {
         let scene_path = resolve(path, &e.scene);
         let scene = load_scene(&scene_path)?;
-        let training = load_training(path, &e.training, &scene)?;
+        let field = format!("experiments[{k}].training");
+        let training = load_training(path, &field, e.algorithm, &e.training, &scene)?;
         experiments.push(StudyExperiment {
             name: e.name,
             algorithm: e.algorithm,

@@ -1,8 +1,9 @@
 //! Archives and populations as CSV, for pandas, R and every other tool: one row per elite
 //! (or individual), its genome spread over columns.
 //!
-//! Columns: `cell_d, cell_s, cell_p` (an archive's cell; a population has `individual`, its
-//! place in the population, instead), `fitness`, the descriptors `dog_dog, dog_sheep,
+//! Columns: `cell_d, cell_s, cell_p` (an archive's cell; under QED its environment axes
+//! come first as `cell_env0…`, the level of each dimension; a population has `individual`,
+//! its place in the population, instead), `fitness`, the descriptors `dog_dog, dog_sheep,
 //! dog_pen`, the trial seeds `seed_0…`, then the genome: `w0…w109` for one controller every
 //! dog runs, `dog<i>_w<j>` for one controller per dog, `dog<i>` (the reference archive's
 //! elite the dog runs) for an allocation.
@@ -63,7 +64,14 @@ impl Exported {
                 let individuals: Vec<Individual> =
                     a.elites().iter().map(|e| e.individual()).collect();
                 let cells: Vec<Vec<u32>> = a.elites().iter().map(|e| e.cell.to_vec()).collect();
-                table(&["cell_d", "cell_s", "cell_p"], &cells, &individuals)
+                let names: Vec<String> = (0..3)
+                    .map(|axis| match a.descriptor_of_axis(axis) {
+                        Some(k) => ["cell_d", "cell_s", "cell_p"][k].to_string(),
+                        None => format!("cell_env{axis}"),
+                    })
+                    .collect();
+                let names: Vec<&str> = names.iter().map(String::as_str).collect();
+                table(&names, &cells, &individuals)
             }
             Exported::Population(p) => {
                 let places: Vec<Vec<u32>> = (0..p.len() as u32).map(|k| vec![k]).collect();

@@ -52,7 +52,8 @@ pub struct ReplaySource {
     /// The file the scene was read from: a scene file, or the run's experiment.ron.
     pub scene_path: PathBuf,
     /// How the run's trials were set (fixed when the scene is given): under randomised
-    /// training each recorded seed replays in the environment it drew.
+    /// training each recorded seed replays in the environment it drew, under QED in its
+    /// elite's.
     pub training: Training,
     /// The reference controllers, for an archive of allocations.
     pub reference: Vec<Weights>,
@@ -205,10 +206,11 @@ impl ReplaySource {
         }
     }
 
-    /// What the trial of `seed` was run under when the run evaluated it: the environment
-    /// its seed draws under randomised training; None for the scene as it is.
-    pub fn environment_of(&self, seed: u64) -> Option<Perturbation> {
-        self.training.environment_of(seed)
+    /// What `elite`'s trial of `seed` was run under when the run evaluated it: the
+    /// environment its seed draws under randomised training, the elite's own under QED;
+    /// None for the scene as it is.
+    pub fn environment_of(&self, elite: &Elite, seed: u64) -> Option<Perturbation> {
+        self.training.environment_of(seed, &elite.environment)
     }
 
     /// One of the elite's trials recorded step by step for an animation: from `seed`,
@@ -222,7 +224,7 @@ impl ReplaySource {
     ) -> Recording {
         let drawn = match perturbation {
             Some(_) => None,
-            None => self.environment_of(seed),
+            None => self.environment_of(elite, seed),
         };
         let perturbed = PerturbedScene::of(&self.scene, perturbation.or(drawn.as_ref()));
         let [d, s, p] = elite.cell;
@@ -254,7 +256,7 @@ impl ReplaySource {
         Evaluation::from_trials(
             seeds
                 .par_iter()
-                .map(|&s| scenes.run_trial(team, s))
+                .map(|&s| scenes.run_trial(team, s, &elite.environment))
                 .collect(),
         )
     }
@@ -274,7 +276,9 @@ impl ReplaySource {
             seeds
                 .iter()
                 .map(|&s| {
-                    let environment = self.environment_of(s).unwrap_or_else(Perturbation::none);
+                    let environment = self
+                        .environment_of(elite, s)
+                        .unwrap_or_else(Perturbation::none);
                     trial(&sim, &controllers, s, &environment)
                 })
                 .collect(),

@@ -84,7 +84,13 @@ pub fn targets(kind: Kind, case: usize) -> Target {
         Kind::Metrics if even => (&r.mhet_stopped, "metrics.csv", resume),
         Kind::Metrics => (&r.mhet, "metrics.csv", report),
         Kind::Experiment if even => (&r.mhet_stopped, "experiment.ron", resume),
-        Kind::Experiment => (&r.mhet, "experiment.ron", replay),
+        // One trial: a damaged scene may be valid and ask for far longer trials
+        // (`steps_per_trial: 99999`), which a debug build runs for minutes.
+        Kind::Experiment => (&r.mhet, "experiment.ron", {
+            let mut one = replay.clone();
+            one.extend(strings(&["--seed", "1"]));
+            one
+        }),
         Kind::Archive if even => (&r.mhet, "archive.ron", replay),
         Kind::Archive => (
             &r.shom,

@@ -44,7 +44,7 @@ fn whole_randomised_trials_agree_with_the_reference_statistically() {
         .into_par_iter()
         .map(|seed| {
             (
-                scenes.run_trial(team, seed),
+                scenes.run_trial(team, seed, &[]),
                 reference::run_environment_trial(&scene, &grid, team, seed),
             )
         })

@@ -12,7 +12,7 @@
 pub mod report;
 
 use super::runs::MeasuredRun;
-use crate::evo::evaluation::{Evaluation, evaluate_all};
+use crate::evo::evaluation::{Evaluation, evaluate_all_in};
 use crate::evo::genome::team;
 use crate::evo::{Archive, Genome, Individual};
 use crate::experiment::atomic::write_ron_atomic;
@@ -121,25 +121,31 @@ impl CorrectedMetrics {
     }
 }
 
-/// The candidates re-inserted, in their order, into an empty grid of `bins` by their
+/// The candidates re-inserted, in their order, into the empty grid `empty` by their
 /// re-evaluations: each candidate's fitness and descriptors are its evaluation's means,
-/// its seeds the re-evaluation's.
-pub fn reinserted(bins: u32, genomes: &[Genome], evaluations: &[Evaluation]) -> Archive {
-    let mut archive = Archive::new(bins);
-    for (genome, e) in genomes.iter().zip(evaluations) {
+/// its seeds the re-evaluation's, its environment (QED) the one it was re-evaluated in.
+pub fn reinserted(
+    empty: Archive,
+    genomes: &[Genome],
+    environments: &[Vec<u32>],
+    evaluations: &[Evaluation],
+) -> Archive {
+    let mut archive = empty;
+    for ((genome, environment), e) in genomes.iter().zip(environments).zip(evaluations) {
         archive.insert(&Individual {
             genome: genome.clone(),
             fitness: e.fitness,
             descriptors: e.descriptors,
             seeds: e.seeds(),
+            environment: environment.clone(),
         });
     }
     archive
 }
 
 /// Re-evaluates a finished run's candidates on `trials` fresh trials each, every trial in
-/// parallel and in the scene the run's training gives it, and returns the grid they fill
-/// and its metrics.
+/// parallel and in the scene the run's training gives it (under QED, each elite's trials
+/// in its cell's environment), and returns the grid they fill and its metrics.
 pub fn correct(run: &MeasuredRun, trials: u32) -> (Archive, CorrectedMetrics) {
     let decoder = run.decoder();
     let genomes: Vec<Genome> = run.candidates.iter().map(|c| c.genome.clone()).collect();
@@ -147,8 +153,15 @@ pub fn correct(run: &MeasuredRun, trials: u32) -> (Archive, CorrectedMetrics) {
     let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
     let seeds = corrected_seeds(run.experiment.seed, trials);
     let scenes = TrialScenes::new(&run.experiment.scene, &run.experiment.training);
-    let evaluations = evaluate_all(&scenes, &teams, |_| seeds.clone());
-    let archive = reinserted(run.experiment.settings.bins, &genomes, &evaluations);
+    let environments: Vec<Vec<u32>> = run
+        .candidates
+        .iter()
+        .map(|c| c.environment.clone())
+        .collect();
+    let evaluations = evaluate_all_in(&scenes, &teams, |i| {
+        (seeds.clone(), environments[i].clone())
+    });
+    let archive = reinserted(run.empty_archive(), &genomes, &environments, &evaluations);
     let metrics = CorrectedMetrics::of(&archive, trials, genomes.len());
     (archive, metrics)
 }
@@ -249,6 +262,7 @@ mod tests {
                 fitness: f,
                 descriptors: descriptors(d),
                 seeds: seeds.to_vec(),
+                environment: vec![],
             });
         }
         let seeds = corrected_seeds(7, DEFAULT_TRIALS);
@@ -258,7 +272,8 @@ mod tests {
             .iter()
             .map(|e| constant(e.fitness, e.descriptors.as_array(), &seeds))
             .collect();
-        let corrected = reinserted(9, &genomes, &evaluations);
+        let none = vec![vec![]; genomes.len()];
+        let corrected = reinserted(Archive::new(9), &genomes, &none, &evaluations);
         let m = CorrectedMetrics::of(&corrected, DEFAULT_TRIALS, genomes.len());
         let r = GenerationMetrics::measure(1, 5, &[0.7, 0.3, 0.123_456_789, 0.0, 1.0], &raw, &[]);
         assert_eq!(m.archive_size, r.archive_size);
@@ -284,7 +299,7 @@ mod tests {
             constant(0.6, [0.5, 0.5, 0.5], &seeds),
             constant(0.2, [0.51, 0.5, 0.5], &seeds),
         ];
-        let a = reinserted(9, &genomes, &evaluations);
+        let a = reinserted(Archive::new(9), &genomes, &[vec![], vec![]], &evaluations);
         let m = CorrectedMetrics::of(&a, 4, 2);
         assert_eq!(m.archive_size, 1);
         assert_eq!(m.max_fitness, 0.6);

@@ -10,6 +10,7 @@ use crate::analysis::stats;
 use crate::analysis::tables::{Pairing, TableSpec, TestRow, comparison_markdown, table_rows_of};
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::{Algorithm, Resampling, Variant};
+use crate::sim::environment::TrainingKind;
 use anyhow::Result;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -96,43 +97,48 @@ const METRICS: [Metric; 4] = [
     Metric::HeldOutRecovered,
 ];
 
-/// The comparisons among the variants measured: each randomised one against the same
-/// algorithm evolved in one scene, and each randomised SSGA against MAP-Elites of its
-/// genome kind evolved in one scene (evolving for robustness against evolving for
-/// behavioural diversity).
+/// The comparisons among the variants measured: each one evolved for robustness
+/// (randomised training, QED) against the same algorithm evolved in one scene; each
+/// randomised SSGA against MAP-Elites of its genome kind evolved in one scene (evolving
+/// for robustness against evolving for behavioural diversity); and QED against the same
+/// algorithm with randomised training (two ways of evolving for robustness).
 fn pairings(variants: &[Variant]) -> Vec<Pairing> {
     let mut found = Vec::new();
+    let mut pair = |label: &'static str, a: Variant, b: Variant| {
+        if variants.contains(&a) {
+            found.push(Pairing { label, a, b });
+        }
+    };
     for &v in variants
         .iter()
-        .filter(|v| v.randomised && v.search.is_none())
+        .filter(|v| v.training != TrainingKind::OneScene && v.search.is_none())
     {
-        let twin = Variant {
-            randomised: false,
-            ..v
-        };
-        if variants.contains(&twin) {
-            found.push(Pairing {
-                label: "One scene vs randomised",
-                a: twin,
-                b: v,
-            });
-        }
-        let map_elites = match (v.algorithm, v.resampling) {
-            (Algorithm::Shom, Resampling::Never) => Some(Algorithm::Mhom),
-            (Algorithm::Shet, Resampling::Never) => Some(Algorithm::Mhet),
-            _ => None,
-        };
-        if let Some(m) = map_elites.map(Variant::from)
-            && variants.contains(&m)
-        {
-            found.push(Pairing {
-                label: match v.algorithm.genome_kind() {
-                    GenomeKind::Homogeneous => "Diversity vs randomised, homogeneous",
-                    _ => "Diversity vs randomised, heterogeneous",
-                },
-                a: m,
-                b: v,
-            });
+        let trained = |training| Variant { training, ..v };
+        match v.training {
+            TrainingKind::Randomised => {
+                pair(
+                    "One scene vs randomised",
+                    trained(TrainingKind::OneScene),
+                    v,
+                );
+                let map_elites = match (v.algorithm, v.resampling) {
+                    (Algorithm::Shom, Resampling::Never) => Some(Algorithm::Mhom),
+                    (Algorithm::Shet, Resampling::Never) => Some(Algorithm::Mhet),
+                    _ => None,
+                };
+                if let Some(m) = map_elites {
+                    let label = match v.algorithm.genome_kind() {
+                        GenomeKind::Homogeneous => "Diversity vs randomised, homogeneous",
+                        _ => "Diversity vs randomised, heterogeneous",
+                    };
+                    pair(label, Variant::from(m), v);
+                }
+            }
+            TrainingKind::Qed => {
+                pair("One scene vs QED", trained(TrainingKind::OneScene), v);
+                pair("Randomised vs QED", trained(TrainingKind::Randomised), v);
+            }
+            TrainingKind::OneScene => {}
         }
     }
     found
@@ -151,7 +157,10 @@ pub fn section(
     variant_of: &dyn Fn(&str, Algorithm) -> Variant,
 ) -> Result<Option<(String, Vec<PathBuf>)>> {
     let runs = run_values(rows, settings, variant_of);
-    if !runs.iter().any(|r| r.variant.randomised) {
+    if runs
+        .iter()
+        .all(|r| r.variant.training == TrainingKind::OneScene)
+    {
         return Ok(None);
     }
     let mut difficulties: Vec<String> = runs.iter().map(|r| r.difficulty.clone()).collect();
@@ -161,7 +170,7 @@ pub fn section(
     variants.sort_by_key(|v| v.rank());
     variants.dedup();
     let mut md = String::from("## Evolving for robustness\n\n");
-    md.push_str("Experiments marked -RT were evolved with randomised training: every trial of every evaluation in an environment drawn from a grid of changes (docs/MODEL.md §19). A perturbation is *held in* on a difficulty when some run of that difficulty was trained in it (robustness.csv's `seen`), and *held out* when none was: the question is whether evolving for robustness helps on changes the swarm never saw. Per run, each value is its champion's median over the perturbations of that kind (recovered: the recovery search's choice, on the held-out ones); nominal is its fitness on the test trials, unperturbed.\n\n");
+    md.push_str("Experiments marked -RT were evolved with randomised training: every trial of every evaluation in an environment drawn from a grid of changes. Those marked -QED were evolved by quality-environment-diversity: MAP-Elites whose cells are the grid's environments, each evaluation in one drawn environment, the champion the elite of the unperturbed cell (docs/MODEL.md §19). A perturbation is *held in* on a difficulty when some run of that difficulty was trained in it (robustness.csv's `seen`), and *held out* when none was: the question is whether evolving for robustness helps on changes the swarm never saw. Per run, each value is its champion's median over the perturbations of that kind (recovered: the recovery search's choice, on the held-out ones); nominal is its fitness on the test trials, unperturbed.\n\n");
     for d in &difficulties {
         let (held_in, held_out) = held_in_and_out(rows, settings, d);
         let _ = writeln!(
@@ -236,9 +245,11 @@ fn list_or_none(names: &[&str]) -> String {
     }
 }
 
-/// What the tests say, comparison by comparison: on held-out changes, did the randomised
-/// side do better, worse, or no differently (Mann–Whitney, Holm-corrected within the
-/// table), and what did it cost in nominal fitness.
+/// What the tests say, comparison by comparison: on held-out changes, did the side evolved
+/// for robustness do better, worse, or no differently (Mann–Whitney, Holm-corrected within
+/// the table), and what did it cost in nominal fitness. Only comparisons against a side
+/// evolved in one scene are counted as wins or losses; QED against randomised training is
+/// listed beside them.
 fn verdict(tests: &[TestRow]) -> String {
     let mut md = String::from("### Did evolving for robustness pay?\n\n");
     let find = |metric: Metric, p: &Pairing, d: &str| {
@@ -272,6 +283,7 @@ fn verdict(tests: &[TestRow]) -> String {
         };
         if let (Some(p), Some(h)) = (t.mann_whitney_holm, t.higher())
             && p < 0.05
+            && t.pairing.a.training == TrainingKind::OneScene
         {
             if h == t.pairing.b {
                 wins += 1;
@@ -289,10 +301,15 @@ fn verdict(tests: &[TestRow]) -> String {
             said(find(Metric::HeldInFitness, &t.pairing, &t.difficulty)),
         ));
     }
-    let compared = lines.len();
+    let compared = tests
+        .iter()
+        .filter(|t| {
+            t.metric == Metric::HeldOutFitness && t.pairing.a.training == TrainingKind::OneScene
+        })
+        .count();
     let _ = write!(
         md,
-        "Of {compared} comparisons on held-out changes, randomised training was significantly better in {wins} and significantly worse in {losses} (Mann–Whitney, Holm-corrected within table R.1). "
+        "Of {compared} comparisons on held-out changes against a swarm evolved in one scene, evolving for robustness was significantly better in {wins} and significantly worse in {losses} (Mann–Whitney, Holm-corrected within table R.1). "
     );
     md.push_str(match (wins, losses) {
         _ if compared == 0 => "There is nothing to compare.",

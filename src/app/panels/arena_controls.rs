@@ -59,14 +59,14 @@ pub fn arena_controls(
         .collect();
     let current = showing
         .perturbation
-        .map_or("none (the scene as evolved)".to_string(), |k| {
+        .map_or("none (as the run evaluated it)".to_string(), |k| {
             names[k].clone()
         });
     let mut chosen = showing.perturbation;
     egui::ComboBox::from_label("perturbation")
         .selected_text(current)
         .show_ui(ui, |ui| {
-            ui.selectable_value(&mut chosen, None, "none (the scene as evolved)");
+            ui.selectable_value(&mut chosen, None, "none (as the run evaluated it)");
             for (k, p) in showing.perturbations.iter().enumerate() {
                 ui.selectable_value(&mut chosen, Some(k), &p.name)
                     .on_hover_text(&p.about);

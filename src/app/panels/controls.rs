@@ -11,7 +11,7 @@ use crate::experiment::environment_file::load_environments;
 use crate::experiment::experiment_file::default_settings;
 use crate::experiment::run::reference::load_reference;
 use crate::experiment::scene_file::load_named_scene;
-use crate::sim::environment::Training;
+use crate::sim::environment::{Training, TrainingKind};
 use bevy::prelude::*;
 use bevy_egui::egui;
 use std::path::PathBuf;
@@ -25,9 +25,9 @@ pub struct Controls {
     pub scene_file: String,
     pub algorithm: Algorithm,
     pub resampling: Resampling,
-    /// Randomised training (docs/MODEL.md §19): in the shipped environments, or in the
-    /// environment file given.
-    pub randomised: bool,
+    /// One scene, randomised training or QED (docs/MODEL.md §19): in the shipped
+    /// environments, or in the environment file given.
+    pub training: TrainingKind,
     pub environments: String,
     pub population: u32,
     pub generations: u32,
@@ -52,7 +52,7 @@ impl Controls {
             scene_file: String::new(),
             algorithm: e.algorithm,
             resampling: e.resampling,
-            randomised: !e.training.is_fixed(),
+            training: e.training.kind(),
             environments: String::new(),
             population: e.settings.population,
             generations: e.settings.generations,
@@ -79,14 +79,29 @@ impl Controls {
             Search::Ssga => Resampling::Never,
         };
         let mut e = Experiment::named(self.algorithm, resampling, self.seed, settings, scene);
-        if self.randomised {
+        if self.training != TrainingKind::OneScene {
             let file = self.environments.trim();
             let path = (!file.is_empty()).then(|| std::path::Path::new(file));
             let grid = load_environments(path, &[&e.scene])?;
-            e.training = Training::Randomised(grid);
-            e = e.named_as_randomised();
+            e.training = match self.training {
+                TrainingKind::Qed => Training::Qed(grid),
+                _ => Training::Randomised(grid),
+            };
+            if let Some(message) = e.algorithm.training_problem(&e.training) {
+                anyhow::bail!("{message}");
+            }
+            e = e.named_by_training();
         }
         Ok(e)
+    }
+}
+
+/// How the Training choice names a kind of training.
+fn training_label(t: TrainingKind) -> &'static str {
+    match t {
+        TrainingKind::OneScene => "one scene",
+        TrainingKind::Randomised => "randomised",
+        TrainingKind::Qed => "QED",
     }
 }
 
@@ -174,10 +189,23 @@ pub fn evolution_controls(
                 ui.end_row();
             }
             ui.label("Training");
-            ui.checkbox(&mut controls.randomised, "randomised")
-                .on_hover_text("Every trial of every evaluation in an environment drawn from a grid of changes: stopped dogs, sensor noise, slower dogs (scenes/environments.ron), or the environment file below (docs/MODEL.md §19). Off: every trial in the scene as it is, as the thesis");
+            let map_elites = controls.algorithm.search() == Search::MapElites;
+            if !map_elites && controls.training == TrainingKind::Qed {
+                controls.training = TrainingKind::OneScene;
+            }
+            egui::ComboBox::from_id_salt("training")
+                .selected_text(training_label(controls.training))
+                .show_ui(ui, |ui| {
+                    for t in TrainingKind::ALL {
+                        if t != TrainingKind::Qed || map_elites {
+                            ui.selectable_value(&mut controls.training, t, training_label(t));
+                        }
+                    }
+                })
+                .response
+                .on_hover_text("One scene: every trial in the scene as it is, as the thesis. Randomised: every trial of every evaluation in an environment drawn from a grid of changes (stopped dogs, sensor noise, slower dogs: scenes/environments.ron, or the environment file below). QED (MAP-Elites only): each evaluation in one drawn environment, the archive's cells the environments (docs/MODEL.md §19)");
             ui.end_row();
-            if controls.randomised {
+            if controls.training != TrainingKind::OneScene {
                 ui.label("environment file");
                 ui.add(
                     egui::TextEdit::singleline(&mut controls.environments)

@@ -1,12 +1,15 @@
-//! The archive's heatmaps: one per plane of the descriptor space, best along the hidden
-//! axis, a cell's elite on hover, a click to replay it; and the elites along the hidden
-//! axis of the picked cell.
+//! The archive's heatmaps: one per plane of the descriptor space (under QED, of the
+//! environments first, labelled by dimension and level), best along the hidden axis, a
+//! cell's elite on hover, a click to replay it; and the elites along the hidden axis of the
+//! picked cell.
 
 use super::controls::Controls;
 use crate::app::evolution::EvolutionView;
 use crate::app::showing::{ShowMode, Showing};
 use crate::evo::Archive;
 use crate::evo::archive::PLANES;
+use crate::evo::axis_names::AxisNames;
+use crate::sim::environment::Training;
 use bevy_egui::egui;
 
 /// Viridis, sampled at nine stops: the colour scale of the report's heatmaps too.
@@ -29,8 +32,6 @@ fn viridis(v: f64) -> egui::Color32 {
     egui::Color32::from_rgb(c(0), c(1), c(2))
 }
 
-const AXES: [&str; 3] = ["D", "S", "P"];
-
 pub fn heatmaps(
     ui: &mut egui::Ui,
     view: &EvolutionView,
@@ -42,19 +43,28 @@ pub fn heatmaps(
         ui.label("No archive yet.");
         return;
     };
+    let fixed = Training::Fixed;
+    let training = view.experiment.as_ref().map_or(&fixed, |e| &e.training);
+    let names = AxisNames::new(archive, training);
+    let qed = if archive.levels.is_empty() {
+        ""
+    } else {
+        " Under QED a cell is an environment: its elite replays in it."
+    };
     ui.label(format!(
-        "{} of {} cells filled. Best along the hidden axis; click a cell to replay its elite.",
+        "{} of {} cells filled. Best along the hidden axis; click a cell to replay its elite.{qed}",
         archive.size(),
-        archive.bins.pow(3)
+        archive.cells()
     ));
     ui.horizontal(|ui| {
-        for (k, (name, axes)) in PLANES.iter().enumerate() {
+        for (k, (name, axes)) in names.planes().iter().enumerate() {
             ui.vertical(|ui| {
                 ui.label(format!(
                     "{name}  (x {}, y {})",
-                    AXES[axes[0]], AXES[axes[1]]
+                    names.short(axes[0]),
+                    names.short(axes[1])
                 ));
-                heatmap(ui, archive, k, *axes, controls, showing);
+                heatmap(ui, archive, &names, k, *axes, controls, showing);
             });
         }
     });
@@ -79,22 +89,26 @@ pub fn heatmaps(
 fn heatmap(
     ui: &mut egui::Ui,
     archive: &Archive,
+    names: &AxisNames,
     plane: usize,
     axes: [usize; 2],
     controls: &mut Controls,
     showing: &mut Showing,
 ) {
-    let bins = archive.bins as usize;
+    let (xs, ys) = (
+        archive.axis_bins(axes[0]) as usize,
+        archive.axis_bins(axes[1]) as usize,
+    );
     let size = 120.0;
-    let cell = size / bins as f32;
+    let cell = egui::vec2(size / xs as f32, size / ys as f32);
     let (response, painter) = ui.allocate_painter(egui::vec2(size, size), egui::Sense::click());
     let grid = archive.plane(axes[0], axes[1]);
     let origin = response.rect.min;
     // y grows upwards, as on the report's axes.
     let cell_rect = |x: usize, y: usize| {
         egui::Rect::from_min_size(
-            origin + egui::vec2(x as f32 * cell, (bins - 1 - y) as f32 * cell),
-            egui::vec2(cell - 1.0, cell - 1.0),
+            origin + egui::vec2(x as f32 * cell.x, (ys - 1 - y) as f32 * cell.y),
+            cell - egui::vec2(1.0, 1.0),
         )
     };
     for (x, column) in grid.iter().enumerate() {
@@ -114,31 +128,39 @@ fn heatmap(
         );
     }
     let at = |pos: egui::Pos2| {
-        let d = (pos - origin) / cell;
+        let d = pos - origin;
         (
-            (d.x.max(0.0) as usize).min(bins - 1),
-            bins - 1 - (d.y.max(0.0) as usize).min(bins - 1),
+            ((d.x / cell.x).max(0.0) as usize).min(xs - 1),
+            ys - 1 - ((d.y / cell.y).max(0.0) as usize).min(ys - 1),
         )
     };
     if let Some(pos) = response.hover_pos() {
         let (x, y) = at(pos);
+        let place = format!(
+            "{} {}, {} {}",
+            names.short(axes[0]),
+            names.bin(axes[0], x),
+            names.short(axes[1]),
+            names.bin(axes[1], y)
+        );
         let text = match grid[x][y] {
-            Some(e) => format!(
-                "{} bin {x}, {} bin {y}\nbest: cell ({}, {}, {}), fitness {:.3}\nD {:.3}  S {:.3}  P {:.3}",
-                AXES[axes[0]],
-                AXES[axes[1]],
-                e.cell[0],
-                e.cell[1],
-                e.cell[2],
-                e.fitness,
-                e.descriptors.dog_dog,
-                e.descriptors.dog_sheep,
-                e.descriptors.dog_pen
-            ),
-            None => format!(
-                "{} bin {x}, {} bin {y}: empty",
-                AXES[axes[0]], AXES[axes[1]]
-            ),
+            Some(e) => {
+                let mut text = format!(
+                    "{place}\nbest: cell ({}, {}, {}), fitness {:.3}\nD {:.3}  S {:.3}  P {:.3}",
+                    e.cell[0],
+                    e.cell[1],
+                    e.cell[2],
+                    e.fitness,
+                    e.descriptors.dog_dog,
+                    e.descriptors.dog_sheep,
+                    e.descriptors.dog_pen
+                );
+                if let Some(environment) = names.environment_of(e) {
+                    text.push_str(&format!("\nevaluated in {environment}"));
+                }
+                text
+            }
+            None => format!("{place}: empty"),
         };
         response.clone().on_hover_text_at_pointer(text);
     }
@@ -165,6 +187,9 @@ pub fn hidden_axis(
         return;
     };
     let axes = PLANES[plane].1;
+    let fixed = Training::Fixed;
+    let training = view.experiment.as_ref().map_or(&fixed, |e| &e.training);
+    let names = AxisNames::new(archive, training);
     let column: Vec<_> = archive
         .elites()
         .iter()
@@ -177,13 +202,18 @@ pub fn hidden_axis(
     let hidden = 3 - axes[0] - axes[1];
     ui.label(format!(
         "Along {} in this {} cell:",
-        AXES[hidden], PLANES[plane].0
+        names.short(hidden),
+        names.planes()[plane].0
     ));
     for e in column {
         let current = matches!(&showing.mode, ShowMode::Elite(shown) if shown.cell == e.cell);
         let text = format!(
-            "cell ({}, {}, {})  fitness {:.3}",
-            e.cell[0], e.cell[1], e.cell[2], e.fitness
+            "cell ({}, {}, {}) {}  fitness {:.3}",
+            e.cell[0],
+            e.cell[1],
+            e.cell[2],
+            names.bin(hidden, e.cell[hidden] as usize),
+            e.fitness
         );
         if ui.selectable_label(current, text).clicked() {
             showing.mode = ShowMode::Elite(Box::new(e.clone()));

@@ -1,12 +1,13 @@
 //! `archive.ron`: a finished run's final archive (SSGA: its final population's
 //! projection), and any archive file read on its own (an export, a replay of an archive
 //! given by path). It records the simulation version that scored its elites (files
-//! written before files recorded it have none), then the grid and the elites. Its grid,
-//! its cells (inside the grid, unique, in order and where their elites' descriptors put
-//! them) and its elites are checked; a run's own archive is also held to the run's grid
-//! and trial seeds.
+//! written before files recorded it have none), then the grid (bins per behaviour axis,
+//! and under QED the level counts of the environment axes) and the elites. Its grid, its
+//! cells (inside the grid, unique, in order and where their elites' descriptors and
+//! environments put them) and its elites are checked; a run's own archive is also held to
+//! the run's grid and trial seeds.
 
-use super::individual::{SeedRule, scored_problems};
+use super::individual::{SeedRule, environment_problems, scored_problems};
 use super::shape::{RunShape, SeedIndex};
 use crate::evo::{Archive, Elite};
 use crate::experiment::atomic::{write_ron_atomic, write_ron_if_changed};
@@ -23,6 +24,8 @@ pub const ARCHIVE: &str = "archive.ron";
 struct Written<'a> {
     simulation_version: u32,
     bins: u32,
+    #[serde(skip_serializing_if = "<[u32]>::is_empty")]
+    levels: &'a [u32],
     elites: &'a [Elite],
 }
 
@@ -32,6 +35,8 @@ struct Read {
     #[serde(default, deserialize_with = "super::version::recorded")]
     simulation_version: Option<u32>,
     bins: u32,
+    #[serde(default)]
+    levels: Vec<u32>,
     elites: Vec<Elite>,
 }
 
@@ -39,6 +44,7 @@ fn written(archive: &Archive) -> Written<'_> {
     Written {
         simulation_version: SIMULATION_VERSION,
         bins: archive.bins,
+        levels: &archive.levels,
         elites: archive.elites(),
     }
 }
@@ -57,7 +63,7 @@ pub fn write_archive_if_changed(path: &Path, archive: &Archive) -> anyhow::Resul
 pub(super) fn read_archive_file(path: &Path) -> Result<(Archive, Option<u32>, String), FileError> {
     let (file, text): (Read, String) = read_ron(path)?;
     Ok((
-        Archive::from_parts(file.bins, file.elites),
+        Archive::from_parts(file.bins, file.levels, file.elites),
         file.simulation_version,
         text,
     ))
@@ -90,22 +96,66 @@ pub fn archive_problems(
         found.push((bins_field, format!("{bins} bins per axis: from 1 to 1000")));
         return found;
     }
+    let levels_field = join(field, "levels");
+    let expected_levels =
+        run.map(|(s, _)| Archive::for_training(bins, &s.experiment.training).levels);
+    if let Some(expected) = expected_levels
+        && expected != archive.levels
+    {
+        found.push((
+            levels_field,
+            format!(
+                "environment levels {:?}, but the run's training gives {expected:?}",
+                archive.levels
+            ),
+        ));
+        return found;
+    }
+    if archive.levels.len() > 3 || archive.levels.contains(&0) {
+        found.push((
+            levels_field,
+            format!(
+                "{:?}: at most three environment axes, each of at least one level",
+                archive.levels
+            ),
+        ));
+        return found;
+    }
     let elites = archive.elites();
     for (k, e) in elites.iter().enumerate() {
         let at = join(field, &format!("elites[{k}]"));
-        if e.cell.iter().any(|&c| c >= bins) {
+        let indexed = archive.levels.len();
+        let environment_ok = e.environment.len() >= indexed
+            && (indexed == 0 || e.environment.len() == indexed)
+            && e.environment
+                .iter()
+                .zip(&archive.levels)
+                .all(|(l, n)| l < n);
+        if !environment_ok {
+            found.push((
+                join(&at, "environment"),
+                format!(
+                    "{:?} is not an environment of the archive's levels {:?}",
+                    e.environment, archive.levels
+                ),
+            ));
+        } else if (0..3).any(|a| e.cell[a] >= archive.axis_bins(a)) {
             found.push((
                 join(&at, "cell"),
-                format!("cell {:?} is outside a grid of {bins} bins", e.cell),
+                format!(
+                    "cell {:?} is outside a grid of {}",
+                    e.cell,
+                    archive.grid_name()
+                ),
             ));
         } else if e.descriptors.as_array().iter().all(|v| v.is_finite())
-            && archive.cell_of(&e.descriptors) != e.cell
+            && archive.cell_of(&e.descriptors, &e.environment) != e.cell
         {
             found.push((
                 join(&at, "cell"),
                 format!(
-                    "the elite's descriptors belong in cell {:?}, not {:?}",
-                    archive.cell_of(&e.descriptors),
+                    "the elite's descriptors and environment belong in cell {:?}, not {:?}",
+                    archive.cell_of(&e.descriptors, &e.environment),
                     e.cell
                 ),
             ));
@@ -133,6 +183,7 @@ pub fn archive_problems(
             shape,
             rule,
         ));
+        found.extend(environment_problems(&at, &e.environment, &e.seeds, shape));
     }
     found
 }
@@ -169,7 +220,7 @@ mod tests {
 
     fn archive(text: &str) -> Archive {
         let read: Read = ron::from_str(text).unwrap();
-        Archive::from_parts(read.bins, read.elites)
+        Archive::from_parts(read.bins, read.levels, read.elites)
     }
 
     fn fields(found: &[Found]) -> Vec<&str> {
@@ -194,7 +245,7 @@ mod tests {
         assert!(
             archive_problems(&outside, "x", None)[0]
                 .1
-                .contains("outside a grid of 9")
+                .contains("outside a grid of 9 bins per axis")
         );
         let twice = archive(&format!(
             "(bins: 9, elites: [{}, {}])",
@@ -205,5 +256,29 @@ mod tests {
             fields(&archive_problems(&twice, "", None)),
             ["elites[1].cell"]
         );
+    }
+
+    #[test]
+    fn a_qed_elite_belongs_in_its_environment_s_cell() {
+        let elite = |cell: &str, environment: &str| {
+            format!(
+                "(cell: ({cell}), genome: Weights([{}]), fitness: 0.5, descriptors: (dog_dog: 0.9, dog_sheep: 0.1, dog_pen: 0.1), seeds: [1], environment: [{environment}])",
+                vec!["0.0"; GENES].join(", ")
+            )
+        };
+        let qed = |e: &str| archive(&format!("(bins: 9, levels: [3, 2], elites: [{e}])"));
+        assert!(archive_problems(&qed(&elite("2, 1, 8", "2, 1")), "", None).is_empty());
+        let found = archive_problems(&qed(&elite("2, 0, 8", "2, 1")), "", None);
+        assert_eq!(fields(&found), ["elites[0].cell"]);
+        assert!(found[0].1.contains("belong in cell [2, 1, 8]"), "{found:?}");
+        for bad in ["2, 2", "2", ""] {
+            let found = archive_problems(&qed(&elite("2, 1, 8", bad)), "", None);
+            assert_eq!(fields(&found), ["elites[0].environment"], "{bad}");
+        }
+        let four = archive(&format!(
+            "(bins: 9, levels: [3, 2, 2, 2], elites: [{}])",
+            elite("0, 0, 0", "0, 0, 0, 0")
+        ));
+        assert_eq!(fields(&archive_problems(&four, "", None)), ["levels"]);
     }
 }

@@ -19,6 +19,9 @@ pub fn experiment_problems(e: &Experiment) -> Vec<Found> {
     if let Some(message) = e.resampling.problem_for(e.algorithm) {
         found.push(("resampling".into(), message));
     }
+    if let Some(message) = e.algorithm.training_problem(&e.training) {
+        found.push(("training".into(), message));
+    }
     for (field, message) in e.settings.problems() {
         found.push((join("settings", &field), message));
     }

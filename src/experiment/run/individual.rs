@@ -237,6 +237,31 @@ pub fn scored_problems(
     found
 }
 
+/// Problems with the environment an individual or elite at `field` records (docs/MODEL.md
+/// §19): under a run's QED training, the levels its first trial seed draws; in any other
+/// run, none. Without a run, only the archive's grid can check it.
+pub fn environment_problems(
+    field: &str,
+    environment: &[u32],
+    seeds: &[u64],
+    shape: Option<&RunShape>,
+) -> Vec<Found> {
+    let Some(s) = shape else {
+        return Vec::new();
+    };
+    let at = join(field, "environment");
+    let expected = s.experiment.training.evaluation_environment(seeds);
+    if environment == expected.as_slice() {
+        return Vec::new();
+    }
+    let message = if expected.is_empty() {
+        "the run is not QED: its evaluations record no environment".to_string()
+    } else {
+        format!("{environment:?} is not the environment its first trial seed draws, {expected:?}")
+    };
+    vec![(at, message)]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,7 +4,7 @@
 //! that scored its individuals, then the individuals; a file written before files recorded
 //! the version is the bare list of individuals.
 
-use super::individual::{SeedRule, scored_problems};
+use super::individual::{SeedRule, environment_problems, scored_problems};
 use super::shape::RunShape;
 use crate::evo::{Individual, trial_seed};
 use crate::experiment::atomic::write_ron_atomic;
@@ -109,6 +109,12 @@ pub fn population_problems(
                 generation,
                 index: i as u32,
             },
+        ));
+        found.extend(environment_problems(
+            &join(field, &format!("[{i}]")),
+            &ind.environment,
+            &ind.seeds,
+            Some(shape),
         ));
     }
     found

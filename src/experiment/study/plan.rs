@@ -64,9 +64,9 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
                 name
             }
         };
-        let training = match &e.training {
-            Training::Fixed => TrainingFile::Fixed,
-            Training::Randomised(grid) => {
+        let training = match e.training.grid() {
+            None => TrainingFile::Fixed,
+            Some(grid) => {
                 let name = match grids.iter().find(|(_, g)| *g == grid) {
                     Some((name, _)) => name.clone(),
                     None => {
@@ -79,7 +79,10 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
                         name
                     }
                 };
-                TrainingFile::Randomised(PathBuf::from(name))
+                match e.training {
+                    Training::Qed(_) => TrainingFile::Qed(PathBuf::from(name)),
+                    _ => TrainingFile::Randomised(PathBuf::from(name)),
+                }
             }
         };
         experiments.push(StudyEntry {

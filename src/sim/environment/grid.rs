@@ -1,6 +1,7 @@
 //! The environment grid (docs/MODEL.md §19): its dimensions and levels, the environment a
 //! trial's seed draws, its perturbation and place in the grid, whether the grid covers a
-//! perturbation, every check of it; and `Training`, how a run's trials are set.
+//! perturbation, every check of it; and `Training`, how a run's trials are set and (QED)
+//! how its archive is indexed.
 
 use crate::sim::perturbation::{Perturbation, TimedChange};
 use crate::sim::rng::{Rng, derive_seed};
@@ -41,35 +42,109 @@ pub enum Training {
     Fixed,
     /// Every trial in an environment of the grid, drawn from the trial's seed.
     Randomised(EnvironmentGrid),
+    /// Quality-environment-diversity: every trial of an evaluation in one environment of
+    /// the grid, drawn from the evaluation's first trial seed, and the MAP-Elites archive
+    /// indexed by that environment's levels (at most three dimensions).
+    Qed(EnvironmentGrid),
 }
+
+/// Which of the three a run's training is, without its grid: what a report's label says.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum TrainingKind {
+    #[default]
+    OneScene,
+    Randomised,
+    Qed,
+}
+
+impl TrainingKind {
+    pub const ALL: [TrainingKind; 3] = [
+        TrainingKind::OneScene,
+        TrainingKind::Randomised,
+        TrainingKind::Qed,
+    ];
+
+    /// What a variant's name gains: "", "-RT", "-QED".
+    pub fn suffix(self) -> &'static str {
+        match self {
+            TrainingKind::OneScene => "",
+            TrainingKind::Randomised => "-RT",
+            TrainingKind::Qed => "-QED",
+        }
+    }
+}
+
+/// The most environment dimensions a QED archive indexes: one per axis of its grid.
+pub const QED_MAX_DIMENSIONS: usize = 3;
 
 impl Training {
     pub fn is_fixed(&self) -> bool {
         *self == Training::Fixed
     }
 
+    pub fn kind(&self) -> TrainingKind {
+        match self {
+            Training::Fixed => TrainingKind::OneScene,
+            Training::Randomised(_) => TrainingKind::Randomised,
+            Training::Qed(_) => TrainingKind::Qed,
+        }
+    }
+
     /// The grid trials are drawn from, if they are.
     pub fn grid(&self) -> Option<&EnvironmentGrid> {
         match self {
             Training::Fixed => None,
-            Training::Randomised(grid) => Some(grid),
+            Training::Randomised(grid) | Training::Qed(grid) => Some(grid),
         }
     }
 
-    /// What the trial of seed `seed` is run under: the environment it draws under
-    /// randomised training; None when that is the scene as it is, or training is fixed.
-    pub fn environment_of(&self, seed: u64) -> Option<Perturbation> {
+    /// QED's grid: the one its archive is indexed by.
+    pub fn qed_grid(&self) -> Option<&EnvironmentGrid> {
+        match self {
+            Training::Qed(grid) => Some(grid),
+            _ => None,
+        }
+    }
+
+    /// The levels the evaluation of trial seeds `seeds` is run in as a whole: under QED
+    /// the environment its first seed draws; empty otherwise (each trial is in the
+    /// environment its own seed draws, or in the scene as it is).
+    pub fn evaluation_environment(&self, seeds: &[u64]) -> Vec<u32> {
+        match (self, seeds.first()) {
+            (Training::Qed(grid), Some(&first)) => grid.draw(first),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The levels trial `seed` is run in, `evaluation` being its evaluation's environment
+    /// (`evaluation_environment`, or a QED elite's own): under randomised training the
+    /// trial's own draw, under QED the evaluation's; empty for the scene as it is.
+    pub fn trial_levels(&self, seed: u64, evaluation: &[u32]) -> Vec<u32> {
+        match self {
+            Training::Fixed => Vec::new(),
+            Training::Randomised(grid) => grid.draw(seed),
+            Training::Qed(_) => evaluation.to_vec(),
+        }
+    }
+
+    /// What trial `seed` of an evaluation in environment `evaluation` is run under (see
+    /// `trial_levels`); None when that is the scene as it is.
+    pub fn environment_of(&self, seed: u64, evaluation: &[u32]) -> Option<Perturbation> {
         let grid = self.grid()?;
-        let p = grid.perturbation(&grid.draw(seed));
+        let levels = self.trial_levels(seed, evaluation);
+        if levels.is_empty() {
+            return None;
+        }
+        let p = grid.perturbation(&levels);
         (!p.changes.is_empty()).then_some(p)
     }
 
     /// Whether the run's training covers `p`: the unperturbed scene always; under
-    /// randomised training, every perturbation the grid holds as an environment.
+    /// randomised training and QED, every perturbation the grid holds as an environment.
     pub fn covers(&self, p: &Perturbation) -> bool {
-        match self {
-            Training::Fixed => p.changes.is_empty(),
-            Training::Randomised(grid) => grid.covers(p),
+        match self.grid() {
+            None => p.changes.is_empty(),
+            Some(grid) => grid.covers(p),
         }
     }
 }

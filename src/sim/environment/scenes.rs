@@ -1,5 +1,5 @@
-//! The scenes a run's trials are run in: its own, or under randomised training the
-//! environment each trial's seed draws (docs/MODEL.md §19), each environment made ready
+//! The scenes a run's trials are run in: its own, or the environment of the grid its
+//! training gives each trial (docs/MODEL.md §19), each environment made ready
 //! (a `PerturbedScene`) the first time a trial draws it and kept for the rest.
 
 use super::grid::{EnvironmentGrid, Training};
@@ -13,7 +13,7 @@ use std::sync::OnceLock;
 pub struct TrialScenes {
     nominal: Simulator,
     training: Training,
-    /// Randomised training: environment `i` of the grid once a trial has drawn it.
+    /// Environment `i` of the grid once a trial has been run in it.
     ready: Vec<OnceLock<PerturbedScene>>,
 }
 
@@ -38,18 +38,30 @@ impl TrialScenes {
         &self.nominal
     }
 
-    /// The trial of seed `seed`, in the scene its training gives it. A trial that draws
-    /// level 0 of every dimension is the unperturbed trial, to the bit.
-    pub fn run_trial(&self, team: Team, seed: u64) -> TrialOutcome {
+    /// The trial of seed `seed`, in the scene its training gives it, `evaluation` being
+    /// the environment of its evaluation (`Training::evaluation_environment`, or a QED
+    /// elite's own; empty when training draws per trial). A trial in level 0 of every
+    /// dimension is the unperturbed trial, to the bit.
+    pub fn run_trial(&self, team: Team, seed: u64, evaluation: &[u32]) -> TrialOutcome {
         let Some(grid) = self.training.grid() else {
             return self.nominal.run_trial(team, seed);
         };
-        let levels = grid.draw(seed);
+        let levels = self.training.trial_levels(seed, evaluation);
+        debug_assert_eq!(
+            levels.len(),
+            grid.dimensions.len(),
+            "a QED trial needs its evaluation's environment"
+        );
         if levels.iter().all(|&l| l == 0) {
             return self.nominal.run_trial(team, seed);
         }
         self.ready[grid.index_of(&levels)]
             .get_or_init(|| PerturbedScene::new(&self.nominal.scene, &grid.perturbation(&levels)))
             .run_trial(team, seed)
+    }
+
+    /// How the trials are set.
+    pub fn training(&self) -> &Training {
+        &self.training
     }
 }

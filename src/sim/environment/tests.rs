@@ -219,12 +219,12 @@ fn each_trial_runs_in_the_environment_its_seed_draws() {
         let levels = g.draw(seed);
         drawn[g.index_of(&levels)] = true;
         let expected = PerturbedScene::new(&scene, &g.perturbation(&levels)).run_trial(team, seed);
-        assert_eq!(scenes.run_trial(team, seed), expected, "seed {seed}");
+        assert_eq!(scenes.run_trial(team, seed, &[]), expected, "seed {seed}");
         let nominal = levels == [0, 0];
-        assert_eq!(training.environment_of(seed).is_none(), nominal);
+        assert_eq!(training.environment_of(seed, &[]).is_none(), nominal);
         if nominal {
             assert_eq!(
-                scenes.run_trial(team, seed),
+                scenes.run_trial(team, seed, &[]),
                 scenes.simulator().run_trial(team, seed)
             );
         }
@@ -245,10 +245,42 @@ fn training_with_only_level_0_runs_the_unperturbed_trials_to_the_bit() {
     let team = Team::Homogeneous(&weights);
     for seed in 0..4 {
         assert_eq!(
-            randomised.run_trial(team, seed),
-            fixed.run_trial(team, seed)
+            randomised.run_trial(team, seed, &[]),
+            fixed.run_trial(team, seed, &[])
         );
     }
+}
+
+#[test]
+fn every_trial_of_a_qed_evaluation_runs_in_the_environment_its_first_seed_draws() {
+    let scene = easy_scene();
+    let g = grid();
+    let training = Training::Qed(g.clone());
+    let scenes = TrialScenes::new(&scene, &training);
+    let weights = random_weights(&mut Rng::new(4));
+    let team = Team::Homogeneous(&weights);
+    let seeds = [11u64, 12, 13];
+    let environment = training.evaluation_environment(&seeds);
+    assert_eq!(environment, g.draw(11), "the first seed draws");
+    assert_eq!(
+        Training::Randomised(g.clone()).evaluation_environment(&seeds),
+        Vec::<u32>::new()
+    );
+    let perturbed = PerturbedScene::new(&scene, &g.perturbation(&environment));
+    for &seed in &seeds {
+        assert_eq!(
+            scenes.run_trial(team, seed, &environment),
+            perturbed.run_trial(team, seed),
+            "seed {seed}"
+        );
+    }
+    // A re-evaluation keeps its elite's environment, whatever its seeds draw.
+    let other = (0..40u64).find(|&s| g.draw(s) != environment).unwrap();
+    assert_eq!(
+        scenes.run_trial(team, other, &environment),
+        perturbed.run_trial(team, other)
+    );
+    assert_eq!(training.kind().suffix(), "-QED");
 }
 
 #[test]
