@@ -6,8 +6,8 @@ mod common;
 use common::evolve::evolve;
 use common::files::{copy_dir, in_crate, metrics_without_time, read, snapshot, temporary_files};
 use common::setup::{experiment, in_pool, resuming, run_experiment, shipped_path, stopping_after};
-use common::spawn::{LIMIT, assert_refused, run, run_ok, sheepdog};
-use common::started::start;
+use common::spawn::{assert_refused, run, run_ok, sheepdog};
+use common::started::killed_after_first_checkpoint;
 use sheepdog::evo::{Algorithm, Genome, Individual, evaluate, genome::team};
 use sheepdog::experiment::run::archive::ARCHIVE;
 use sheepdog::experiment::run::merge::merge_runs;
@@ -15,7 +15,6 @@ use sheepdog::experiment::run::metrics::{METRICS, read_metrics};
 use sheepdog::experiment::run::reference::reference_controllers;
 use sheepdog::experiment::{RunDir, RunOptions, RunOutcome, RunStatus, load_experiment};
 use sheepdog::sim::{SIMULATION_VERSION, Simulator};
-use std::time::Duration;
 
 #[test]
 fn the_same_run_on_one_and_two_threads_gives_the_same_files() {
@@ -109,14 +108,7 @@ fn a_killed_run_resumes_to_the_same_result() {
         .population(10)
         .generations(6)
         .seed(3);
-    let mut child = start(&mut run.clone().out(&killed).command());
-    // Kill it (SIGKILL) once its first checkpoint is on disk, wherever it is then.
-    child.wait_for("checkpoint", Duration::from_secs(120), || {
-        killed.join("checkpoint.ron").exists()
-    });
-    std::thread::sleep(Duration::from_millis(150));
-    child.signal("KILL");
-    child.wait_within(LIMIT);
+    killed_after_first_checkpoint(&mut run.clone().out(&killed).command(), &killed);
     evolve().out(&killed).resume().run_ok();
     run.out(&whole).run_ok();
     assert_eq!(metrics_without_time(&killed), metrics_without_time(&whole));

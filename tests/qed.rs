@@ -9,8 +9,8 @@ mod common;
 use common::evolve::evolve;
 use common::files::{in_crate, metrics_without_time, read};
 use common::setup::{experiment, resuming, run_experiment, shipped_scene, stopping_after};
-use common::spawn::{LIMIT, assert_refused, printed, run, run_ok, sheepdog};
-use common::started::start;
+use common::spawn::{assert_refused, printed, run, run_ok, sheepdog};
+use common::started::killed_after_first_checkpoint;
 use sheepdog::analysis::corrected::correct;
 use sheepdog::analysis::runs::MeasuredRun;
 use sheepdog::evo::{Algorithm, Archive, Resampling};
@@ -18,7 +18,6 @@ use sheepdog::experiment::environment_file::load_environments;
 use sheepdog::experiment::run::archive::ARCHIVE;
 use sheepdog::experiment::{RunDir, RunOptions, RunOutcome};
 use sheepdog::sim::environment::{EnvironmentGrid, Training};
-use std::time::Duration;
 
 fn shipped_grid() -> EnvironmentGrid {
     load_environments(None, &[&shipped_scene("easy")]).unwrap()
@@ -54,13 +53,7 @@ fn a_killed_qed_run_resumes_to_the_same_result_with_an_elite_per_environment() {
         .seed(3)
         .arg("--qed")
         .arg(environments_file());
-    let mut child = start(&mut run.clone().out(&killed).command());
-    child.wait_for("checkpoint", Duration::from_secs(120), || {
-        killed.join("checkpoint.ron").exists()
-    });
-    std::thread::sleep(Duration::from_millis(150));
-    child.signal("KILL");
-    child.wait_within(LIMIT);
+    killed_after_first_checkpoint(&mut run.clone().out(&killed).command(), &killed);
     evolve().out(&killed).resume().run_ok();
     run.out(&whole).run_ok();
     assert_eq!(metrics_without_time(&killed), metrics_without_time(&whole));
@@ -104,15 +97,11 @@ fn a_qed_elite_replays_in_its_cell_s_environment() {
         perturbed.cell[0], perturbed.cell[1], perturbed.cell[2]
     );
     let path = out.join(ARCHIVE).display().to_string();
-    let ran = run_ok(sheepdog().args([
-        "replay",
-        "--archive",
-        &path,
-        "--cell",
-        &cell,
-        "--headless",
-        "--json",
-    ]));
+    let replay = |more: &[&str]| {
+        let args = ["replay", "--archive", &path, "--cell", &cell, "--headless"];
+        run_ok(sheepdog().args(args).args(more))
+    };
+    let ran = replay(&["--json"]);
     let v: serde_json::Value = serde_json::from_slice(&ran.stdout).unwrap();
     assert_eq!(v["matches_record"], true, "{v}");
     let name = grid.perturbation(&perturbed.environment).name;
@@ -123,14 +112,7 @@ fn a_qed_elite_replays_in_its_cell_s_environment() {
             "every trial in the cell's environment"
         );
     }
-    let text = printed(&run_ok(sheepdog().args([
-        "replay",
-        "--archive",
-        &path,
-        "--cell",
-        &cell,
-        "--headless",
-    ])));
+    let text = printed(&replay(&[]));
     assert!(text.contains("matches the archive's record"), "{text}");
     assert!(
         text.contains(&format!("in training environment {name}")),
@@ -177,6 +159,18 @@ fn qed_re_samples_and_corrects_elites_in_their_own_environments_and_measures_the
         .fold(0.0, f64::max);
     assert!(champion.fitness <= best_anywhere);
 
+    // More cells than bins³ (27 against 8): every elite re-sampled each generation still
+    // fits the accounting the checkpoint is held to.
+    let mut small = e.clone();
+    small.settings.bins = 2;
+    small.resampling = Resampling::Archive;
+    let dir = tmp.path().join("small");
+    assert_eq!(
+        run_experiment(&dir, &small, None, RunOptions::default()),
+        RunOutcome::Finished
+    );
+    assert!(RunDir::new(&dir).archive().unwrap().size() > 8);
+
     let (corrected, _) = correct(&measured, 4);
     assert_eq!(corrected.levels, archive.levels);
     for c in corrected.elites() {
@@ -203,7 +197,10 @@ fn what_cannot_be_qed_is_refused_with_its_reason() {
         "--out",
         out.to_str().unwrap(),
     ]));
-    assert!(ssga.contains("QED indexes a MAP-Elites archive"), "{ssga}");
+    assert!(
+        ssga.contains("--qed: QED indexes a MAP-Elites archive"),
+        "{ssga}"
+    );
     let both = assert_refused(&run(&[
         "evolve",
         "--scene",

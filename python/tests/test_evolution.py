@@ -122,7 +122,7 @@ def test_training_and_qed_make_the_runs_evolve_makes(tmp_path, cli, flag, name, 
 
 def test_qed_on_an_ssga_is_refused_with_its_reason():
     environments = Path(__file__).resolve().parents[2] / "scenes" / "environments.ron"
-    with pytest.raises(ValueError, match="QED indexes a MAP-Elites archive"):
+    with pytest.raises(ValueError, match="qed: QED indexes a MAP-Elites archive"):
         sheepdog.Evolution(scene="easy", algorithm="shom", qed=environments)
     with pytest.raises(ValueError, match="not both"):
         sheepdog.Evolution(scene="easy", algorithm="mhom", qed=environments, training=environments)

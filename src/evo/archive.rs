@@ -90,10 +90,16 @@ impl Archive {
     }
 
     /// The empty archive of a run of `bins` bins trained as `training`: under QED indexed
-    /// by the grid's dimensions (at most three) first, otherwise over the descriptors.
+    /// by the grid's dimensions first, otherwise over the descriptors. (A grid of more
+    /// than three dimensions cannot be QED's, and is refused before it comes here; its
+    /// first three would index the axes.)
     pub fn for_training(bins: u32, training: &Training) -> Self {
         let levels = training.qed_grid().map_or(Vec::new(), |g| {
-            g.dimensions.iter().map(|d| d.levels.len() as u32).collect()
+            g.dimensions
+                .iter()
+                .take(3)
+                .map(|d| d.levels.len() as u32)
+                .collect()
         });
         Self::indexed(bins, levels)
     }

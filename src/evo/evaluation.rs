@@ -60,14 +60,19 @@ pub fn evaluate(sim: &Simulator, team: Team, seeds: &[u64]) -> Evaluation {
 }
 
 /// Evaluates many swarms, swarm `i` on the seeds `seeds(i)`, each trial in the scene its
-/// training gives it, with every trial of every swarm one parallel task (a generation's
+/// training gives it (under QED, every trial of a swarm in the environment its first seed
+/// draws), with every trial of every swarm one parallel task (a generation's
 /// 300 trials keep all cores busy, where 3 would not).
 pub fn evaluate_all(
     scenes: &TrialScenes,
     teams: &[Team],
     seeds: impl Fn(usize) -> Vec<u64> + Sync,
 ) -> Vec<Evaluation> {
-    evaluate_all_in(scenes, teams, |i| (seeds(i), Vec::new()))
+    evaluate_all_in(scenes, teams, |i| {
+        let s = seeds(i);
+        let environment = scenes.training().evaluation_environment(&s);
+        (s, environment)
+    })
 }
 
 /// `evaluate_all` with swarm `i` on the seeds and in the evaluation environment (QED; empty

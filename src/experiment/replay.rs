@@ -30,14 +30,14 @@ pub enum Pick {
 
 impl std::str::FromStr for Pick {
     type Err = String;
-    /// "D,S,P" bin indices, e.g. "3,4,1".
+    /// "D,S,P" bin indices, e.g. "3,4,1" (under QED, the environment's levels first).
     fn from_str(s: &str) -> Result<Self, String> {
         let parts: Vec<&str> = s.split(',').map(str::trim).collect();
         let bins: Result<Vec<u32>, _> = parts.iter().map(|p| p.parse::<u32>()).collect();
         match bins.as_deref() {
             Ok([d, s, p]) => Ok(Pick::Cell([*d, *s, *p])),
             _ => Err(format!(
-                "`{s}` is not a cell: give three bin indices D,S,P such as 3,4,1"
+                "`{s}` is not a cell: give three bin indices D,S,P such as 3,4,1 (under QED, the levels of its environment first)"
             )),
         }
     }

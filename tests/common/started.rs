@@ -2,7 +2,8 @@
 //! pid to signal, conditions awaited while it runs, its end awaited within a bound. Killed
 //! when dropped, so that a failing test leaves nothing running.
 
-use super::spawn::{Ran, assert_ok, drain, output, wait_within};
+use super::spawn::{LIMIT, Ran, assert_ok, drain, output, wait_within};
+use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -29,6 +30,18 @@ pub fn start(cmd: &mut Command) -> Started {
         command,
         child,
     }
+}
+
+/// Starts a run (`sheepdog evolve … --out dir`) and kills it (SIGKILL) once its first
+/// checkpoint is on disk, wherever it is then.
+pub fn killed_after_first_checkpoint(cmd: &mut Command, dir: &Path) {
+    let mut child = start(cmd);
+    child.wait_for("checkpoint", Duration::from_secs(120), || {
+        dir.join("checkpoint.ron").exists()
+    });
+    std::thread::sleep(Duration::from_millis(150));
+    child.signal("KILL");
+    child.wait_within(LIMIT);
 }
 
 impl Started {

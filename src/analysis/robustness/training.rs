@@ -221,7 +221,7 @@ pub fn section(
 
     let spec = TableSpec {
         number: "R.1",
-        title: "Randomised training against one scene and against behavioural diversity (beyond the thesis)",
+        title: "Evolving for robustness (randomised training, QED) against one scene, against behavioural diversity and QED against randomised training (beyond the thesis)",
         pairings: pairings(&variants),
         metrics: METRICS.to_vec(),
     };

@@ -32,6 +32,17 @@ fn viridis(v: f64) -> egui::Color32 {
     egui::Color32::from_rgb(c(0), c(1), c(2))
 }
 
+/// The side of a heatmap, in points.
+const HEATMAP_SIZE: f32 = 120.0;
+
+/// How the archive shown was evolved: the run's training, or the replayed archive's.
+fn training_of(view: &EvolutionView, showing: &Showing) -> Training {
+    view.experiment
+        .as_ref()
+        .map_or(&showing.training, |e| &e.training)
+        .clone()
+}
+
 pub fn heatmaps(
     ui: &mut egui::Ui,
     view: &EvolutionView,
@@ -43,9 +54,8 @@ pub fn heatmaps(
         ui.label("No archive yet.");
         return;
     };
-    let fixed = Training::Fixed;
-    let training = view.experiment.as_ref().map_or(&fixed, |e| &e.training);
-    let names = AxisNames::new(archive, training);
+    let training = training_of(view, showing);
+    let names = AxisNames::new(archive, &training);
     let qed = if archive.levels.is_empty() {
         ""
     } else {
@@ -59,11 +69,18 @@ pub fn heatmaps(
     ui.horizontal(|ui| {
         for (k, (name, axes)) in names.planes().iter().enumerate() {
             ui.vertical(|ui| {
-                ui.label(format!(
-                    "{name}  (x {}, y {})",
-                    names.short(axes[0]),
-                    names.short(axes[1])
-                ));
+                // As wide as its heatmap, however long the dimensions' names.
+                ui.set_max_width(HEATMAP_SIZE);
+                if archive.levels.is_empty() {
+                    ui.label(format!(
+                        "{name}  (x {}, y {})",
+                        names.short(axes[0]),
+                        names.short(axes[1])
+                    ));
+                } else {
+                    ui.label(format!("x {}", names.short(axes[0])));
+                    ui.label(format!("y {}", names.short(axes[1])));
+                }
                 heatmap(ui, archive, &names, k, *axes, controls, showing);
             });
         }
@@ -99,7 +116,7 @@ fn heatmap(
         archive.axis_bins(axes[0]) as usize,
         archive.axis_bins(axes[1]) as usize,
     );
-    let size = 120.0;
+    let size = HEATMAP_SIZE;
     let cell = egui::vec2(size / xs as f32, size / ys as f32);
     let (response, painter) = ui.allocate_painter(egui::vec2(size, size), egui::Sense::click());
     let grid = archive.plane(axes[0], axes[1]);
@@ -187,9 +204,8 @@ pub fn hidden_axis(
         return;
     };
     let axes = PLANES[plane].1;
-    let fixed = Training::Fixed;
-    let training = view.experiment.as_ref().map_or(&fixed, |e| &e.training);
-    let names = AxisNames::new(archive, training);
+    let training = training_of(view, showing);
+    let names = AxisNames::new(archive, &training);
     let column: Vec<_> = archive
         .elites()
         .iter()

@@ -125,8 +125,7 @@ pub fn archive_problems(
     for (k, e) in elites.iter().enumerate() {
         let at = join(field, &format!("elites[{k}]"));
         let indexed = archive.levels.len();
-        let environment_ok = e.environment.len() >= indexed
-            && (indexed == 0 || e.environment.len() == indexed)
+        let environment_ok = e.environment.len() == indexed
             && e.environment
                 .iter()
                 .zip(&archive.levels)
@@ -275,6 +274,12 @@ mod tests {
             let found = archive_problems(&qed(&elite("2, 1, 8", bad)), "", None);
             assert_eq!(fields(&found), ["elites[0].environment"], "{bad}");
         }
+        let stray = archive(&format!("(bins: 9, elites: [{}])", elite("8, 0, 0", "1")));
+        assert_eq!(
+            fields(&archive_problems(&stray, "", None)),
+            ["elites[0].environment"],
+            "only a QED archive's elites record an environment"
+        );
         let four = archive(&format!(
             "(bins: 9, levels: [3, 2, 2, 2], elites: [{}])",
             elite("0, 0, 0", "0, 0, 0, 0")

@@ -2,6 +2,7 @@
 //! generation evaluates the population and, with re-sampling, re-evaluates at most one elite
 //! per cell from generation 2; a budget of evaluations reached ends the run.
 
+use crate::evo::Archive;
 use crate::experiment::experiment_file::Experiment;
 
 /// What a run's evaluations after each generation may be (docs/MODEL.md §9–10).
@@ -20,7 +21,7 @@ impl EvaluationBudget {
             resamples: if e.resampling.is_never() {
                 0
             } else {
-                (s.bins as u64).pow(3)
+                Archive::for_training(s.bins, &e.training).cells()
             },
             budget: s.evaluations,
         }

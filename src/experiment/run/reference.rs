@@ -73,8 +73,12 @@ pub fn reference_controllers(archive: &Archive) -> Result<Vec<Weights>> {
 pub fn archive_digest(archive: &Archive) -> u64 {
     let mut h = mix(archive.bins as u64);
     let mut add = |word: u64| h = mix(h ^ word);
+    // QED's levels and environments, none in any other archive (whose digest they leave
+    // as it was before QED).
+    archive.levels.iter().for_each(|&n| add(n as u64));
     for e in archive.elites() {
         e.cell.iter().for_each(|&c| add(c as u64));
+        e.environment.iter().for_each(|&l| add(l as u64));
         match &e.genome {
             Genome::Weights(w) => {
                 add(0);

@@ -106,9 +106,13 @@ pub fn plan(study: &Study, out: &Path, options: &BatchOptions) -> Result<Vec<Pla
                     let s = study
                         .experiments
                         .iter()
-                        // The thesis' source: plain MAP-Elites, not a re-sampling variant.
+                        // The thesis' source: plain MAP-Elites in one scene, not a re-sampling
+                        // variant nor one trained for robustness.
                         .find(|o| {
-                            o.algorithm == source && o.resampling.is_never() && o.scene == e.scene
+                            o.algorithm == source
+                                && o.resampling.is_never()
+                                && o.training.is_fixed()
+                                && o.scene == e.scene
                         })
                         .with_context(|| format!("{} allocates {source} controllers, but the study has no {source} experiment on its scene", e.name))?;
                     runs_of(s)

@@ -47,10 +47,10 @@ impl TrialScenes {
             return self.nominal.run_trial(team, seed);
         };
         let levels = self.training.trial_levels(seed, evaluation);
-        debug_assert_eq!(
+        assert_eq!(
             levels.len(),
             grid.dimensions.len(),
-            "a QED trial needs its evaluation's environment"
+            "a QED trial runs in its evaluation's environment, and none was given"
         );
         if levels.iter().all(|&l| l == 0) {
             return self.nominal.run_trial(team, seed);
