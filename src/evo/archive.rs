@@ -5,7 +5,7 @@
 
 use super::genome::Genome;
 use crate::sim::Descriptors;
-use crate::sim::environment::Training;
+use crate::sim::environment::{QED_MAX_DIMENSIONS, Training};
 use serde::{Deserialize, Serialize};
 
 /// A genome with what its evaluation gave and the seeds of its trials (to replay it).
@@ -81,7 +81,7 @@ impl Archive {
     /// An empty archive whose first axes are environment dimensions of `levels` levels
     /// each (QED; at most three), the rest behaviour descriptors of `bins` bins.
     pub fn indexed(bins: u32, levels: Vec<u32>) -> Self {
-        debug_assert!(levels.len() <= 3);
+        debug_assert!(levels.len() <= QED_MAX_DIMENSIONS);
         Archive {
             bins,
             levels,
@@ -97,7 +97,7 @@ impl Archive {
         let levels = training.qed_grid().map_or(Vec::new(), |g| {
             g.dimensions
                 .iter()
-                .take(3)
+                .take(QED_MAX_DIMENSIONS)
                 .map(|d| d.levels.len() as u32)
                 .collect()
         });

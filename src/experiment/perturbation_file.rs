@@ -3,7 +3,7 @@
 
 use super::ron_file::{FileError, Problem, read_ron_or_built_in};
 use crate::sim::Scene;
-use crate::sim::perturbation::Perturbation;
+use crate::sim::perturbation::{Perturbation, naming_problems};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -60,25 +60,15 @@ fn problems(set: &PerturbationSet, text: &str, scenes: &[&Scene]) -> Vec<Problem
     if set.perturbations.is_empty() {
         add("perturbations".into(), "lists no perturbation".into());
     }
+    let names: Vec<&str> = set.perturbations.iter().map(|p| p.name.as_str()).collect();
     for (k, p) in set.perturbations.iter().enumerate() {
-        let name_ok = !p.name.is_empty()
-            && p.name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
-        if !name_ok {
-            add(
-                format!("perturbations[{k}].name"),
-                format!(
-                    "`{}` names a column value and a figure: use letters, digits, -, _ and .",
-                    p.name
-                ),
-            );
-        }
-        if set.perturbations[..k].iter().any(|o| o.name == p.name) {
-            add(
-                format!("perturbations[{k}].name"),
-                format!("`{}` names two perturbations", p.name),
-            );
+        for message in naming_problems(
+            &names,
+            k,
+            "names a column value and a figure",
+            "perturbations",
+        ) {
+            add(format!("perturbations[{k}].name"), message);
         }
         for scene in scenes {
             for problem in p.problems(scene) {

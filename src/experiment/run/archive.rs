@@ -14,6 +14,7 @@ use crate::experiment::atomic::{write_ron_atomic, write_ron_if_changed};
 use crate::experiment::checks::{Found, join, located};
 use crate::experiment::ron_file::{FileError, read_ron};
 use crate::sim::SIMULATION_VERSION;
+use crate::sim::environment::QED_MAX_DIMENSIONS;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -111,7 +112,7 @@ pub fn archive_problems(
         ));
         return found;
     }
-    if archive.levels.len() > 3 || archive.levels.contains(&0) {
+    if archive.levels.len() > QED_MAX_DIMENSIONS || archive.levels.contains(&0) {
         found.push((
             levels_field,
             format!(

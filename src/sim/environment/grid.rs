@@ -3,7 +3,7 @@
 //! perturbation, every check of it; and `Training`, how a run's trials are set and (QED)
 //! how its archive is indexed.
 
-use crate::sim::perturbation::{Perturbation, TimedChange};
+use crate::sim::perturbation::{Perturbation, TimedChange, naming_problems};
 use crate::sim::rng::{Rng, derive_seed};
 use crate::sim::scene::{FieldProblem, Scene};
 use serde::{Deserialize, Serialize};
@@ -230,22 +230,16 @@ impl EnvironmentGrid {
         if self.dimensions.is_empty() {
             add("dimensions".into(), "lists no dimension".into());
         }
+        let dimension_names: Vec<&str> = self.dimensions.iter().map(|d| d.name.as_str()).collect();
         for (i, d) in self.dimensions.iter().enumerate() {
             let at = format!("dimensions[{i}]");
-            if !is_name(&d.name) {
-                add(
-                    format!("{at}.name"),
-                    format!(
-                        "`{}` names a column and a figure's axis: use letters, digits, -, _ and .",
-                        d.name
-                    ),
-                );
-            }
-            if self.dimensions[..i].iter().any(|o| o.name == d.name) {
-                add(
-                    format!("{at}.name"),
-                    format!("`{}` names two dimensions", d.name),
-                );
+            for message in naming_problems(
+                &dimension_names,
+                i,
+                "names a column and a figure's axis",
+                "dimensions",
+            ) {
+                add(format!("{at}.name"), message);
             }
             if d.levels.is_empty() {
                 add(
@@ -261,21 +255,10 @@ impl EnvironmentGrid {
                     "level 0 must be the unperturbed scene: no changes".into(),
                 );
             }
+            let level_names: Vec<&str> = d.levels.iter().map(|l| l.name.as_str()).collect();
             for (l, level) in d.levels.iter().enumerate() {
-                if !is_name(&level.name) {
-                    add(
-                        format!("{at}.levels[{l}].name"),
-                        format!(
-                            "`{}` labels a cell: use letters, digits, -, _ and .",
-                            level.name
-                        ),
-                    );
-                }
-                if d.levels[..l].iter().any(|o| o.name == level.name) {
-                    add(
-                        format!("{at}.levels[{l}].name"),
-                        format!("`{}` names two levels", level.name),
-                    );
+                for message in naming_problems(&level_names, l, "labels a cell", "levels") {
+                    add(format!("{at}.levels[{l}].name"), message);
                 }
                 if l > 0 && level.changes.is_empty() {
                     add(
@@ -326,13 +309,6 @@ impl EnvironmentGrid {
             ),
         })
     }
-}
-
-/// A file's name for a thing, as a column value or a figure's label.
-fn is_name(s: &str) -> bool {
-    !s.is_empty()
-        && s.chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
 }
 
 /// Changes in an order that does not depend on how they were listed.

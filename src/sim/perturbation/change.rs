@@ -16,6 +16,27 @@ pub struct Perturbation {
     pub changes: Vec<TimedChange>,
 }
 
+/// Why the `k`th of `names` cannot be its name, as message texts: a name labels something
+/// (`labels`: "labels a cell"), so it is letters, digits, `-`, `_` and `.`; and no two of
+/// the `things` it names may share one (the first keeps it).
+pub fn naming_problems(names: &[&str], k: usize, labels: &str, things: &str) -> Vec<String> {
+    let name = names[k];
+    let plain = !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
+    let mut found = Vec::new();
+    if !plain {
+        found.push(format!(
+            "`{name}` {labels}: use letters, digits, -, _ and ."
+        ));
+    }
+    if names[..k].contains(&name) {
+        found.push(format!("`{name}` names two {things}"));
+    }
+    found
+}
+
 /// A change and the step from which it holds: 0 from the start of the trial; s > 0 the
 /// environment changes during the trial, before step s (0-based) is taken.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -15,6 +15,6 @@ mod trial;
 #[cfg(test)]
 mod tests;
 
-pub use change::{Change, DogEffect, Perturbation, TimedChange};
+pub use change::{Change, DogEffect, Perturbation, TimedChange, naming_problems};
 pub use draws::{PerturbationState, change_seed, clamp_input, struck_dogs};
 pub use trial::PerturbedScene;
