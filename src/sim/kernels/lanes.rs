@@ -177,14 +177,20 @@ impl Real for f64 {
     }
     #[inline(always)]
     fn exponent_and_fraction(self) -> (f64, f64) {
+        // Integer operations and one exact subtraction, without a branch or an integer
+        // conversion, so that four lanes of it are vector instructions.
         const FRACTION: u64 = (1 << 52) - 1;
+        const ONE: u64 = 0x3ff0_0000_0000_0000;
         let bits = self.to_bits();
-        let k = ((bits >> 52) & 0x7ff) as i64 - 1023;
-        // The fraction's bits under the exponent of 1 (m in [1, 2)), or of ½ above √2.
-        let m = f64::from_bits((bits & FRACTION) | 1f64.to_bits());
-        let high = m > std::f64::consts::SQRT_2;
-        let m = f64::from_bits((bits & FRACTION) | if high { 0.5f64 } else { 1.0 }.to_bits());
-        ((k + high as i64) as f64, m)
+        // The fraction's bits under the exponent of 1 (m in [1, 2)), or of ½ above √2
+        // (positive doubles order as their bits do).
+        let in_one_two = (bits & FRACTION) | ONE;
+        let high = 0u64.wrapping_sub((in_one_two > std::f64::consts::SQRT_2.to_bits()) as u64);
+        let m = f64::from_bits(in_one_two - (high & (1 << 52)));
+        // The biased exponent e read as a double: 2⁵² + e exactly, less 2⁵² + 1023.
+        let biased = f64::from_bits(0x4330_0000_0000_0000 | (bits >> 52));
+        let k = biased - 4_503_599_627_371_519.0;
+        (k + f64::from_bits(high & ONE), m)
     }
     #[inline(always)]
     fn copysign(self, sign: f64) -> f64 {
@@ -285,6 +291,42 @@ mod tests {
         // NaN fails every comparison.
         let nan = F4::splat(f64::NAN);
         assert_eq!((nan.lt(a) | a.lt(nan) | nan.eq(nan)).0, [0; 4]);
+    }
+
+    #[test]
+    fn exponent_and_fraction_split_a_number_exactly() {
+        let mut rng = crate::sim::rng::Rng::new(3);
+        let sqrt_half = std::f64::consts::FRAC_1_SQRT_2;
+        let mut numbers: Vec<f64> = (0..100_000)
+            .map(|_| f64::from_bits(rng.below(0x7fe0_0000_0000_0000) + (1 << 52)))
+            .collect();
+        for k in -1021..1023 {
+            let p = 2f64.powi(k);
+            numbers.extend([p, p * std::f64::consts::SQRT_2, p * sqrt_half, p * 1.5]);
+        }
+        numbers.extend([f64::MIN_POSITIVE, f64::MAX, 1.0 - f64::EPSILON / 2.0]);
+        for x in numbers {
+            let (k, m) = x.exponent_and_fraction();
+            assert_eq!(k, k.trunc(), "{x}: k {k}");
+            assert!(m > sqrt_half && m <= std::f64::consts::SQRT_2, "{x}: m {m}");
+            // m · 2^k is exact: powi of an integer k within the range of normals.
+            let back = if k > 1000.0 {
+                m * 2f64.powi(k as i32 - 1) * 2.0
+            } else {
+                m * 2f64.powi(k as i32)
+            };
+            assert_eq!(back, x, "{x}: 2^{k} · {m}");
+            let lanes = F4::splat(x).exponent_and_fraction();
+            assert_eq!(
+                (lanes.0.0[2].to_bits(), lanes.1.0[2].to_bits()),
+                (k.to_bits(), m.to_bits())
+            );
+        }
+        assert_eq!(1.0f64.exponent_and_fraction(), (0.0, 1.0));
+        assert_eq!(2.0f64.exponent_and_fraction(), (1.0, 1.0));
+        assert_eq!(0.75f64.exponent_and_fraction(), (0.0, 0.75));
+        assert_eq!(0.5f64.exponent_and_fraction(), (-1.0, 1.0));
+        assert_eq!(1.5f64.exponent_and_fraction(), (1.0, 0.75));
     }
 
     #[test]

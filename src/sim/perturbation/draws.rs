@@ -64,10 +64,14 @@ fn group_normals(rng: &mut Rng, struck: [bool; LANES]) -> [[F4; 2]; 4] {
             (u1[p][l], u2[p][l]) = rng.normal_uniforms();
         }
     }
-    std::array::from_fn(|p| {
+    // A loop, not `array::from_fn`: a closure there kept `box_muller` out of the AVX2
+    // step, computing it two lanes at a time.
+    let mut z = [[F4::splat(0.0); 2]; 4];
+    for p in 0..4 {
         let (first, second) = box_muller(F4(u1[p]), F4(u2[p]));
-        [first, second]
-    })
+        z[p] = [first, second];
+    }
+    z
 }
 
 /// Eight standard normal draws from `rng`: four Box–Muller pairs, each from its two
