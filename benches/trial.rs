@@ -7,6 +7,9 @@ use sheepdog::experiment::load_scene;
 use sheepdog::sim::kernels::lanes::{F4, LANES};
 use sheepdog::sim::network::Network;
 use sheepdog::sim::network::{InputLanes, NetworkLanes};
+use sheepdog::sim::perturbation::{
+    Change, Perturbation, PerturbationState, PerturbedScene, TimedChange,
+};
 use sheepdog::sim::rng::derive_seed;
 use sheepdog::sim::step::StepBuffers;
 use sheepdog::sim::team::Controllers;
@@ -30,10 +33,11 @@ fn trials(c: &mut Criterion) {
 }
 
 /// The parts of a step, each over the same 200 states of four easy trials: every dog's
-/// reading, every sheep's turn, the neighbour update and whole steps. Per state, so that
-/// the parts add up to about a step. The parts run in the plain build; whole steps run as
-/// the evaluator runs them, in the AVX2 build where the processor has it, so they can come
-/// out shorter than the parts' sum.
+/// reading, every sheep's turn, the neighbour update and whole steps, unperturbed and
+/// under sensor noise (σ 0.1: what noise costs a step is the difference). Per state, so
+/// that the parts add up to about a step. The parts run in the plain build; whole steps
+/// run as the evaluator runs them, in the AVX2 build where the processor has it, so they
+/// can come out shorter than the parts' sum.
 fn step_parts(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron");
     let sim = Simulator::new(&load_scene(&path).expect("the shipped scenes are valid"));
@@ -88,6 +92,26 @@ fn step_parts(c: &mut Criterion) {
             for (w, state) in scratch.iter_mut().zip(&states) {
                 w.clone_from(state);
                 sim.step(w, &controllers, &mut buffers);
+            }
+        })
+    });
+    let noise = Perturbation {
+        name: "noise-0.1".into(),
+        about: String::new(),
+        changes: vec![TimedChange {
+            from_step: 0,
+            change: Change::SensorNoise { sigma: 0.1 },
+        }],
+    };
+    let noisy = PerturbedScene::new(&sim.scene, &noise);
+    let mut draws = PerturbationState::new(&noise, 1, &sim.scene);
+    group.bench_function("noisy_step", |b| {
+        b.iter(|| {
+            for (w, state) in scratch.iter_mut().zip(&states) {
+                w.clone_from(state);
+                noisy
+                    .simulator_at(w.step)
+                    .altered_step(w, &controllers, &mut buffers, &mut draws);
             }
         })
     });
