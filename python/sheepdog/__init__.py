@@ -244,8 +244,9 @@ class Evolution(_RunFiles):
     flags do; `reference` is the reference archive ASHET and AMHET allocate from;
     `training` (randomised training) or `qed` (QED, for mhom and mhet) is an environment
     file, as ``--training`` and ``--qed`` take (docs/MODEL.md §19). Evaluated on the seeds
-    it asks with (and, under training or QED, by ``advance``, which runs every trial in its
-    environment), it makes the same run as ``sheepdog evolve``, bit for bit.
+    it asks with (and, under training or QED, by ``evaluate_asked`` or ``advance``, which
+    run every trial in its environment), it makes the same run as ``sheepdog evolve``, bit
+    for bit.
     """
 
     def __init__(
@@ -302,6 +303,13 @@ class Evolution(_RunFiles):
             _array(fitness, "fitness", np.float64, 1),
             _array(descriptors, "descriptors", np.float64, 2),
         )
+
+    def evaluate_asked(self) -> Evaluation:
+        """The last ask evaluated by the tool itself, as ``advance`` evaluates it: each
+        swarm on its seeds and, under training or QED, every trial in the environment it
+        was asked in. Nothing is told: tell these, or what you make of them (an objective
+        of your own beside the run's, say), to go on."""
+        return _evaluation(self._native.evaluate_asked())
 
     def advance(self) -> Evaluation:
         """One generation evaluated by the tool itself, as ``sheepdog evolve`` runs it."""

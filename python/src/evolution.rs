@@ -240,6 +240,18 @@ impl PyEvolution {
         }
     }
 
+    /// The last ask evaluated by the tool itself, as `advance` evaluates it: each swarm on
+    /// its seeds and, under training or QED, every trial in its environment. Not told:
+    /// `tell` it, or what is made of it. As `evaluate` gives evaluations.
+    fn evaluate_asked<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let Some(ask) = self.pending.clone() else {
+            return Err(bad("evaluate_asked", "nothing was asked: call ask() first"));
+        };
+        let setup = self.state.setup();
+        let evaluations = py.detach(|| evaluate_asked(&setup, &ask));
+        as_dict(py, &evaluations)
+    }
+
     /// One whole generation evaluated by the tool itself, as `sheepdog evolve` runs it.
     /// Returns the last evaluations as `evaluate` gives them.
     fn advance<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

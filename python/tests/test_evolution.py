@@ -119,6 +119,27 @@ def test_training_and_qed_make_the_runs_evolve_makes(tmp_path, cli, flag, name, 
     for f in ["experiment.ron", "archive.ron", "population.ron"]:
         assert (ours / f).read_text() == (theirs / f).read_text(), f
 
+    # Ask, the tool's evaluation in each swarm's environments, tell: the same run again.
+    told = sheepdog.Evolution(scene="easy", algorithm="mhom", **flags, **{flag: environments})
+    while not told.finished:
+        ask = told.ask()
+        e = told.evaluate_asked()
+        assert e.seeds.tolist() == ask.seeds.tolist()
+        told.tell(e.fitness, e.descriptors)
+    assert told.archive.equals(evo.archive)
+    if flag == "qed":
+        # Under QED the plain evaluation (the scene as it is) is another run's.
+        plain = sheepdog.Evolution(scene="easy", algorithm="mhom", **flags, qed=environments)
+        ask = plain.ask()
+        e = sheepdog.evaluate(plain.scene, ask.genomes, seeds=ask.seeds)
+        assert not np.array_equal(e.descriptors, plain.evaluate_asked().descriptors)
+
+
+def test_evaluating_what_was_not_asked_is_refused():
+    evo = sheepdog.Evolution(scene="easy", algorithm="mhom", population=4, generations=1)
+    with pytest.raises(ValueError, match=r"^evaluate_asked: nothing was asked: call ask\(\) first"):
+        evo.evaluate_asked()
+
 
 def test_qed_on_an_ssga_is_refused_with_its_reason():
     environments = Path(__file__).resolve().parents[2] / "scenes" / "environments.ron"
