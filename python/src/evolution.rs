@@ -98,11 +98,6 @@ impl PyEvolution {
             (None, None) => None,
         };
         let trained = named && training.is_some();
-        // QED is training too, given by its own argument.
-        let training_argument = match &training {
-            Some(Training::Qed(_)) => "qed",
-            _ => "training",
-        };
         let overrides = Overrides {
             population,
             generations,
@@ -111,13 +106,9 @@ impl PyEvolution {
             seed,
             training,
         };
-        let mut experiment =
-            overrides
-                .apply(base)
-                .map_err(|(field, message)| match field.as_str() {
-                    "training" => bad(training_argument, message),
-                    _ => bad(&field, message),
-                })?;
+        let mut experiment = overrides
+            .apply(base)
+            .map_err(|(field, message)| bad(&field, message))?;
         if trained {
             experiment = experiment.named_by_training();
         }

@@ -203,10 +203,6 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
     };
     match e {
         Ok(e) => Ok(Some(e)),
-        // QED is training too, given by its own flag.
-        Err((field, message)) if field == "training" && args.qed.is_some() => {
-            bail!("--qed: {message}")
-        }
         Err((field, message)) => bail!("--{}: {message}", field.replace('_', "-")),
     }
 }

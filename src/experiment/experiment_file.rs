@@ -207,7 +207,7 @@ pub struct Overrides {
     pub evaluations: Option<u64>,
     pub resampling: Option<Resampling>,
     pub seed: Option<u64>,
-    /// Randomised training in this grid (`evolve --training FILE`).
+    /// Randomised training or QED in this grid (`evolve --training FILE`, `--qed FILE`).
     pub training: Option<Training>,
 }
 
@@ -222,7 +222,7 @@ impl Overrides {
     }
 
     /// `experiment` so changed (it keeps its name), or the first (field, problem) the
-    /// change makes.
+    /// change makes, the field named as the override is (training in a QED grid: `qed`).
     pub fn apply(&self, mut e: Experiment) -> Result<Experiment, (String, String)> {
         if let Some(p) = self.population {
             e.settings.population = p;
@@ -246,7 +246,11 @@ impl Overrides {
             return Err(("resampling".into(), message));
         }
         if let Some(message) = e.algorithm.training_problem(&e.training) {
-            return Err(("training".into(), message));
+            let field = match e.training.qed_grid() {
+                Some(_) => "qed",
+                None => "training",
+            };
+            return Err((field.into(), message));
         }
         match e.settings.problems().into_iter().next() {
             Some(problem) => Err(problem),

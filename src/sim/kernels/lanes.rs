@@ -181,6 +181,7 @@ impl Real for f64 {
         // conversion, so that four lanes of it are vector instructions.
         const FRACTION: u64 = (1 << 52) - 1;
         const ONE: u64 = 0x3ff0_0000_0000_0000;
+        const TWO_52: f64 = (1u64 << 52) as f64;
         let bits = self.to_bits();
         // The fraction's bits under the exponent of 1 (m in [1, 2)), or of ½ above √2
         // (positive doubles order as their bits do).
@@ -188,8 +189,8 @@ impl Real for f64 {
         let high = 0u64.wrapping_sub((in_one_two > std::f64::consts::SQRT_2.to_bits()) as u64);
         let m = f64::from_bits(in_one_two - (high & (1 << 52)));
         // The biased exponent e read as a double: 2⁵² + e exactly, less 2⁵² + 1023.
-        let biased = f64::from_bits(0x4330_0000_0000_0000 | (bits >> 52));
-        let k = biased - 4_503_599_627_371_519.0;
+        let biased = f64::from_bits(TWO_52.to_bits() | (bits >> 52));
+        let k = biased - (TWO_52 + 1023.0);
         (k + f64::from_bits(high & ONE), m)
     }
     #[inline(always)]
