@@ -5,6 +5,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use sheepdog::evo::throughput::benchmark_weights;
 use sheepdog::experiment::load_scene;
 use sheepdog::sim::kernels::lanes::{F4, LANES};
+use sheepdog::sim::kernels::single_lanes::SINGLE_LANES;
 use sheepdog::sim::network::Network;
 use sheepdog::sim::network::{InputLanes, NetworkLanes};
 use sheepdog::sim::perturbation::{
@@ -124,13 +125,15 @@ fn network(c: &mut Criterion) {
     c.bench_function("network/forward", |b| {
         b.iter(|| black_box(&net).forward(black_box(&inputs)))
     });
-    // Four dogs' networks at once, as `Simulator::step` runs them: compare with four times
-    // the single pass.
-    let lanes = NetworkLanes::new([&net; LANES]);
-    let four: InputLanes =
-        std::array::from_fn(|i| F4::from_fn(|l| inputs[i] * (1.0 - 0.3 * l as f64)));
+    // Eight dogs' networks at once, as `Simulator::step` runs them: compare with eight
+    // times the single pass.
+    let lanes = NetworkLanes::new([&net; SINGLE_LANES]);
+    let dogs = |from: f64| -> InputLanes {
+        std::array::from_fn(|i| F4::from_fn(|l| inputs[i] * (1.0 - 0.1 * (from + l as f64))))
+    };
+    let (low, high) = (dogs(0.0), dogs(LANES as f64));
     c.bench_function("network/lanes", |b| {
-        b.iter(|| black_box(&lanes).forward(black_box(&four)))
+        b.iter(|| black_box(&lanes).forward(black_box(&low), black_box(&high)))
     });
 }
 

@@ -124,7 +124,8 @@ fn a_qed_elite_replays_in_its_cell_s_environment() {
 fn qed_re_samples_and_corrects_elites_in_their_own_environments_and_measures_the_unperturbed_cell()
 {
     let tmp = tempfile::tempdir().unwrap();
-    let mut e = experiment(Algorithm::Mhom, "easy", 10, 4, 7);
+    // Long enough that some offspring challenges an elite, which is then re-evaluated.
+    let mut e = experiment(Algorithm::Mhom, "easy", 10, 8, 7);
     e.resampling = Resampling::Adaptive;
     e.training = Training::Qed(shipped_grid());
     let (whole, split) = (tmp.path().join("whole"), tmp.path().join("split"));

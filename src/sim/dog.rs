@@ -1,12 +1,14 @@
 //! What a dog senses and does (docs/MODEL.md §5): its radar and pen sensor become the nine
 //! network inputs, and the two outputs become a speed and a turn; a dog turns, then moves.
-//! The evaluator does the same for four dogs at a time in vector lanes (`dog_actions`), to
-//! the same bits as one dog at a time (`dog_action`, the workbench's path, and its twin).
+//! The evaluator senses four dogs at a time and runs their networks eight at a time, in
+//! vector lanes (`dog_actions`), to the same bits as one dog at a time (`dog_action`, the
+//! workbench's path, and its twin).
 
 use super::action::{DogAction, DogAlteration};
 use super::geometry::bearing;
 use super::kernels::lanes::{F4, LANES, Real, lane_items};
 use super::kernels::math::{atan2_finite, atan2_is_finite};
+use super::kernels::single_lanes::SINGLE_LANES;
 use super::network::{INPUTS, InputLanes, Network, Outputs};
 use super::radar::{Reading, Sighting};
 use super::simulator::Simulator;
@@ -175,9 +177,10 @@ impl Simulator {
         [pen_d, angle / F4::splat(PI)]
     }
 
-    /// What every dog does this step, into `actions`: exactly `dog_action` of each, four
-    /// dogs at a time (`NetworkLanes`). `input_lanes` holds the groups' inputs between the
-    /// two passes (kept by the caller so that stepping does not allocate).
+    /// What every dog does this step, into `actions`: exactly `dog_action` of each, sensed
+    /// four dogs at a time and their networks run eight at a time (`NetworkLanes`).
+    /// `input_lanes` holds the groups' inputs between the two passes (kept by the caller so
+    /// that stepping does not allocate).
     /// `alteration` alters every dog's inputs (`DogAlteration::all_inputs`), then each
     /// dog's action in index order, as `altered_dog_action_from` does one dog at a time.
     #[inline(always)]
@@ -221,15 +224,20 @@ impl Simulator {
             alteration.all_inputs(step, input_lanes, n);
         }
         // Every group's networks after every group's sensing: one group's network need
-        // not wait for the next group's readings, nor the readings for a network.
-        for (g, inputs) in input_lanes.iter().enumerate() {
-            let first = g * LANES;
-            let count = LANES.min(n - first);
-            let [speed, turn] = networks.lanes(g).forward(inputs);
+        // not wait for the next group's readings, nor the readings for a network. A network
+        // group is two sensing groups (the last again past the last dog: its outputs are
+        // dropped).
+        let half = SINGLE_LANES / LANES;
+        for (g, pair) in input_lanes.chunks(half).enumerate() {
+            let first = g * SINGLE_LANES;
+            let count = SINGLE_LANES.min(n - first);
+            let [speed, turn] = networks
+                .lanes(g)
+                .forward(&pair[0], pair.last().expect("chunks are not empty"));
             actions.extend((0..count).map(|l| {
                 self.action_of(Outputs {
-                    speed: speed.0[l],
-                    turn: turn.0[l],
+                    speed: speed.0[l] as f64,
+                    turn: turn.0[l] as f64,
                 })
             }));
         }
@@ -316,9 +324,11 @@ mod tests {
         w[90] = 1.0;
         w[90 + HIDDEN] = -1.0;
         let a = sim.dog_action(&world, 0, &Network::new(&w));
+        // The network's f32 outputs, each within 1e-6 of tanh(tanh 1).
         let out = 1f64.tanh().tanh();
-        assert!((a.speed - 2.0 * out).abs() < 1e-12);
-        assert!((a.turn + 30f64.to_radians() * out).abs() < 1e-12);
+        assert!((a.speed - 2.0 * out).abs() < 2e-6);
+        assert!((a.turn + 30f64.to_radians() * out).abs() < 1e-6);
+        assert_eq!(a.speed / 2.0, -a.turn / 30f64.to_radians());
     }
 
     #[test]

@@ -52,5 +52,6 @@ pub use world::World;
 /// run is only resumed by a build of the version that started it (docs/MODEL.md §13).
 /// Version 1 is every build before it was recorded; version 3 draws sensor noise as
 /// Box–Muller pairs computed with the kernels' own ln, sin and cos (`kernels::gaussian`),
-/// which leaves every unperturbed trial as it was.
-pub const SIMULATION_VERSION: u32 = 3;
+/// which leaves every unperturbed trial as it was; version 4 runs the dogs' networks in
+/// f32, with a rational tanh (`network`).
+pub const SIMULATION_VERSION: u32 = 4;

@@ -1,9 +1,11 @@
 //! The dog's evolved controller (docs/MODEL.md §5): a fully connected 9 → 10 → 2 network with
-//! tanh on both layers and no bias but input 0; and four networks side by side in vector
-//! lanes (`NetworkLanes`), which run the same forward pass for four dogs at once.
+//! tanh on both layers and no bias but input 0, computed in f32; and eight networks side by
+//! side in vector lanes (`NetworkLanes`), which run the same forward pass for eight dogs at
+//! once.
 
-use super::kernels::lanes::{F4, LANES, Real};
-use super::kernels::math::tanh;
+use super::kernels::lanes::F4;
+use super::kernels::single_lanes::{F32x8, SINGLE_LANES, Single};
+use super::kernels::tanh_single::tanh;
 
 pub const INPUTS: usize = 9;
 pub const HIDDEN: usize = 10;
@@ -29,13 +31,13 @@ pub struct Outputs {
 }
 
 /// A controller ready to run: the weights of docs/MODEL.md's layout (genes 9h..9h+8 feed
-/// hidden node h; genes 90+10o..90+10o+9 feed output o), stored input-major so that each
-/// input adds to all hidden sums in one contiguous sweep. Each sum still adds its terms in
-/// input order.
+/// hidden node h; genes 90+10o..90+10o+9 feed output o) rounded to f32, stored input-major
+/// so that each input adds to all hidden sums in one contiguous sweep. Each sum still adds
+/// its terms in input order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Network {
-    pub(super) to_hidden: [[f64; HIDDEN]; INPUTS],
-    pub(super) to_output: [[f64; OUTPUTS]; HIDDEN],
+    pub(super) to_hidden: [[f32; HIDDEN]; INPUTS],
+    pub(super) to_output: [[f32; OUTPUTS]; HIDDEN],
 }
 
 impl Network {
@@ -44,10 +46,10 @@ impl Network {
         let mut to_output = [[0.0; OUTPUTS]; HIDDEN];
         for h in 0..HIDDEN {
             for i in 0..INPUTS {
-                to_hidden[i][h] = weights[INPUTS * h + i];
+                to_hidden[i][h] = weights[INPUTS * h + i] as f32;
             }
             for o in 0..OUTPUTS {
-                to_output[h][o] = weights[HIDDEN * INPUTS + HIDDEN * o + h];
+                to_output[h][o] = weights[HIDDEN * INPUTS + HIDDEN * o + h] as f32;
             }
         }
         Network {
@@ -56,48 +58,64 @@ impl Network {
         }
     }
 
+    /// The outputs for `inputs`, each rounded to f32 first.
     pub fn forward(&self, inputs: &[f64; INPUTS]) -> Outputs {
-        let [speed, turn] = forward(&self.to_hidden, &self.to_output, inputs);
-        Outputs { speed, turn }
+        let x = inputs.map(|x| x as f32);
+        let [speed, turn] = forward(&self.to_hidden, &self.to_output, &x);
+        Outputs {
+            speed: speed as f64,
+            turn: turn as f64,
+        }
     }
 }
 
-/// Four networks side by side, lane l of every weight belonging to network l: four dogs'
-/// controllers run at once, one vector instruction doing the same step of all four. The
+/// Eight networks side by side, lane l of every weight belonging to network l: eight dogs'
+/// controllers run at once, one vector instruction doing the same step of all eight. The
 /// forward pass is the one `Network::forward` runs, on lanes, so each lane's outputs are
 /// its network's to the last bit.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NetworkLanes {
-    to_hidden: [[F4; HIDDEN]; INPUTS],
-    to_output: [[F4; OUTPUTS]; HIDDEN],
+    to_hidden: [[F32x8; HIDDEN]; INPUTS],
+    to_output: [[F32x8; OUTPUTS]; HIDDEN],
 }
 
-/// The inputs of four dogs, input-major: `[i].0[l]` is input i of the dog in lane l.
+/// The inputs of four dogs, input-major: `[i].0[l]` is input i of the dog in lane l. The
+/// dogs' sensors fill them four dogs at a time in f64; a network group takes two.
 pub type InputLanes = [F4; INPUTS];
 
 impl NetworkLanes {
-    pub fn new(networks: [&Network; LANES]) -> Self {
+    pub fn new(networks: [&Network; SINGLE_LANES]) -> Self {
         NetworkLanes {
             to_hidden: std::array::from_fn(|i| {
-                std::array::from_fn(|h| F4::from_fn(|l| networks[l].to_hidden[i][h]))
+                std::array::from_fn(|h| F32x8::from_fn(|l| networks[l].to_hidden[i][h]))
             }),
             to_output: std::array::from_fn(|h| {
-                std::array::from_fn(|o| F4::from_fn(|l| networks[l].to_output[h][o]))
+                std::array::from_fn(|o| F32x8::from_fn(|l| networks[l].to_output[h][o]))
             }),
         }
     }
 
-    /// The four networks' outputs: speeds, then turns, lane by lane.
+    /// The eight networks' outputs (speeds, then turns, lane by lane) for the inputs of
+    /// the dogs of `low` in lanes 0–3 and of `high` in lanes 4–7, each rounded to f32.
     #[inline(always)]
-    pub fn forward(&self, inputs: &InputLanes) -> [F4; OUTPUTS] {
-        forward(&self.to_hidden, &self.to_output, inputs)
+    pub fn forward(&self, low: &InputLanes, high: &InputLanes) -> [F32x8; OUTPUTS] {
+        // Loops rather than `from_fn`, whose closure may not be inlined into an AVX2 caller.
+        let half = SINGLE_LANES / 2;
+        let mut x = [F32x8::splat(0.0); INPUTS];
+        for (i, x) in x.iter_mut().enumerate() {
+            for l in 0..half {
+                x.0[l] = low[i].0[l] as f32;
+                x.0[half + l] = high[i].0[l] as f32;
+            }
+        }
+        forward(&self.to_hidden, &self.to_output, &x)
     }
 }
 
-/// The forward pass of one network (`f64`) or of four side by side (`F4`): each sum adds
-/// its terms in input (or hidden node) order, from 0.
+/// The forward pass of one network (`f32`) or of eight side by side (`F32x8`): each sum
+/// adds its terms in input (or hidden node) order, from 0.
 #[inline(always)]
-pub(super) fn forward<T: Real>(
+pub(super) fn forward<T: Single>(
     to_hidden: &[[T; HIDDEN]; INPUTS],
     to_output: &[[T; OUTPUTS]; HIDDEN],
     inputs: &[T; INPUTS],
@@ -156,13 +174,16 @@ mod tests {
                     w[INPUTS * h + i] = 0.5;
                     w[HIDDEN * INPUTS + HIDDEN * o + h] = -0.75;
                     let out = forward(&w, &X);
-                    let expected = tanh(-0.75 * tanh(0.5 * X[i]));
+                    // One term per sum: adding it to 0 leaves the rounded product.
+                    let expected = tanh(-0.75 * tanh(0.5 * X[i] as f32)) as f64;
                     let (hit, other) = if o == 0 {
                         (out.speed, out.turn)
                     } else {
                         (out.turn, out.speed)
                     };
-                    assert!((hit - expected).abs() < 1e-15, "h{h} i{i} o{o}");
+                    assert_eq!(hit, expected, "h{h} i{i} o{o}");
+                    let exact = (-0.75 * (0.5 * X[i]).tanh()).tanh();
+                    assert!((hit - exact).abs() < 1e-6, "h{h} i{i} o{o}");
                     assert_eq!(other, 0.0, "h{h} i{i} o{o}");
                 }
             }
@@ -179,37 +200,72 @@ mod tests {
         w[3 * INPUTS + 8] = 1.0;
         w[90 + 10] = 0.6;
         w[90 + 13] = -0.3;
-        let h0 = tanh(0.2 * 1.0 - 0.4 * 0.5); // 0
-        let h3 = tanh(0.8);
+        // In f32, −0.4 · 0.5 is exactly −0.2, so hidden 0 sums to 0 exactly.
+        let h3 = tanh(0.8f32);
         let out = forward(&w, &X);
         assert_eq!(out.speed, 0.0);
-        assert!((out.turn - tanh(0.6 * h0 - 0.3 * h3)).abs() < 1e-15);
-        assert!((out.turn - (-0.3 * 0.8f64.tanh()).tanh()).abs() < 1e-15);
+        assert_eq!(out.turn, tanh(-0.3f32 * h3) as f64);
+        assert!((out.turn - (-0.3 * 0.8f64.tanh()).tanh()).abs() < 1e-6);
     }
 
     #[test]
-    fn four_lanes_give_exactly_what_each_network_gives_alone() {
+    fn the_f32_network_is_within_its_rounding_of_the_f64_one() {
+        // The bound of docs/MODEL.md §13: each hidden sum within 12·2⁻²⁴·Σ|w||x|, its tanh
+        // 3.6e-7 more; each output within Σ|w| times its hidden values' errors, 12·2⁻²⁴·Σ|w|
+        // and 3.6e-7.
+        let mut rng = crate::sim::rng::Rng::new(5);
+        for _ in 0..2_000 {
+            let w = random_weights(&mut rng);
+            let x: [f64; INPUTS] =
+                std::array::from_fn(|i| if i == 0 { 1.0 } else { rng.uniform(-1.0, 1.0) });
+            let out = forward(&w, &x);
+            let u = 2f64.powi(-24);
+            let (mut y, mut dy) = ([0.0; HIDDEN], [0.0; HIDDEN]);
+            for h in 0..HIDDEN {
+                let terms = (0..INPUTS).map(|i| (w[INPUTS * h + i], x[i]));
+                y[h] = terms.clone().map(|(w, x)| w * x).sum::<f64>().tanh();
+                dy[h] = 12.0 * u * terms.map(|(w, x)| (w * x).abs()).sum::<f64>() + 3.6e-7;
+            }
+            for (o, got) in [out.speed, out.turn].into_iter().enumerate() {
+                let w2 = |h: usize| w[HIDDEN * INPUTS + HIDDEN * o + h];
+                let exact = (0..HIDDEN).map(|h| w2(h) * y[h]).sum::<f64>().tanh();
+                let bound = (0..HIDDEN)
+                    .map(|h| w2(h).abs() * (dy[h] + 12.0 * u))
+                    .sum::<f64>()
+                    + 3.6e-7;
+                assert!(
+                    (got - exact).abs() <= bound,
+                    "{got} against {exact}, bound {bound:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn eight_lanes_give_exactly_what_each_network_gives_alone() {
         let mut rng = crate::sim::rng::Rng::new(9);
-        let networks: Vec<Network> = (0..LANES)
+        let networks: Vec<Network> = (0..SINGLE_LANES)
             .map(|_| Network::new(&random_weights(&mut rng)))
             .collect();
         // Inputs over the whole range, with large sums (tanh saturating) and exact zeros.
-        let inputs: Vec<[f64; INPUTS]> = (0..LANES)
+        let inputs: Vec<[f64; INPUTS]> = (0..SINGLE_LANES)
             .map(|l| {
                 std::array::from_fn(|i| match (i, l) {
                     (0, _) => 1.0,
                     (_, 3) => 0.0,
-                    _ => rng.uniform(-1.0, 1.0) * if l == 2 { 40.0 } else { 1.0 },
+                    _ => rng.uniform(-1.0, 1.0) * if l == 2 || l == 6 { 40.0 } else { 1.0 },
                 })
             })
             .collect();
         let lanes = NetworkLanes::new(std::array::from_fn(|l| &networks[l]));
-        let x: InputLanes = std::array::from_fn(|i| F4::from_fn(|l| inputs[l][i]));
-        let [speed, turn] = lanes.forward(&x);
-        for l in 0..LANES {
+        let half = SINGLE_LANES / 2;
+        let low: InputLanes = std::array::from_fn(|i| F4::from_fn(|l| inputs[l][i]));
+        let high: InputLanes = std::array::from_fn(|i| F4::from_fn(|l| inputs[half + l][i]));
+        let [speed, turn] = lanes.forward(&low, &high);
+        for l in 0..SINGLE_LANES {
             let alone = networks[l].forward(&inputs[l]);
-            assert_eq!(speed.0[l].to_bits(), alone.speed.to_bits(), "lane {l}");
-            assert_eq!(turn.0[l].to_bits(), alone.turn.to_bits(), "lane {l}");
+            assert_eq!(speed.0[l] as f64, alone.speed, "lane {l}");
+            assert_eq!(turn.0[l] as f64, alone.turn, "lane {l}");
         }
     }
 }

@@ -3,7 +3,7 @@
 //! (`Swarm`) and made ready to step (`Controllers`).
 
 use super::baseline::Baseline;
-use super::kernels::lanes::LANES;
+use super::kernels::single_lanes::SINGLE_LANES;
 use super::network::{GENES, Network, NetworkLanes, Weights};
 
 /// The controllers of a swarm: one network for every dog, one per dog, or a
@@ -69,12 +69,12 @@ impl Controllers {
     }
 }
 
-/// A team's networks: one per dog, and the same four dogs at a time for stepping
+/// A team's networks: one per dog, and the same eight dogs at a time for stepping
 /// (`NetworkLanes`). A homogeneous team has one of each, which every dog uses.
 #[derive(Clone, Debug)]
 pub struct NetworkTeam {
     networks: Vec<Network>,
-    /// Group g runs dogs 4g..4g+3; lanes past the last dog hold an idle network.
+    /// Group g runs dogs 8g..8g+7; lanes past the last dog hold an idle network.
     lanes: Vec<NetworkLanes>,
 }
 
@@ -90,18 +90,18 @@ impl NetworkTeam {
             Team::Heterogeneous(_) => {
                 let idle = Network::new(&[0.0; GENES]);
                 networks
-                    .chunks(LANES)
+                    .chunks(SINGLE_LANES)
                     .map(|group| {
                         NetworkLanes::new(std::array::from_fn(|l| group.get(l).unwrap_or(&idle)))
                     })
                     .collect()
             }
-            _ => vec![NetworkLanes::new([&networks[0]; LANES])],
+            _ => vec![NetworkLanes::new([&networks[0]; SINGLE_LANES])],
         };
         NetworkTeam { networks, lanes }
     }
 
-    /// The networks of dogs 4g..4g+3.
+    /// The networks of dogs 8g..8g+7.
     pub fn lanes(&self, group: usize) -> &NetworkLanes {
         if self.lanes.len() == 1 {
             &self.lanes[0]

@@ -144,7 +144,7 @@ fn compare_step(sim: &Simulator, team: Team, st: &State, worst: &mut Worst) -> u
         let (speed_tol, turn_tol) = match (team, controllers.network(i)) {
             (Team::Baseline(baseline), _) => baseline_tolerance(baseline, &dx, scene),
             (_, Some(network)) => {
-                let out_tol = network_tolerance(team.weights(i).unwrap(), &dx);
+                let out_tol = network_tolerance(team.weights(i).unwrap(), &inputs, &dx);
                 let out = network.forward(&inputs);
                 worst.check(
                     "network's speed",

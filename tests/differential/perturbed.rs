@@ -4,10 +4,11 @@
 use crate::common::files::in_crate;
 use crate::common::setup::{champion, shipped_scene};
 use crate::states::random_state;
+use crate::tolerance::network_tolerance;
 use crate::trials::compare_paired;
 use rayon::prelude::*;
 use sheepdog::experiment::perturbation_file::load_perturbations;
-use sheepdog::sim::network::{Weights, random_weights};
+use sheepdog::sim::network::{INPUTS, Weights, random_weights};
 use sheepdog::sim::perturbation::{Perturbation, PerturbationState, PerturbedScene};
 use sheepdog::sim::reference;
 use sheepdog::sim::rng::Rng;
@@ -21,7 +22,8 @@ fn shipped_perturbations(scenes: &[&Scene]) -> Vec<Perturbation> {
 
 /// One step of both codes under each shipped perturbation, taken at the step where all of
 /// its changes hold, from random states, with the same draws: every dog's and sheep's
-/// position and heading after the step, and the captures, agree.
+/// position and heading after the step, and the captures, agree (a dog's to within what
+/// its f32 network's rounding explains).
 #[test]
 fn one_perturbed_step_agrees_with_the_reference_from_many_states() {
     const STATES: usize = 60;
@@ -51,15 +53,21 @@ fn one_perturbed_step_agrees_with_the_reference_from_many_states() {
                 disturbance.arrive(&mut st.slow, &scene_t, t);
                 let mut buffers = StepBuffers::default();
                 sim.altered_step(&mut st.fast, &controllers, &mut buffers, &mut state);
-                let after =
-                    reference::perturbed_step(&scene_t, &st.slow, team, &mut disturbance, t).after;
+                let step = reference::perturbed_step(&scene_t, &st.slow, team, &mut disturbance, t);
+                let after = &step.after;
                 let fast = &st.fast;
                 assert_eq!(fast.dogs.len(), after.dogs.len());
                 let mut differs = 0;
                 for (i, d) in after.dogs.iter().enumerate() {
+                    // The f32 network's rounding (`network_tolerance`, for inputs off by no
+                    // more than 1e-9) in the dog's turn and speed, and 1e-9 of the rest.
+                    let w = team.weights(i).expect("a team of networks");
+                    let [speed, turn] = network_tolerance(w, &step.dogs[i].inputs, &[1e-9; INPUTS]);
+                    let turn = turn * scene_t.dogs.max_turn_deg.to_radians() + 1e-9;
+                    let off_by = speed * scene_t.dogs.max_speed + step.dogs[i].speed.abs() * turn;
                     let off = (fast.dogs.position[i] - d.position).length();
-                    let turn = (fast.dogs.heading[i] - d.heading).abs();
-                    differs += (off > 1e-9 || turn > 1e-9) as usize;
+                    let turned = (fast.dogs.heading[i] - d.heading).abs();
+                    differs += (off > off_by + 1e-9 || turned > turn) as usize;
                 }
                 if fast.sheep_ids == after.sheep_ids {
                     for (j, s) in after.sheep.iter().enumerate() {

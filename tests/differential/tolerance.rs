@@ -8,11 +8,11 @@ use sheepdog::sim::network::{HIDDEN, INPUTS, Weights};
 use sheepdog::sim::reference::{self, Agent};
 
 // Tolerances. Both codes round every operation to within 2⁻⁵³ relative, on coordinates
-// below 10³ px; the fast sin/cos, atan2 and tanh are within 2.3e-16, 4.5e-16 and 3e-16 of
-// the library's (their own tests hold them to it), and the fast code keeps each heading's
-// unit vector from its sin/cos where the reference takes the library's. So ray directions
-// differ by a few 1e-16, and any point along a ray or offset between agents, 10³ px at
-// most, by less than:
+// below 10³ px, but for the fast code's networks (f32: `network_tolerance`); the fast
+// sin/cos and atan2 are within 2.3e-16 and 4.5e-16 of the library's (their own tests hold
+// them to it), and the fast code keeps each heading's unit vector from its sin/cos where
+// the reference takes the library's. So ray directions differ by a few 1e-16, and any
+// point along a ray or offset between agents, 10³ px at most, by less than:
 pub const OFFSET: f64 = 1e-12;
 /// A ray's angle: the reference computes it from degrees, the fast code by adding
 /// radians; a heading differs by the rounding of a sum of angles below 4π.
@@ -30,26 +30,36 @@ pub fn bearing_tolerance(d: f64) -> f64 {
     ANGLE + OFFSET / d.max(1e-3)
 }
 
-/// How far each network output may move when each input i moves by at most `dx[i]`:
-/// tanh is 1-Lipschitz, so hidden node h moves by Σᵢ |w₁[h, i]| dxᵢ, output o by
-/// Σₕ |w₂[o, h]| times that; plus the fast tanh's error at each of the two layers.
-pub fn network_tolerance(w: &Weights, dx: &[f64; INPUTS]) -> [f64; 2] {
-    const TANH: f64 = 3e-16;
+/// How far each network output may move when each input i moves by at most `dx[i]`, for
+/// inputs `x`: tanh is 1-Lipschitz, so hidden node h moves by Σᵢ |w₁[h, i]| dxᵢ, output o by
+/// Σₕ |w₂[o, h]| times that. The fast network computes in f32 besides (docs/MODEL.md §13),
+/// with u = 2⁻²⁴: rounding each weight and input to f32 and then their product moves a term
+/// by 3u of its size, and each addition rounds by u of the partial sum, which is at most
+/// the sum of the terms' sizes. So a hidden sum of 9 terms is off by 12u·Σᵢ |w₁xᵢ| more, an
+/// output's of 10 terms (its hidden values already f32, each at most 1) by
+/// 12u·Σₕ |w₂[o, h]|; and each layer's tanh by up to 3.6e-7.
+pub fn network_tolerance(w: &Weights, x: &[f64; INPUTS], dx: &[f64; INPUTS]) -> [f64; 2] {
+    const TANH: f64 = 3.6e-7;
+    const ROUNDING: f64 = 12.0 / (1u64 << 24) as f64;
     let hidden: Vec<f64> = (0..HIDDEN)
         .map(|h| {
             (0..INPUTS)
-                .map(|i| w[INPUTS * h + i].abs() * dx[i])
+                .map(|i| {
+                    let wi = w[INPUTS * h + i].abs();
+                    wi * dx[i] + ROUNDING * wi * (x[i].abs() + dx[i])
+                })
                 .sum::<f64>()
                 + TANH
-                + 1e-16
         })
         .collect();
     std::array::from_fn(|o| {
         (0..HIDDEN)
-            .map(|h| w[HIDDEN * INPUTS + HIDDEN * o + h].abs() * hidden[h])
+            .map(|h| {
+                let wh = w[HIDDEN * INPUTS + HIDDEN * o + h].abs();
+                wh * hidden[h] + ROUNDING * wh
+            })
             .sum::<f64>()
             + TANH
-            + 1e-16
     })
 }
 

@@ -1,15 +1,14 @@
 //! Fast replacements for the library's maths, each within a stated bound of the library
-//! function it stands for, which its test compares it with: sin and cos, atan2 and tanh
-//! (within an ulp or two), and a coarse atan2 that only chooses which rays to test. The
+//! function it stands for, which its test compares it with: sin and cos and atan2 (within
+//! an ulp or two), and a coarse atan2 that only chooses which rays to test. The
 //! exact ones run on one f64 or on four lanes (`Real`) by the same operations, so one
 //! source serves both and a lane's result is the scalar's to the last bit.
 //!
 //! They avoid calls and branches: every agent turns, and every dog reads the pen's
-//! bearing and runs 12 tanh, every step.
+//! bearing, every step. (The networks' tanh is f32: `tanh_single`.)
 
 use super::branchless::lt;
 use super::lanes::Real;
-use super::tanh_table::TANH_SIXTEENTHS;
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 /// 1.5·2⁵²: adding it to a number of magnitude below 2⁵¹ rounds that number to the nearest
@@ -171,52 +170,6 @@ const ATAN_TABLE: [[f64; 2]; 32] = {
     table
 };
 
-/// tanh, of one f64 or of each of four lanes (`Real`), within 2.3e-16 of the libm function
-/// everywhere, and within 7e-16 of it relative to its value (so also near 0, unlike
-/// 1 − 2/(e²ˣ + 1)).
-///
-/// Every dog takes 12 of these a step, where libm's `exp` would dominate the network. This
-/// one has no call and no branch: with a = |x| rounded to a sixteenth and b = |x| − a
-/// (|b| ≤ 1/32), tanh|x| = tanh a + tanh b · sech²a / (1 + tanh a · tanh b), where tanh a
-/// and sech²a come from a table and tanh b from a short series. The correction term is
-/// small, so its rounding is negligible next to that of the table entry: the result is
-/// within about half an ulp plus the final rounding.
-#[inline(always)]
-pub fn tanh<T: Real>(x: T) -> T {
-    let k = T::splat;
-    // Beyond 20, tanh rounds to 1 (the table's last entries are 1 and their sech² 0).
-    let y = x.abs();
-    let y = T::select(y.lt(k(TANH_CAP)), y, k(TANH_CAP));
-    // 16·y rounded to the nearest integer j (`ROUND_SHIFT`).
-    let shifted = y * k(16.0) + k(ROUND_SHIFT);
-    // Exact: a = j/16 is within a factor 2 of y whenever j > 0.
-    let b = y - (shifted - k(ROUND_SHIFT)) * k(1.0 / 16.0);
-    // tanh b by its series to b⁹ (the next term is below 3e-19), in Estrin's order for a
-    // short dependency chain.
-    let b2 = b * b;
-    let b4 = b2 * b2;
-    let tanh_b = b + b
-        * b2
-        * ((k(-1.0 / 3.0) + b2 * k(2.0 / 15.0)) + b4 * (k(-17.0 / 315.0) + b2 * k(62.0 / 2835.0)));
-    let [tanh_a, sech2_a] = shifted.lookup(0x1ff, &TANH_TABLE);
-    (tanh_a + tanh_b * sech2_a / (k(1.0) + tanh_a * tanh_b)).copysign(x)
-}
-
-const TANH_CAP: f64 = 20.0;
-
-/// [tanh(j/16), sech²(j/16)] for j = 0..=320, sech² as (1 − tanh)(1 + tanh); then [1, 0]
-/// up to 511, so that any 9-bit index is in bounds and the lookup needs no check.
-const TANH_TABLE: [[f64; 2]; 512] = {
-    let mut table = [[1.0, 0.0]; 512];
-    let mut j = 0;
-    while j < 321 {
-        let t = TANH_SIXTEENTHS[j];
-        table[j] = [t, (1.0 - t) * (1.0 + t)];
-        j += 1;
-    }
-    table
-};
-
 /// atan2 to within 8.2e-5 rad (a minimax polynomial on [0, 1] and octant folding): only
 /// used to choose which rays to test, several times cheaper than the exact function. It sits on
 /// the critical path of every disc's test, so its polynomial is no longer than the slack
@@ -271,7 +224,6 @@ pub fn wrap_near<T: Real>(angle: T) -> T {
 mod tests {
     use super::*;
     use crate::sim::geometry::wrap_angle;
-    use crate::sim::kernels::lanes::{F4, LANES};
     use std::f64::consts::TAU;
 
     #[test]
@@ -331,53 +283,6 @@ mod tests {
             );
         }
         assert_eq!(atan2(1.0, 1.0), FRAC_PI_4);
-    }
-
-    #[test]
-    fn tanh_matches_the_library_function() {
-        let mut worst: f64 = 0.0;
-        for k in -40_000..=40_000 {
-            let x = k as f64 * 5e-4;
-            worst = worst.max((tanh(x) - x.tanh()).abs());
-        }
-        assert!(worst <= 3e-16, "worst absolute error {worst}");
-        let mut rng = crate::sim::rng::Rng::new(8);
-        let mut worst_relative: f64 = 0.0;
-        for _ in 0..200_000 {
-            let x = rng.uniform(-1.0, 1.0) * 10f64.powf(rng.uniform(-8.0, 1.4));
-            worst_relative = worst_relative.max(((tanh(x) - x.tanh()) / x.tanh()).abs());
-        }
-        assert!(
-            worst_relative <= 7e-16,
-            "worst relative error {worst_relative}"
-        );
-        assert_eq!(tanh(0.0), 0.0);
-        assert_eq!(tanh(800.0), 1.0);
-        assert_eq!(tanh(-800.0), -1.0);
-    }
-
-    #[test]
-    fn tanh_of_lanes_is_tanh_of_each_lane_alone() {
-        let mut rng = crate::sim::rng::Rng::new(10);
-        for _ in 0..20_000 {
-            let x = F4(std::array::from_fn(|_| {
-                rng.uniform(-1.0, 1.0) * 10f64.powf(rng.uniform(-6.0, 2.0))
-            }));
-            let t = tanh(x);
-            for l in 0..LANES {
-                assert_eq!(
-                    t.0[l].to_bits(),
-                    tanh::<f64>(x.0[l]).to_bits(),
-                    "{}",
-                    x.0[l]
-                );
-            }
-        }
-        let edge = tanh(F4([0.0, -0.0, 800.0, -20.0]));
-        assert_eq!(
-            edge.0.map(f64::to_bits),
-            [0.0, -0.0, 1.0, -1.0].map(f64::to_bits)
-        );
     }
 
     #[test]

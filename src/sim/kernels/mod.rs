@@ -13,7 +13,9 @@
 //! | `vec2` | a point or direction in the plane | — (plain arithmetic) |
 //! | `lanes` | four f64 side by side, and `Real`: one source for one number and four | scalar f64 operations |
 //! | `branchless` | comparisons and choices with masks, not branches | `<`, `<=`, `==`, `if` |
-//! | `math` | sin and cos, atan2, tanh, a coarse atan2 | the library's functions |
+//! | `math` | sin and cos, atan2, a coarse atan2 | the library's functions |
+//! | `single_lanes` | eight f32 side by side, and `Single`: one source for one number and eight | scalar f32 operations |
+//! | `tanh_single` | tanh in f32, for the networks | the library's tanh |
 //! | `gaussian` | ln, and pairs of normal draws by Box–Muller | the library's ln, sin and cos (`Rng::normal_pair`) |
 //! | `ray_choice` | which rays can meet an object first | testing every ray |
 //! | `nearest_hit` | the nearest hit so far, and the tie rule | the plain rule |
@@ -32,5 +34,6 @@ pub mod nearest_hit;
 pub mod neighbours;
 pub mod ray_choice;
 pub mod samples;
-mod tanh_table;
+pub mod single_lanes;
+pub mod tanh_single;
 pub mod vec2;
