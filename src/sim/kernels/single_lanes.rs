@@ -7,7 +7,7 @@
 //! operations are written lane by lane for the compiler to turn into vector
 //! instructions (eight lanes to a register in the AVX2 build of the step).
 
-use std::ops::{Add, Div, Mul, Sub};
+use std::ops::{Add, Div, Mul};
 
 /// Lanes per vector of f32.
 pub const SINGLE_LANES: usize = 8;
@@ -18,9 +18,7 @@ pub const SINGLE_LANES: usize = 8;
 pub struct F32x8(pub [f32; SINGLE_LANES]);
 
 /// What the networks need of their numbers: one f32, or eight side by side.
-pub trait Single:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
-{
+pub trait Single: Copy + Add<Output = Self> + Mul<Output = Self> + Div<Output = Self> {
     fn splat(x: f32) -> Self;
     fn abs(self) -> Self;
     /// The smaller of the two (neither is NaN).
@@ -98,7 +96,6 @@ macro_rules! lane_op {
 }
 
 lane_op!(Add, add, +);
-lane_op!(Sub, sub, -);
 lane_op!(Mul, mul, *);
 lane_op!(Div, div, /);
 
@@ -115,7 +112,6 @@ mod tests {
             for l in 0..SINGLE_LANES {
                 let (x, y) = (a.0[l], b.0[l]);
                 assert_eq!((a + b).0[l].to_bits(), (x + y).to_bits());
-                assert_eq!((a - b).0[l].to_bits(), (x - y).to_bits());
                 assert_eq!((a * b).0[l].to_bits(), (x * y).to_bits());
                 assert_eq!((a / b).0[l].to_bits(), (x / y).to_bits());
                 assert_eq!(a.abs().0[l], x.abs());
