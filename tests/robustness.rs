@@ -4,8 +4,10 @@
 
 mod common;
 
+use common::files::forge_final_population;
 use common::setup::{experiment, in_pool, run_experiment, shipped_path};
 use common::spawn::{assert_refused, output, run_ok, sheepdog};
+use sheepdog::analysis::robustness::champion::ChampionSettings;
 use sheepdog::analysis::robustness::measure::{Measure, test_seed};
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::{
@@ -13,16 +15,10 @@ use sheepdog::analysis::robustness::table::{
 };
 use sheepdog::analysis::robustness::{Observer, Summary, measure};
 use sheepdog::analysis::runs::MeasuredRun;
-use sheepdog::evo::algorithm::Search;
-use sheepdog::evo::{Algorithm, Archive, Genome, Individual, trial_seed};
-use sheepdog::experiment::atomic::write_ron_atomic;
+use sheepdog::evo::{Algorithm, Genome, Individual, trial_seed};
 use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::experiment::experiment_file::default_settings;
-use sheepdog::experiment::run::archive::ARCHIVE;
-use sheepdog::experiment::run::checkpoint::CHECKPOINT;
-use sheepdog::experiment::run::metrics::{METRICS, metrics_csv};
-use sheepdog::experiment::run::population::POPULATION;
-use sheepdog::experiment::{RunDir, RunOptions, RunStatus};
+use sheepdog::experiment::{RunDir, RunOptions};
 use sheepdog::sim::baseline::Baseline;
 use sheepdog::sim::network::GENES;
 use sheepdog::sim::{Descriptors, Simulator, Team};
@@ -32,23 +28,6 @@ use std::path::{Path, PathBuf};
 fn evolve(dir: &Path, seed: u64) {
     let e = experiment(Algorithm::Shom, "easy", 6, 2, seed);
     run_experiment(dir, &e, None, RunOptions::default());
-}
-
-/// Makes `population` the final population of the SSGA run in `dir` in every file that
-/// holds it (checkpoint, history, metrics.csv, population.ron, archive.ron), as a run that
-/// ended with it would have written them, so that the run still reads as whole.
-fn forge_final_population(dir: &Path, population: Vec<Individual>) {
-    let run = RunDir::new(dir);
-    let e = run.experiment().unwrap();
-    let mut c = run.checkpoint().unwrap();
-    c.evolution.archive = Archive::projection(e.settings.bins, &population);
-    c.evolution.population = population;
-    c.history.last_mut().unwrap().metrics = c.evolution.metrics_of(Search::Ssga);
-    write_ron_atomic(&run.file(CHECKPOINT), &c).unwrap();
-    write_ron_atomic(&run.file(POPULATION), &c.evolution.population).unwrap();
-    write_ron_atomic(&run.file(ARCHIVE), &c.evolution.archive).unwrap();
-    std::fs::write(run.file(METRICS), metrics_csv(&c.history).unwrap()).unwrap();
-    assert_eq!(run.status().unwrap(), RunStatus::Finished);
 }
 
 fn perturbation_file(dir: &Path) -> PathBuf {
@@ -98,6 +77,7 @@ fn how(trials: u32, budget: u32) -> Measure {
         trials,
         search: SearchSettings::with_budget(budget),
         baselines: load_baselines(None).unwrap(),
+        champion: ChampionSettings::recorded(),
     }
 }
 

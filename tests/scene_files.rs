@@ -158,7 +158,15 @@ fn the_quick_robust_study_is_the_robust_study_shrunk() {
     settings.generations = full.settings.generations;
     assert_eq!(settings, full.settings, "the same operators and trials");
     let easy = shipped_scene("easy");
-    let shipped = Training::Randomised(load_environments(None, &[&easy]).unwrap());
+    let grid = load_environments(None, &[&easy]).unwrap();
+    let per_trial: Vec<&str> = full
+        .experiments
+        .iter()
+        .filter(|e| e.training == Training::RandomisedPerTrial(grid.clone()))
+        .map(|e| e.name.as_str())
+        .collect();
+    assert_eq!(per_trial, ["shom-rtp-easy", "mhom-rtp-easy"]);
+    let shipped = Training::RandomisedCommon(grid);
     let randomised: Vec<&str> = full
         .experiments
         .iter()
@@ -174,7 +182,7 @@ fn the_quick_robust_study_is_the_robust_study_shrunk() {
             "mhom-rt-difficult"
         ]
     );
-    let Training::Randomised(grid) = shipped else {
+    let Training::RandomisedCommon(grid) = shipped else {
         unreachable!()
     };
     let qed = Training::Qed(grid);

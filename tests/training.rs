@@ -22,7 +22,13 @@ fn shipped_grid() -> EnvironmentGrid {
 }
 
 fn trained(mut e: Experiment, grid: EnvironmentGrid) -> Experiment {
-    e.training = Training::Randomised(grid);
+    e.training = Training::RandomisedPerTrial(grid);
+    e
+}
+
+/// `e` trained with common environments in `grid`.
+fn common(mut e: Experiment, grid: EnvironmentGrid) -> Experiment {
+    e.training = Training::RandomisedCommon(grid);
     e
 }
 
@@ -36,13 +42,20 @@ fn training_in_level_0_alone_gives_the_fixed_runs_bits() {
             levels: vec![Perturbation::none()],
         }],
     };
-    for algorithm in [Algorithm::Shom, Algorithm::Mhom] {
-        let fixed = experiment(algorithm, "easy", 8, 3, 4);
+    let kinds: [fn(Experiment, EnvironmentGrid) -> Experiment; 2] = [trained, common];
+    for (algorithm, kind) in [Algorithm::Shom, Algorithm::Mhom]
+        .into_iter()
+        .flat_map(|a| kinds.map(|k| (a, k)))
+    {
+        let mut fixed = experiment(algorithm, "easy", 8, 3, 4);
+        if algorithm == Algorithm::Mhom {
+            fixed.resampling = Resampling::Adaptive;
+        }
         let (a, b) = (tmp.path().join("fixed"), tmp.path().join("zero"));
         run_experiment(&a, &fixed, None, RunOptions::default());
         run_experiment(
             &b,
-            &trained(fixed, only_zero.clone()),
+            &kind(fixed, only_zero.clone()),
             None,
             RunOptions::default(),
         );
@@ -69,7 +82,7 @@ fn a_randomised_run_differs_from_the_fixed_one_and_resumes_to_the_same_result() 
     e.resampling = Resampling::Adaptive;
     let fixed = tmp.path().join("fixed");
     run_experiment(&fixed, &e, None, RunOptions::default());
-    let e = trained(e, shipped_grid());
+    let e = common(e, shipped_grid());
     let (whole, split) = (tmp.path().join("whole"), tmp.path().join("split"));
     run_experiment(&whole, &e, None, RunOptions::default());
     assert_ne!(
@@ -88,14 +101,44 @@ fn a_randomised_run_differs_from_the_fixed_one_and_resumes_to_the_same_result() 
     assert_eq!(metrics_without_time(&whole), metrics_without_time(&split));
     assert_eq!(read(&whole, ARCHIVE), read(&split, ARCHIVE));
 
-    // The same directory resumed under another grid is another experiment.
+    // The same directory resumed under another grid, or the same grid drawn per trial,
+    // is another experiment.
     let mut other = shipped_grid();
     other.dimensions.pop();
-    let refused = RunDir::new(&split)
-        .run(Some(&trained(e, other)), None, &resuming(), |_, _| {})
-        .unwrap_err()
-        .to_string();
-    assert!(refused.contains("training"), "{refused}");
+    for changed in [common(e.clone(), other), trained(e, shipped_grid())] {
+        let refused = RunDir::new(&split)
+            .run(Some(&changed), None, &resuming(), |_, _| {})
+            .unwrap_err()
+            .to_string();
+        assert!(refused.contains("training"), "{refused}");
+    }
+}
+
+/// Runs recorded before common environments name their training `Randomised`: they are
+/// read as drawn per trial, and resume as they were made.
+#[test]
+fn a_run_recorded_as_randomised_resumes_as_drawn_per_trial() {
+    let tmp = tempfile::tempdir().unwrap();
+    let e = trained(experiment(Algorithm::Mhom, "easy", 8, 4, 5), shipped_grid());
+    let (whole, split) = (tmp.path().join("whole"), tmp.path().join("split"));
+    run_experiment(&whole, &e, None, RunOptions::default());
+    assert_eq!(
+        run_experiment(&split, &e, None, stopping_after(2)),
+        RunOutcome::Stopped { generation: 2 }
+    );
+    let path = split.join("experiment.ron");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("training: RandomisedPerTrial("), "{text}");
+    std::fs::write(&path, text.replace("RandomisedPerTrial(", "Randomised(")).unwrap();
+    assert_eq!(
+        RunDir::new(&split).experiment().unwrap().training,
+        e.training
+    );
+    assert_eq!(
+        run_experiment(&split, &e, None, resuming()),
+        RunOutcome::Finished
+    );
+    assert_eq!(read(&whole, ARCHIVE), read(&split, ARCHIVE));
 }
 
 #[test]
@@ -113,7 +156,7 @@ fn evolve_with_training_records_it_and_replays_each_elite_in_its_environments() 
         .run_ok();
     let e = RunDir::new(&out).experiment().unwrap();
     assert_eq!(e.name, "mhom-rt-easy");
-    assert_eq!(e.training, Training::Randomised(shipped_grid()));
+    assert_eq!(e.training, Training::RandomisedCommon(shipped_grid()));
     let archive = out.join(ARCHIVE).display().to_string();
     let replayed =
         run_ok(sheepdog().args(["replay", "--archive", &archive, "--best", "--headless"]));
@@ -193,7 +236,7 @@ fn a_bad_training_file_is_refused_before_any_run_starts() {
     .unwrap();
     assert_eq!(
         load_experiment(&file).unwrap().training,
-        Training::Randomised(shipped_grid())
+        Training::RandomisedCommon(shipped_grid())
     );
 
     // A run's experiment.ron is held to the same checks when it is read back.
@@ -223,7 +266,7 @@ fn a_bad_training_file_is_refused_before_any_run_starts() {
 fn the_shipped_training_covers_its_own_levels_and_holds_the_rest_out() {
     let easy = shipped_scene("easy");
     let perturbations = load_perturbations(None, &[&easy]).unwrap();
-    let randomised = Training::Randomised(shipped_grid());
+    let randomised = Training::RandomisedPerTrial(shipped_grid());
     let seen: Vec<&str> = perturbations
         .iter()
         .filter(|p| randomised.covers(p))
@@ -264,7 +307,7 @@ fn robustness_marks_each_row_seen_by_the_runs_training() {
         None,
         RunOptions::default(),
     );
-    let e = trained(experiment(Algorithm::Shom, "easy", 6, 2, 2), shipped_grid());
+    let e = common(experiment(Algorithm::Shom, "easy", 6, 2, 2), shipped_grid());
     let e = Experiment {
         name: "shom-rt-easy".into(),
         ..e
@@ -312,7 +355,39 @@ fn robustness_marks_each_row_seen_by_the_runs_training() {
     .collect();
     assert_eq!(seen, expected);
     let csv = read(&study, "robustness.csv");
-    assert!(csv.lines().next().unwrap().ends_with(",seen"), "{csv}");
+    assert!(
+        csv.lines()
+            .next()
+            .unwrap()
+            .ends_with(",seen,champion_rule,champion"),
+        "{csv}"
+    );
+    // By default the trained run's champion is chosen on its grid, the other's by its
+    // recorded fitness.
+    for r in &rows {
+        let rule = if r.experiment == "shom-rt-easy" {
+            "grid"
+        } else {
+            "recorded"
+        };
+        assert_eq!(r.champion_rule, rule, "{r:?}");
+        assert!(r.champion.starts_with("member "), "{r:?}");
+    }
+    // The grid rule for every run needs a grid for the one evolved in one scene.
+    let refused = assert_refused(&run(&[
+        "robustness",
+        study.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        tmp.path().join("grid").to_str().unwrap(),
+        "--champion",
+        "grid",
+    ]));
+    assert!(
+        refused.contains("shom-easy run 0 was evolved in one scene")
+            && refused.contains("--champion-grid FILE"),
+        "{refused}"
+    );
 
     // The report compares them on the changes held in and held out.
     run_ok(sheepdog().args(["report", study.to_str().unwrap()]));
@@ -325,7 +400,14 @@ fn robustness_marks_each_row_seen_by_the_runs_training() {
         section.contains("On easy, held in: noise-0.1, both; held out: blind-2."),
         "{section}"
     );
-    assert!(section.contains("| easy | SHOM-RT | 1 |"), "{section}");
+    assert!(
+        section.contains("| easy | SHOM-RT | grid | 1 |"),
+        "{section}"
+    );
+    assert!(
+        section.contains("| easy | SHOM | recorded | 1 |"),
+        "{section}"
+    );
     assert!(
         section.contains("One scene vs randomised SHOM vs SHOM-RT"),
         "{section}"

@@ -243,7 +243,9 @@ class Evolution(_RunFiles):
     `generations`, `evaluations` and `resampling` change them as ``sheepdog evolve``'s
     flags do; `reference` is the reference archive ASHET and AMHET allocate from;
     `training` (randomised training) or `qed` (QED, for mhom and mhet) is an environment
-    file, as ``--training`` and ``--qed`` take (docs/MODEL.md §19). Evaluated on the seeds
+    file, as ``--training`` and ``--qed`` take (docs/MODEL.md §19); `per_trial`,
+    `training_trials` and `objective` ("mean" or "worst-Q") are ``--per-trial``,
+    ``--training-trials`` and ``--objective``. Evaluated on the seeds
     it asks with (and, under training or QED, by ``evaluate_asked`` or ``advance``, which
     run every trial in its environment), it makes the same run as ``sheepdog evolve``, bit
     for bit.
@@ -263,6 +265,9 @@ class Evolution(_RunFiles):
         resampling: Optional[str] = None,
         training: Optional[PathLike] = None,
         qed: Optional[PathLike] = None,
+        per_trial: bool = False,
+        training_trials: Optional[int] = None,
+        objective: Optional[str] = None,
     ):
         fspath = lambda p: None if p is None else os.fspath(p)  # noqa: E731
         if scene is not None and not isinstance(scene, Scene):
@@ -279,6 +284,9 @@ class Evolution(_RunFiles):
             resampling=resampling,
             training=fspath(training),
             qed=fspath(qed),
+            per_trial=bool(per_trial),
+            training_trials=_whole(training_trials, "training_trials", 0, 2**32 - 1),
+            objective=objective,
         )
 
     @classmethod

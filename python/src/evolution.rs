@@ -9,9 +9,10 @@ use crate::scene::Scene;
 use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
-use sheepdog::evo::{Algorithm, Ask, Resampling, Score, evaluate_asked};
+use sheepdog::evo::{Algorithm, Ask, Objective, Resampling, Score, evaluate_asked};
 use sheepdog::experiment::environment_file::load_environments;
-use sheepdog::experiment::experiment_file::{Overrides, default_settings};
+use sheepdog::experiment::experiment_file::default_settings;
+use sheepdog::experiment::overrides::Overrides;
 use sheepdog::experiment::run::reference::{load_reference, reference_controllers};
 use sheepdog::experiment::scene_file::load_named_scene;
 use sheepdog::experiment::{Experiment, load_experiment};
@@ -30,9 +31,10 @@ pub struct PyEvolution {
 impl PyEvolution {
     /// An experiment file, or a scene and an algorithm (with the study's settings), and
     /// the changes `sheepdog evolve`'s flags make: `training` (an environment file:
-    /// randomised training) or `qed` (an environment file: QED, for mhom and mhet).
+    /// randomised training, with common environments unless `per_trial`) or `qed` (an
+    /// environment file: QED, for mhom and mhet), `training_trials` and `objective`.
     #[new]
-    #[pyo3(signature = (experiment=None, *, scene=None, algorithm=None, reference=None, seed=None, population=None, generations=None, evaluations=None, resampling=None, training=None, qed=None))]
+    #[pyo3(signature = (experiment=None, *, scene=None, algorithm=None, reference=None, seed=None, population=None, generations=None, evaluations=None, resampling=None, training=None, qed=None, per_trial=false, training_trials=None, objective=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         experiment: Option<PathBuf>,
@@ -46,7 +48,13 @@ impl PyEvolution {
         resampling: Option<&str>,
         training: Option<PathBuf>,
         qed: Option<PathBuf>,
+        per_trial: bool,
+        training_trials: Option<u32>,
+        objective: Option<&str>,
     ) -> PyResult<Self> {
+        let objective = objective
+            .map(|o| o.parse::<Objective>().map_err(|e| bad("objective", e)))
+            .transpose()?;
         let resampling = resampling
             .map(|r| r.parse::<Resampling>().map_err(|e| bad("resampling", e)))
             .transpose()?;
@@ -93,7 +101,13 @@ impl PyEvolution {
             (Some(_), Some(_)) => {
                 return Err(bad("qed", "give training (randomised) or qed, not both"));
             }
-            (Some(path), None) => Some(Training::Randomised(grid("training", &path)?)),
+            (Some(path), None) => {
+                let grid = grid("training", &path)?;
+                Some(match per_trial {
+                    true => Training::RandomisedPerTrial(grid),
+                    false => Training::RandomisedCommon(grid),
+                })
+            }
             (None, Some(path)) => Some(Training::Qed(grid("qed", &path)?)),
             (None, None) => None,
         };
@@ -105,6 +119,8 @@ impl PyEvolution {
             resampling,
             seed,
             training,
+            training_trials,
+            objective,
         };
         let mut experiment = overrides
             .apply(base)

@@ -93,6 +93,7 @@ impl PyRun {
                 resampling: Resampling::Never,
                 search: Some(self.search),
                 training: Default::default(),
+                objective: Default::default(),
                 seed: self.seed,
                 settings,
                 scene: self.scene.clone(),

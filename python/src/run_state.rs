@@ -139,6 +139,7 @@ fn setup_of<'a>(
         settings: &experiment.settings,
         seed: experiment.seed,
         resampling: experiment.resampling,
+        objective: experiment.objective,
         scenes,
         reference: controllers,
     }

@@ -100,15 +100,32 @@ def test_a_run_stopped_by_evolve_resumes_in_python_to_the_same_end(tmp_path, cli
         sheepdog.Evolution.resume(tmp_path / "empty")
 
 
-@pytest.mark.parametrize("flag, name, dimensions", [("training", "mhom-rt-easy", 0), ("qed", "mhom-qed-easy", 3)])
-def test_training_and_qed_make_the_runs_evolve_makes(tmp_path, cli, flag, name, dimensions):
+@pytest.mark.parametrize(
+    "flag, name, dimensions, extra, options",
+    [
+        ("training", "mhom-rt-easy", 0, [], {}),
+        ("training", "mhom-rtp-easy", 0, ["--per-trial"], dict(per_trial=True)),
+        (
+            "training",
+            "mhom-rt-easy",
+            0,
+            ["--objective", "worst-0.34", "--training-trials", "4"],
+            dict(objective="worst-0.34", training_trials=4),
+        ),
+        ("qed", "mhom-qed-easy", 3, [], {}),
+    ],
+)
+def test_training_and_qed_make_the_runs_evolve_makes(
+    tmp_path, cli, flag, name, dimensions, extra, options
+):
     environments = Path(__file__).resolve().parents[2] / "scenes" / "environments.ron"
     flags = dict(population=6, generations=3, seed=4)
     theirs = tmp_path / "evolve"
     args = ["evolve", "--scene", "easy", "--algorithm", "mhom", f"--{flag}", environments]
     args += [a for k, v in flags.items() for a in (f"--{k}", v)]
-    cli(*args, "--quiet", "--out", theirs)
+    cli(*args, *extra, "--quiet", "--out", theirs)
 
+    flags.update(options)
     evo = sheepdog.Evolution(scene="easy", algorithm="mhom", **flags, **{flag: environments})
     assert evo.name == name
     assert evo.ask().environments.shape == (6, dimensions)

@@ -150,7 +150,7 @@ pub fn recovery_section(
             continue;
         };
         let run = MeasuredRun::read(dir)?;
-        let chosen = run.labelled(&row.recovered_choice).with_context(|| {
+        let chosen = run.labelled(&row.recovered_choice, &row.champion).with_context(|| {
             format!(
                 "{}: the recovered choice `{}` of robustness.csv is not one of the run's candidates",
                 dir.display(),
@@ -158,7 +158,7 @@ pub fn recovery_section(
             )
         })?;
         let champion = run.record(
-            run.champion(),
+            run.row_champion(&row.champion),
             Some(p),
             seed,
             format!(

@@ -4,6 +4,7 @@
 //! `sheepdog slurm` submits measurement tasks for the rest.
 
 use super::corrected;
+use super::robustness::champion::champion_settings;
 use super::robustness::measure::Measure;
 use super::robustness::recovery::SearchSettings;
 use super::robustness::table::MeasureSettings;
@@ -65,6 +66,11 @@ impl Measurements {
                     search: SearchSettings::with_budget(phase.budget),
                     // They do not bear on a run's rows.
                     baselines: Vec::new(),
+                    champion: champion_settings(
+                        phase.champion,
+                        phase.champion_grid.as_deref(),
+                        &scenes,
+                    )?,
                 };
                 Some(settings(&how, &perturbations))
             }

@@ -260,12 +260,23 @@ impl MeasuredRun {
         Recording::record(&perturbed, team(&controllers), seed, of_dog, title)
     }
 
-    /// The candidate a robustness row names (`champion`, `cell D-S-P`, `member k`).
-    pub fn labelled(&self, label: &str) -> Option<usize> {
+    /// The candidate a robustness row names (`champion`, `cell D-S-P`, `member k`), the
+    /// row's champion being the one it names `champion` (see `row_champion`).
+    pub fn labelled(&self, label: &str, champion: &str) -> Option<usize> {
         if label == "champion" {
-            return Some(self.champion());
+            return Some(self.row_champion(champion));
         }
         self.candidates.iter().position(|c| c.label == label)
+    }
+
+    /// The champion a robustness row names by its label (`cell D-S-P`, `member k`): the
+    /// one its rule chose (docs/MODEL.md §15); rows measured before they named it, whose
+    /// label is empty, had the candidate of highest recorded fitness.
+    pub fn row_champion(&self, champion: &str) -> usize {
+        self.candidates
+            .iter()
+            .position(|c| !champion.is_empty() && c.label == champion)
+            .unwrap_or_else(|| self.champion())
     }
 
     /// The champion: the candidate of highest recorded fitness, the first of equals.

@@ -121,7 +121,10 @@ impl RobustnessView {
         showing: &mut Showing,
         comparison: &mut Comparison,
     ) -> Result<()> {
-        let champion = self.run.champion();
+        let champion = self.rows.first().map_or_else(
+            || self.run.champion(),
+            |r| self.run.row_champion(&r.champion),
+        );
         let row = match bar {
             Bar::Nominal => None,
             Bar::Perturbed(k) | Bar::Recovered(k) => Some(self.perturbed_rows()[k]),
@@ -150,12 +153,15 @@ impl RobustnessView {
         };
         comparison.with = CompareWith::Nothing;
         if let (Bar::Recovered(_), Some(r)) = (bar, row) {
-            let chosen = self.run.labelled(&r.recovered_choice).with_context(|| {
-                format!(
-                    "the recovered choice `{}` is not one of the run's candidates",
-                    r.recovered_choice
-                )
-            })?;
+            let chosen = self
+                .run
+                .labelled(&r.recovered_choice, &r.champion)
+                .with_context(|| {
+                    format!(
+                        "the recovered choice `{}` is not one of the run's candidates",
+                        r.recovered_choice
+                    )
+                })?;
             let case = self.case(chosen, format!("recovered: {}", r.recovered_choice));
             comparison.with = CompareWith::Swarm(Box::new(Pinned {
                 swarm: case.swarm,

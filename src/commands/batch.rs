@@ -3,6 +3,7 @@
 use super::progress::{RunBar, StudyBar};
 use anyhow::{Result, bail};
 use sheepdog::analysis::corrected::{self, Outcome};
+use sheepdog::analysis::robustness::champion::champion_settings;
 use sheepdog::analysis::robustness::measure::Measure;
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::CSV;
@@ -17,6 +18,7 @@ use sheepdog::experiment::study::batch::{
 };
 use sheepdog::experiment::study::plan::write_plan;
 use sheepdog::experiment::{RunStatus, load_study};
+use sheepdog::sim::Scene;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -178,12 +180,20 @@ pub fn run(args: Args) -> Result<()> {
     let control = super::signals::stop_on_signal()?;
     let phase = study.robustness.as_ref().filter(|_| !args.no_robustness);
     let how = match phase {
-        Some(phase) => Some(Measure {
-            seed: phase.seed,
-            trials: phase.trials,
-            search: SearchSettings::with_budget(phase.budget),
-            baselines: load_baselines(None)?,
-        }),
+        Some(phase) => {
+            let scenes: Vec<&Scene> = study.experiments.iter().map(|e| &e.scene).collect();
+            Some(Measure {
+                seed: phase.seed,
+                trials: phase.trials,
+                search: SearchSettings::with_budget(phase.budget),
+                baselines: load_baselines(None)?,
+                champion: champion_settings(
+                    phase.champion,
+                    phase.champion_grid.as_deref(),
+                    &scenes,
+                )?,
+            })
+        }
         None => None,
     };
     let measuring = Measuring {

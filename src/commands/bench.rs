@@ -213,7 +213,7 @@ fn bench_every_perturbation(args: &Args, scene: &Scene) -> Result<()> {
 fn bench_training(args: &Args, scene: &Scene, path: &std::path::Path) -> Result<()> {
     let grid = load_environments(Some(path), &[scene])?;
     let environments = grid.count();
-    let scenes = TrialScenes::new(scene, &Training::Randomised(grid));
+    let scenes = TrialScenes::new(scene, &Training::RandomisedPerTrial(grid));
     let budget = Duration::from_secs_f64(args.seconds);
     let sim = Simulator::new(scene);
     let (ratios, rates) = alternating(args.rounds, &sim, budget, || {

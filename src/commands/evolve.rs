@@ -3,9 +3,10 @@
 use super::progress::RunBar;
 use anyhow::{Result, bail};
 use sheepdog::evo::algorithm::GenomeKind;
-use sheepdog::evo::{Algorithm, Resampling};
+use sheepdog::evo::{Algorithm, Objective, Resampling};
 use sheepdog::experiment::environment_file::load_environments;
-use sheepdog::experiment::experiment_file::{Overrides, default_settings};
+use sheepdog::experiment::experiment_file::default_settings;
+use sheepdog::experiment::overrides::Overrides;
 use sheepdog::experiment::run::dir::RunDir;
 use sheepdog::experiment::run::reference::load_reference;
 use sheepdog::experiment::scene_file::load_named_scene;
@@ -45,10 +46,24 @@ pub struct Args {
     #[arg(long)]
     seed: Option<u64>,
     /// Randomised training: every trial in an environment drawn from this environment
-    /// file's grid (scenes/environments.ron is the shipped one; docs/MODEL.md §19)
-    /// [default: the experiment's, or every trial in the scene as it is].
+    /// file's grid (scenes/environments.ron is the shipped one), trial t of every
+    /// evaluation of a generation in the same one (docs/MODEL.md §19) [default: the
+    /// experiment's, or every trial in the scene as it is].
     #[arg(long, value_name = "FILE")]
     training: Option<PathBuf>,
+    /// With --training: every trial draws its environment from its own seed, not the
+    /// generation's common ones (randomised training as it was first made).
+    #[arg(long, requires = "training")]
+    per_trial: bool,
+    /// With --training or --qed: trials per evaluation, the generations (and any
+    /// --evaluations) scaled to spend the same trials [default: the settings' trials].
+    #[arg(long, value_name = "N")]
+    training_trials: Option<u32>,
+    /// An evaluation's fitness: mean (of its trials' scores), or worst-Q, the mean of the
+    /// worst share Q of them (worst-0.34 with 3 trials: the worst one) [default: the
+    /// experiment's, or mean].
+    #[arg(long, value_name = "OBJECTIVE")]
+    objective: Option<Objective>,
     /// QED, with mhom or mhet: every evaluation in one environment drawn from this
     /// environment file's grid, and the archive's cells the environments (at most three
     /// dimensions; docs/MODEL.md §19) [default: the experiment's, or none].
@@ -168,6 +183,8 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
         resampling: args.resampling,
         seed: args.seed,
         training: None,
+        training_trials: args.training_trials,
+        objective: args.objective,
     };
     let e = match (&args.experiment, &args.scene, args.algorithm) {
         (Some(path), _, _) => load_experiment(path)?,
@@ -179,7 +196,7 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
         _ if args.resume => {
             if !overrides.is_empty() || args.training.is_some() || args.qed.is_some() {
                 bail!(
-                    "--population, --generations, --evaluations, --resampling, --seed, --training and --qed change an experiment: give it with --experiment or --scene and --algorithm"
+                    "--population, --generations, --evaluations, --resampling, --seed, --training, --qed, --training-trials and --objective change an experiment: give it with --experiment or --scene and --algorithm"
                 );
             }
             return Ok(None);
@@ -188,7 +205,10 @@ fn experiment(args: &Args) -> Result<Option<Experiment>> {
     };
     if let Some(path) = &args.training {
         let grid = load_environments(Some(path), &[&e.scene])?;
-        overrides.training = Some(Training::Randomised(grid));
+        overrides.training = Some(match args.per_trial {
+            true => Training::RandomisedPerTrial(grid),
+            false => Training::RandomisedCommon(grid),
+        });
     }
     if let Some(path) = &args.qed {
         let grid = load_environments(Some(path), &[&e.scene])?;

@@ -3,12 +3,17 @@
 
 use anyhow::{Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
+use sheepdog::analysis::robustness::champion::{
+    ChampionRule, ChampionSettings, DEFAULT_CANDIDATES, DEFAULT_TRIALS, champion_settings,
+};
 use sheepdog::analysis::robustness::measure::Measure;
 use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::{BaselineRow, Row};
 use sheepdog::analysis::robustness::{Observer, measure};
-use sheepdog::analysis::runs::{MeasuredRun, version_warning};
+use sheepdog::analysis::runs::{MeasuredRun, find_runs, version_warning};
+use sheepdog::experiment::RunDir;
 use sheepdog::experiment::baseline_file::load_baselines;
+use sheepdog::sim::Scene;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -34,6 +39,23 @@ pub struct Args {
     /// Master seed of every test trial and search.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// How each run's champion is chosen: auto (the grid rule for runs trained in a grid
+    /// of environments, their highest recorded fitness for runs evolved in one scene),
+    /// recorded, or grid (for every run: of the --champion-candidates fittest, the best
+    /// mean over every environment of the run's grid, or of --champion-grid for a run
+    /// evolved in one scene, --champion-trials trials each; docs/MODEL.md §15).
+    #[arg(long, default_value_t = ChampionRule::Auto)]
+    champion: ChampionRule,
+    /// The grid rule's candidates: the run's fittest by recorded fitness.
+    #[arg(long, default_value_t = DEFAULT_CANDIDATES)]
+    champion_candidates: u32,
+    /// The grid rule's trials in each environment, per candidate.
+    #[arg(long, default_value_t = DEFAULT_TRIALS)]
+    champion_trials: u32,
+    /// Environment file that the grid rule chooses the champions of runs evolved in one
+    /// scene on (with --champion grid) [default: none].
+    #[arg(long, value_name = "FILE")]
+    champion_grid: Option<PathBuf>,
     /// Where robustness.csv and robustness.ron go [default: DIR, where `report` finds them].
     #[arg(long)]
     out: Option<PathBuf>,
@@ -107,11 +129,24 @@ impl Observer for Progress {
 
 pub fn run(args: Args) -> Result<()> {
     let out = args.out.clone().unwrap_or_else(|| args.dir.clone());
+    let scenes = match &args.champion_grid {
+        Some(_) => run_scenes(&args.dir)?,
+        None => Vec::new(),
+    };
     let how = Measure {
         seed: args.seed,
         trials: args.trials,
         search: SearchSettings::with_budget(args.budget),
         baselines: load_baselines(args.baselines.as_deref())?,
+        champion: ChampionSettings {
+            candidates: args.champion_candidates,
+            trials: args.champion_trials,
+            ..champion_settings(
+                args.champion,
+                args.champion_grid.as_deref(),
+                &scenes.iter().collect::<Vec<_>>(),
+            )?
+        },
     };
     let control = super::signals::stop_on_signal()?;
     measure_dir(
@@ -123,6 +158,18 @@ pub fn run(args: Args) -> Result<()> {
         &|| super::signals::stopped(&control),
         args.quiet,
     )
+}
+
+/// The distinct scenes of the finished runs under `dir`, for checking a grid file against.
+fn run_scenes(dir: &Path) -> Result<Vec<Scene>> {
+    let mut scenes: Vec<Scene> = Vec::new();
+    for d in find_runs(dir)?.finished {
+        let scene = RunDir::new(&d).experiment()?.scene;
+        if !scenes.contains(&scene) {
+            scenes.push(scene);
+        }
+    }
+    Ok(scenes)
 }
 
 /// Measures `dir` into `out` with a progress bar (also the last phase of `batch`); an

@@ -4,7 +4,7 @@
 //! Each trial is a pure function of its seed and results are gathered in a fixed order, so
 //! the numbers are bit-identical whatever the number of threads.
 
-use crate::sim::environment::TrialScenes;
+use crate::sim::environment::{EnvironmentGrid, Training, TrialScenes};
 use crate::sim::rng::derive_seed;
 use crate::sim::{Descriptors, Simulator, Team, TrialOutcome};
 use rayon::prelude::*;
@@ -13,9 +13,50 @@ use serde::{Deserialize, Serialize};
 /// Distinguishes trial seeds from the other streams derived from a master seed.
 const TRIAL_STREAM: u64 = 0x7472_6961_6c73; // "trials"
 
+/// Distinguishes the trial seeds of randomised training with common environments.
+const COMMON_TRIAL_STREAM: u64 = 0x636f_6d6d_6f6e_7472; // "commontr"
+
 /// The seed of trial `trial` of individual `individual` in generation `generation`.
 pub fn trial_seed(master: u64, generation: u64, individual: u64, trial: u64) -> u64 {
     derive_seed(master, &[TRIAL_STREAM, generation, individual, trial])
+}
+
+/// Under randomised training with common environments in `grid` (docs/MODEL.md §19): the
+/// seed of trial `trial` of individual `individual` in generation `generation`, the first
+/// of the plain trial seed (j = 0) and derive_seed(master, ["commontr", generation,
+/// individual, trial, j]) for j = 1, 2, … that draws the generation's common environment
+/// of that trial. Its start is its own, its environment every individual's of the
+/// generation; in a grid of one environment it is the plain trial seed.
+pub fn common_trial_seed(
+    master: u64,
+    grid: &EnvironmentGrid,
+    generation: u64,
+    individual: u64,
+    trial: u64,
+) -> u64 {
+    let environment = grid.common_environment(master, generation, trial);
+    grid.seed_drawing(&environment, |j| match j {
+        0 => trial_seed(master, generation, individual, trial),
+        _ => derive_seed(
+            master,
+            &[COMMON_TRIAL_STREAM, generation, individual, trial, j],
+        ),
+    })
+}
+
+/// The seed of trial `trial` of individual `individual` in generation `generation` of a run
+/// trained as `training`: `common_trial_seed` under common environments, else `trial_seed`.
+pub fn generation_trial_seed(
+    master: u64,
+    training: &Training,
+    generation: u64,
+    individual: u64,
+    trial: u64,
+) -> u64 {
+    match training.common_grid() {
+        Some(grid) => common_trial_seed(master, grid, generation, individual, trial),
+        None => trial_seed(master, generation, individual, trial),
+    }
 }
 
 /// What one evaluation of a swarm gave.
@@ -46,6 +87,11 @@ impl Evaluation {
             descriptors,
             trials,
         }
+    }
+
+    /// The trials' scores, in trial order.
+    pub fn scores(&self) -> Vec<f64> {
+        self.trials.iter().map(|t| t.score).collect()
     }
 
     pub fn seeds(&self) -> Vec<u64> {

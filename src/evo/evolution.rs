@@ -7,11 +7,13 @@
 use super::algorithm::Search;
 use super::archive::{Archive, Individual};
 use super::ask::{Ask, Score, Stage};
-use super::evaluation::{Evaluation, evaluate_all_in, trial_seed};
+use super::evaluation::{Evaluation, evaluate_all_in, generation_trial_seed};
 use super::genome::{Genome, team};
 use super::metrics::GenerationMetrics;
 use super::operators::{tournament, vary};
-use super::resampling::{chosen, evaluations_of, fold_evaluation, rebuilt, resample_seed};
+use super::resampling::{
+    chosen, common_resample_seed, evaluations_of, fold_evaluation, rebuilt, resample_seed,
+};
 use super::setup::Setup;
 use crate::sim::Team;
 use crate::sim::network::Weights;
@@ -214,6 +216,8 @@ impl Evolution {
     /// The re-evaluation of the elites `chosen`, once each, on their next round of seeds.
     fn reevaluation(&self, setup: &Setup, offspring: Vec<Individual>, chosen: Vec<usize>) -> Ask {
         let trials = setup.settings.trials as usize;
+        let generation = self.generation as u64 + 1;
+        let common = setup.scenes.training().common_grid();
         let elites = self.archive.elites();
         let (genomes, seeds) = chosen
             .iter()
@@ -221,7 +225,12 @@ impl Evolution {
                 let e = &elites[k];
                 let round = evaluations_of(e, trials) as u64;
                 let seeds = (0..trials as u64)
-                    .map(|t| resample_seed(setup.seed, e.seeds[0], round, t))
+                    .map(|t| match common {
+                        Some(grid) => {
+                            common_resample_seed(setup.seed, grid, generation, e.seeds[0], round, t)
+                        }
+                        None => resample_seed(setup.seed, e.seeds[0], round, t),
+                    })
                     .collect();
                 (e.genome.clone(), seeds)
             })
@@ -278,13 +287,15 @@ impl Evolution {
 }
 
 /// The trial seeds of a generation's swarms: swarm i of generation g runs trial t on the
-/// seed (g, i, t) (docs/MODEL.md §8).
+/// seed (g, i, t) (docs/MODEL.md §8); under common environments on the seed of that stream
+/// that draws the generation's t-th environment (§19).
 fn generation_seeds(setup: &Setup, generation: u32, swarms: usize) -> Vec<Vec<u64>> {
     let trials = setup.settings.trials as u64;
+    let training = setup.scenes.training();
     (0..swarms as u64)
         .map(|i| {
             (0..trials)
-                .map(|t| trial_seed(setup.seed, generation as u64, i, t))
+                .map(|t| generation_trial_seed(setup.seed, training, generation as u64, i, t))
                 .collect()
         })
         .collect()
@@ -292,172 +303,23 @@ fn generation_seeds(setup: &Setup, generation: u32, swarms: usize) -> Vec<Vec<u6
 
 /// Evaluates what `ask` asks here, swarm i on the trial seeds `ask.seeds()[i]` in the
 /// environment `ask.environments()[i]` (QED), each trial in the scene its training gives
-/// it, every trial in parallel.
+/// it, every trial in parallel; each fitness as the run's objective makes it of the
+/// trials' scores.
 pub fn evaluate_asked(setup: &Setup, ask: &Ask) -> Vec<Evaluation> {
     let decoder = setup.decoder();
     let controllers: Vec<Vec<Weights>> =
         ask.genomes.iter().map(|g| decoder.controllers(g)).collect();
     let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
-    evaluate_all_in(setup.scenes, &teams, |i| {
+    let mut evaluations = evaluate_all_in(setup.scenes, &teams, |i| {
         (ask.seeds[i].clone(), ask.environments[i].clone())
-    })
+    });
+    if !setup.objective.is_mean() {
+        for e in &mut evaluations {
+            e.fitness = setup.objective.fitness(&e.scores());
+        }
+    }
+    evaluations
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::evo::{Algorithm, Resampling, Settings};
-    use crate::sim::Descriptors;
-    use crate::sim::environment::TrialScenes;
-    use crate::sim::test_support::easy_scene;
-
-    fn settings() -> Settings {
-        Settings {
-            population: 4,
-            generations: 10,
-            trials: 2,
-            tournament_size: 2,
-            crossover_probability: 0.5,
-            mutation_probability: 0.5,
-            weight_gene_probability: 0.1,
-            weight_sigma: 0.2,
-            allocation_gene_probability: 0.1,
-            bins: 10,
-            evaluations: None,
-        }
-    }
-
-    /// A run of seed 7 of `algorithm`.
-    fn setup<'a>(
-        algorithm: Algorithm,
-        resampling: Resampling,
-        scenes: &'a TrialScenes,
-        settings: &'a Settings,
-    ) -> Setup<'a> {
-        Setup {
-            algorithm,
-            settings,
-            seed: 7,
-            resampling,
-            scenes,
-            reference: &[],
-        }
-    }
-
-    /// Every swarm told the same score: fitness `f`, descriptors in cell (2, 2, 2).
-    fn scores(ask: &Ask, f: f64) -> Vec<Score> {
-        let d = Descriptors {
-            dog_dog: 0.25,
-            dog_sheep: 0.25,
-            dog_pen: 0.25,
-        };
-        vec![
-            Score {
-                fitness: f,
-                descriptors: d
-            };
-            ask.genomes().len()
-        ]
-    }
-
-    #[test]
-    fn asking_changes_nothing_and_telling_moves_one_generation_on() {
-        let (scenes, settings) = (TrialScenes::fixed(&easy_scene()), settings());
-        let setup = setup(Algorithm::Shom, Resampling::Never, &scenes, &settings);
-        let mut evolution = Evolution::new(&setup);
-        let before = evolution.clone();
-        let first = evolution.ask(&setup);
-        assert_eq!(evolution.ask(&setup), first, "the same state asks the same");
-        assert_eq!(evolution, before);
-        assert_eq!((first.generation(), first.genomes().len()), (1, 4));
-        assert_eq!(
-            first.seeds()[3],
-            [trial_seed(7, 1, 3, 0), trial_seed(7, 1, 3, 1)]
-        );
-        assert_eq!(
-            evolution.tell(&setup, first.clone(), &scores(&first, 0.5)),
-            Ok(None)
-        );
-        assert_eq!((evolution.generation, evolution.evaluations), (1, 4));
-        assert_eq!(evolution.population[3].seeds, first.seeds()[3]);
-        let second = evolution.ask(&setup);
-        assert_eq!(second.generation(), 2);
-        assert_ne!(second.genomes(), first.genomes());
-    }
-
-    #[test]
-    fn a_tell_that_does_not_fit_its_ask_is_refused_and_changes_nothing() {
-        let (scenes, settings) = (TrialScenes::fixed(&easy_scene()), settings());
-        let setup = setup(Algorithm::Mhom, Resampling::Never, &scenes, &settings);
-        let mut evolution = Evolution::new(&setup);
-        let ask = evolution.ask(&setup);
-        let before = evolution.clone();
-        let fewer = &scores(&ask, 0.5)[1..];
-        let refused = evolution.tell(&setup, ask.clone(), fewer).unwrap_err();
-        assert!(
-            refused.contains("3 evaluations told for 4 swarms"),
-            "{refused}"
-        );
-        for bad in [f64::NAN, 1.5, -0.1] {
-            let mut told = scores(&ask, 0.5);
-            told[2].descriptors.dog_pen = bad;
-            let refused = evolution.tell(&setup, ask.clone(), &told).unwrap_err();
-            assert!(
-                refused.starts_with("evaluation 2: descriptor dog_pen"),
-                "{refused}"
-            );
-        }
-        assert_eq!(evolution, before);
-        evolution
-            .tell(&setup, ask.clone(), &scores(&ask, 0.5))
-            .unwrap();
-        let stale = evolution
-            .tell(&setup, ask.clone(), &scores(&ask, 0.5))
-            .unwrap_err();
-        assert!(
-            stale.contains("for generation 1, and the run is at generation 1"),
-            "{stale}"
-        );
-    }
-
-    #[test]
-    fn adaptive_resampling_asks_again_for_the_challenged_elite_before_the_offspring_go_in() {
-        let (scenes, settings) = (TrialScenes::fixed(&easy_scene()), settings());
-        let setup = setup(Algorithm::Mhom, Resampling::Adaptive, &scenes, &settings);
-        let mut evolution = Evolution::new(&setup);
-        let first = evolution.ask(&setup);
-        assert_eq!(
-            evolution.tell(&setup, first.clone(), &scores(&first, 0.5)),
-            Ok(None)
-        );
-        assert_eq!(evolution.archive.size(), 1, "every swarm fell in one cell");
-        let incumbent = evolution.archive.elites()[0].clone();
-
-        // Fitter offspring in the incumbent's cell: it is re-evaluated first.
-        let offspring = evolution.ask(&setup);
-        let again = evolution
-            .tell(&setup, offspring.clone(), &scores(&offspring, 0.9))
-            .unwrap()
-            .expect("the challenged elite is re-evaluated");
-        assert!(again.is_reevaluation());
-        assert_eq!(again.genomes(), std::slice::from_ref(&incumbent.genome));
-        let round_1 = |t| resample_seed(7, incumbent.seeds[0], 1, t);
-        assert_eq!(again.seeds(), [vec![round_1(0), round_1(1)]]);
-        assert_eq!(evolution.generation, 1, "the generation is not done yet");
-
-        assert_eq!(
-            evolution.tell(&setup, again.clone(), &scores(&again, 0.3)),
-            Ok(None)
-        );
-        assert_eq!(
-            (evolution.generation, evolution.evaluations),
-            (2, 4 + 4 + 1)
-        );
-        let elite = &evolution.archive.elites()[0];
-        assert_eq!(
-            elite.fitness, 0.9,
-            "(0.5 + 0.3) / 2 = 0.4 was displaced by 0.9"
-        );
-        assert_eq!(elite.genome, offspring.genomes()[0]);
-    }
-}
+mod tests;

@@ -10,6 +10,7 @@ pub mod evaluation;
 pub mod evolution;
 pub mod genome;
 pub mod metrics;
+pub mod objective;
 pub mod operators;
 pub mod resampling;
 pub mod settings;
@@ -26,6 +27,7 @@ pub use evaluation::{
 pub use evolution::{Evolution, evaluate_asked};
 pub use genome::Genome;
 pub use metrics::GenerationMetrics;
+pub use objective::Objective;
 pub use resampling::Resampling;
 pub use settings::Settings;
 pub use setup::Setup;

@@ -10,6 +10,7 @@ use super::algorithm::{Algorithm, Search};
 use super::archive::{Archive, Elite, Individual};
 use super::evaluation::Evaluation;
 use crate::sim::Descriptors;
+use crate::sim::environment::EnvironmentGrid;
 use crate::sim::rng::derive_seed;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -89,6 +90,62 @@ impl FromStr for Resampling {
 /// generation, so no two individuals share a re-evaluation.
 pub fn resample_seed(master: u64, first: u64, round: u64, trial: u64) -> u64 {
     derive_seed(master, &[RESAMPLE_STREAM, first, round, trial])
+}
+
+/// Distinguishes re-evaluation seeds under randomised training with common environments.
+const COMMON_RESAMPLE_STREAM: u64 = 0x636f_6d6d_6f6e_7273; // "commonrs"
+
+/// Under randomised training with common environments in `grid`: the seed of trial `trial`
+/// of the `round`-th re-evaluation of the individual whose first trial had the seed
+/// `first`, made in generation `generation`: the first of the plain re-evaluation seed
+/// (j = 0) and derive_seed(master, ["commonrs", first, round, trial, j]) for j = 1, 2, …
+/// that draws the generation's common environment of that trial, so an incumbent is
+/// re-evaluated in the environments its challengers met.
+pub fn common_resample_seed(
+    master: u64,
+    grid: &EnvironmentGrid,
+    generation: u64,
+    first: u64,
+    round: u64,
+    trial: u64,
+) -> u64 {
+    let environment = grid.common_environment(master, generation, trial);
+    grid.seed_drawing(
+        &environment,
+        common_resample_candidate(master, first, round, trial),
+    )
+}
+
+/// Whether `seed` can be trial `trial` of the `round`-th re-evaluation of the individual
+/// whose first trial had the seed `first` under common environments in `grid`: the first
+/// seed of that re-evaluation's candidates that draws the environment `seed` draws (the
+/// generation it was made in, which chose that environment, is not recorded).
+pub fn is_common_resample_seed(
+    master: u64,
+    grid: &EnvironmentGrid,
+    first: u64,
+    round: u64,
+    trial: u64,
+    seed: u64,
+) -> bool {
+    let environment = grid.draw(seed);
+    seed == grid.seed_drawing(
+        &environment,
+        common_resample_candidate(master, first, round, trial),
+    )
+}
+
+/// Candidate `j` of a common re-evaluation seed: the plain one, then a stream of its own.
+fn common_resample_candidate(
+    master: u64,
+    first: u64,
+    round: u64,
+    trial: u64,
+) -> impl Fn(u64) -> u64 {
+    move |j| match j {
+        0 => resample_seed(master, first, round, trial),
+        _ => derive_seed(master, &[COMMON_RESAMPLE_STREAM, first, round, trial, j]),
+    }
 }
 
 /// The elites of `archive` a generation re-evaluates under `resampling`, by index, given

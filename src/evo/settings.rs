@@ -29,6 +29,22 @@ pub struct Settings {
 }
 
 impl Settings {
+    /// These settings with `trials` trials per evaluation (none: as they are), the
+    /// generations and any budget of evaluations scaled to spend the same trials: G · T / T′
+    /// generations and B · T / T′ evaluations, each rounded up (docs/MODEL.md §19).
+    pub fn with_training_trials(&self, trials: Option<u32>) -> Settings {
+        let Some(t) = trials.filter(|&t| t > 0 && t != self.trials) else {
+            return self.clone();
+        };
+        let scaled = |v: u64| (v * self.trials as u64).div_ceil(t as u64);
+        Settings {
+            trials: t,
+            generations: scaled(self.generations as u64) as u32,
+            evaluations: self.evaluations.map(scaled),
+            ..self.clone()
+        }
+    }
+
     /// The generations a run is expected to take, for progress bars: `generations`, or
     /// fewer when the budget of evaluations ends it first without re-sampling (a run that
     /// re-samples spends more per generation and ends sooner still).

@@ -6,6 +6,7 @@
 use super::algorithm::{Algorithm, GenomeKind};
 use super::archive::Archive;
 use super::genome::Decoder;
+use super::objective::Objective;
 use super::operators::Variation;
 use super::resampling::Resampling;
 use super::settings::Settings;
@@ -19,6 +20,8 @@ pub struct Setup<'a> {
     pub seed: u64,
     /// MAP-Elites only: whether and which elites are re-evaluated.
     pub resampling: Resampling,
+    /// What an evaluation's fitness is made of its trials' scores (§19).
+    pub objective: Objective,
     /// The scenes its trials run in: its scene, or the environments its training draws.
     pub scenes: &'a TrialScenes,
     /// For allocation algorithms, the reference archive's controllers in cell order.
@@ -55,8 +58,9 @@ impl Setup<'_> {
                 self.algorithm
             ));
         }
-        self.resampling
-            .problem_for(self.algorithm)
+        self.objective
+            .problem()
+            .or_else(|| self.resampling.problem_for(self.algorithm))
             .or_else(|| self.algorithm.training_problem(self.scenes.training()))
     }
 

@@ -1,10 +1,11 @@
 //! Experiment and study files (RON): what to evolve, on which scene, with which settings.
 //! Scene paths are relative to the file that names them.
 
+use super::champion_rule::ChampionRule;
 use super::environment_file::load_environments;
 use super::ron_file::{FileError, Problem, read_ron};
 use super::scene_file::load_scene;
-use crate::evo::{Algorithm, Resampling, SearchName, Settings, Variant};
+use crate::evo::{Algorithm, Objective, Resampling, SearchName, Settings, Variant};
 use crate::sim::Scene;
 use crate::sim::environment::Training;
 use serde::{Deserialize, Serialize};
@@ -24,6 +25,14 @@ pub struct ExperimentFile {
     /// How its trials are set (docs/MODEL.md §19) [default: fixed, in its scene].
     #[serde(default, skip_serializing_if = "TrainingFile::is_fixed")]
     pub training: TrainingFile,
+    /// Under training in a grid, trials per evaluation in place of `settings.trials`, the
+    /// generations (and any budget of evaluations) scaled to spend the same trials
+    /// (docs/MODEL.md §19) [default: `settings.trials`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub training_trials: Option<u32>,
+    /// What an evaluation's fitness is made of its trials' scores [default: their mean].
+    #[serde(default, skip_serializing_if = "Objective::is_mean")]
+    pub objective: Objective,
     pub seed: u64,
     pub settings: Settings,
 }
@@ -34,9 +43,13 @@ pub enum TrainingFile {
     /// Every trial in the experiment's scene, as the thesis.
     #[default]
     Fixed,
-    /// Every trial in an environment drawn from the grid of this environment file
+    /// Randomised training with common environments: trial t of every evaluation of a
+    /// generation in the same environment drawn from the grid of this environment file
     /// (relative to the file that names it).
     Randomised(PathBuf),
+    /// Randomised training drawn per trial: every trial in an environment its own seed
+    /// draws from this file's grid (what `Randomised` was before common environments).
+    RandomisedPerTrial(PathBuf),
     /// QED: every evaluation in one environment drawn from this file's grid, and the
     /// MAP-Elites archive indexed by it (MHOM and MHET only).
     Qed(PathBuf),
@@ -67,6 +80,10 @@ pub struct Experiment {
     /// (docs/MODEL.md §19) [default: fixed].
     #[serde(default, skip_serializing_if = "Training::is_fixed")]
     pub training: Training,
+    /// What an evaluation's fitness is made of its trials' scores (docs/MODEL.md §19)
+    /// [default: their mean].
+    #[serde(default, skip_serializing_if = "Objective::is_mean")]
+    pub objective: Objective,
     pub seed: u64,
     pub settings: Settings,
     pub scene: Scene,
@@ -118,6 +135,7 @@ impl Experiment {
             resampling,
             search: None,
             training: Training::Fixed,
+            objective: Objective::Mean,
             seed,
             settings,
             scene,
@@ -159,6 +177,14 @@ pub struct RobustnessPhase {
     pub trials: u32,
     pub budget: u32,
     pub seed: u64,
+    /// How each run's champion is chosen (docs/MODEL.md §15) [default: auto, the grid
+    /// rule for runs trained in a grid and the recorded fitness for the rest].
+    #[serde(default, skip_serializing_if = "ChampionRule::is_auto")]
+    pub champion: ChampionRule,
+    /// Under `champion: Grid`, the environment file (relative to the study file) that
+    /// the champions of runs evolved in one scene are chosen on [default: none].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub champion_grid: Option<PathBuf>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -174,6 +200,12 @@ pub struct StudyEntry {
     /// How its trials are set (docs/MODEL.md §19) [default: fixed, in its scene].
     #[serde(default, skip_serializing_if = "TrainingFile::is_fixed")]
     pub training: TrainingFile,
+    /// As `ExperimentFile::training_trials`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub training_trials: Option<u32>,
+    /// As `ExperimentFile::objective`.
+    #[serde(default, skip_serializing_if = "Objective::is_mean")]
+    pub objective: Objective,
 }
 
 /// A study with its scenes read in.
@@ -194,69 +226,35 @@ pub struct StudyExperiment {
     pub algorithm: Algorithm,
     pub resampling: Resampling,
     pub training: Training,
+    pub training_trials: Option<u32>,
+    pub objective: Objective,
     pub scene: Scene,
     pub scene_path: PathBuf,
 }
 
-/// Changes to an experiment's numbers, as `sheepdog evolve`'s flags and the Python
-/// package give them.
-#[derive(Clone, Debug, Default)]
-pub struct Overrides {
-    pub population: Option<u32>,
-    pub generations: Option<u32>,
-    pub evaluations: Option<u64>,
-    pub resampling: Option<Resampling>,
-    pub seed: Option<u64>,
-    /// Randomised training or QED in this grid (`evolve --training FILE`, `--qed FILE`).
-    pub training: Option<Training>,
-}
-
-impl Overrides {
-    pub fn is_empty(&self) -> bool {
-        self.population.is_none()
-            && self.generations.is_none()
-            && self.evaluations.is_none()
-            && self.resampling.is_none()
-            && self.seed.is_none()
-            && self.training.is_none()
+/// What is wrong with an experiment's choice of trials per evaluation under training and
+/// of objective, as (field, message).
+fn training_choice_problems(
+    training: &TrainingFile,
+    training_trials: Option<u32>,
+    objective: &Objective,
+) -> Vec<(String, String)> {
+    let mut found = Vec::new();
+    match training_trials {
+        Some(_) if training.is_fixed() => found.push((
+            "training_trials".to_string(),
+            "sets the trials of training in a grid: in one scene, set settings.trials".to_string(),
+        )),
+        Some(0) => found.push((
+            "training_trials".to_string(),
+            "must be at least 1".to_string(),
+        )),
+        _ => {}
     }
-
-    /// `experiment` so changed (it keeps its name), or the first (field, problem) the
-    /// change makes, the field named as the override is (training in a QED grid: `qed`).
-    pub fn apply(&self, mut e: Experiment) -> Result<Experiment, (String, String)> {
-        if let Some(p) = self.population {
-            e.settings.population = p;
-        }
-        if let Some(g) = self.generations {
-            e.settings.generations = g;
-        }
-        if let Some(b) = self.evaluations {
-            e.settings.evaluations = Some(b);
-        }
-        if let Some(r) = self.resampling {
-            e.resampling = r;
-        }
-        if let Some(s) = self.seed {
-            e.seed = s;
-        }
-        if let Some(t) = &self.training {
-            e.training = t.clone();
-        }
-        if let Some(message) = e.resampling.problem_for(e.algorithm) {
-            return Err(("resampling".into(), message));
-        }
-        if let Some(message) = e.algorithm.training_problem(&e.training) {
-            let field = match e.training.qed_grid() {
-                Some(_) => "qed",
-                None => "training",
-            };
-            return Err((field.into(), message));
-        }
-        match e.settings.problems().into_iter().next() {
-            Some(problem) => Err(problem),
-            None => Ok(e),
-        }
+    if let Some(message) = objective.problem() {
+        found.push(("objective".to_string(), message));
     }
+    found
 }
 
 /// The evolution settings of docs/MODEL.md §9, shipped as `scenes/evolution.ron`.
@@ -306,7 +304,8 @@ fn load_training(
     let grid = |p: &Path| load_environments(Some(&resolve(base, p)), &[scene]);
     let training = match training {
         TrainingFile::Fixed => Training::Fixed,
-        TrainingFile::Randomised(p) => Training::Randomised(grid(p)?),
+        TrainingFile::Randomised(p) => Training::RandomisedCommon(grid(p)?),
+        TrainingFile::RandomisedPerTrial(p) => Training::RandomisedPerTrial(grid(p)?),
         TrainingFile::Qed(p) => Training::Qed(grid(p)?),
     };
     match algorithm.training_problem(&training) {
@@ -330,6 +329,11 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, FileError> {
     if let Some(message) = file.resampling.problem_for(file.algorithm) {
         problems.push(Problem::located(&text, "resampling", message));
     }
+    problems.extend(
+        training_choice_problems(&file.training, file.training_trials, &file.objective)
+            .into_iter()
+            .map(|(field, message)| Problem::located(&text, field, message)),
+    );
     if !problems.is_empty() {
         return Err(FileError {
             path: path.to_path_buf(),
@@ -344,8 +348,9 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, FileError> {
         resampling: file.resampling,
         search: None,
         training,
+        objective: file.objective,
         seed: file.seed,
-        settings: file.settings,
+        settings: file.settings.with_training_trials(file.training_trials),
         scene,
     })
 }
@@ -378,6 +383,16 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
                 message,
             });
         }
+        for (field, message) in
+            training_choice_problems(&e.training, e.training_trials, &e.objective)
+        {
+            problems.push(Problem {
+                line: 0,
+                column: 0,
+                field: Some(format!("experiments[{k}].{field}")),
+                message,
+            });
+        }
         if file.experiments[..k].iter().any(|o| o.name == e.name) {
             problems.push(Problem {
                 line: 0,
@@ -404,12 +419,15 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
             algorithm: e.algorithm,
             resampling: e.resampling,
             training,
+            training_trials: e.training_trials,
+            objective: e.objective,
             scene,
             scene_path,
         });
     }
     let robustness = file.robustness.map(|r| RobustnessPhase {
         perturbations: r.perturbations.map(|p| resolve(path, &p)),
+        champion_grid: r.champion_grid.map(|p| resolve(path, &p)),
         ..r
     });
     Ok(Study {
@@ -431,8 +449,9 @@ impl Study {
             resampling: e.resampling,
             search: None,
             training: e.training.clone(),
+            objective: e.objective,
             seed: self.seed + k as u64,
-            settings: self.settings.clone(),
+            settings: self.settings.with_training_trials(e.training_trials),
             scene: e.scene.clone(),
         }
     }

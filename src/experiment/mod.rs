@@ -13,12 +13,14 @@
 pub mod animation_file;
 pub mod atomic;
 pub mod baseline_file;
+pub mod champion_rule;
 pub mod checks;
 pub mod csv_file;
 pub mod environment_file;
 pub mod experiment_file;
 pub mod export;
 pub mod genome_file;
+pub mod overrides;
 pub mod perturbation_file;
 pub mod replay;
 pub mod ron_file;

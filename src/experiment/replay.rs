@@ -12,7 +12,7 @@ use crate::animation::Recording;
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::genome::{Decoder, team};
 use crate::evo::resampling::mean_of_evaluations;
-use crate::evo::{Archive, Elite, Evaluation, Genome};
+use crate::evo::{Archive, Elite, Evaluation, Genome, Objective};
 use crate::sim::environment::{Training, TrialScenes};
 use crate::sim::network::{GENES, Weights};
 use crate::sim::perturbation::{Perturbation, PerturbedScene};
@@ -55,6 +55,9 @@ pub struct ReplaySource {
     /// training each recorded seed replays in the environment it drew, under QED in its
     /// elite's.
     pub training: Training,
+    /// What the run made an evaluation's fitness of its trials' scores (the mean when the
+    /// scene is given).
+    pub objective: Objective,
     /// The reference controllers, for an archive of allocations.
     pub reference: Vec<Weights>,
     /// Trials per evaluation of the run the archive is from, when it is a run's own.
@@ -88,8 +91,13 @@ impl ReplaySource {
             let (archive, version) = load_archive_recorded(archive_path)?;
             (archive, None, version)
         };
-        let (scene, scene_path, training) = match scene {
-            Some(p) => (load_scene(p)?, p.to_path_buf(), Training::Fixed),
+        let (scene, scene_path, training, objective) = match scene {
+            Some(p) => (
+                load_scene(p)?,
+                p.to_path_buf(),
+                Training::Fixed,
+                Objective::Mean,
+            ),
             None => {
                 if !run.file(EXPERIMENT).exists() {
                     bail!(
@@ -98,7 +106,7 @@ impl ReplaySource {
                     );
                 }
                 let e = run.experiment()?;
-                (e.scene, run.file(EXPERIMENT), e.training)
+                (e.scene, run.file(EXPERIMENT), e.training, e.objective)
             }
         };
         let allocations = archive
@@ -123,6 +131,7 @@ impl ReplaySource {
             scene,
             scene_path,
             training,
+            objective,
             reference,
             trials_per_evaluation,
             simulation_version,
@@ -192,15 +201,23 @@ impl ReplaySource {
     /// re-sampling run re-evaluated holds one block of seeds per evaluation, and its record
     /// is the running mean over those evaluations (docs/MODEL.md §9), which rounds apart
     /// from the mean over all its trials.
+    /// Each evaluation's fitness is the run's objective of its trials' scores.
     pub fn as_recorded(&self, replayed: &Evaluation) -> (f64, Descriptors) {
+        let scored = |trials: &[TrialOutcome]| {
+            let mut e = Evaluation::from_trials(trials.to_vec());
+            if !self.objective.is_mean() {
+                e.fitness = self.objective.fitness(&e.scores());
+            }
+            e
+        };
         match self.trials_per_evaluation {
             Some(t) if replayed.trials.len() > t && replayed.trials.len().is_multiple_of(t) => {
-                let evaluations: Vec<Evaluation> = replayed
-                    .trials
-                    .chunks(t)
-                    .map(|c| Evaluation::from_trials(c.to_vec()))
-                    .collect();
+                let evaluations: Vec<Evaluation> = replayed.trials.chunks(t).map(scored).collect();
                 mean_of_evaluations(&evaluations)
+            }
+            _ if !self.objective.is_mean() => {
+                let e = scored(&replayed.trials);
+                (e.fitness, e.descriptors)
             }
             _ => (replayed.fitness, replayed.descriptors),
         }

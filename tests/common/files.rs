@@ -1,6 +1,15 @@
 //! What runs leave on disk, read and compared: files under the crate's root, whole
-//! directories, a run's metrics without its wall times.
+//! directories, a run's metrics without its wall times; and a finished run's files forged
+//! to hold another final population.
 
+use sheepdog::evo::algorithm::Search;
+use sheepdog::evo::{Archive, Individual};
+use sheepdog::experiment::atomic::write_ron_atomic;
+use sheepdog::experiment::run::archive::ARCHIVE;
+use sheepdog::experiment::run::checkpoint::CHECKPOINT;
+use sheepdog::experiment::run::metrics::{METRICS, metrics_csv};
+use sheepdog::experiment::run::population::POPULATION;
+use sheepdog::experiment::{RunDir, RunStatus};
 use std::path::{Path, PathBuf};
 
 /// `relative` under the crate's root.
@@ -84,4 +93,21 @@ pub fn metrics_without_time(dir: &Path) -> Vec<String> {
                 .join(",")
         })
         .collect()
+}
+
+/// Makes `population` the final population of the SSGA run in `dir` in every file that
+/// holds it (checkpoint, history, metrics.csv, population.ron, archive.ron), as a run that
+/// ended with it would have written them, so that the run still reads as whole.
+pub fn forge_final_population(dir: &Path, population: Vec<Individual>) {
+    let run = RunDir::new(dir);
+    let e = run.experiment().unwrap();
+    let mut c = run.checkpoint().unwrap();
+    c.evolution.archive = Archive::projection(e.settings.bins, &population);
+    c.evolution.population = population;
+    c.history.last_mut().unwrap().metrics = c.evolution.metrics_of(Search::Ssga);
+    write_ron_atomic(&run.file(CHECKPOINT), &c).unwrap();
+    write_ron_atomic(&run.file(POPULATION), &c.evolution.population).unwrap();
+    write_ron_atomic(&run.file(ARCHIVE), &c.evolution.archive).unwrap();
+    std::fs::write(run.file(METRICS), metrics_csv(&c.history).unwrap()).unwrap();
+    assert_eq!(run.status().unwrap(), RunStatus::Finished);
 }

@@ -3,6 +3,7 @@
 //! perturbation, and the fitness of what a budgeted search of the run's candidates
 //! recovers under it.
 
+use super::champion::ChampionSettings;
 use super::recovery::{SearchSettings, search};
 use super::table::Row;
 use crate::analysis::runs::MeasuredRun;
@@ -82,16 +83,22 @@ pub struct Measure {
     pub search: SearchSettings,
     /// The hand-designed baselines to measure beside the runs, as yardsticks.
     pub baselines: Vec<Baseline>,
+    /// How each run's champion is chosen.
+    pub champion: ChampionSettings,
 }
 
 impl Measure {
     /// Every row of one run: one per perturbation, in their order. The perturbations are
     /// measured in parallel, each search's evaluations in sequence, and every number is a
     /// pure function of the run, the perturbation and the seeds, whatever the threads.
-    pub fn run(&self, m: &MeasuredRun, perturbations: &[Perturbation]) -> Vec<Row> {
+    pub fn run(&self, m: &MeasuredRun, perturbations: &[Perturbation]) -> anyhow::Result<Vec<Row>> {
         let scene = &m.experiment.scene;
         let tests: Vec<u64> = (0..self.trials).map(|t| test_seed(self.seed, t)).collect();
-        let champion = m.champion();
+        let chosen = self
+            .champion
+            .choose(m, self.seed)
+            .map_err(anyhow::Error::msg)?;
+        let champion = chosen.candidate;
         let nominal = candidate_fitness(m, champion, &PerturbedScene::nominal(scene), &tests);
         let per_evaluation = m.experiment.settings.trials;
         let descriptors: Vec<[f64; 3]> = m
@@ -100,7 +107,7 @@ impl Measure {
             .map(|c| c.descriptors.as_array())
             .collect();
         let prior: Vec<f64> = m.candidates.iter().map(|c| c.fitness).collect();
-        perturbations
+        let rows = perturbations
             .par_iter()
             .map(|p| {
                 let perturbed_scene = PerturbedScene::new(scene, p);
@@ -133,8 +140,11 @@ impl Measure {
                     archive_fitness: m.candidates[champion].fitness,
                     recovered_choice: choice,
                     seen: m.experiment.training.covers(p),
+                    champion_rule: chosen.rule.to_string(),
+                    champion: m.candidates[champion].label.clone(),
                 }
             })
-            .collect()
+            .collect();
+        Ok(rows)
     }
 }

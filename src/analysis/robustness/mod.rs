@@ -6,6 +6,7 @@
 //! `measure` scores one run, `recovery` is the search, `table` the files it writes,
 //! `report` the report's section, `training` its section on evolving for robustness.
 
+pub mod champion;
 pub mod measure;
 pub mod recovery;
 pub mod report;
@@ -74,6 +75,7 @@ pub fn settings(how: &Measure, perturbations: &[Perturbation]) -> MeasureSetting
         budget: how.search.budget,
         perturbations: perturbations.to_vec(),
         baselines: how.baselines.clone(),
+        champion: how.champion.clone(),
     }
 }
 
@@ -150,7 +152,7 @@ pub fn measure_run(
     let rows: Vec<Row> = if complete(earlier, key, settings) {
         earlier.iter().filter(|r| key.owns(r)).cloned().collect()
     } else {
-        how.run(run, &settings.perturbations)
+        how.run(run, &settings.perturbations)?
     };
     std::fs::create_dir_all(run_out)
         .with_context(|| format!("cannot create {}", run_out.display()))?;
@@ -214,6 +216,13 @@ pub fn measure(
         .iter()
         .map(|d| MeasuredRun::read(d))
         .collect::<Result<_>>()?;
+    if let Some(problem) = how.champion.problem() {
+        bail!("{problem}");
+    }
+    // A run whose champion the rule cannot choose is refused before any is measured.
+    for run in &runs {
+        how.champion.grid_of(run).map_err(anyhow::Error::msg)?;
+    }
     let mut scenes: Vec<&crate::sim::Scene> = Vec::new();
     for r in &runs {
         if !scenes.contains(&&r.experiment.scene) {

@@ -2,6 +2,7 @@
 //! per baseline, difficulty and perturbation) and `robustness.ron` (the settings they
 //! were measured with), written after every run so that a stopped measurement resumes.
 
+use super::champion::ChampionSettings;
 use crate::evo::Algorithm;
 use crate::experiment::csv_file::read_rows_checked;
 use crate::experiment::ron_file::{FileError, read_ron};
@@ -46,6 +47,19 @@ pub struct Row {
     /// scene, so only their unperturbed row would have read true.
     #[serde(default)]
     pub seen: bool,
+    /// Which rule chose the champion (docs/MODEL.md §15): `recorded` (the highest recorded
+    /// fitness; every row measured before there was a choice) or `grid` (the best of the
+    /// fittest over a grid of environments).
+    #[serde(default = "recorded_rule")]
+    pub champion_rule: String,
+    /// The champion: `cell D-S-P` or `member k` (empty in rows measured before it was
+    /// written: the candidate of highest recorded fitness).
+    #[serde(default)]
+    pub champion: String,
+}
+
+fn recorded_rule() -> String {
+    "recorded".into()
 }
 
 /// The rows of each run, runs in the order of (experiment, run), each run's rows in their
@@ -100,6 +114,10 @@ pub struct MeasureSettings {
     /// measured again without measuring the runs again.
     #[serde(default)]
     pub baselines: Vec<Baseline>,
+    /// How each run's champion was chosen (measurements made before there was a choice
+    /// chose by recorded fitness).
+    #[serde(default = "ChampionSettings::recorded")]
+    pub champion: ChampionSettings,
 }
 
 impl MeasureSettings {
@@ -117,6 +135,7 @@ impl MeasureSettings {
             (self.trials != other.trials, "trials"),
             (self.budget != other.budget, "budget"),
             (self.perturbations != other.perturbations, "perturbations"),
+            (self.champion != other.champion, "champion rule"),
         ] {
             if differs {
                 parts.push(what.to_string());

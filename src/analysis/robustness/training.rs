@@ -23,6 +23,8 @@ struct RunValues {
     held_in: Option<f64>,
     held_out: Option<f64>,
     held_out_recovered: Option<f64>,
+    /// The rule that chose its champion (`recorded`, `grid`).
+    champion_rule: String,
 }
 
 /// The perturbations (other than the unperturbed scene) that some run of difficulty `d`
@@ -72,6 +74,7 @@ fn run_values(
                 held_in: median(&held_in, |r| r.perturbed),
                 held_out: median(&held_out, |r| r.perturbed),
                 held_out_recovered: median(&held_out, |r| r.recovered),
+                champion_rule: mine[0].champion_rule.clone(),
             }
         })
         .collect()
@@ -134,6 +137,18 @@ fn pairings(variants: &[Variant]) -> Vec<Pairing> {
                     pair(label, Variant::from(m), v);
                 }
             }
+            TrainingKind::RandomisedPerTrial => {
+                pair(
+                    "One scene vs randomised per trial",
+                    trained(TrainingKind::OneScene),
+                    v,
+                );
+                pair(
+                    "Per trial vs common environments",
+                    v,
+                    trained(TrainingKind::Randomised),
+                );
+            }
             TrainingKind::Qed => {
                 pair("One scene vs QED", trained(TrainingKind::OneScene), v);
                 pair("Randomised vs QED", trained(TrainingKind::Randomised), v);
@@ -170,7 +185,7 @@ pub fn section(
     variants.sort_by_key(|v| v.rank());
     variants.dedup();
     let mut md = String::from("## Evolving for robustness\n\n");
-    md.push_str("Experiments marked -RT were evolved with randomised training: every trial of every evaluation in an environment drawn from a grid of changes. Those marked -QED were evolved by quality-environment-diversity: MAP-Elites whose cells are the grid's environments, each evaluation in one drawn environment, the champion the elite of the unperturbed cell (docs/MODEL.md §19). A perturbation is *held in* on a difficulty when some run of that difficulty was trained in it (robustness.csv's `seen`), and *held out* when none was: the question is whether evolving for robustness helps on changes the swarm never saw. Per run, each value is its champion's median over the perturbations of that kind (recovered: the recovery search's choice, on the held-out ones); nominal is its fitness on the test trials, unperturbed.\n\n");
+    md.push_str("Experiments marked -RT were evolved with randomised training in common environments: every trial of every evaluation in an environment of a grid of changes, trial t of every evaluation of a generation in the same one, so that selection compares swarms on the same changes. Those marked -RTP drew each trial's environment from its own seed, so that two swarms of a generation met different changes. Those marked -QED were evolved by quality-environment-diversity: MAP-Elites whose cells are the grid's environments, each evaluation in one drawn environment (docs/MODEL.md §19). The champion column names the rule that chose each experiment's champion (docs/MODEL.md §15): *recorded*, the highest recorded fitness (for QED, of the unperturbed cell); *grid*, of the fittest few by recorded fitness, the best mean over every environment of the grid on selection trials of its own. A perturbation is *held in* on a difficulty when some run of that difficulty was trained in it (robustness.csv's `seen`), and *held out* when none was: the question is whether evolving for robustness helps on the changes it trained for and on those the swarm never saw. Per run, each value is its champion's median over the perturbations of that kind (recovered: the recovery search's choice, on the held-out ones); nominal is its fitness on the test trials, unperturbed.\n\n");
     for d in &difficulties {
         let (held_in, held_out) = held_in_and_out(rows, settings, d);
         let _ = writeln!(
@@ -180,16 +195,24 @@ pub fn section(
             list_or_none(&held_out)
         );
     }
-    md.push_str("| Difficulty | Algorithm | Runs | Nominal | Held-in perturbed | Held-out perturbed | Held-out recovered |\n|---|---|---|---|---|---|---|\n");
+    md.push_str("| Difficulty | Algorithm | Champion | Runs | Nominal | Held-in perturbed | Held-out perturbed | Held-out recovered |\n|---|---|---|---|---|---|---|---|\n");
     for d in &difficulties {
         for &v in &variants {
             let nominal = values(&runs, Metric::ReevaluatedFitness, v, d);
             if nominal.is_empty() {
                 continue;
             }
+            let mut rules: Vec<&str> = runs
+                .iter()
+                .filter(|r| r.variant == v && r.difficulty == *d)
+                .map(|r| r.champion_rule.as_str())
+                .collect();
+            rules.sort();
+            rules.dedup();
             let _ = writeln!(
                 md,
-                "| {d} | {v} | {} | {} | {} | {} | {} |",
+                "| {d} | {v} | {} | {} | {} | {} | {} | {} |",
+                rules.join(", "),
                 nominal.len(),
                 mean_text(&nominal),
                 mean_text(&values(&runs, Metric::HeldInFitness, v, d)),
@@ -235,6 +258,28 @@ pub fn section(
     }
     md.push_str(&verdict(&tests));
     Ok(Some((md, figures)))
+}
+
+/// Of the comparisons on `metric` against a side evolved in one scene, how many found the
+/// side evolved for robustness significantly higher, and how many lower (Mann–Whitney,
+/// Holm-corrected).
+fn significant_against_one_scene(tests: &[TestRow], metric: Metric) -> (usize, usize) {
+    let (mut higher, mut lower) = (0, 0);
+    for t in tests
+        .iter()
+        .filter(|t| t.metric == metric && t.pairing.a.training == TrainingKind::OneScene)
+    {
+        if let (Some(p), Some(h)) = (t.mann_whitney_holm, t.higher())
+            && p < 0.05
+        {
+            if h == t.pairing.b {
+                higher += 1;
+            } else {
+                lower += 1;
+            }
+        }
+    }
+    (higher, lower)
 }
 
 fn list_or_none(names: &[&str]) -> String {
@@ -318,6 +363,14 @@ fn verdict(tests: &[TestRow]) -> String {
         (0, _) => "On these runs, evolving for robustness did worse on changes the swarms never saw.",
         _ => "The evidence is mixed.",
     });
+    let (held_in_wins, held_in_losses) =
+        significant_against_one_scene(tests, Metric::HeldInFitness);
+    let (nominal_wins, nominal_losses) =
+        significant_against_one_scene(tests, Metric::ReevaluatedFitness);
+    let _ = write!(
+        md,
+        " On the changes it was trained in (held in) it was significantly better in {held_in_wins} and worse in {held_in_losses} of the same comparisons, and unperturbed (nominal) better in {nominal_wins} and worse in {nominal_losses}."
+    );
     md.push_str(" Each comparison, with what it cost in nominal fitness and what it did on the changes it was trained in:\n\n");
     for l in lines {
         let _ = writeln!(md, "{l}");

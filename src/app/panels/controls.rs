@@ -85,7 +85,8 @@ impl Controls {
             let grid = load_environments(path, &[&e.scene])?;
             e.training = match self.training {
                 TrainingKind::Qed => Training::Qed(grid),
-                _ => Training::Randomised(grid),
+                TrainingKind::RandomisedPerTrial => Training::RandomisedPerTrial(grid),
+                _ => Training::RandomisedCommon(grid),
             };
             if let Some(message) = e.algorithm.training_problem(&e.training) {
                 anyhow::bail!("{message}");
@@ -101,6 +102,7 @@ fn training_label(t: TrainingKind) -> &'static str {
     match t {
         TrainingKind::OneScene => "one scene",
         TrainingKind::Randomised => "randomised",
+        TrainingKind::RandomisedPerTrial => "randomised per trial",
         TrainingKind::Qed => "QED",
     }
 }

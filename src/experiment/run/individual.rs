@@ -7,8 +7,8 @@
 use super::shape::{RunShape, SeedIndex};
 use crate::evo::Genome;
 use crate::evo::algorithm::GenomeKind;
-use crate::evo::resampling::resample_seed;
-use crate::evo::trial_seed;
+use crate::evo::evaluation::generation_trial_seed;
+use crate::evo::resampling::{is_common_resample_seed, resample_seed};
 use crate::experiment::checks::{Found, join, shown};
 use crate::sim::Descriptors;
 use crate::sim::network::GENES;
@@ -187,8 +187,11 @@ pub fn scored_problems(
         SeedRule::Some(index) => index.owner(seeds[0]),
     };
     let master = s.experiment.seed;
+    let training = &s.experiment.training;
     let ok = owner.is_some_and(|(g, i)| {
-        (0..trials).all(|t| seeds[t] == trial_seed(master, g as u64, i as u64, t as u64))
+        (0..trials).all(|t| {
+            seeds[t] == generation_trial_seed(master, training, g as u64, i as u64, t as u64)
+        })
     });
     if !ok {
         let whose = match rule {
@@ -219,9 +222,17 @@ pub fn scored_problems(
         let first = seeds[0];
         for round in 1..=rounds {
             let block = &seeds[round * trials..(round + 1) * trials];
-            let expected =
-                (0..trials).map(|t| resample_seed(master, first, round as u64, t as u64));
-            if !block.iter().copied().eq(expected) {
+            let (r, first) = (round as u64, first);
+            let right = match training.common_grid() {
+                Some(grid) => block.iter().enumerate().all(|(t, &seed)| {
+                    is_common_resample_seed(master, grid, first, r, t as u64, seed)
+                }),
+                None => block
+                    .iter()
+                    .enumerate()
+                    .all(|(t, &seed)| seed == resample_seed(master, first, r, t as u64)),
+            };
+            if !right {
                 found.push((
                     seeds_field.clone(),
                     format!(

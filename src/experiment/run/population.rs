@@ -6,7 +6,8 @@
 
 use super::individual::{SeedRule, environment_problems, scored_problems};
 use super::shape::RunShape;
-use crate::evo::{Individual, trial_seed};
+use crate::evo::Individual;
+use crate::evo::evaluation::generation_trial_seed;
 use crate::experiment::atomic::write_ron_atomic;
 use crate::experiment::checks::{Found, join, located};
 use crate::experiment::ron_file::{FileError, first_token, parse_ron};
@@ -157,7 +158,7 @@ fn final_generation(shape: &RunShape, population: &[Individual]) -> u32 {
     let first_seed = population.first().and_then(|i| i.seeds.first());
     match (e.settings.evaluations, first_seed) {
         (Some(_), Some(&seed)) => (1..=last)
-            .find(|&g| trial_seed(e.seed, g as u64, 0, 0) == seed)
+            .find(|&g| generation_trial_seed(e.seed, &e.training, g as u64, 0, 0) == seed)
             .unwrap_or(last),
         _ => last,
     }

@@ -79,6 +79,7 @@ impl RunDir {
             settings: &experiment.settings,
             seed: experiment.seed,
             resampling: experiment.resampling,
+            objective: experiment.objective,
             scenes: &scenes,
             reference: &controllers,
         };

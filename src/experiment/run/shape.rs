@@ -4,7 +4,7 @@
 
 use crate::evo::Archive;
 use crate::evo::algorithm::GenomeKind;
-use crate::evo::trial_seed;
+use crate::evo::evaluation::generation_trial_seed;
 use crate::experiment::experiment_file::Experiment;
 use std::collections::HashMap;
 
@@ -45,7 +45,14 @@ impl SeedIndex {
         let mut first = HashMap::with_capacity((generations * population) as usize);
         for g in 1..=generations {
             for i in 0..population {
-                first.insert(trial_seed(experiment.seed, g as u64, i as u64, 0), (g, i));
+                let seed = generation_trial_seed(
+                    experiment.seed,
+                    &experiment.training,
+                    g as u64,
+                    i as u64,
+                    0,
+                );
+                first.insert(seed, (g, i));
             }
         }
         SeedIndex {

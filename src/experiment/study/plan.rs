@@ -18,6 +18,8 @@ pub const PLAN_DIR: &str = "plan";
 const STUDY: &str = "study.ron";
 /// The copy of the study's perturbation file in the plan.
 pub const PLAN_PERTURBATIONS: &str = "perturbations.ron";
+/// The copy of the environment file the robustness phase chooses one-scene champions on.
+pub const PLAN_CHAMPION_GRID: &str = "champion-grid.ron";
 /// The copies of the study's training grids are `environments.ron`, `environments-2.ron`…
 const PLAN_ENVIRONMENTS_STEM: &str = "environments";
 
@@ -50,6 +52,7 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
                 let taken = |n: &str| {
                     n == STUDY
                         || n == PLAN_PERTURBATIONS
+                        || n == PLAN_CHAMPION_GRID
                         || n.starts_with(PLAN_ENVIRONMENTS_STEM)
                         || scenes.iter().any(|(t, _)| t == n)
                 };
@@ -79,9 +82,11 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
                         name
                     }
                 };
+                let path = PathBuf::from(name);
                 match e.training {
-                    Training::Qed(_) => TrainingFile::Qed(PathBuf::from(name)),
-                    _ => TrainingFile::Randomised(PathBuf::from(name)),
+                    Training::Qed(_) => TrainingFile::Qed(path),
+                    Training::RandomisedPerTrial(_) => TrainingFile::RandomisedPerTrial(path),
+                    _ => TrainingFile::Randomised(path),
                 }
             }
         };
@@ -91,6 +96,8 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
             scene: PathBuf::from(name),
             resampling: e.resampling,
             training,
+            training_trials: e.training_trials,
+            objective: e.objective,
         });
     }
     let robustness = match &study.robustness {
@@ -106,8 +113,18 @@ pub fn write_plan(study: &Study, out: &Path) -> Result<PathBuf> {
                     Some(PathBuf::from(PLAN_PERTURBATIONS))
                 }
             };
+            let champion_grid = match &phase.champion_grid {
+                None => None,
+                Some(path) => {
+                    let bytes = std::fs::read(path)
+                        .with_context(|| format!("cannot read {}", path.display()))?;
+                    write_if_changed(&dir.join(PLAN_CHAMPION_GRID), &bytes)?;
+                    Some(PathBuf::from(PLAN_CHAMPION_GRID))
+                }
+            };
             Some(RobustnessPhase {
                 perturbations,
+                champion_grid,
                 ..phase.clone()
             })
         }
@@ -183,6 +200,50 @@ mod tests {
         assert!(
             !dir.join("environments-2.ron").exists(),
             "one grid, one copy"
+        );
+    }
+
+    #[test]
+    fn the_plan_copies_the_grid_one_scene_champions_are_chosen_on() {
+        use crate::experiment::champion_rule::ChampionRule;
+        let tmp = tempfile::tempdir().unwrap();
+        let scenes = std::fs::canonicalize("scenes").unwrap();
+        let text = std::fs::read_to_string("scenes/study-robust-quick.ron")
+            .unwrap()
+            .replace("\"easy.ron\"", &format!("{:?}", scenes.join("easy.ron")))
+            .replace(
+                "\"difficult.ron\"",
+                &format!("{:?}", scenes.join("difficult.ron")),
+            )
+            .replace(
+                "\"environments.ron\"",
+                &format!("{:?}", scenes.join("environments.ron")),
+            )
+            .replace(
+                "\"perturbations.ron\"",
+                &format!("{:?}", scenes.join("perturbations.ron")),
+            )
+            .replace(
+                "seed: 1))",
+                "seed: 1, champion: Grid, champion_grid: Some(\"grid.ron\")))",
+            );
+        std::fs::copy("scenes/environments.ron", tmp.path().join("grid.ron")).unwrap();
+        let file = tmp.path().join("study.ron");
+        std::fs::write(&file, text).unwrap();
+        let study = load_study(&file).unwrap();
+        let phase = study.robustness.clone().unwrap();
+        assert_eq!(phase.champion, ChampionRule::Grid);
+        assert_eq!(phase.champion_grid, Some(tmp.path().join("grid.ron")));
+        let out = tmp.path().join("out");
+        write_plan(&study, &out).unwrap();
+        let back = load_plan(&out).unwrap().unwrap();
+        let planned = back.robustness.unwrap();
+        assert_eq!(planned.champion, ChampionRule::Grid);
+        let copy = planned.champion_grid.unwrap();
+        assert_eq!(copy, out.join(PLAN_DIR).join(PLAN_CHAMPION_GRID));
+        assert_eq!(
+            std::fs::read(copy).unwrap(),
+            std::fs::read("scenes/environments.ron").unwrap()
         );
     }
 }

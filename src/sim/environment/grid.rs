@@ -10,6 +10,9 @@ use serde::{Deserialize, Serialize};
 
 /// Distinguishes the environment draw from the other streams of a trial's seed.
 pub(super) const ENVIRONMENT_STREAM: u64 = 0x0065_6e76_6972_6f6e; // "environ"
+/// Distinguishes the order of a generation's common environments from the other streams of
+/// a master seed.
+const COMMON_STREAM: u64 = 0x636f_6d6d_6f6e_656e; // "commonen"
 
 /// The most environments a grid may hold (the product of its dimensions' levels): 4⁶, the
 /// grid of the QED study's swarm tasks.
@@ -40,8 +43,15 @@ pub enum Training {
     /// Every trial in the run's scene, as the thesis.
     #[default]
     Fixed,
-    /// Every trial in an environment of the grid, drawn from the trial's seed.
-    Randomised(EnvironmentGrid),
+    /// Randomised training with common environments: trial t of every evaluation of a
+    /// generation in the same environment of the grid, the generation's t-th in an order
+    /// drawn for it, each trial's seed chosen among those that draw it.
+    RandomisedCommon(EnvironmentGrid),
+    /// Randomised training drawn per trial: every trial in an environment of the grid,
+    /// drawn from the trial's seed alone. Runs made before common environments were the
+    /// default recorded it as `Randomised`.
+    #[serde(alias = "Randomised")]
+    RandomisedPerTrial(EnvironmentGrid),
     /// Quality-environment-diversity: every trial of an evaluation in one environment of
     /// the grid, drawn from the evaluation's first trial seed, and the MAP-Elites archive
     /// indexed by that environment's levels (at most three dimensions).
@@ -53,24 +63,37 @@ pub enum Training {
 pub enum TrainingKind {
     #[default]
     OneScene,
+    /// Randomised training with common environments.
     Randomised,
+    /// Randomised training drawn per trial.
+    RandomisedPerTrial,
     Qed,
 }
 
 impl TrainingKind {
-    pub const ALL: [TrainingKind; 3] = [
+    pub const ALL: [TrainingKind; 4] = [
         TrainingKind::OneScene,
         TrainingKind::Randomised,
+        TrainingKind::RandomisedPerTrial,
         TrainingKind::Qed,
     ];
 
-    /// What a variant's name gains: "", "-RT", "-QED".
+    /// What a variant's name gains: "", "-RT", "-RTP", "-QED".
     pub fn suffix(self) -> &'static str {
         match self {
             TrainingKind::OneScene => "",
             TrainingKind::Randomised => "-RT",
+            TrainingKind::RandomisedPerTrial => "-RTP",
             TrainingKind::Qed => "-QED",
         }
+    }
+
+    /// Whether every trial draws an environment of its own (either randomised training).
+    pub fn is_randomised(self) -> bool {
+        matches!(
+            self,
+            TrainingKind::Randomised | TrainingKind::RandomisedPerTrial
+        )
     }
 }
 
@@ -85,7 +108,8 @@ impl Training {
     pub fn kind(&self) -> TrainingKind {
         match self {
             Training::Fixed => TrainingKind::OneScene,
-            Training::Randomised(_) => TrainingKind::Randomised,
+            Training::RandomisedCommon(_) => TrainingKind::Randomised,
+            Training::RandomisedPerTrial(_) => TrainingKind::RandomisedPerTrial,
             Training::Qed(_) => TrainingKind::Qed,
         }
     }
@@ -94,7 +118,18 @@ impl Training {
     pub fn grid(&self) -> Option<&EnvironmentGrid> {
         match self {
             Training::Fixed => None,
-            Training::Randomised(grid) | Training::Qed(grid) => Some(grid),
+            Training::RandomisedCommon(grid)
+            | Training::RandomisedPerTrial(grid)
+            | Training::Qed(grid) => Some(grid),
+        }
+    }
+
+    /// The grid of randomised training with common environments, whose trial seeds are
+    /// chosen to draw a generation's common environments.
+    pub fn common_grid(&self) -> Option<&EnvironmentGrid> {
+        match self {
+            Training::RandomisedCommon(grid) => Some(grid),
+            _ => None,
         }
     }
 
@@ -122,7 +157,9 @@ impl Training {
     pub fn trial_levels(&self, seed: u64, evaluation: &[u32]) -> Vec<u32> {
         match self {
             Training::Fixed => Vec::new(),
-            Training::Randomised(grid) => grid.draw(seed),
+            Training::RandomisedCommon(grid) | Training::RandomisedPerTrial(grid) => {
+                grid.draw(seed)
+            }
             Training::Qed(_) => evaluation.to_vec(),
         }
     }
@@ -166,6 +203,33 @@ impl EnvironmentGrid {
             .iter()
             .map(|d| rng.below(d.levels.len() as u64) as u32)
             .collect()
+    }
+
+    /// The environment of trial `trial` of every evaluation of generation `generation`
+    /// under common environments (docs/MODEL.md §19): the grid's environments in an order
+    /// drawn per block of as many trials as the grid holds, from derive_seed(master,
+    /// ["commonen", generation, block]) by Fisher–Yates (for i = n − 1 down to 1, swap
+    /// places i and below(i + 1)); trial t takes place t mod n of block ⌊t / n⌋. So an
+    /// evaluation of n trials or fewer never meets an environment twice.
+    pub fn common_environment(&self, master: u64, generation: u64, trial: u64) -> Vec<u32> {
+        let n = self.count();
+        let mut rng = Rng::new(derive_seed(master, &[COMMON_STREAM, generation, trial / n]));
+        let mut order: Vec<u64> = (0..n).collect();
+        for i in (1..n as usize).rev() {
+            let j = rng.below(i as u64 + 1) as usize;
+            order.swap(i, j);
+        }
+        self.levels_at(order[(trial % n) as usize] as usize)
+    }
+
+    /// The first of the seeds `candidate(0)`, `candidate(1)`, … whose trial draws the
+    /// environment `levels` (`draw`): a seed of the stream `candidate` conditioned on its
+    /// environment. Every environment has a chance of 1 / `count()` per candidate.
+    pub fn seed_drawing(&self, levels: &[u32], candidate: impl Fn(u64) -> u64) -> u64 {
+        (0..)
+            .map(candidate)
+            .find(|&s| self.draw(s) == levels)
+            .expect("some seed draws every environment")
     }
 
     /// The environment's place in the grid, the first dimension varying slowest.

@@ -102,7 +102,7 @@ fn the_draw_is_the_seeds_own_and_every_level_is_equally_likely() {
 #[test]
 fn a_perturbation_is_covered_when_an_environment_makes_exactly_its_changes() {
     let g = grid();
-    let training = Training::Randomised(g.clone());
+    let training = Training::RandomisedPerTrial(g.clone());
     assert!(training.covers(&Perturbation::none()));
     assert!(Training::Fixed.covers(&Perturbation::none()));
     let stop2 = level("x", vec![at(200, Change::DogsStop { dogs: 2 })]);
@@ -210,7 +210,7 @@ fn a_grid_of_more_than_4096_environments_is_refused() {
 fn each_trial_runs_in_the_environment_its_seed_draws() {
     let scene = easy_scene();
     let g = grid();
-    let training = Training::Randomised(g.clone());
+    let training = Training::RandomisedPerTrial(g.clone());
     let scenes = TrialScenes::new(&scene, &training);
     let weights = random_weights(&mut Rng::new(3));
     let team = Team::Homogeneous(&weights);
@@ -239,7 +239,7 @@ fn training_with_only_level_0_runs_the_unperturbed_trials_to_the_bit() {
         dimensions: vec![dimension("noise", vec![level("none", vec![])])],
     };
     assert_eq!(only_zero.problems(&scene), vec![]);
-    let randomised = TrialScenes::new(&scene, &Training::Randomised(only_zero));
+    let randomised = TrialScenes::new(&scene, &Training::RandomisedPerTrial(only_zero));
     let fixed = TrialScenes::fixed(&scene);
     let weights = random_weights(&mut Rng::new(5));
     let team = Team::Homogeneous(&weights);
@@ -263,7 +263,7 @@ fn every_trial_of_a_qed_evaluation_runs_in_the_environment_its_first_seed_draws(
     let environment = training.evaluation_environment(&seeds);
     assert_eq!(environment, g.draw(11), "the first seed draws");
     assert_eq!(
-        Training::Randomised(g.clone()).evaluation_environment(&seeds),
+        Training::RandomisedPerTrial(g.clone()).evaluation_environment(&seeds),
         Vec::<u32>::new()
     );
     let perturbed = PerturbedScene::new(&scene, &g.perturbation(&environment));
@@ -295,4 +295,67 @@ fn the_shipped_grid_applies_to_every_shipped_scene() {
         assert_eq!(grid.problems(&scene), vec![], "{name}");
     }
     assert_eq!(grid.count(), 27);
+}
+
+#[test]
+fn common_environments_are_an_order_of_the_grid_drawn_per_generation() {
+    let g = grid();
+    // A block of 6 trials meets each of the 6 environments once, in an order of its own.
+    let block = |generation: u64, first: u64| -> Vec<usize> {
+        (first..first + 6)
+            .map(|t| g.index_of(&g.common_environment(9, generation, t)))
+            .collect()
+    };
+    for generation in 1..20 {
+        for first in [0, 6, 12] {
+            let mut order = block(generation, first);
+            order.sort();
+            assert_eq!(order, vec![0, 1, 2, 3, 4, 5], "generation {generation}");
+        }
+    }
+    let orders: Vec<Vec<usize>> = (1..20).map(|generation| block(generation, 0)).collect();
+    assert!(
+        orders.windows(2).any(|w| w[0] != w[1]),
+        "orders differ by generation"
+    );
+    assert_ne!(block(3, 0), block(3, 6), "each block draws its own order");
+    assert_eq!(g.common_environment(9, 4, 2), g.common_environment(9, 4, 2));
+}
+
+#[test]
+fn fisher_yates_by_hand_on_two_environments() {
+    // Two environments: the order swaps places 1 and below(2), so environment 0 comes first
+    // exactly when the stream's first below(2) is 1.
+    let g = EnvironmentGrid {
+        dimensions: vec![dimension(
+            "noise",
+            vec![
+                level("none", vec![]),
+                level("noise-0.1", vec![at(0, Change::SensorNoise { sigma: 0.1 })]),
+            ],
+        )],
+    };
+    for generation in 1..40u64 {
+        let mut rng = Rng::new(derive_seed(5, &[0x636f_6d6d_6f6e_656e, generation, 0]));
+        let j = rng.below(2);
+        let first = if j == 1 { 0 } else { 1 };
+        assert_eq!(g.common_environment(5, generation, 0), vec![first]);
+        assert_eq!(g.common_environment(5, generation, 1), vec![1 - first]);
+    }
+}
+
+#[test]
+fn a_seed_drawing_an_environment_is_the_first_of_its_stream_that_does() {
+    let g = grid();
+    for index in 0..6 {
+        let levels = g.levels_at(index);
+        let candidate = |j: u64| derive_seed(11, &[index as u64, j]);
+        let s = g.seed_drawing(&levels, candidate);
+        assert_eq!(g.draw(s), levels);
+        let j = (0..).find(|&j| candidate(j) == s).unwrap();
+        assert!(
+            (0..j).all(|k| g.draw(candidate(k)) != levels),
+            "the first one"
+        );
+    }
 }

@@ -34,7 +34,10 @@ mod world;
 pub use baseline::baseline_action;
 pub use descriptors::{Sample, sample};
 pub use dog::{DogStep, dog_inputs, dog_step};
-pub use environment::{environment_levels, run_environment_trial};
+pub use environment::{
+    common_environment_index, common_trial_seed, environment_levels, levels_at_index,
+    run_environment_trial,
+};
 pub use geometry::{pen_edge_distance, wrap};
 pub use network::network;
 pub use perturbation::{Disturbance, perturbed_scene, perturbed_step};

@@ -6,7 +6,7 @@
 use crate::experiment::experiment_file::Study;
 use crate::experiment::run::reference::REFERENCE;
 use crate::experiment::study::batch::PlannedRun;
-use crate::experiment::study::plan::{PLAN_DIR, PLAN_PERTURBATIONS, plan_path};
+use crate::experiment::study::plan::{PLAN_CHAMPION_GRID, PLAN_DIR, PLAN_PERTURBATIONS, plan_path};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -284,9 +284,16 @@ impl Writer<'_> {
                 ),
                 None => String::new(),
             };
+            let mut champion = format!(" --champion {}", phase.champion);
+            if phase.champion_grid.is_some() {
+                champion.push_str(&format!(
+                    " --champion-grid {}",
+                    path_arg(&self.out.join(PLAN_DIR).join(PLAN_CHAMPION_GRID))
+                ));
+            }
             let _ = writeln!(
                 s,
-                "{sheepdog} robustness {out} --trials {} --budget {} --seed {}{perturbations} || status=$?",
+                "{sheepdog} robustness {out} --trials {} --budget {} --seed {}{perturbations}{champion} || status=$?",
                 phase.trials, phase.budget, phase.seed
             );
         }
