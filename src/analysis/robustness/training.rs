@@ -103,12 +103,14 @@ const METRICS: [Metric; 4] = [
 /// The comparisons among the variants measured: each one evolved for robustness
 /// (randomised training, QED) against the same algorithm evolved in one scene; each
 /// randomised SSGA against MAP-Elites of its genome kind evolved in one scene (evolving
-/// for robustness against evolving for behavioural diversity); and QED against the same
-/// algorithm with randomised training (two ways of evolving for robustness).
+/// for robustness against evolving for behavioural diversity); randomised training drawn
+/// per trial against common environments; and QED against the same algorithm with
+/// randomised training (two ways of evolving for robustness). A pairing is made only when
+/// both sides were measured.
 fn pairings(variants: &[Variant]) -> Vec<Pairing> {
     let mut found = Vec::new();
     let mut pair = |label: &'static str, a: Variant, b: Variant| {
-        if variants.contains(&a) {
+        if variants.contains(&a) && variants.contains(&b) {
             found.push(Pairing { label, a, b });
         }
     };
