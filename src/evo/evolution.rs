@@ -310,15 +310,12 @@ pub fn evaluate_asked(setup: &Setup, ask: &Ask) -> Vec<Evaluation> {
     let controllers: Vec<Vec<Weights>> =
         ask.genomes.iter().map(|g| decoder.controllers(g)).collect();
     let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
-    let mut evaluations = evaluate_all_in(setup.scenes, &teams, |i| {
+    evaluate_all_in(setup.scenes, &teams, |i| {
         (ask.seeds[i].clone(), ask.environments[i].clone())
-    });
-    if !setup.objective.is_mean() {
-        for e in &mut evaluations {
-            e.fitness = setup.objective.fitness(&e.scores());
-        }
-    }
-    evaluations
+    })
+    .into_iter()
+    .map(|e| setup.objective.scored(e))
+    .collect()
 }
 
 #[cfg(test)]

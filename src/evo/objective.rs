@@ -2,6 +2,7 @@
 //! mean, as the thesis, or the mean of the worst share of them (a lower-tail CVaR), for a
 //! swarm that must hold under the hard changes of its training.
 
+use super::evaluation::Evaluation;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -42,6 +43,15 @@ impl Objective {
                 sorted[..k].iter().sum::<f64>() / k.max(1) as f64
             }
         }
+    }
+
+    /// `evaluation` with its fitness made of its trials' scores by this objective: as it is
+    /// under the mean (whose sum in trial order `Evaluation::from_trials` already made).
+    pub fn scored(&self, mut evaluation: Evaluation) -> Evaluation {
+        if !self.is_mean() {
+            evaluation.fitness = self.fitness(&evaluation.scores());
+        }
+        evaluation
     }
 
     /// Why it cannot score an evaluation, if it cannot.

@@ -204,22 +204,18 @@ impl ReplaySource {
     /// Each evaluation's fitness is the run's objective of its trials' scores.
     pub fn as_recorded(&self, replayed: &Evaluation) -> (f64, Descriptors) {
         let scored = |trials: &[TrialOutcome]| {
-            let mut e = Evaluation::from_trials(trials.to_vec());
-            if !self.objective.is_mean() {
-                e.fitness = self.objective.fitness(&e.scores());
-            }
-            e
+            self.objective
+                .scored(Evaluation::from_trials(trials.to_vec()))
         };
         match self.trials_per_evaluation {
             Some(t) if replayed.trials.len() > t && replayed.trials.len().is_multiple_of(t) => {
                 let evaluations: Vec<Evaluation> = replayed.trials.chunks(t).map(scored).collect();
                 mean_of_evaluations(&evaluations)
             }
-            _ if !self.objective.is_mean() => {
+            _ => {
                 let e = scored(&replayed.trials);
                 (e.fitness, e.descriptors)
             }
-            _ => (replayed.fitness, replayed.descriptors),
         }
     }
 
