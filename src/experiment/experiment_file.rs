@@ -240,21 +240,31 @@ fn training_choice_problems(
     objective: &Objective,
 ) -> Vec<(String, String)> {
     let mut found = Vec::new();
-    match training_trials {
-        Some(_) if training.is_fixed() => found.push((
-            "training_trials".to_string(),
-            "sets the trials of training in a grid: in one scene, set settings.trials".to_string(),
-        )),
-        Some(0) => found.push((
-            "training_trials".to_string(),
-            "must be at least 1".to_string(),
-        )),
-        _ => {}
+    let one_scene = "in one scene, set settings.trials";
+    if let Some(message) = training_trials_problem(training.is_fixed(), training_trials, one_scene)
+    {
+        found.push(("training_trials".to_string(), message));
     }
     if let Some(message) = objective.problem() {
         found.push(("objective".to_string(), message));
     }
     found
+}
+
+/// Why `trials` cannot be the trials per evaluation under training of an experiment
+/// (`fixed`: one evolved in one scene, told `one_scene` of what to do instead), if it cannot.
+pub(super) fn training_trials_problem(
+    fixed: bool,
+    trials: Option<u32>,
+    one_scene: &str,
+) -> Option<String> {
+    match trials {
+        Some(_) if fixed => Some(format!(
+            "sets the trials of training in a grid: {one_scene}"
+        )),
+        Some(0) => Some("must be at least 1".to_string()),
+        _ => None,
+    }
 }
 
 /// The evolution settings of docs/MODEL.md §9, shipped as `scenes/evolution.ron`.

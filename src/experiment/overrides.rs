@@ -2,7 +2,7 @@
 //! package's arguments give them: each applied to the experiment, then the changed
 //! experiment checked as a file's would be.
 
-use super::experiment_file::Experiment;
+use super::experiment_file::{Experiment, training_trials_problem};
 use crate::evo::{Objective, Resampling};
 use crate::sim::environment::Training;
 
@@ -61,18 +61,13 @@ impl Overrides {
         if let Some(message) = e.objective.problem() {
             return Err(("objective".into(), message));
         }
-        if let Some(t) = self.training_trials {
-            if e.training.is_fixed() {
-                return Err((
-                    "training_trials".into(),
-                    "sets the trials of training in a grid: give --training or --qed too (in one scene, the experiment's settings.trials set them)".into(),
-                ));
-            }
-            if t == 0 {
-                return Err(("training_trials".into(), "must be at least 1".into()));
-            }
-            e.settings = e.settings.with_training_trials(Some(t));
+        let one_scene = "give --training or --qed too (in one scene, the experiment's settings.trials set them)";
+        if let Some(message) =
+            training_trials_problem(e.training.is_fixed(), self.training_trials, one_scene)
+        {
+            return Err(("training_trials".into(), message));
         }
+        e.settings = e.settings.with_training_trials(self.training_trials);
         if let Some(message) = e.resampling.problem_for(e.algorithm) {
             return Err(("resampling".into(), message));
         }
