@@ -3,8 +3,8 @@
 //!
 //! - reading and writing any file: `ron_file` (RON, and `FileError`), `csv_file`, `atomic`
 //!   (writes a kill cannot leave half done), `checks` (what every file's checks share);
-//! - the files a study is written in: `scene_file`, `genome_file`, `experiment_file`
-//!   (experiments and studies), `perturbation_file`, `baseline_file`;
+//! - the files a study is written in: `scene_file`, `genome_file`, `experiment_file`,
+//!   `study_file`, `perturbation_file`, `baseline_file`;
 //! - `run/`: one run in its directory, each of its files, reading it and running it;
 //! - `study/`: a study's batch of runs, its plan, its status and its Slurm jobs;
 //! - `export`: archives and populations as CSV; `replay`: an archived elite to replay;
@@ -27,9 +27,11 @@ pub mod ron_file;
 pub mod run;
 pub mod scene_file;
 pub mod study;
+pub mod study_file;
 
-pub use experiment_file::{Experiment, Study, load_experiment, load_study};
+pub use experiment_file::{Experiment, load_experiment};
 pub use ron_file::FileError;
 pub use run::dir::{RunDir, RunStatus};
 pub use run::running::{RunOptions, RunOutcome};
 pub use scene_file::load_scene;
+pub use study_file::{Study, load_study};

@@ -30,7 +30,7 @@ use std::path::Path;
 pub const FILE: &str = "corrected.ron";
 
 /// Re-evaluation trials per candidate unless a study or the command says otherwise.
-pub const DEFAULT_TRIALS: u32 = crate::experiment::experiment_file::DEFAULT_CORRECTED_TRIALS;
+pub const DEFAULT_TRIALS: u32 = crate::experiment::study_file::DEFAULT_CORRECTED_TRIALS;
 
 /// Distinguishes the corrected metrics' trials from every other stream of a run's seed.
 const CORRECTED_STREAM: u64 = 0x636f_7272_6563_7464; // "correctd"

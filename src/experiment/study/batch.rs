@@ -4,13 +4,14 @@
 
 use crate::evo::Evolution;
 use crate::evo::algorithm::GenomeKind;
-use crate::experiment::experiment_file::{Experiment, Study, StudyExperiment};
+use crate::experiment::experiment_file::Experiment;
 use crate::experiment::run::archive::write_archive_if_changed;
 use crate::experiment::run::dir::{RunDir, RunStatus};
 use crate::experiment::run::merge::merge_runs;
 use crate::experiment::run::metrics::MetricsRow;
 use crate::experiment::run::reference::REFERENCE;
 use crate::experiment::run::running::{RunControl, RunOptions, RunOutcome};
+use crate::experiment::study_file::{Study, StudyExperiment};
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

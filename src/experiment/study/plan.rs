@@ -5,10 +5,9 @@
 //! from; `sheepdog status` knows from it which runs are missing.
 
 use crate::experiment::atomic::{write_if_changed, write_ron_if_changed};
-use crate::experiment::experiment_file::{
-    RobustnessPhase, Study, StudyEntry, StudyFile, TrainingFile, load_study,
-};
+use crate::experiment::experiment_file::TrainingFile;
 use crate::experiment::ron_file::FileError;
+use crate::experiment::study_file::{RobustnessPhase, Study, StudyEntry, StudyFile, load_study};
 use crate::sim::environment::{EnvironmentGrid, Training};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};

@@ -3,10 +3,10 @@
 //! Each states the rule its task IDs follow, and every job stops its run ahead of its time
 //! limit and resumes it when requeued.
 
-use crate::experiment::experiment_file::Study;
 use crate::experiment::run::reference::REFERENCE;
 use crate::experiment::study::batch::PlannedRun;
 use crate::experiment::study::plan::{PLAN_CHAMPION_GRID, PLAN_DIR, PLAN_PERTURBATIONS, plan_path};
+use crate::experiment::study_file::Study;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 

@@ -4,9 +4,9 @@
 
 use super::scripts::{ArrayList, JobOptions, Tasks, Writer, file_safe, path_arg, time_problem};
 use crate::evo::algorithm::GenomeKind;
-use crate::experiment::experiment_file::{Study, StudyExperiment};
 use crate::experiment::run::dir::{RunDir, RunStatus};
 use crate::experiment::study::batch::PlannedRun;
+use crate::experiment::study_file::{Study, StudyExperiment};
 use anyhow::{Result, bail};
 use std::fmt::Write;
 use std::path::Path;
