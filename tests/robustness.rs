@@ -76,6 +76,7 @@ fn how(trials: u32, budget: u32) -> Measure {
         seed: 3,
         trials,
         search: SearchSettings::with_budget(budget),
+        oracle: Some(3),
         baselines: load_baselines(None).unwrap(),
         champion: ChampionSettings::recorded(),
     }

@@ -4,9 +4,7 @@
 //! `sheepdog slurm` submits measurement tasks for the rest.
 
 use super::corrected;
-use super::robustness::champion::champion_settings;
 use super::robustness::measure::Measure;
-use super::robustness::recovery::SearchSettings;
 use super::robustness::table::MeasureSettings;
 use super::robustness::{RunKey, kept_rows, settings};
 use super::runs::run_index;
@@ -60,18 +58,8 @@ impl Measurements {
                     }
                 }
                 let perturbations = load_perturbations(phase.perturbations.as_deref(), &scenes)?;
-                let how = Measure {
-                    seed: phase.seed,
-                    trials: phase.trials,
-                    search: SearchSettings::with_budget(phase.budget),
-                    // They do not bear on a run's rows.
-                    baselines: Vec::new(),
-                    champion: champion_settings(
-                        phase.champion,
-                        phase.champion_grid.as_deref(),
-                        &scenes,
-                    )?,
-                };
+                // The baselines do not bear on a run's rows.
+                let how = Measure::of_phase(phase, &scenes, Vec::new())?;
                 Some(settings(&how, &perturbations))
             }
         };

@@ -156,6 +156,8 @@ pub struct Candidate {
     /// Under QED, its cell's environment (docs/MODEL.md §19); empty otherwise.
     pub environment: Vec<u32>,
     pub label: String,
+    /// Trials behind its recorded fitness (more than one evaluation's when re-sampled).
+    pub trials: u32,
 }
 
 impl MeasuredRun {
@@ -180,6 +182,7 @@ impl MeasuredRun {
                     descriptors: e.descriptors,
                     environment: e.environment.clone(),
                     label: format!("cell {}-{}-{}", e.cell[0], e.cell[1], e.cell[2]),
+                    trials: e.seeds.len() as u32,
                 })
                 .collect(),
             Search::Ssga => rd
@@ -192,9 +195,23 @@ impl MeasuredRun {
                     descriptors: i.descriptors,
                     environment: Vec::new(),
                     label: format!("member {k}"),
+                    trials: i.seeds.len() as u32,
                 })
                 .collect(),
         };
+        Self::from_parts(dir, experiment, run, candidates, reference)
+    }
+
+    /// A run of `experiment` numbered `run` whose candidates are `candidates`, allocations
+    /// indexing `reference` (empty for other genomes); refused when it has no candidate or
+    /// a genome does not fit the experiment's swarm.
+    pub fn from_parts(
+        dir: &Path,
+        experiment: Experiment,
+        run: u32,
+        candidates: Vec<Candidate>,
+        reference: Vec<Weights>,
+    ) -> Result<Self> {
         anyhow::ensure!(
             !candidates.is_empty(),
             "{} holds no archive elites or population to measure",

@@ -3,9 +3,7 @@
 use super::progress::{RunBar, StudyBar};
 use anyhow::{Result, bail};
 use sheepdog::analysis::corrected::{self, Outcome};
-use sheepdog::analysis::robustness::champion::champion_settings;
 use sheepdog::analysis::robustness::measure::Measure;
-use sheepdog::analysis::robustness::recovery::SearchSettings;
 use sheepdog::analysis::robustness::table::CSV;
 use sheepdog::analysis::robustness::{RunRows, measure_one};
 use sheepdog::analysis::runs::version_warning;
@@ -182,17 +180,7 @@ pub fn run(args: Args) -> Result<()> {
     let how = match phase {
         Some(phase) => {
             let scenes: Vec<&Scene> = study.experiments.iter().map(|e| &e.scene).collect();
-            Some(Measure {
-                seed: phase.seed,
-                trials: phase.trials,
-                search: SearchSettings::with_budget(phase.budget),
-                baselines: load_baselines(None)?,
-                champion: champion_settings(
-                    phase.champion,
-                    phase.champion_grid.as_deref(),
-                    &scenes,
-                )?,
-            })
+            Some(Measure::of_phase(phase, &scenes, load_baselines(None)?)?)
         }
         None => None,
     };

@@ -6,8 +6,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use sheepdog::analysis::robustness::champion::{
     ChampionRule, ChampionSettings, DEFAULT_CANDIDATES, DEFAULT_TRIALS, champion_settings,
 };
-use sheepdog::analysis::robustness::measure::Measure;
-use sheepdog::analysis::robustness::recovery::SearchSettings;
+use sheepdog::analysis::robustness::measure::{DEFAULT_ORACLE_TRIALS, Measure};
+use sheepdog::analysis::robustness::recovery::{SearchKind, SearchSettings};
 use sheepdog::analysis::robustness::table::{BaselineRow, Row};
 use sheepdog::analysis::robustness::{Observer, measure};
 use sheepdog::analysis::runs::{MeasuredRun, find_runs, version_warning};
@@ -36,6 +36,19 @@ pub struct Args {
     /// run's trials per evaluation); 0 keeps the champion.
     #[arg(long, default_value_t = 20)]
     budget: u32,
+    /// The search behind each row's `recovered`: ite (Intelligent Trial and Error in the
+    /// archive's own space), racing (successive halving at the same trials) or
+    /// descriptor-ite (ITE over the descriptors from the recorded fitness, the search of
+    /// earlier measurements). Racing's choice is measured beside it either way.
+    #[arg(long, default_value_t = SearchKind::Ite)]
+    search: SearchKind,
+    /// Also measure the oracle: every candidate on --oracle-trials selection trials under
+    /// each perturbation, the best scored on the test trials (what the archive holds).
+    #[arg(long)]
+    oracle: bool,
+    /// The oracle's selection trials per candidate and perturbation.
+    #[arg(long, default_value_t = DEFAULT_ORACLE_TRIALS, requires = "oracle")]
+    oracle_trials: u32,
     /// Master seed of every test trial and search.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -136,7 +149,11 @@ pub fn run(args: Args) -> Result<()> {
     let how = Measure {
         seed: args.seed,
         trials: args.trials,
-        search: SearchSettings::with_budget(args.budget),
+        search: SearchSettings {
+            kind: args.search,
+            budget: args.budget,
+        },
+        oracle: args.oracle.then_some(args.oracle_trials),
         baselines: load_baselines(args.baselines.as_deref())?,
         champion: ChampionSettings {
             candidates: args.champion_candidates,
@@ -184,6 +201,7 @@ pub fn measure_dir(
     quiet: bool,
 ) -> Result<()> {
     anyhow::ensure!(how.trials > 0, "--trials must be at least 1");
+    anyhow::ensure!(how.oracle != Some(0), "--oracle-trials must be at least 1");
     let bar = if quiet {
         ProgressBar::hidden()
     } else {

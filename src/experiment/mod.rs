@@ -22,6 +22,7 @@ pub mod export;
 pub mod genome_file;
 pub mod overrides;
 pub mod perturbation_file;
+pub mod recovery_search;
 pub mod replay;
 pub mod ron_file;
 pub mod run;

@@ -7,6 +7,7 @@ use super::experiment_file::{
     Experiment, TrainingFile, check_name, load_training, resolve, settings_problems,
     training_choice_problems,
 };
+use super::recovery_search::SearchKind;
 use super::ron_file::{FileError, Problem, read_ron};
 use super::scene_file::load_scene;
 use crate::evo::{Algorithm, Objective, Resampling, Settings};
@@ -58,6 +59,13 @@ pub struct RobustnessPhase {
     /// the champions of runs evolved in one scene are chosen on [default: none].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub champion_grid: Option<PathBuf>,
+    /// The search behind each row's `recovered` (docs/MODEL.md §15) [default: ite].
+    #[serde(default, skip_serializing_if = "SearchKind::is_default")]
+    pub search: SearchKind,
+    /// Whether each row also holds the oracle: the best candidate on selection trials of
+    /// its own, scored on the test trials (docs/MODEL.md §15) [default: false].
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub oracle: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

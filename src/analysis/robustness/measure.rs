@@ -1,13 +1,19 @@
 //! Measuring runs under perturbations (docs/MODEL.md §15): for every finished run, its
 //! champion's fitness on fresh unperturbed trials, on the same trials under each
-//! perturbation, and the fitness of what a budgeted search of the run's candidates
-//! recovers under it.
+//! perturbation, the fitness of what a budgeted search of the run's candidates recovers
+//! under it (the chosen search's, and racing's), and, when asked, of the best candidate
+//! the archive holds (the oracle).
 
-use super::champion::ChampionSettings;
-use super::recovery::{SearchSettings, search};
+use super::champion::{ChampionSettings, champion_settings};
+use super::recovery::ite::{IteSettings, argmax, ite};
+use super::recovery::racing::race;
+use super::recovery::space::SearchSpace;
+use super::recovery::{SearchKind, SearchSettings};
 use super::table::Row;
 use crate::analysis::runs::MeasuredRun;
 use crate::evo::genome::team;
+use crate::experiment::study_file::RobustnessPhase;
+use crate::sim::Scene;
 use crate::sim::Team;
 use crate::sim::baseline::Baseline;
 use crate::sim::perturbation::{Perturbation, PerturbedScene};
@@ -18,6 +24,13 @@ use rayon::prelude::*;
 const TEST_STREAM: u64 = 0x0074_6573_7474_7269; // "testtri"
 /// Tags the recovery searches' seeds.
 const SEARCH_STREAM: u64 = 0x0073_6561_7263_6868; // "searchh"
+/// Tags the races' seeds.
+const RACING_STREAM: u64 = 0x7261_6369_6e67_7472; // "racingtr"
+/// Tags the oracle's selection trials' seeds.
+const ORACLE_STREAM: u64 = 0x6f72_6163_6c65_7365; // "oraclese"
+
+/// The oracle's selection trials per candidate unless asked otherwise.
+pub const DEFAULT_ORACLE_TRIALS: u32 = 30;
 
 /// The seed of test trial `t`: the same trials for every run and perturbation, so that
 /// their means are paired (common random numbers).
@@ -48,6 +61,35 @@ pub fn search_seed(
     )
 }
 
+/// The seed of trial `j` of round `round` of the race for `experiment`'s run `run` under
+/// `perturbation`: the same for every candidate of the round, apart from every other trial.
+pub fn racing_seed(
+    master: u64,
+    experiment: &str,
+    run: u32,
+    perturbation: &str,
+    round: u32,
+    j: u32,
+) -> u64 {
+    derive_seed(
+        master,
+        &[
+            RACING_STREAM,
+            name_hash(experiment),
+            run as u64,
+            name_hash(perturbation),
+            round as u64,
+            j as u64,
+        ],
+    )
+}
+
+/// The seed of the oracle's selection trial `t`: the same for every candidate, run and
+/// perturbation, and neither a test nor a search trial.
+pub fn oracle_seed(master: u64, t: u32) -> u64 {
+    derive_seed(master, &[ORACLE_STREAM, t as u64])
+}
+
 /// A name as a number for seed paths (FNV-1a, then mixed).
 fn name_hash(name: &str) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
@@ -62,6 +104,45 @@ fn name_hash(name: &str) -> u64 {
 fn candidate_fitness(m: &MeasuredRun, c: usize, perturbed: &PerturbedScene, seeds: &[u64]) -> f64 {
     let controllers = m.decoder().controllers(&m.candidates[c].genome);
     mean_score(team(&controllers), perturbed, seeds)
+}
+
+/// Candidate `c` of run `m`: its score on each of `seeds` under `perturbed`, in parallel.
+fn candidate_scores(
+    m: &MeasuredRun,
+    c: usize,
+    perturbed: &PerturbedScene,
+    seeds: &[u64],
+) -> Vec<f64> {
+    let controllers = m.decoder().controllers(&m.candidates[c].genome);
+    let team = team(&controllers);
+    seeds
+        .par_iter()
+        .map(|&s| perturbed.run_trial(team, s).score)
+        .collect()
+}
+
+/// The candidate of highest mean score on `trials` selection trials under `perturbed`
+/// (the first of equals): every candidate's trials in parallel, each mean summed in
+/// trial order.
+fn oracle_choice(m: &MeasuredRun, perturbed: &PerturbedScene, master: u64, trials: u32) -> usize {
+    let seeds: Vec<u64> = (0..trials).map(|t| oracle_seed(master, t)).collect();
+    let teams: Vec<Vec<_>> = m
+        .candidates
+        .iter()
+        .map(|c| m.decoder().controllers(&c.genome))
+        .collect();
+    let pairs: Vec<(usize, u64)> = (0..teams.len())
+        .flat_map(|c| seeds.iter().map(move |&s| (c, s)))
+        .collect();
+    let scores: Vec<f64> = pairs
+        .par_iter()
+        .map(|&(c, s)| perturbed.run_trial(team(&teams[c]), s).score)
+        .collect();
+    argmax(
+        scores
+            .chunks(seeds.len().max(1))
+            .map(|c| c.iter().sum::<f64>() / c.len().max(1) as f64),
+    )
 }
 
 /// `team`'s mean score over `seeds` in `scene` as perturbed, its trials in parallel and
@@ -81,6 +162,8 @@ pub struct Measure {
     /// Test trials per mean.
     pub trials: u32,
     pub search: SearchSettings,
+    /// The oracle's selection trials per candidate, when it is measured.
+    pub oracle: Option<u32>,
     /// The hand-designed baselines to measure beside the runs, as yardsticks.
     pub baselines: Vec<Baseline>,
     /// How each run's champion is chosen.
@@ -88,6 +171,26 @@ pub struct Measure {
 }
 
 impl Measure {
+    /// The measurement a study's robustness phase asks for, the champion's grid file
+    /// checked against `scenes`.
+    pub fn of_phase(
+        phase: &RobustnessPhase,
+        scenes: &[&Scene],
+        baselines: Vec<Baseline>,
+    ) -> anyhow::Result<Self> {
+        Ok(Measure {
+            seed: phase.seed,
+            trials: phase.trials,
+            search: SearchSettings {
+                kind: phase.search,
+                budget: phase.budget,
+            },
+            oracle: phase.oracle.then_some(DEFAULT_ORACLE_TRIALS),
+            baselines,
+            champion: champion_settings(phase.champion, phase.champion_grid.as_deref(), scenes)?,
+        })
+    }
+
     /// Every row of one run: one per perturbation, in their order. The perturbations are
     /// measured in parallel, each search's evaluations in sequence, and every number is a
     /// pure function of the run, the perturbation and the seeds, whatever the threads.
@@ -101,31 +204,61 @@ impl Measure {
         let champion = chosen.candidate;
         let nominal = candidate_fitness(m, champion, &PerturbedScene::nominal(scene), &tests);
         let per_evaluation = m.experiment.settings.trials;
-        let descriptors: Vec<[f64; 3]> = m
-            .candidates
-            .iter()
-            .map(|c| c.descriptors.as_array())
-            .collect();
-        let prior: Vec<f64> = m.candidates.iter().map(|c| c.fitness).collect();
+        let descriptor_space = SearchSpace::descriptors(m);
+        let name = &m.experiment.name;
         let rows = perturbations
             .par_iter()
             .map(|p| {
                 let perturbed_scene = PerturbedScene::new(scene, p);
                 let perturbed = candidate_fitness(m, champion, &perturbed_scene, &tests);
-                let result = search(&descriptors, &prior, self.search, |c, k| {
-                    let seeds: Vec<u64> = (0..per_evaluation)
-                        .map(|t| search_seed(self.seed, &m.experiment.name, m.run, &p.name, k, t))
-                        .collect();
-                    candidate_fitness(m, c, &perturbed_scene, &seeds)
-                });
-                let (recovered, choice) = if result.chosen == champion {
-                    (perturbed, "champion".to_string())
-                } else {
-                    (
-                        candidate_fitness(m, result.chosen, &perturbed_scene, &tests),
-                        m.candidates[result.chosen].label.clone(),
-                    )
+                // A choice scored on the test trials, and how a row names it.
+                let scored = |c: usize| {
+                    if c == champion {
+                        (perturbed, "champion".to_string())
+                    } else {
+                        (
+                            candidate_fitness(m, c, &perturbed_scene, &tests),
+                            m.candidates[c].label.clone(),
+                        )
+                    }
                 };
+                let space = SearchSpace::archive(m, p);
+                let evaluation = |c: usize, k: u32| {
+                    let seeds: Vec<u64> = (0..per_evaluation)
+                        .map(|t| search_seed(self.seed, name, m.run, &p.name, k, t))
+                        .collect();
+                    candidate_scores(m, c, &perturbed_scene, &seeds)
+                };
+                let raced = race(
+                    &space.order(),
+                    self.search.budget * per_evaluation,
+                    |c, round, n| {
+                        let seeds: Vec<u64> = (0..n)
+                            .map(|j| racing_seed(self.seed, name, m.run, &p.name, round, j))
+                            .collect();
+                        candidate_scores(m, c, &perturbed_scene, &seeds)
+                    },
+                )
+                .chosen;
+                let searched = match self.search.kind {
+                    SearchKind::Ite => {
+                        ite(&space, IteSettings::archive(self.search.budget), evaluation).chosen
+                    }
+                    SearchKind::DescriptorIte => {
+                        let settings = IteSettings::descriptors(self.search.budget);
+                        ite(&descriptor_space, settings, evaluation).chosen
+                    }
+                    SearchKind::Racing => raced,
+                };
+                let (recovered, choice) = scored(searched);
+                let (racing, racing_choice) = if raced == searched {
+                    (recovered, choice.clone())
+                } else {
+                    scored(raced)
+                };
+                let oracle = self
+                    .oracle
+                    .map(|trials| scored(oracle_choice(m, &perturbed_scene, self.seed, trials)));
                 Row {
                     experiment: m.experiment.name.clone(),
                     run: m.run,
@@ -142,6 +275,11 @@ impl Measure {
                     seen: m.experiment.training.covers(p),
                     champion_rule: chosen.rule.to_string(),
                     champion: m.candidates[champion].label.clone(),
+                    search: self.search.kind.name().to_string(),
+                    racing: Some(racing),
+                    racing_choice,
+                    oracle_choice: oracle.as_ref().map(|o| o.1.clone()).unwrap_or_default(),
+                    oracle: oracle.map(|o| o.0),
                 }
             })
             .collect();

@@ -3,7 +3,7 @@
 //! study this tool re-implements hypothesised that diversity buys robustness; this
 //! measures it.
 //!
-//! `measure` scores one run, `recovery` is the search, `table` the files it writes,
+//! `measure` scores one run, `recovery` the searches, `table` the files it writes,
 //! `report` the report's section, `training` its section on evolving for robustness.
 
 pub mod champion;
@@ -76,6 +76,9 @@ pub fn settings(how: &Measure, perturbations: &[Perturbation]) -> MeasureSetting
         perturbations: perturbations.to_vec(),
         baselines: how.baselines.clone(),
         champion: how.champion.clone(),
+        search: how.search.kind,
+        racing: true,
+        oracle: how.oracle,
     }
 }
 

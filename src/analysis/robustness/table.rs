@@ -3,6 +3,7 @@
 //! were measured with), written after every run so that a stopped measurement resumes.
 
 use super::champion::ChampionSettings;
+use super::recovery::SearchKind;
 use crate::evo::Algorithm;
 use crate::experiment::csv_file::read_rows_checked;
 use crate::experiment::ron_file::{FileError, read_ron};
@@ -56,10 +57,32 @@ pub struct Row {
     /// written: the candidate of highest recorded fitness).
     #[serde(default)]
     pub champion: String,
+    /// The search behind `recovered` (docs/MODEL.md §15): `ite`, `racing` or
+    /// `descriptor-ite` (every row measured before there was a choice).
+    #[serde(default = "earlier_search")]
+    pub search: String,
+    /// Racing's choice at the same budget of trials, its mean fitness on the test trials,
+    /// perturbed (empty in rows measured before races were run).
+    #[serde(default)]
+    pub racing: Option<f64>,
+    /// What racing chose, as `recovered_choice`.
+    #[serde(default)]
+    pub racing_choice: String,
+    /// The oracle: the candidate best on the oracle's selection trials, its mean fitness
+    /// on the test trials, perturbed (empty unless the oracle was measured).
+    #[serde(default)]
+    pub oracle: Option<f64>,
+    /// What the oracle chose, as `recovered_choice`.
+    #[serde(default)]
+    pub oracle_choice: String,
 }
 
 fn recorded_rule() -> String {
     "recorded".into()
+}
+
+fn earlier_search() -> String {
+    SearchKind::earlier().name().into()
 }
 
 /// The rows of each run, runs in the order of (experiment, run), each run's rows in their
@@ -84,6 +107,12 @@ impl Row {
     /// Nominal − perturbed: what the perturbation cost the champion.
     pub fn fault_impact(&self) -> f64 {
         self.nominal - self.perturbed
+    }
+
+    /// Oracle − perturbed: what the archive holds beyond the champion under the
+    /// perturbation, when the oracle was measured.
+    pub fn held(&self) -> Option<f64> {
+        self.oracle.map(|o| o - self.perturbed)
     }
 }
 
@@ -118,6 +147,17 @@ pub struct MeasureSettings {
     /// chose by recorded fitness).
     #[serde(default = "ChampionSettings::recorded")]
     pub champion: ChampionSettings,
+    /// The search behind each row's `recovered` (measurements made before there was a
+    /// choice searched by `DescriptorIte`).
+    #[serde(default = "SearchKind::earlier")]
+    pub search: SearchKind,
+    /// Whether each row holds racing's choice beside the search's (not in measurements
+    /// made before races were run).
+    #[serde(default)]
+    pub racing: bool,
+    /// The oracle's selection trials per candidate, when it was measured.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oracle: Option<u32>,
 }
 
 impl MeasureSettings {
@@ -136,6 +176,9 @@ impl MeasureSettings {
             (self.budget != other.budget, "budget"),
             (self.perturbations != other.perturbations, "perturbations"),
             (self.champion != other.champion, "champion rule"),
+            (self.search != other.search, "search"),
+            (self.racing != other.racing, "racing"),
+            (self.oracle != other.oracle, "oracle"),
         ] {
             if differs {
                 parts.push(what.to_string());
@@ -162,7 +205,14 @@ pub use crate::experiment::csv_file::write_rows;
 /// Reads `robustness.csv`, refusing a row that is not one (naming its line).
 pub fn read_rows(path: &Path) -> Result<Vec<Row>, FileError> {
     read_checked(path, |r: &Row| {
-        [r.nominal, r.perturbed, r.recovered, r.archive_fitness]
+        [
+            r.nominal,
+            r.perturbed,
+            r.recovered,
+            r.archive_fitness,
+            r.racing.unwrap_or(0.0),
+            r.oracle.unwrap_or(0.0),
+        ]
     })
 }
 

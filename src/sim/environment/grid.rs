@@ -275,9 +275,16 @@ impl EnvironmentGrid {
 
     /// Whether some environment of the grid makes exactly `p`'s changes (in any order).
     pub fn covers(&self, p: &Perturbation) -> bool {
+        self.covering(p).is_some()
+    }
+
+    /// The first environment of the grid (by index) that makes exactly `p`'s changes, in
+    /// any order.
+    pub fn covering(&self, p: &Perturbation) -> Option<Vec<u32>> {
         let wanted = sorted_changes(&p.changes);
         (0..self.count() as usize)
-            .any(|i| sorted_changes(&self.perturbation(&self.levels_at(i)).changes) == wanted)
+            .map(|i| self.levels_at(i))
+            .find(|levels| sorted_changes(&self.perturbation(levels).changes) == wanted)
     }
 
     /// Every way in which the grid cannot set `scene`'s trials, with the dotted path of the

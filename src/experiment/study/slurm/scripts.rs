@@ -291,10 +291,11 @@ impl Writer<'_> {
                     path_arg(&self.out.join(PLAN_DIR).join(PLAN_CHAMPION_GRID))
                 ));
             }
+            let oracle = if phase.oracle { " --oracle" } else { "" };
             let _ = writeln!(
                 s,
-                "{sheepdog} robustness {out} --trials {} --budget {} --seed {}{perturbations}{champion} || status=$?",
-                phase.trials, phase.budget, phase.seed
+                "{sheepdog} robustness {out} --trials {} --budget {} --seed {}{perturbations}{champion} --search {}{oracle} || status=$?",
+                phase.trials, phase.budget, phase.seed, phase.search
             );
         }
         let _ = writeln!(s, "{sheepdog} report {out}");

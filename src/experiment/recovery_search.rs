@@ -1,0 +1,82 @@
+//! Which search the robustness measurement recovers with (docs/MODEL.md §15), as a study
+//! file and the command line name it; `analysis::robustness::recovery` runs it.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// Which search fills a robustness row's `recovered`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SearchKind {
+    /// ITE in the archive's own space, with a shrunk prior and estimated noise.
+    #[default]
+    Ite,
+    /// Successive halving at the same budget of trials.
+    Racing,
+    /// ITE over the behaviour descriptors with the recorded fitness as its prior and a
+    /// fixed noise: the search of measurements made before the archive's space was used.
+    DescriptorIte,
+}
+
+impl SearchKind {
+    pub const ALL: [SearchKind; 3] = [
+        SearchKind::Ite,
+        SearchKind::Racing,
+        SearchKind::DescriptorIte,
+    ];
+
+    pub fn is_default(&self) -> bool {
+        *self == SearchKind::default()
+    }
+
+    /// Its name on the command line and in `robustness.csv`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SearchKind::Ite => "ite",
+            SearchKind::Racing => "racing",
+            SearchKind::DescriptorIte => "descriptor-ite",
+        }
+    }
+
+    /// Measurements made before there was a choice of search used `descriptor-ite`.
+    pub fn earlier() -> Self {
+        SearchKind::DescriptorIte
+    }
+}
+
+impl fmt::Display for SearchKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for SearchKind {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        SearchKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = SearchKind::ALL.iter().map(|k| k.name()).collect();
+                format!("`{s}` is no recovery search: {}", names.join(", "))
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn searches_are_read_by_name() {
+        for k in SearchKind::ALL {
+            assert_eq!(k.name().parse::<SearchKind>(), Ok(k));
+        }
+        let e = "ga".parse::<SearchKind>().unwrap_err();
+        assert!(
+            e.contains("`ga`") && e.contains("ite, racing, descriptor-ite"),
+            "{e}"
+        );
+    }
+}
