@@ -282,6 +282,10 @@ fn robustness_section(
     let (mut md, mut written) =
         super::robustness::report::section(&rows, &baselines, &settings, out, &variant_of)?;
     figures.append(&mut written);
+    if let Some(realised) = super::robustness::realised::section(&rows, &settings, &variant_of) {
+        md.push('\n');
+        md.push_str(&realised);
+    }
     let (recovery, mut written) = recovery_section(results, &rows, &settings, out)?;
     md.push('\n');
     md.push_str(&recovery);

@@ -114,6 +114,12 @@ pub enum Metric {
     HeldOutFitness,
     /// Per run, the median recovered fitness over those held-out perturbations.
     HeldOutRecovered,
+    /// Per run, the median over perturbations of oracle − perturbed fitness: what its
+    /// archive or population holds beyond its champion (docs/MODEL.md §15).
+    HeldByArchive,
+    /// Per run, the mean over its perturbations whose oracle gain is at least 0.1 of
+    /// (recovered − perturbed) / (oracle − perturbed): what its recovery search realised.
+    RealisedFraction,
     /// The three archive metrics of the final candidates re-evaluated on fresh trials and
     /// re-inserted into an empty grid (docs/MODEL.md §18), from corrected.ron.
     CorrectedArchiveSize,
@@ -177,6 +183,8 @@ impl Metric {
             Metric::HeldInFitness => "Held-in perturbed fitness (median)",
             Metric::HeldOutFitness => "Held-out perturbed fitness (median)",
             Metric::HeldOutRecovered => "Held-out recovered fitness (median)",
+            Metric::HeldByArchive => "Held by the archive (median)",
+            Metric::RealisedFraction => "Realised fraction (mean)",
             Metric::CorrectedArchiveSize => "Corrected archive size",
             Metric::CorrectedMaxFitness => "Corrected max fitness",
             Metric::CorrectedQdScore => "Corrected QD score",
@@ -196,6 +204,8 @@ impl Metric {
             Metric::HeldInFitness => "perturbed fitness, changes trained in",
             Metric::HeldOutFitness => "perturbed fitness, changes never trained in",
             Metric::HeldOutRecovered => "recovered fitness, changes never trained in",
+            Metric::HeldByArchive => "oracle − perturbed fitness",
+            Metric::RealisedFraction => "(recovered − perturbed) / (oracle − perturbed)",
             Metric::CorrectedArchiveSize => "corrected archive size (filled cells)",
             Metric::CorrectedMaxFitness => "corrected max fitness (fresh trials)",
             Metric::CorrectedQdScore => "corrected QD score (fresh trials)",
@@ -214,6 +224,8 @@ impl Metric {
             Metric::HeldInFitness => "held_in_fitness",
             Metric::HeldOutFitness => "held_out_fitness",
             Metric::HeldOutRecovered => "held_out_recovered",
+            Metric::HeldByArchive => "held_by_archive",
+            Metric::RealisedFraction => "realised_fraction",
             Metric::CorrectedArchiveSize => "corrected_archive_size",
             Metric::CorrectedMaxFitness => "corrected_max_fitness",
             Metric::CorrectedQdScore => "corrected_qd_score",

@@ -38,6 +38,21 @@ impl SearchKind {
         }
     }
 
+    /// What it is, in a few words.
+    pub fn about(self) -> &'static str {
+        match self {
+            SearchKind::Ite => {
+                "Intelligent Trial and Error's Bayesian optimisation in the archive's own space, prior = recorded fitness shrunk by its trials"
+            }
+            SearchKind::Racing => {
+                "successive halving over the candidates of highest prior, on trials common to them"
+            }
+            SearchKind::DescriptorIte => {
+                "Intelligent Trial and Error's Bayesian optimisation over the behaviour descriptors, prior = recorded fitness"
+            }
+        }
+    }
+
     /// Measurements made before there was a choice of search used `descriptor-ite`.
     pub fn earlier() -> Self {
         SearchKind::DescriptorIte

@@ -4,10 +4,12 @@
 //! measures it.
 //!
 //! `measure` scores one run, `recovery` the searches, `table` the files it writes,
-//! `report` the report's section, `training` its section on evolving for robustness.
+//! `report` the report's section, `realised` its section on what recovery realises of
+//! the oracle, `training` its section on evolving for robustness.
 
 pub mod champion;
 pub mod measure;
+pub mod realised;
 pub mod recovery;
 pub mod report;
 pub mod table;

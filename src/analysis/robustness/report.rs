@@ -107,13 +107,15 @@ pub fn section(
     algorithms.dedup();
     let _ = writeln!(
         md,
-        "Every finished run's champion (the candidate of highest recorded fitness: the archive's best elite for MAP-Elites, the final population's best for SSGA) re-evaluated on {} fresh trials, unperturbed and under each of {} perturbations, the same trials for every run (docs/MODEL.md §14–15). Fault impact = nominal − perturbed fitness. Recovery: a search of the run's candidates under the perturbation (Intelligent Trial and Error's Bayesian optimisation, prior = recorded fitness) with {} evaluations, its choice re-evaluated on the test trials, which the search never sees. {} runs measured.\n",
+        "Every finished run's champion (the candidate of highest recorded fitness: the archive's best elite for MAP-Elites, the final population's best for SSGA) re-evaluated on {} fresh trials, unperturbed and under each of {} perturbations, the same trials for every run (docs/MODEL.md §14–15). Fault impact = nominal − perturbed fitness. Recovery: a search of the run's candidates under the perturbation (`{}`: {}) with {} evaluations, its choice re-evaluated on the test trials, which the search never sees. {} runs measured.\n",
         settings.trials,
         settings
             .perturbations
             .iter()
             .filter(|p| !p.changes.is_empty())
             .count(),
+        settings.search.name(),
+        settings.search.about(),
         settings.budget,
         runs.len()
     );

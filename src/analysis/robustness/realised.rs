@@ -1,0 +1,187 @@
+//! The report's section on what recovery realises (docs/MODEL.md §15): per algorithm and
+//! difficulty, what a run's archive or population holds beyond its champion under a
+//! change (the oracle's gain, oracle − perturbed), and what fraction of it each search
+//! realises ((recovered − perturbed) / (oracle − perturbed)), over the (run,
+//! perturbation) pairs whose gain is worth realising.
+
+use super::table::{MeasureSettings, Row, rows_by_run};
+use crate::analysis::results::{Metric, difficulty_rank};
+use crate::analysis::stats;
+use crate::analysis::tables::{
+    Pairing, TableSpec, comparison_markdown, comparison_tables, table_rows_of,
+};
+use crate::evo::{Algorithm, Variant};
+use std::fmt::Write;
+
+/// The oracle gain from which a pair counts in the realised fractions: below it the
+/// archive holds too little beyond the champion for a fraction of it to mean much.
+pub const WORTH_REALISING: f64 = 0.1;
+
+/// A row measured under a change (not the unperturbed scene), with its oracle.
+struct Pair<'a> {
+    row: &'a Row,
+    oracle: f64,
+}
+
+impl Pair<'_> {
+    fn held(&self) -> f64 {
+        self.oracle - self.row.perturbed
+    }
+
+    /// The fraction of the oracle's gain that `recovered` realised, when the gain is
+    /// worth realising.
+    fn realised(&self, recovered: f64) -> Option<f64> {
+        (self.held() >= WORTH_REALISING).then(|| (recovered - self.row.perturbed) / self.held())
+    }
+}
+
+/// One run's values.
+struct RunValues {
+    variant: Variant,
+    difficulty: String,
+    held: Option<f64>,
+    realised: Option<f64>,
+}
+
+fn pairs<'a>(rows: &[&'a Row], settings: &MeasureSettings) -> Vec<Pair<'a>> {
+    let unperturbed = |name: &str| {
+        settings
+            .perturbations
+            .iter()
+            .any(|p| p.name == name && p.changes.is_empty())
+    };
+    rows.iter()
+        .filter(|r| !unperturbed(&r.perturbation))
+        .filter_map(|r| r.oracle.map(|oracle| Pair { row: r, oracle }))
+        .collect()
+}
+
+fn mean_text(v: &[f64]) -> String {
+    stats::mean(v).map_or("—".into(), |m| format!("{m:.3}"))
+}
+
+fn percent_text(v: &[f64]) -> String {
+    stats::mean(v).map_or("—".into(), |m| format!("{:.0}%", 100.0 * m))
+}
+
+/// The section, or None when no row holds the oracle.
+pub fn section(
+    rows: &[Row],
+    settings: &MeasureSettings,
+    variant_of: &dyn Fn(&str, Algorithm) -> Variant,
+) -> Option<String> {
+    if rows.iter().all(|r| r.oracle.is_none()) {
+        return None;
+    }
+    let by_run = rows_by_run(rows);
+    let runs: Vec<RunValues> = by_run
+        .iter()
+        .map(|mine| {
+            let p = pairs(mine, settings);
+            let held: Vec<f64> = p.iter().map(|p| p.held()).collect();
+            let realised: Vec<f64> = p
+                .iter()
+                .filter_map(|p| p.realised(p.row.recovered))
+                .collect();
+            RunValues {
+                variant: variant_of(&mine[0].experiment, mine[0].algorithm),
+                difficulty: mine[0].difficulty.clone(),
+                held: stats::median(&held),
+                realised: stats::mean(&realised),
+            }
+        })
+        .collect();
+    let mut difficulties: Vec<String> = runs.iter().map(|r| r.difficulty.clone()).collect();
+    difficulties.sort_by_key(|d| difficulty_rank(d));
+    difficulties.dedup();
+    let mut variants: Vec<Variant> = runs.iter().map(|r| r.variant).collect();
+    variants.sort_by_key(|v| v.rank());
+    variants.dedup();
+    let search = settings.search.name();
+    let oracle_trials = settings.oracle.unwrap_or(0);
+    let mut md = String::from("## What the archive holds, and what recovery realises\n\n");
+    let _ = writeln!(
+        md,
+        "Under each change, the *oracle* is the run's candidate best on {oracle_trials} selection trials of its own, scored on the test trials: the most a search of the archive (or population) could recover. What the archive *holds* is oracle − perturbed; a search *realises* (recovered − perturbed) / (oracle − perturbed) of it. The searches are `{search}` (the row's recovered fitness) and racing (successive halving at the same {} trials), both within {} evaluations of the run's trials; docs/MODEL.md §15 states them. Means over the (run, perturbation) pairs of each algorithm and difficulty, the unperturbed scene left out; the realised fractions over the pairs whose oracle gain is at least {WORTH_REALISING}, and *seen* over those whose perturbation the run's training covered.\n",
+        settings.budget, settings.budget
+    );
+    md.push_str(&format!("| Difficulty | Algorithm | Runs | Perturbed | Recovered ({search}) | Racing | Oracle | Held | Pairs ≥ {WORTH_REALISING} | Realised ({search}) | Realised (racing) | Seen pairs | Realised on seen ({search}) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"));
+    let mut all_search = Vec::new();
+    let mut all_racing = Vec::new();
+    for d in &difficulties {
+        for &v in &variants {
+            let mine: Vec<&Vec<&Row>> = by_run
+                .iter()
+                .filter(|r| {
+                    r[0].difficulty == *d && variant_of(&r[0].experiment, r[0].algorithm) == v
+                })
+                .collect();
+            if mine.is_empty() {
+                continue;
+            }
+            let p: Vec<Pair> = mine.iter().flat_map(|r| pairs(r, settings)).collect();
+            let column =
+                |f: &dyn Fn(&Pair) -> Option<f64>| -> Vec<f64> { p.iter().filter_map(f).collect() };
+            let searched = column(&|p| p.realised(p.row.recovered));
+            let raced = column(&|p| p.row.racing.and_then(|r| p.realised(r)));
+            let seen = column(&|p| p.row.seen.then(|| p.realised(p.row.recovered)).flatten());
+            all_search.extend(&searched);
+            all_racing.extend(&raced);
+            let _ = writeln!(
+                md,
+                "| {d} | {v} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                mine.len(),
+                mean_text(&column(&|p| Some(p.row.perturbed))),
+                mean_text(&column(&|p| Some(p.row.recovered))),
+                mean_text(&column(&|p| p.row.racing)),
+                mean_text(&column(&|p| Some(p.oracle))),
+                mean_text(&column(&|p| Some(p.held()))),
+                searched.len(),
+                percent_text(&searched),
+                percent_text(&raced),
+                seen.len(),
+                percent_text(&seen),
+            );
+        }
+    }
+    md.push('\n');
+    let _ = writeln!(
+        md,
+        "Over every pair whose oracle gain is at least {WORTH_REALISING} ({} of them), `{search}` realised {} of what the archive held on average and racing {}.\n",
+        all_search.len(),
+        percent_text(&all_search),
+        percent_text(&all_racing)
+    );
+
+    let values = |m: Metric, v: Variant, d: &str| -> Vec<f64> {
+        runs.iter()
+            .filter(|r| r.variant == v && r.difficulty == d)
+            .filter_map(|r| match m {
+                Metric::HeldByArchive => r.held,
+                Metric::RealisedFraction => r.realised,
+                _ => None,
+            })
+            .collect()
+    };
+    let mut pairings: Vec<Pairing> = Vec::new();
+    for p in comparison_tables().into_iter().flat_map(|t| t.pairings) {
+        let known = pairings.iter().any(|q| q.a == p.a && q.b == p.b);
+        if !known && variants.contains(&p.a) && variants.contains(&p.b) {
+            pairings.push(p);
+        }
+    }
+    if pairings.is_empty() {
+        md.push_str("No two measured algorithms form a pairing of the thesis' tables to be compared on what their archives hold.\n");
+        return Some(md);
+    }
+    let spec = TableSpec {
+        number: "R.2",
+        title: "What the archive holds and what recovery realises, per run, in the thesis' pairings (beyond the thesis)",
+        pairings,
+        metrics: vec![Metric::HeldByArchive, Metric::RealisedFraction],
+    };
+    let tests = table_rows_of(&spec, &difficulties, &values);
+    md.push_str(&comparison_markdown(&spec, &tests, &difficulties));
+    md.push_str("\nPer run: the median over its perturbations of what its archive held, and the mean of its realised fractions over the pairs whose gain is worth realising.\n");
+    Some(md)
+}
