@@ -185,3 +185,83 @@ pub fn section(
     md.push_str("\nPer run: the median over its perturbations of what its archive held, and the mean of its realised fractions over the pairs whose gain is worth realising.\n");
     Some(md)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::robustness::champion::ChampionSettings;
+    use crate::analysis::robustness::recovery::SearchKind;
+    use crate::sim::SIMULATION_VERSION;
+    use crate::sim::perturbation::Perturbation;
+
+    fn row(run: u32, perturbation: &str, values: [f64; 4]) -> Row {
+        let [perturbed, recovered, racing, oracle] = values;
+        Row {
+            experiment: "mhom-easy".into(),
+            run,
+            perturbation: perturbation.into(),
+            nominal: 0.9,
+            perturbed,
+            recovered,
+            trials: 10,
+            budget: 4,
+            algorithm: Algorithm::Mhom,
+            difficulty: "easy".into(),
+            archive_fitness: 0.95,
+            recovered_choice: "cell 1-1-1".into(),
+            seen: false,
+            champion_rule: "recorded".into(),
+            champion: "cell 0-0-0".into(),
+            search: "ite".into(),
+            racing: Some(racing),
+            racing_choice: "champion".into(),
+            oracle: Some(oracle),
+            oracle_choice: "cell 2-2-2".into(),
+        }
+    }
+
+    #[test]
+    fn the_realised_fractions_are_over_the_pairs_worth_realising() {
+        let noise = Perturbation {
+            name: "noise".into(),
+            about: String::new(),
+            changes: vec![crate::sim::perturbation::TimedChange {
+                from_step: 0,
+                change: crate::sim::perturbation::Change::SensorNoise { sigma: 0.3 },
+            }],
+        };
+        let mut slow = noise.clone();
+        slow.name = "slow".into();
+        let settings = MeasureSettings {
+            simulation_version: SIMULATION_VERSION,
+            seed: 1,
+            trials: 10,
+            budget: 4,
+            perturbations: vec![Perturbation::none(), noise, slow],
+            baselines: Vec::new(),
+            champion: ChampionSettings::recorded(),
+            search: SearchKind::Ite,
+            racing: true,
+            oracle: Some(30),
+        };
+        // Run 0 under noise: held 0.4, ite realises 0.3 / 0.4, racing 0.1 / 0.4. Under
+        // slow: held 0.05, below 0.1, so out of the fractions. The unperturbed row is out
+        // of everything.
+        let rows = vec![
+            row(0, "nominal", [0.9, 0.9, 0.9, 0.95]),
+            row(0, "noise", [0.2, 0.5, 0.3, 0.6]),
+            row(0, "slow", [0.5, 0.5, 0.5, 0.55]),
+        ];
+        let md = section(&rows, &settings, &|_, a| Variant::from(a)).unwrap();
+        assert!(
+            md.contains("| easy | MHOM | 1 | 0.350 | 0.500 | 0.400 | 0.575 | 0.225 | 1 | 75% | 25% | 0 | — |"),
+            "{md}"
+        );
+        assert!(md.contains("(1 of them), `ite` realised 75%"), "{md}");
+        let without: Vec<Row> = rows
+            .into_iter()
+            .map(|r| Row { oracle: None, ..r })
+            .collect();
+        assert!(section(&without, &settings, &|_, a| Variant::from(a)).is_none());
+    }
+}

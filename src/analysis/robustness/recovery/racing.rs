@@ -19,8 +19,15 @@ fn rounds_for(k: usize) -> u32 {
 /// The schedule of a race over at most `arms` candidates with `trials` trials in all:
 /// k candidates race where k · ⌈log₂ k⌉ ≤ `trials` (at least one), over R = max(1,
 /// ⌈log₂ k⌉) rounds of ⌊trials / R⌋ trials each; round r's n_r candidates run
-/// max(1, ⌊⌊trials / R⌋ / n_r⌋) trials each, and ⌈n_r / 2⌉ go on.
+/// max(1, ⌊⌊trials / R⌋ / n_r⌋) trials each, and ⌈n_r / 2⌉ go on. No trials, no rounds:
+/// the first candidate is chosen unraced.
 pub fn schedule(arms: usize, trials: u32) -> Schedule {
+    if trials == 0 {
+        return Schedule {
+            racing: 1,
+            rounds: Vec::new(),
+        };
+    }
     let fits = |k: usize| k as u64 * rounds_for(k) as u64 <= trials as u64;
     let racing = (1..=arms.max(1)).rev().find(|&k| fits(k)).unwrap_or(1);
     let per_round = trials / rounds_for(racing);
@@ -113,6 +120,9 @@ mod tests {
         // Fewer candidates than the budget allows all race.
         assert_eq!(schedule(3, 60).racing, 3);
         assert_eq!(schedule(1, 60).rounds, vec![(1, 60)]);
+        assert_eq!(schedule(8, 0).rounds, Vec::new());
+        let r = race(&[3, 1], 0, |_, _, _| unreachable!());
+        assert_eq!(r.chosen, 3);
     }
 
     #[test]
