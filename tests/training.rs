@@ -356,10 +356,9 @@ fn robustness_marks_each_row_seen_by_the_runs_training() {
     assert_eq!(seen, expected);
     let csv = read(&study, "robustness.csv");
     assert!(
-        csv.lines()
-            .next()
-            .unwrap()
-            .ends_with(",seen,champion_rule,champion"),
+        csv.lines().next().unwrap().ends_with(
+            ",seen,champion_rule,champion,search,racing,racing_choice,oracle,oracle_choice"
+        ),
         "{csv}"
     );
     // By default the trained run's champion is chosen on its grid, the other's by its

@@ -242,7 +242,15 @@ impl Measure {
                 .chosen;
                 let searched = match self.search.kind {
                     SearchKind::Ite => {
-                        ite(&space, IteSettings::archive(self.search.budget), evaluation).chosen
+                        // Common random numbers: a candidate's j-th evaluation runs the
+                        // trials of every candidate's j-th, so that candidates are
+                        // compared on the same starts.
+                        let mut times = vec![0u32; m.candidates.len()];
+                        let paired = |c: usize, _k: u32| {
+                            times[c] += 1;
+                            evaluation(c, times[c] - 1)
+                        };
+                        ite(&space, IteSettings::archive(self.search.budget), paired).chosen
                     }
                     SearchKind::DescriptorIte => {
                         let settings = IteSettings::descriptors(self.search.budget);
