@@ -1,6 +1,6 @@
 //! Recovery under a perturbation a QED archive was trained for (docs/MODEL.md §15, §19):
-//! the default search evaluates that environment's cell first and keeps it, and the
-//! oracle finds it, where the recorded fitness points elsewhere.
+//! both searches evaluate that environment's cell first and keep it, and the oracle
+//! finds it, where the recorded fitness points elsewhere.
 
 mod common;
 
@@ -55,7 +55,7 @@ fn qed_run() -> (MeasuredRun, Vec<u32>) {
 }
 
 #[test]
-fn under_a_seen_perturbation_the_default_search_keeps_that_environments_cell() {
+fn under_a_seen_perturbation_the_searches_keep_that_environments_cell() {
     let (run, noisy) = qed_run();
     let perturbations = load_perturbations(
         Some(&shipped_path("perturbations")),
@@ -100,6 +100,14 @@ fn under_a_seen_perturbation_the_default_search_keeps_that_environments_cell() {
         row.perturbed
     );
     assert_eq!(row.oracle, Some(row.recovered));
-    // Racing takes the same cell first in its order, and is measured beside the search.
-    assert!(row.racing.is_some());
+    // Racing takes the same cell first in its order and keeps it; both are measured
+    // whichever search fills `recovered`.
+    assert_eq!(row.racing_choice, "cell 0-2-0", "{row:?}");
+    assert_eq!(row.ite_choice, "cell 0-2-0", "{row:?}");
+    let by_default = measure(SearchKind::default())
+        .run(&run, std::slice::from_ref(&noise))
+        .unwrap()
+        .remove(0);
+    assert_eq!(by_default.search, "racing");
+    assert_eq!(by_default.recovered, row.racing.unwrap());
 }

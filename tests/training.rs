@@ -357,7 +357,7 @@ fn robustness_marks_each_row_seen_by_the_runs_training() {
     let csv = read(&study, "robustness.csv");
     assert!(
         csv.lines().next().unwrap().ends_with(
-            ",seen,champion_rule,champion,search,racing,racing_choice,oracle,oracle_choice"
+            ",seen,champion_rule,champion,search,racing,racing_choice,ite,ite_choice,oracle,oracle_choice"
         ),
         "{csv}"
     );

@@ -36,11 +36,12 @@ pub struct Args {
     /// run's trials per evaluation); 0 keeps the champion.
     #[arg(long, default_value_t = 20)]
     budget: u32,
-    /// The search behind each row's `recovered`: ite (Intelligent Trial and Error in the
-    /// archive's own space), racing (successive halving at the same trials) or
-    /// descriptor-ite (ITE over the descriptors from the recorded fitness, the search of
-    /// earlier measurements). Racing's choice is measured beside it either way.
-    #[arg(long, default_value_t = SearchKind::Ite)]
+    /// The search behind each row's `recovered`: racing (successive halving over the
+    /// candidates of highest prior, on trials common to them), ite (Intelligent Trial and
+    /// Error in the archive's own space) or descriptor-ite (ITE over the descriptors from
+    /// the recorded fitness, the search of earlier measurements). Racing's and ite's
+    /// choices are measured beside it in every row.
+    #[arg(long, default_value_t = SearchKind::default())]
     search: SearchKind,
     /// Also measure the oracle: every candidate on --oracle-trials selection trials under
     /// each perturbation, the best scored on the test trials (what the archive holds).

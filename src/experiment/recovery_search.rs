@@ -8,11 +8,12 @@ use std::str::FromStr;
 /// Which search fills a robustness row's `recovered`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum SearchKind {
-    /// ITE in the archive's own space, with a shrunk prior and estimated noise.
+    /// Successive halving over the candidates of highest prior, at the same budget of
+    /// trials: of the searches, the one that realised most of the oracle's gain.
     #[default]
-    Ite,
-    /// Successive halving at the same budget of trials.
     Racing,
+    /// ITE in the archive's own space, with a shrunk prior and estimated noise.
+    Ite,
     /// ITE over the behaviour descriptors with the recorded fitness as its prior and a
     /// fixed noise: the search of measurements made before the archive's space was used.
     DescriptorIte,
@@ -20,8 +21,8 @@ pub enum SearchKind {
 
 impl SearchKind {
     pub const ALL: [SearchKind; 3] = [
-        SearchKind::Ite,
         SearchKind::Racing,
+        SearchKind::Ite,
         SearchKind::DescriptorIte,
     ];
 
@@ -90,7 +91,7 @@ mod tests {
         }
         let e = "ga".parse::<SearchKind>().unwrap_err();
         assert!(
-            e.contains("`ga`") && e.contains("ite, racing, descriptor-ite"),
+            e.contains("`ga`") && e.contains("racing, ite, descriptor-ite"),
             "{e}"
         );
     }

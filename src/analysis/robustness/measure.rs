@@ -240,33 +240,39 @@ impl Measure {
                     },
                 )
                 .chosen;
+                // Common random numbers: a candidate's j-th evaluation runs the trials of
+                // every candidate's j-th, so that candidates are compared on the same starts.
+                let mut times = vec![0u32; m.candidates.len()];
+                let paired = |c: usize, _k: u32| {
+                    times[c] += 1;
+                    evaluation(c, times[c] - 1)
+                };
+                let ite_chosen =
+                    ite(&space, IteSettings::archive(self.search.budget), paired).chosen;
                 let searched = match self.search.kind {
-                    SearchKind::Ite => {
-                        // Common random numbers: a candidate's j-th evaluation runs the
-                        // trials of every candidate's j-th, so that candidates are
-                        // compared on the same starts.
-                        let mut times = vec![0u32; m.candidates.len()];
-                        let paired = |c: usize, _k: u32| {
-                            times[c] += 1;
-                            evaluation(c, times[c] - 1)
-                        };
-                        ite(&space, IteSettings::archive(self.search.budget), paired).chosen
-                    }
+                    SearchKind::Ite => ite_chosen,
                     SearchKind::DescriptorIte => {
                         let settings = IteSettings::descriptors(self.search.budget);
                         ite(&descriptor_space, settings, evaluation).chosen
                     }
                     SearchKind::Racing => raced,
                 };
-                let (recovered, choice) = scored(searched);
-                let (racing, racing_choice) = if raced == searched {
-                    (recovered, choice.clone())
-                } else {
-                    scored(raced)
+                // Each choice scored once on the test trials.
+                let mut scores: Vec<(usize, (f64, String))> = Vec::new();
+                let mut score = |c: usize| -> (f64, String) {
+                    if let Some((_, s)) = scores.iter().find(|(k, _)| *k == c) {
+                        return s.clone();
+                    }
+                    let s = scored(c);
+                    scores.push((c, s.clone()));
+                    s
                 };
+                let (recovered, choice) = score(searched);
+                let (racing, racing_choice) = score(raced);
+                let (ite_fitness, ite_choice) = score(ite_chosen);
                 let oracle = self
                     .oracle
-                    .map(|trials| scored(oracle_choice(m, &perturbed_scene, self.seed, trials)));
+                    .map(|trials| score(oracle_choice(m, &perturbed_scene, self.seed, trials)));
                 Row {
                     experiment: m.experiment.name.clone(),
                     run: m.run,
@@ -286,6 +292,8 @@ impl Measure {
                     search: self.search.kind.name().to_string(),
                     racing: Some(racing),
                     racing_choice,
+                    ite: Some(ite_fitness),
+                    ite_choice,
                     oracle_choice: oracle.as_ref().map(|o| o.1.clone()).unwrap_or_default(),
                     oracle: oracle.map(|o| o.0),
                 }

@@ -79,7 +79,7 @@ pub fn settings(how: &Measure, perturbations: &[Perturbation]) -> MeasureSetting
         baselines: how.baselines.clone(),
         champion: how.champion.clone(),
         search: how.search.kind,
-        racing: true,
+        both_searches: true,
         oracle: how.oracle,
     }
 }

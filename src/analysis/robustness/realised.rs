@@ -35,6 +35,16 @@ impl Pair<'_> {
     }
 }
 
+/// The fitness on the test trials of `search`'s choice in `row`: its own column, or the
+/// row's recovered fitness when the row's search was it.
+fn searched(row: &Row, search: &str) -> Option<f64> {
+    let own = match search {
+        "racing" => row.racing,
+        _ => row.ite,
+    };
+    own.or((row.search == search).then_some(row.recovered))
+}
+
 /// One run's values.
 struct RunValues {
     variant: Variant,
@@ -102,12 +112,12 @@ pub fn section(
     let mut md = String::from("## What the archive holds, and what recovery realises\n\n");
     let _ = writeln!(
         md,
-        "Under each change, the *oracle* is the run's candidate best on {oracle_trials} selection trials of its own, scored on the test trials: the most a search of the archive (or population) could recover. What the archive *holds* is oracle − perturbed; a search *realises* (recovered − perturbed) / (oracle − perturbed) of it. The searches are `{search}` (the row's recovered fitness) and racing (successive halving at the same {} trials), both within {} evaluations of the run's trials; docs/MODEL.md §15 states them. Means over the (run, perturbation) pairs of each algorithm and difficulty, the unperturbed scene left out; the realised fractions over the pairs whose oracle gain is at least {WORTH_REALISING}, and *seen* over those whose perturbation the run's training covered.\n",
-        settings.budget, settings.budget
+        "Under each change, the *oracle* is the run's candidate best on {oracle_trials} selection trials of its own, scored on the test trials: the most a search of the archive (or population) could recover. What the archive *holds* is oracle − perturbed; a search *realises* (recovered − perturbed) / (oracle − perturbed) of it. Two searches are measured in every row, each within {} evaluations of the run's trials: racing (successive halving over the candidates of highest prior, on trials common to them) and ITE (Intelligent Trial and Error in the archive's own space); the row's recovered fitness is `{search}`'s. docs/MODEL.md §15 states them. Means over the (run, perturbation) pairs of each algorithm and difficulty, the unperturbed scene left out; the realised fractions over the pairs whose oracle gain is at least {WORTH_REALISING}, and *seen* over those whose perturbation the run's training covered.\n",
+        settings.budget
     );
-    md.push_str(&format!("| Difficulty | Algorithm | Runs | Perturbed | Recovered ({search}) | Racing | Oracle | Held | Pairs ≥ {WORTH_REALISING} | Realised ({search}) | Realised (racing) | Seen pairs | Realised on seen ({search}) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"));
-    let mut all_search = Vec::new();
+    md.push_str(&format!("| Difficulty | Algorithm | Runs | Perturbed | Racing | ITE | Oracle | Held | Pairs ≥ {WORTH_REALISING} | Realised (racing) | Realised (ITE) | Seen pairs | Realised on seen (racing) | Realised on seen (ITE) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"));
     let mut all_racing = Vec::new();
+    let mut all_ite = Vec::new();
     for d in &difficulties {
         for &v in &variants {
             let mine: Vec<&Vec<&Row>> = by_run
@@ -122,35 +132,45 @@ pub fn section(
             let p: Vec<Pair> = mine.iter().flat_map(|r| pairs(r, settings)).collect();
             let column =
                 |f: &dyn Fn(&Pair) -> Option<f64>| -> Vec<f64> { p.iter().filter_map(f).collect() };
-            let searched = column(&|p| p.realised(p.row.recovered));
-            let raced = column(&|p| p.row.racing.and_then(|r| p.realised(r)));
-            let seen = column(&|p| p.row.seen.then(|| p.realised(p.row.recovered)).flatten());
-            all_search.extend(&searched);
+            let racing = |p: &Pair| searched(p.row, "racing");
+            let ite = |p: &Pair| searched(p.row, "ite");
+            let realised = |of: &dyn Fn(&Pair) -> Option<f64>, seen_only: bool| {
+                column(&|p| {
+                    if seen_only && !p.row.seen {
+                        return None;
+                    }
+                    of(p).and_then(|r| p.realised(r))
+                })
+            };
+            let (raced, ited) = (realised(&racing, false), realised(&ite, false));
             all_racing.extend(&raced);
+            all_ite.extend(&ited);
+            let seen = realised(&racing, true);
             let _ = writeln!(
                 md,
-                "| {d} | {v} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {d} | {v} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 mine.len(),
                 mean_text(&column(&|p| Some(p.row.perturbed))),
-                mean_text(&column(&|p| Some(p.row.recovered))),
-                mean_text(&column(&|p| p.row.racing)),
+                mean_text(&column(&racing)),
+                mean_text(&column(&ite)),
                 mean_text(&column(&|p| Some(p.oracle))),
                 mean_text(&column(&|p| Some(p.held()))),
-                searched.len(),
-                percent_text(&searched),
+                raced.len().max(ited.len()),
                 percent_text(&raced),
-                seen.len(),
+                percent_text(&ited),
+                seen.len().max(realised(&ite, true).len()),
                 percent_text(&seen),
+                percent_text(&realised(&ite, true)),
             );
         }
     }
     md.push('\n');
     let _ = writeln!(
         md,
-        "Over every pair whose oracle gain is at least {WORTH_REALISING} ({} of them), `{search}` realised {} of what the archive held on average and racing {}.\n",
-        all_search.len(),
-        percent_text(&all_search),
-        percent_text(&all_racing)
+        "Over every pair whose oracle gain is at least {WORTH_REALISING} ({} of them), racing realised {} of what the archive held on average and ITE {}.\n",
+        all_racing.len().max(all_ite.len()),
+        percent_text(&all_racing),
+        percent_text(&all_ite)
     );
 
     let values = |m: Metric, v: Variant, d: &str| -> Vec<f64> {
@@ -215,6 +235,8 @@ mod tests {
             search: "ite".into(),
             racing: Some(racing),
             racing_choice: "champion".into(),
+            ite: Some(recovered),
+            ite_choice: "cell 1-1-1".into(),
             oracle: Some(oracle),
             oracle_choice: "cell 2-2-2".into(),
         }
@@ -241,7 +263,7 @@ mod tests {
             baselines: Vec::new(),
             champion: ChampionSettings::recorded(),
             search: SearchKind::Ite,
-            racing: true,
+            both_searches: true,
             oracle: Some(30),
         };
         // Run 0 under noise: held 0.4, ite realises 0.3 / 0.4, racing 0.1 / 0.4. Under
@@ -254,10 +276,17 @@ mod tests {
         ];
         let md = section(&rows, &settings, &|_, a| Variant::from(a)).unwrap();
         assert!(
-            md.contains("| easy | MHOM | 1 | 0.350 | 0.500 | 0.400 | 0.575 | 0.225 | 1 | 75% | 25% | 0 | — |"),
+            md.contains(
+                "| easy | MHOM | 1 | 0.350 | 0.400 | 0.500 | 0.575 | 0.225 | 1 | 25% | 75% | 0 | — | — |"
+            ),
             "{md}"
         );
-        assert!(md.contains("(1 of them), `ite` realised 75%"), "{md}");
+        assert!(
+            md.contains(
+                "(1 of them), racing realised 25% of what the archive held on average and ITE 75%"
+            ),
+            "{md}"
+        );
         let without: Vec<Row> = rows
             .into_iter()
             .map(|r| Row { oracle: None, ..r })

@@ -57,7 +57,7 @@ pub struct Row {
     /// written: the candidate of highest recorded fitness).
     #[serde(default)]
     pub champion: String,
-    /// The search behind `recovered` (docs/MODEL.md §15): `ite`, `racing` or
+    /// The search behind `recovered` (docs/MODEL.md §15): `racing`, `ite` or
     /// `descriptor-ite` (every row measured before there was a choice).
     #[serde(default = "earlier_search")]
     pub search: String,
@@ -68,6 +68,13 @@ pub struct Row {
     /// What racing chose, as `recovered_choice`.
     #[serde(default)]
     pub racing_choice: String,
+    /// ITE's choice in the archive's space at the same budget, its mean fitness on the
+    /// test trials, perturbed (empty in rows measured before it was run beside racing).
+    #[serde(default)]
+    pub ite: Option<f64>,
+    /// What ITE chose, as `recovered_choice`.
+    #[serde(default)]
+    pub ite_choice: String,
     /// The oracle: the candidate best on the oracle's selection trials, its mean fitness
     /// on the test trials, perturbed (empty unless the oracle was measured).
     #[serde(default)]
@@ -151,10 +158,10 @@ pub struct MeasureSettings {
     /// choice searched by `DescriptorIte`).
     #[serde(default = "SearchKind::earlier")]
     pub search: SearchKind,
-    /// Whether each row holds racing's choice beside the search's (not in measurements
-    /// made before races were run).
+    /// Whether each row holds racing's and ITE's choices beside the search's (not in
+    /// measurements made before they were).
     #[serde(default)]
-    pub racing: bool,
+    pub both_searches: bool,
     /// The oracle's selection trials per candidate, when it was measured.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub oracle: Option<u32>,
@@ -177,7 +184,7 @@ impl MeasureSettings {
             (self.perturbations != other.perturbations, "perturbations"),
             (self.champion != other.champion, "champion rule"),
             (self.search != other.search, "search"),
-            (self.racing != other.racing, "racing"),
+            (self.both_searches != other.both_searches, "searches"),
             (self.oracle != other.oracle, "oracle"),
         ] {
             if differs {
@@ -211,6 +218,7 @@ pub fn read_rows(path: &Path) -> Result<Vec<Row>, FileError> {
             r.recovered,
             r.archive_fitness,
             r.racing.unwrap_or(0.0),
+            r.ite.unwrap_or(0.0),
             r.oracle.unwrap_or(0.0),
         ]
     })
