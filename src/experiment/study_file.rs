@@ -66,6 +66,9 @@ pub struct RobustnessPhase {
     /// its own, scored on the test trials (docs/MODEL.md §15) [default: false].
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub oracle: bool,
+    /// The oracle's selection trials per candidate and perturbation [default: 30].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oracle_trials: Option<u32>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -125,6 +128,15 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
         problems.push(Problem::located(
             &text,
             "robustness.trials",
+            "must be at least 1",
+        ));
+    }
+    if let Some(r) = &file.robustness
+        && r.oracle_trials == Some(0)
+    {
+        problems.push(Problem::located(
+            &text,
+            "robustness.oracle_trials",
             "must be at least 1",
         ));
     }
@@ -212,5 +224,32 @@ impl Study {
             settings: self.settings.with_training_trials(e.training_trials),
             scene: e.scene.clone(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_oracle_of_no_trials_is_refused_with_its_field() {
+        let tmp = tempfile::tempdir().unwrap();
+        let path = tmp.path().join("study.ron");
+        let settings = std::fs::read_to_string("scenes/evolution.ron").unwrap();
+        std::fs::write(
+            &path,
+            format!(
+                "Study(runs: 1, seed: 1, settings: {settings}, experiments: [], robustness: Some((perturbations: None, trials: 10, budget: 4, seed: 1, oracle: true, oracle_trials: Some(0))))"
+            ),
+        )
+        .unwrap();
+        let e = load_study(&path).unwrap_err();
+        let text = e.to_string();
+        assert!(
+            e.problems
+                .iter()
+                .any(|p| p.field.as_deref() == Some("robustness.oracle_trials")),
+            "{text}"
+        );
     }
 }

@@ -185,7 +185,9 @@ impl Measure {
                 kind: phase.search,
                 budget: phase.budget,
             },
-            oracle: phase.oracle.then_some(DEFAULT_ORACLE_TRIALS),
+            oracle: phase
+                .oracle
+                .then_some(phase.oracle_trials.unwrap_or(DEFAULT_ORACLE_TRIALS)),
             baselines,
             champion: champion_settings(phase.champion, phase.champion_grid.as_deref(), scenes)?,
         })

@@ -223,8 +223,8 @@ mod tests {
                 &format!("{:?}", scenes.join("perturbations.ron")),
             )
             .replace(
-                "oracle: true))",
-                "oracle: true, champion: Grid, champion_grid: Some(\"grid.ron\")))",
+                "oracle: true, oracle_trials: Some(10)))",
+                "oracle: true, oracle_trials: Some(10), champion: Grid, champion_grid: Some(\"grid.ron\")))",
             );
         std::fs::copy("scenes/environments.ron", tmp.path().join("grid.ron")).unwrap();
         let file = tmp.path().join("study.ron");
@@ -239,6 +239,7 @@ mod tests {
         let planned = back.robustness.unwrap();
         assert_eq!(planned.champion, ChampionRule::Grid);
         assert!(planned.oracle, "the plan keeps the oracle");
+        assert_eq!(planned.oracle_trials, Some(10));
         let copy = planned.champion_grid.unwrap();
         assert_eq!(copy, out.join(PLAN_DIR).join(PLAN_CHAMPION_GRID));
         assert_eq!(

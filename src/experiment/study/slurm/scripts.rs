@@ -291,7 +291,11 @@ impl Writer<'_> {
                     path_arg(&self.out.join(PLAN_DIR).join(PLAN_CHAMPION_GRID))
                 ));
             }
-            let oracle = if phase.oracle { " --oracle" } else { "" };
+            let oracle = match (phase.oracle, phase.oracle_trials) {
+                (false, _) => String::new(),
+                (true, None) => " --oracle".to_string(),
+                (true, Some(s)) => format!(" --oracle --oracle-trials {s}"),
+            };
             let _ = writeln!(
                 s,
                 "{sheepdog} robustness {out} --trials {} --budget {} --seed {}{perturbations}{champion} --search {}{oracle} || status=$?",
