@@ -3,7 +3,7 @@
 //! of largest fault impact, the champion's trial under it beside the recovered choice's,
 //! on the same test trial.
 
-use super::results::{BatchResults, difficulty_rank};
+use super::results::{BatchResults, ordered_difficulties};
 use super::robustness::measure::test_seed;
 use super::robustness::table::{MeasureSettings, Row};
 use super::runs::{MeasuredRun, run_index};
@@ -100,10 +100,8 @@ pub fn recovery_section(
         "For each difficulty, the perturbation with the largest mean fault impact, and of its runs the one whose recovery won back the most: its champion under the perturbation (left) and the recovery search's choice under it (right), on the same test trial (seed {seed}, the first of the measurement's). {LEGEND}\n"
     );
     let mut figures = Vec::new();
-    let mut difficulties: Vec<&str> = rows.iter().map(|r| r.difficulty.as_str()).collect();
-    difficulties.sort_by_key(|d| difficulty_rank(d));
-    difficulties.dedup();
-    for d in difficulties {
+    for d in &ordered_difficulties(rows.iter().map(|r| r.difficulty.as_str())) {
+        let d = d.as_str();
         let mine: Vec<&Row> = rows.iter().filter(|r| r.difficulty == d).collect();
         let worst = settings
             .perturbations

@@ -233,6 +233,22 @@ impl Metric {
     }
 }
 
+/// The distinct difficulties among `names`, in the study's order (`difficulty_rank`).
+pub fn ordered_difficulties<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {
+    let mut found: Vec<String> = names.map(str::to_string).collect();
+    found.sort_by_key(|d| difficulty_rank(d));
+    found.dedup();
+    found
+}
+
+/// The distinct variants among `variants`, in the report's order (`Variant::rank`).
+pub fn ordered_variants(variants: impl Iterator<Item = Variant>) -> Vec<Variant> {
+    let mut found: Vec<Variant> = variants.collect();
+    found.sort_by_key(|v| v.rank());
+    found.dedup();
+    found
+}
+
 /// The difficulties in the study's order, then any others by name.
 pub fn difficulty_rank(name: &str) -> (usize, String) {
     let known = ["easy", "medium", "difficult"];

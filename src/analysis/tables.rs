@@ -479,3 +479,8 @@ pub fn thesis_comparison_markdown(results: &BatchResults, all: bool) -> String {
     }
     md
 }
+
+/// A table cell of the mean of `v` to three decimals, "—" when `v` is empty.
+pub fn mean_text(v: &[f64]) -> String {
+    stats::mean(v).map_or("—".into(), |m| format!("{m:.3}"))
+}

@@ -114,11 +114,7 @@ fn candidate_scores(
     seeds: &[u64],
 ) -> Vec<f64> {
     let controllers = m.decoder().controllers(&m.candidates[c].genome);
-    let team = team(&controllers);
-    seeds
-        .par_iter()
-        .map(|&s| perturbed.run_trial(team, s).score)
-        .collect()
+    scores(team(&controllers), perturbed, seeds)
 }
 
 /// The candidate of highest mean score on `trials` selection trials under `perturbed`
@@ -148,11 +144,16 @@ fn oracle_choice(m: &MeasuredRun, perturbed: &PerturbedScene, master: u64, trial
 /// `team`'s mean score over `seeds` in `scene` as perturbed, its trials in parallel and
 /// summed in trial order.
 pub fn mean_score(team: Team, scene: &PerturbedScene, seeds: &[u64]) -> f64 {
-    let scores: Vec<f64> = seeds
+    let scores = scores(team, scene, seeds);
+    scores.iter().sum::<f64>() / scores.len().max(1) as f64
+}
+
+/// `team`'s score on each of `seeds` in `scene` as perturbed, its trials in parallel.
+fn scores(team: Team, scene: &PerturbedScene, seeds: &[u64]) -> Vec<f64> {
+    seeds
         .par_iter()
         .map(|&s| scene.run_trial(team, s).score)
-        .collect();
-    scores.iter().sum::<f64>() / scores.len().max(1) as f64
+        .collect()
 }
 
 /// How to measure.

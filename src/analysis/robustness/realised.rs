@@ -5,10 +5,10 @@
 //! perturbation) pairs whose gain is worth realising.
 
 use super::table::{MeasureSettings, Row, rows_by_run};
-use crate::analysis::results::{Metric, difficulty_rank};
+use crate::analysis::results::{Metric, ordered_difficulties, ordered_variants};
 use crate::analysis::stats;
 use crate::analysis::tables::{
-    Pairing, TableSpec, comparison_markdown, comparison_tables, table_rows_of,
+    Pairing, TableSpec, comparison_markdown, comparison_tables, mean_text, table_rows_of,
 };
 use crate::evo::{Algorithm, Variant};
 use std::fmt::Write;
@@ -66,10 +66,6 @@ fn pairs<'a>(rows: &[&'a Row], settings: &MeasureSettings) -> Vec<Pair<'a>> {
         .collect()
 }
 
-fn mean_text(v: &[f64]) -> String {
-    stats::mean(v).map_or("—".into(), |m| format!("{m:.3}"))
-}
-
 fn percent_text(v: &[f64]) -> String {
     stats::mean(v).map_or("—".into(), |m| format!("{:.0}%", 100.0 * m))
 }
@@ -101,12 +97,8 @@ pub fn section(
             }
         })
         .collect();
-    let mut difficulties: Vec<String> = runs.iter().map(|r| r.difficulty.clone()).collect();
-    difficulties.sort_by_key(|d| difficulty_rank(d));
-    difficulties.dedup();
-    let mut variants: Vec<Variant> = runs.iter().map(|r| r.variant).collect();
-    variants.sort_by_key(|v| v.rank());
-    variants.dedup();
+    let difficulties = ordered_difficulties(runs.iter().map(|r| r.difficulty.as_str()));
+    let variants = ordered_variants(runs.iter().map(|r| r.variant));
     let search = settings.search.name();
     let oracle_trials = settings.oracle.unwrap_or(0);
     let mut md = String::from("## What the archive holds, and what recovery realises\n\n");

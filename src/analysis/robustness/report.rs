@@ -5,10 +5,10 @@
 
 use super::table::{BaselineRow, MeasureSettings, Row, rows_by_run};
 use crate::analysis::plots::{BoxPanel, box_figure};
-use crate::analysis::results::{Metric, difficulty_rank};
+use crate::analysis::results::{Metric, ordered_difficulties, ordered_variants};
 use crate::analysis::stats;
 use crate::analysis::tables::{
-    Pairing, TableSpec, TestRow, comparison_markdown, comparison_tables, table_rows_of,
+    Pairing, TableSpec, TestRow, comparison_markdown, comparison_tables, mean_text, table_rows_of,
 };
 use crate::evo::{Algorithm, Variant};
 use anyhow::Result;
@@ -82,10 +82,6 @@ fn baseline_nominals<'a>(baselines: &'a [BaselineRow], d: &str) -> Vec<(&'a str,
     found
 }
 
-fn mean_text(v: &[f64]) -> String {
-    stats::mean(v).map_or("—".into(), |m| format!("{m:.3}"))
-}
-
 /// The section, its figures written into `out`; `variant_of` says what each experiment
 /// (by name, with its algorithm) is: how it re-sampled, or the search run elsewhere it
 /// records, which robustness.csv does not say.
@@ -99,12 +95,8 @@ pub fn section(
     let mut md = String::from("## Robustness\n\n");
     let mut figures = Vec::new();
     let runs = run_values(rows, settings, variant_of);
-    let mut difficulties: Vec<String> = runs.iter().map(|r| r.difficulty.clone()).collect();
-    difficulties.sort_by_key(|d| difficulty_rank(d));
-    difficulties.dedup();
-    let mut algorithms: Vec<Variant> = runs.iter().map(|r| r.algorithm).collect();
-    algorithms.sort_by_key(|a| a.rank());
-    algorithms.dedup();
+    let difficulties = ordered_difficulties(runs.iter().map(|r| r.difficulty.as_str()));
+    let algorithms = ordered_variants(runs.iter().map(|r| r.algorithm));
     let _ = writeln!(
         md,
         "Every finished run's champion (the candidate of highest recorded fitness: the archive's best elite for MAP-Elites, the final population's best for SSGA) re-evaluated on {} fresh trials, unperturbed and under each of {} perturbations, the same trials for every run (docs/MODEL.md §14–15). Fault impact = nominal − perturbed fitness. Recovery: a search of the run's candidates under the perturbation (`{}`: {}) with {} evaluations, its choice re-evaluated on the test trials, which the search never sees. {} runs measured.\n",

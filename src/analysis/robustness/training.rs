@@ -5,9 +5,11 @@
 
 use super::report::VariantFigure;
 use super::table::{MeasureSettings, Row, rows_by_run};
-use crate::analysis::results::{Metric, difficulty_rank};
+use crate::analysis::results::{Metric, ordered_difficulties, ordered_variants};
 use crate::analysis::stats;
-use crate::analysis::tables::{Pairing, TableSpec, TestRow, comparison_markdown, table_rows_of};
+use crate::analysis::tables::{
+    Pairing, TableSpec, TestRow, comparison_markdown, mean_text, table_rows_of,
+};
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::{Algorithm, Resampling, Variant};
 use crate::sim::environment::TrainingKind;
@@ -161,10 +163,6 @@ fn pairings(variants: &[Variant]) -> Vec<Pairing> {
     found
 }
 
-fn mean_text(v: &[f64]) -> String {
-    stats::mean(v).map_or("—".into(), |m| format!("{m:.3}"))
-}
-
 /// The section, or None when no run was trained in random environments; its figures are
 /// written into `out`.
 pub fn section(
@@ -180,12 +178,8 @@ pub fn section(
     {
         return Ok(None);
     }
-    let mut difficulties: Vec<String> = runs.iter().map(|r| r.difficulty.clone()).collect();
-    difficulties.sort_by_key(|d| difficulty_rank(d));
-    difficulties.dedup();
-    let mut variants: Vec<Variant> = runs.iter().map(|r| r.variant).collect();
-    variants.sort_by_key(|v| v.rank());
-    variants.dedup();
+    let difficulties = ordered_difficulties(runs.iter().map(|r| r.difficulty.as_str()));
+    let variants = ordered_variants(runs.iter().map(|r| r.variant));
     let mut md = String::from("## Evolving for robustness\n\n");
     md.push_str("Experiments marked -RT were evolved with randomised training in common environments: every trial of every evaluation in an environment of a grid of changes, trial t of every evaluation of a generation in the same one, so that selection compares swarms on the same changes. Those marked -RTP drew each trial's environment from its own seed, so that two swarms of a generation met different changes. Those marked -QED were evolved by quality-environment-diversity: MAP-Elites whose cells are the grid's environments, each evaluation in one drawn environment (docs/MODEL.md §19). The champion column names the rule that chose each experiment's champion (docs/MODEL.md §15): *recorded*, the highest recorded fitness (for QED, of the unperturbed cell); *grid*, of the fittest few by recorded fitness, the best mean over every environment of the grid on selection trials of its own. A perturbation is *held in* on a difficulty when some run of that difficulty was trained in it (robustness.csv's `seen`), and *held out* when none was: the question is whether evolving for robustness helps on the changes it trained for and on those the swarm never saw. Per run, each value is its champion's median over the perturbations of that kind (recovered: the recovery search's choice, on the held-out ones); nominal is its fitness on the test trials, unperturbed.\n\n");
     for d in &difficulties {
