@@ -1,4 +1,4 @@
-"""The README's pyribs example runs as shown."""
+"""The pyribs example of docs/python.md runs as shown."""
 
 import re
 
@@ -9,12 +9,12 @@ from conftest import REPO
 pytest.importorskip("ribs")
 
 
-def test_the_readme_example_runs_as_shown(tmp_path, monkeypatch, cli_json):
-    readme = (REPO / "README.md").read_text()
-    section = readme.split("## From Python", 1)[1]
+def test_the_pyribs_example_runs_as_shown(tmp_path, monkeypatch, cli_json):
+    page = (REPO / "docs" / "python.md").read_text()
+    section = page.split("## CMA-ME with pyribs", 1)[1]
     code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
     assert len(code.strip().splitlines()) <= 15, "a short example"
     monkeypatch.chdir(tmp_path)
-    exec(compile(code, "README.md", "exec"), {})
+    exec(compile(code, "docs/python.md", "exec"), {})
     replayed = cli_json("replay", "--archive", tmp_path / "cma-me-easy" / "archive.ron", "--best", "--headless")
     assert replayed["matches_record"] is True
