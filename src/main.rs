@@ -2,7 +2,7 @@
 
 mod commands;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -45,6 +45,9 @@ enum Command {
     Robustness(commands::robustness::Args),
     /// Re-evaluate finished runs' final elites on fresh trials: the corrected metrics.
     Corrected(commands::corrected::Args),
+    /// Write the command reference (CLI.md) and the man pages from these definitions.
+    #[command(hide = true)]
+    Manual(commands::manual::Args),
     #[command(skip)]
     Workbench,
 }
@@ -65,6 +68,7 @@ fn main() -> ExitCode {
         Command::Replay(args) => commands::replay::run(args),
         Command::Robustness(args) => commands::robustness::run(args),
         Command::Corrected(args) => commands::corrected::run(args),
+        Command::Manual(args) => commands::manual::run(args, Cli::command()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

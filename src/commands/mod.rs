@@ -15,6 +15,7 @@ pub mod corrected;
 pub mod evaluate;
 pub mod evolve;
 pub mod export;
+pub mod manual;
 pub mod progress;
 pub mod reference;
 pub mod replay;

@@ -1,0 +1,51 @@
+//! `sheepdog manual` (hidden): the command reference and the man pages, generated from the
+//! command line's own definitions so that no flag can be missing from them.
+
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Directory to write into: CLI.md, and man/ with one page per command.
+    #[arg(long, default_value = "docs")]
+    out: PathBuf,
+}
+
+/// The reference's opening: what it is and how it is kept current.
+const PREAMBLE: &str = "This file is generated from the command line's definitions by \
+`sheepdog manual --out docs`, which also writes the man pages in `docs/man/`; \
+`tests/cli_reference.rs` fails when either differs from what the code generates. \
+Run that command after changing a command's arguments or help.\n\n";
+
+/// Writes `out/CLI.md` and `out/man/sheepdog*.1` for `command`, the whole command line.
+pub fn run(args: Args, command: clap::Command) -> Result<()> {
+    let man = args.out.join("man");
+    std::fs::create_dir_all(&man).with_context(|| format!("cannot create {}", man.display()))?;
+    let markdown = reference_markdown(&command);
+    write(&args.out.join("CLI.md"), markdown.as_bytes())?;
+    clap_mangen::generate_to(command, &man)
+        .with_context(|| format!("cannot write the man pages into {}", man.display()))?;
+    outln!(
+        "wrote {} and the man pages in {}",
+        args.out.join("CLI.md").display(),
+        man.display()
+    );
+    Ok(())
+}
+
+/// The whole command line as one Markdown page, with a table of contents.
+fn reference_markdown(command: &clap::Command) -> String {
+    let options = clap_markdown::MarkdownOptions::new()
+        .title("The `sheepdog` command line".to_owned())
+        .show_footer(false);
+    let body = clap_markdown::help_markdown_command_custom(command, &options);
+    // The preamble goes after the title line.
+    match body.split_once('\n') {
+        Some((title, rest)) => format!("{title}\n\n{PREAMBLE}{}", rest.trim_start()),
+        None => body,
+    }
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<()> {
+    std::fs::write(path, bytes).with_context(|| format!("cannot write {}", path.display()))
+}
