@@ -97,10 +97,7 @@ fn a_full_disk_stops_the_run_cleanly_and_it_resumes_to_the_same_result() {
     let mount = match Mount::new(room) {
         Ok(m) => m,
         Err(why) => {
-            skipped(
-                "disk_full",
-                &format!("cannot mount a tmpfs here ({why}); the test needs root"),
-            );
+            skipped("disk_full", "root, to mount a tmpfs", &why);
             return;
         }
     };

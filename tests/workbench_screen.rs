@@ -1,12 +1,13 @@
 //! The workbench as a user sees it: run under Xvfb (software Vulkan), a screenshot after a
 //! few hundred frames, checked against where the simulation says things are. Needs
-//! `xvfb-run` and Mesa's Vulkan driver (`.ci/run` installs them; see README.md).
+//! `xvfb-run` and a Vulkan driver (Debian: xvfb xauth mesa-vulkan-drivers libvulkan1, which
+//! `.ci/run` installs); without them each test says it skipped.
 
 #![cfg(feature = "gui")]
 
 mod common;
 
-use common::setup::shipped_path;
+use common::setup::{shipped_path, skipped};
 use common::spawn::{assert_ok, printed, sheepdog_under, try_output};
 use std::path::Path;
 
@@ -65,9 +66,52 @@ impl Image {
     }
 }
 
+/// What this machine lacks to run the workbench in a virtual display, if anything.
+fn missing_display() -> Option<String> {
+    let on_path = |program: &str| {
+        std::env::var_os("PATH")
+            .is_some_and(|path| std::env::split_paths(&path).any(|d| d.join(program).is_file()))
+    };
+    let missing: Vec<&str> = [
+        ("xvfb-run", on_path("xvfb-run")),
+        ("xauth", on_path("xauth")),
+        ("a Vulkan driver", vulkan_driver()),
+    ]
+    .into_iter()
+    .filter(|(_, present)| !present)
+    .map(|(what, _)| what)
+    .collect();
+    (!missing.is_empty()).then(|| format!("no {} here", missing.join(", no ")))
+}
+
+/// Whether a Vulkan loader and an installable client driver are here, where Debian's
+/// packages put them.
+fn vulkan_driver() -> bool {
+    let loader = [
+        "/usr/lib/x86_64-linux-gnu",
+        "/usr/lib/aarch64-linux-gnu",
+        "/usr/lib",
+    ]
+    .iter()
+    .any(|d| Path::new(d).join("libvulkan.so.1").exists());
+    let driver = ["/usr/share/vulkan/icd.d", "/etc/vulkan/icd.d"]
+        .iter()
+        .any(|d| std::fs::read_dir(d).is_ok_and(|mut e| e.next().is_some()));
+    loader && driver
+}
+
 /// The workbench evolving a small run on the easy scene, with `extra` arguments, under
-/// Xvfb: its screenshot after 200 frames, and what the screenshot's JSON says it shows.
-fn screenshot(extra: &[&str]) -> (Image, serde_json::Value) {
+/// Xvfb: its screenshot after 200 frames, and what the screenshot's JSON says it shows;
+/// `None`, having said why, where there is no virtual display to run it in.
+fn screenshot(test: &str, extra: &[&str]) -> Option<(Image, serde_json::Value)> {
+    if let Some(why) = missing_display() {
+        skipped(
+            test,
+            "Xvfb and a Vulkan driver (apt-get install xvfb xauth mesa-vulkan-drivers libvulkan1)",
+            &why,
+        );
+        return None;
+    }
     let tmp = tempfile::tempdir().unwrap();
     let shot = tmp.path().join("workbench.png");
     let scene = shipped_path("easy");
@@ -87,12 +131,17 @@ fn screenshot(extra: &[&str]) -> (Image, serde_json::Value) {
         &std::fs::read_to_string(tmp.path().join("workbench.png.json")).unwrap(),
     )
     .unwrap();
-    (img, layout)
+    Some((img, layout))
 }
 
 #[test]
 fn the_workbench_draws_the_arena_where_the_simulation_says_and_its_panels() {
-    let (img, layout) = screenshot(&[]);
+    let Some((img, layout)) = screenshot(
+        "the_workbench_draws_the_arena_where_the_simulation_says_and_its_panels",
+        &[],
+    ) else {
+        return;
+    };
     assert_eq!((img.width, img.height), (1280, 800));
 
     // Not blank: a real picture has many colours.
@@ -188,7 +237,12 @@ fn the_workbench_draws_the_arena_where_the_simulation_says_and_its_panels() {
 /// trial has its agents; the compared one (the Strömbom baseline) at the shown one's step.
 #[test]
 fn compare_mode_draws_both_arenas_where_their_trials_say() {
-    let (img, layout) = screenshot(&["--compare", "strombom"]);
+    let Some((img, layout)) = screenshot(
+        "compare_mode_draws_both_arenas_where_their_trials_say",
+        &["--compare", "strombom"],
+    ) else {
+        return;
+    };
     let compared = &layout["compared"];
     assert!(compared.is_object(), "a second arena: {layout}");
     let v = &layout["arena_viewport"];

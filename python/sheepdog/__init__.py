@@ -79,9 +79,34 @@ def _evaluation(d: dict) -> Evaluation:
     return Evaluation(d["fitness"], d["descriptors"], d["captured"], d["seeds"])
 
 
-def _array(value, name: str, dtype, ndim: int) -> np.ndarray:
+_AS_UINT64 = "pass Python ints, or a numpy array of dtype uint64 (np.array(seeds, dtype=np.uint64))"
+
+
+def _seeds_from_ints(value, name: str):
+    """Python ints (the seeds of `sheepdog evaluate --json`, say) as uint64, exactly.
+
+    numpy turns a list that mixes ints below and above 2**63 into float64, which would lose
+    the low bits of a seed; the ints are checked and converted one by one instead. Returns
+    None when `value` is not a list of ints, for the general path to judge."""
+    if isinstance(value, np.ndarray):
+        return None
     try:
-        a = np.asarray(value)
+        a = np.asarray(value, dtype=object)
+    except Exception:  # a ragged list, say: the general path names it
+        return None
+    flat = a.ravel().tolist()
+    if not flat or not all(isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_)) for v in flat):
+        return None
+    bad = next((v for v in flat if not 0 <= int(v) <= 2**64 - 1), None)
+    if bad is not None:
+        raise ValueError(f"{name}: seeds are whole numbers from 0 to 2**64 - 1, not {bad}")
+    return np.array([int(v) for v in flat], dtype=np.uint64).reshape(a.shape)
+
+
+def _array(value, name: str, dtype, ndim: int) -> np.ndarray:
+    exact = _seeds_from_ints(value, name) if np.dtype(dtype) == np.uint64 else None
+    try:
+        a = exact if exact is not None else np.asarray(value)
     except Exception as e:  # a ragged list, say
         raise ValueError(f"{name}: not an array of numbers: {e}") from None
     if a.ndim == ndim - 1 and ndim == 2:
@@ -94,7 +119,7 @@ def _array(value, name: str, dtype, ndim: int) -> np.ndarray:
         raise ValueError(f"{name}: holds {a.dtype} values, not numbers")
     if np.dtype(dtype) == np.uint64 and a.dtype != np.uint64:
         if not np.issubdtype(a.dtype, np.integer):
-            raise ValueError(f"{name}: seeds are whole numbers, not {a.dtype}")
+            raise ValueError(f"{name}: seeds are whole numbers, not {a.dtype}: {_AS_UINT64}")
         if a.size and a.min() < 0:
             raise ValueError(f"{name}: seeds are whole numbers from 0 to 2**64 - 1, not {a.min()}")
     return np.ascontiguousarray(a, dtype=dtype)

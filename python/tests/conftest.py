@@ -10,7 +10,21 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 
 
-def _binary() -> Path:
+def pytest_sessionfinish(session, exitstatus):
+    """Under SHEEPDOG_NO_SKIP=1 (as `.ci/run` sets) a skipped test fails the run, so that CI
+    runs everything."""
+    if os.environ.get("SHEEPDOG_NO_SKIP", "") in ("", "0"):
+        return
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    skipped = reporter.stats.get("skipped", []) if reporter else []
+    if skipped:
+        for report in skipped:
+            print(f"\nSKIPPED {report.nodeid}: {report.longrepr}, and SHEEPDOG_NO_SKIP is set")
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED
+
+
+def binary() -> Path:
+    """The `sheepdog` command the tests hold the package to."""
     given = os.environ.get("SHEEPDOG_BIN")
     if given:
         return Path(given)
@@ -29,11 +43,11 @@ def _binary() -> Path:
 @pytest.fixture(scope="session")
 def cli():
     """Runs `sheepdog ARGS` and returns its standard output; a failure fails the test."""
-    binary = _binary()
+    binary_path = binary()
 
     def run(*args, check=True):
         done = subprocess.run(
-            [str(binary), *map(str, args)],
+            [str(binary_path), *map(str, args)],
             cwd=REPO,
             capture_output=True,
             text=True,

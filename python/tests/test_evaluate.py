@@ -71,3 +71,16 @@ def test_a_scene_file_and_a_perturbation_file_load(tmp_path):
     with pytest.raises(ValueError, match=r"^name: .* holds \d+ perturbations: name one of nominal"):
         scene.with_perturbation(path)
     assert scene.with_perturbation(path, name="stop-2").perturbation == "stop-2"
+
+def test_seeds_as_python_ints_are_exact_above_2_to_the_63(cli_json):
+    # What json.loads of `sheepdog evaluate --json` gives: Python ints, some of them past
+    # 2**63, which numpy alone would make float64. Seed 11's trial seeds hold both kinds.
+    theirs = cli_json("evaluate", "--scene", "easy", "--controller", "herder", "--seed", 11, "--trials", 6)
+    seeds = theirs["trial_seeds"]
+    assert min(seeds) < 2**63 <= max(seeds), "the seeds straddle 2**63"
+    ours = sheepdog.evaluate(SCENE, controller="herder", seeds=seeds)
+    same_as_cli(ours, 0, theirs)
+    with pytest.raises(ValueError, match="seeds are whole numbers, not float64: pass Python ints"):
+        sheepdog.evaluate(SCENE, controller="herder", seeds=[float(s) for s in seeds])
+    with pytest.raises(ValueError, match="from 0 to 2\\*\\*64 - 1, not 18446744073709551616"):
+        sheepdog.evaluate(SCENE, controller="herder", seeds=[2**64, 1])

@@ -100,9 +100,18 @@ pub fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
         .install(f)
 }
 
+/// The variable under which no test may skip: `.ci/run` sets it, so that CI runs everything.
+pub const NO_SKIP: &str = "SHEEPDOG_NO_SKIP";
+
 /// Says, where `cargo test` shows it (straight to standard error, not through the captured
-/// `eprintln!`), that a test could not run here and why. The test then returns.
-pub fn skipped(test: &str, why: &str) {
+/// `eprintln!`), that a test could not run here and why, in one line of the same form for
+/// every optional part: `SKIPPED <test>: needs <what> (<why>)`. The test then returns.
+/// Under `SHEEPDOG_NO_SKIP=1` it fails instead.
+pub fn skipped(test: &str, needs: &str, why: &str) {
     use std::io::Write;
-    let _ = writeln!(std::io::stderr(), "SKIPPED {test}: {why}");
+    let line = format!("SKIPPED {test}: needs {needs} ({why})");
+    if std::env::var_os(NO_SKIP).is_some_and(|v| !v.is_empty() && v != "0") {
+        panic!("{line}, and {NO_SKIP} is set: nothing may skip");
+    }
+    let _ = writeln!(std::io::stderr(), "{line}");
 }

@@ -59,6 +59,7 @@ fn a_study_on_a_real_slurm_cluster_is_the_local_batch_bit_for_bit() {
         Err(why) => {
             skipped(
                 "a_study_on_a_real_slurm_cluster_is_the_local_batch_bit_for_bit",
+                "Slurm and munge, run as root",
                 &why,
             );
             return;
