@@ -12,6 +12,7 @@ use crate::sim::environment::Training;
 use crate::sim::network::{GENES, Weights, random_weights};
 use crate::sim::perturbation::Perturbation;
 use crate::sim::rng::{Rng, derive_seed};
+use crate::sim::streams;
 use crate::sim::{Scene, Simulator, Swarm};
 use bevy::prelude::*;
 
@@ -120,8 +121,6 @@ fn random_swarm(seed: u64) -> Weights {
 /// Dogs and sheep alike.
 type AgentFilter = Or<(With<Dog>, With<Sheep>)>;
 
-const FRESH_SEEDS: u64 = 0x7368_6f77; // "show"
-
 pub fn keep_showing(
     mut commands: Commands,
     mut showing: ResMut<Showing>,
@@ -161,7 +160,7 @@ pub fn keep_showing(
     let dogs = scene.dogs.count as usize;
     let n = showing.replays;
     showing.replays += 1;
-    let fresh = derive_seed(FRESH_SEEDS, &[n]);
+    let fresh = derive_seed(streams::SHOW, &[n]);
     let picked = match &showing.mode {
         ShowMode::Elite(e) => Some((e.as_ref().clone(), true)),
         ShowMode::FollowBest => view.best().map(|e| (e.clone(), false)),

@@ -13,6 +13,7 @@ use sheepdog::sim::baseline::Baseline;
 use sheepdog::sim::network::{Weights, random_weights};
 use sheepdog::sim::perturbation::PerturbedScene;
 use sheepdog::sim::rng::{Rng, derive_seed};
+use sheepdog::sim::streams;
 use sheepdog::sim::{Simulator, Team};
 use std::path::PathBuf;
 
@@ -61,9 +62,6 @@ pub struct Args {
     animation: AnimationArgs,
 }
 
-/// The stream random genomes are drawn from, apart from the trials' streams.
-const RANDOM_GENOME_STREAM: u64 = 0x6765_6e6f_6d65; // "genome"
-
 pub fn run(args: Args) -> Result<()> {
     let scene = load_named_scene(&args.scene.to_string_lossy())?;
     let dogs = scene.dogs.count as usize;
@@ -75,7 +73,7 @@ pub fn run(args: Args) -> Result<()> {
         (Some(path), _) => load_genome(path, dogs)?,
         (None, Some(_)) => Vec::new(),
         (None, None) => {
-            let mut rng = Rng::new(derive_seed(args.seed, &[RANDOM_GENOME_STREAM]));
+            let mut rng = Rng::new(derive_seed(args.seed, &[streams::GENOME]));
             vec![random_weights(&mut rng)]
         }
     };

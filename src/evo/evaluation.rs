@@ -6,19 +6,14 @@
 
 use crate::sim::environment::{EnvironmentGrid, Training, TrialScenes};
 use crate::sim::rng::derive_seed;
+use crate::sim::streams;
 use crate::sim::{Descriptors, Simulator, Team, TrialOutcome};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Distinguishes trial seeds from the other streams derived from a master seed.
-const TRIAL_STREAM: u64 = 0x7472_6961_6c73; // "trials"
-
-/// Distinguishes the trial seeds of randomised training with common environments.
-const COMMON_TRIAL_STREAM: u64 = 0x636f_6d6d_6f6e_7472; // "commontr"
-
 /// The seed of trial `trial` of individual `individual` in generation `generation`.
 pub fn trial_seed(master: u64, generation: u64, individual: u64, trial: u64) -> u64 {
-    derive_seed(master, &[TRIAL_STREAM, generation, individual, trial])
+    derive_seed(master, &[streams::TRIALS, generation, individual, trial])
 }
 
 /// Under randomised training with common environments in `grid` (docs/MODEL.md §19): the
@@ -39,7 +34,7 @@ pub fn common_trial_seed(
         0 => trial_seed(master, generation, individual, trial),
         _ => derive_seed(
             master,
-            &[COMMON_TRIAL_STREAM, generation, individual, trial, j],
+            &[streams::COMMON_TRIALS, generation, individual, trial, j],
         ),
     })
 }

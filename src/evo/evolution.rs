@@ -18,10 +18,8 @@ use super::setup::Setup;
 use crate::sim::Team;
 use crate::sim::network::Weights;
 use crate::sim::rng::{Rng, derive_seed};
+use crate::sim::streams;
 use serde::{Deserialize, Serialize};
-
-/// Distinguishes the operators' stream from the trials' streams of a master seed.
-const OPERATOR_STREAM: u64 = 0x6f70_6572_6174_6f72; // "operator"
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evolution {
@@ -41,7 +39,7 @@ impl Evolution {
         Evolution {
             generation: 0,
             evaluations: 0,
-            rng: Rng::new(derive_seed(setup.seed, &[OPERATOR_STREAM])),
+            rng: Rng::new(derive_seed(setup.seed, &[streams::OPERATOR])),
             population: Vec::new(),
             archive: setup.empty_archive(),
         }

@@ -12,12 +12,10 @@ use super::evaluation::Evaluation;
 use crate::sim::Descriptors;
 use crate::sim::environment::EnvironmentGrid;
 use crate::sim::rng::derive_seed;
+use crate::sim::streams;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
-
-/// Distinguishes re-evaluation seeds from the other streams derived from a master seed.
-const RESAMPLE_STREAM: u64 = 0x7265_7361_6d70_6c65; // "resample"
 
 /// How a MAP-Elites run treats noisy evaluations.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -89,11 +87,8 @@ impl FromStr for Resampling {
 /// whose first trial had the seed `first`: a trial seed (§8) names the individual and its
 /// generation, so no two individuals share a re-evaluation.
 pub fn resample_seed(master: u64, first: u64, round: u64, trial: u64) -> u64 {
-    derive_seed(master, &[RESAMPLE_STREAM, first, round, trial])
+    derive_seed(master, &[streams::RESAMPLE, first, round, trial])
 }
-
-/// Distinguishes re-evaluation seeds under randomised training with common environments.
-const COMMON_RESAMPLE_STREAM: u64 = 0x636f_6d6d_6f6e_7273; // "commonrs"
 
 /// Under randomised training with common environments in `grid`: the seed of trial `trial`
 /// of the `round`-th re-evaluation of the individual whose first trial had the seed
@@ -144,7 +139,7 @@ fn common_resample_candidate(
 ) -> impl Fn(u64) -> u64 {
     move |j| match j {
         0 => resample_seed(master, first, round, trial),
-        _ => derive_seed(master, &[COMMON_RESAMPLE_STREAM, first, round, trial, j]),
+        _ => derive_seed(master, &[streams::COMMON_RESAMPLES, first, round, trial, j]),
     }
 }
 

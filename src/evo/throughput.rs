@@ -5,6 +5,7 @@ use crate::sim::environment::TrialScenes;
 use crate::sim::network::{Weights, random_weights};
 use crate::sim::perturbation::PerturbedScene;
 use crate::sim::rng::{Rng, derive_seed};
+use crate::sim::streams;
 use crate::sim::{Scene, Simulator, Team, TrialOutcome};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
@@ -22,7 +23,7 @@ pub struct Throughput {
 /// The controller benchmarks drive every dog with: uniform weights from a fixed seed, so
 /// that every measurement simulates the same behaviour.
 pub fn benchmark_weights() -> Weights {
-    let mut rng = Rng::new(derive_seed(1, &[0x0062_656e_6368])); // "bench"
+    let mut rng = Rng::new(derive_seed(1, &[streams::BENCH]));
     random_weights(&mut rng)
 }
 

@@ -31,6 +31,7 @@ pub mod scene;
 pub mod sheep;
 pub mod simulator;
 pub mod step;
+pub mod streams;
 pub mod team;
 pub mod trial;
 pub mod world;

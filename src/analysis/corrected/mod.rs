@@ -21,6 +21,7 @@ use crate::experiment::ron_file::{FileError, Problem, read_ron};
 use crate::sim::environment::TrialScenes;
 use crate::sim::network::Weights;
 use crate::sim::rng::derive_seed;
+use crate::sim::streams;
 use crate::sim::{SIMULATION_VERSION, Team};
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
@@ -32,13 +33,10 @@ pub const FILE: &str = "corrected.ron";
 /// Re-evaluation trials per candidate unless a study or the command says otherwise.
 pub const DEFAULT_TRIALS: u32 = crate::experiment::study_file::DEFAULT_CORRECTED_TRIALS;
 
-/// Distinguishes the corrected metrics' trials from every other stream of a run's seed.
-const CORRECTED_STREAM: u64 = 0x636f_7272_6563_7464; // "correctd"
-
 /// The seed of re-evaluation trial `t` of a run of master seed `master`: the same trials
 /// for every candidate of the run, so that their means are compared on the same starts.
 pub fn corrected_seed(master: u64, t: u32) -> u64 {
-    derive_seed(master, &[CORRECTED_STREAM, t as u64])
+    derive_seed(master, &[streams::CORRECTED, t as u64])
 }
 
 /// The seeds of a run's re-evaluation trials.

@@ -13,12 +13,10 @@ use crate::sim::Scene;
 use crate::sim::environment::EnvironmentGrid;
 use crate::sim::perturbation::PerturbedScene;
 use crate::sim::rng::derive_seed;
+use crate::sim::streams;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-
-/// Tags the seeds of the grid rule's selection trials.
-const CHAMPION_STREAM: u64 = 0x6368_616d_7069_6f6e; // "champion"
 
 /// How the champion is chosen: a measurement's settings hold it, since it bears on every
 /// row.
@@ -165,7 +163,7 @@ impl ChampionSettings {
 /// grid): the same trials for every candidate, run and perturbation, and none a test or
 /// search trial (docs/MODEL.md §15).
 pub fn selection_seed(master: u64, environment: usize, j: u64) -> u64 {
-    derive_seed(master, &[CHAMPION_STREAM, environment as u64, j])
+    derive_seed(master, &[streams::CHAMPION, environment as u64, j])
 }
 
 /// The indices of the `k` highest of `fitness`, highest first; of equals the earlier

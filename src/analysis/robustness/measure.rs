@@ -18,16 +18,8 @@ use crate::sim::Team;
 use crate::sim::baseline::Baseline;
 use crate::sim::perturbation::{Perturbation, PerturbedScene};
 use crate::sim::rng::{derive_seed, mix};
+use crate::sim::streams;
 use rayon::prelude::*;
-
-/// Tags the test trials' seeds.
-const TEST_STREAM: u64 = 0x0074_6573_7474_7269; // "testtri"
-/// Tags the recovery searches' seeds.
-const SEARCH_STREAM: u64 = 0x0073_6561_7263_6868; // "searchh"
-/// Tags the races' seeds.
-const RACING_STREAM: u64 = 0x7261_6369_6e67_7472; // "racingtr"
-/// Tags the oracle's selection trials' seeds.
-const ORACLE_STREAM: u64 = 0x6f72_6163_6c65_7365; // "oraclese"
 
 /// The oracle's selection trials per candidate unless asked otherwise.
 pub const DEFAULT_ORACLE_TRIALS: u32 = 30;
@@ -35,7 +27,7 @@ pub const DEFAULT_ORACLE_TRIALS: u32 = 30;
 /// The seed of test trial `t`: the same trials for every run and perturbation, so that
 /// their means are paired (common random numbers).
 pub fn test_seed(master: u64, t: u32) -> u64 {
-    derive_seed(master, &[TEST_STREAM, t as u64])
+    derive_seed(master, &[streams::TEST_TRIALS, t as u64])
 }
 
 /// The seed of trial `t` of the `k`-th evaluation of the search for `experiment`'s run
@@ -51,7 +43,7 @@ pub fn search_seed(
     derive_seed(
         master,
         &[
-            SEARCH_STREAM,
+            streams::SEARCH,
             name_hash(experiment),
             run as u64,
             name_hash(perturbation),
@@ -74,7 +66,7 @@ pub fn racing_seed(
     derive_seed(
         master,
         &[
-            RACING_STREAM,
+            streams::RACING,
             name_hash(experiment),
             run as u64,
             name_hash(perturbation),
@@ -87,7 +79,7 @@ pub fn racing_seed(
 /// The seed of the oracle's selection trial `t`: the same for every candidate, run and
 /// perturbation, and neither a test nor a search trial.
 pub fn oracle_seed(master: u64, t: u32) -> u64 {
-    derive_seed(master, &[ORACLE_STREAM, t as u64])
+    derive_seed(master, &[streams::ORACLE, t as u64])
 }
 
 /// A name as a number for seed paths (FNV-1a, then mixed).

@@ -6,13 +6,8 @@
 use crate::sim::perturbation::{Perturbation, TimedChange, naming_problems};
 use crate::sim::rng::{Rng, derive_seed};
 use crate::sim::scene::{FieldProblem, Scene};
+use crate::sim::streams;
 use serde::{Deserialize, Serialize};
-
-/// Distinguishes the environment draw from the other streams of a trial's seed.
-pub(super) const ENVIRONMENT_STREAM: u64 = 0x0065_6e76_6972_6f6e; // "environ"
-/// Distinguishes the order of a generation's common environments from the other streams of
-/// a master seed.
-const COMMON_STREAM: u64 = 0x636f_6d6d_6f6e_656e; // "commonen"
 
 /// The most environments a grid may hold (the product of its dimensions' levels): 4⁶, the
 /// grid of the QED study's swarm tasks.
@@ -198,7 +193,7 @@ impl EnvironmentGrid {
     /// The environment of the trial with seed `seed`: one level per dimension, in
     /// dimension order, each uniform, from the stream derive_seed(seed, ["environ"]).
     pub fn draw(&self, seed: u64) -> Vec<u32> {
-        let mut rng = Rng::new(derive_seed(seed, &[ENVIRONMENT_STREAM]));
+        let mut rng = Rng::new(derive_seed(seed, &[streams::ENVIRON]));
         self.dimensions
             .iter()
             .map(|d| rng.below(d.levels.len() as u64) as u32)
@@ -213,7 +208,10 @@ impl EnvironmentGrid {
     /// evaluation of n trials or fewer never meets an environment twice.
     pub fn common_environment(&self, master: u64, generation: u64, trial: u64) -> Vec<u32> {
         let n = self.count();
-        let mut rng = Rng::new(derive_seed(master, &[COMMON_STREAM, generation, trial / n]));
+        let mut rng = Rng::new(derive_seed(
+            master,
+            &[streams::COMMON_ENVIRONMENTS, generation, trial / n],
+        ));
         let mut order: Vec<u64> = (0..n).collect();
         for i in (1..n as usize).rev() {
             let j = rng.below(i as u64 + 1) as usize;

@@ -1,4 +1,3 @@
-use super::grid::ENVIRONMENT_STREAM;
 use super::*;
 use crate::sim::Team;
 use crate::sim::network::random_weights;
@@ -6,6 +5,7 @@ use crate::sim::perturbation::{Change, PerturbedScene};
 use crate::sim::perturbation::{Perturbation, TimedChange};
 use crate::sim::rng::{Rng, derive_seed};
 use crate::sim::scene::Scene;
+use crate::sim::streams::ENVIRON;
 use crate::sim::test_support::easy_scene;
 
 fn level(name: &str, changes: Vec<TimedChange>) -> Perturbation {
@@ -84,7 +84,7 @@ fn an_environment_is_its_levels_changes_in_dimension_order() {
 fn the_draw_is_the_seeds_own_and_every_level_is_equally_likely() {
     let g = grid();
     // The stream is derive_seed(seed, ["environ"]), one below() per dimension in order.
-    let mut rng = Rng::new(derive_seed(41, &[ENVIRONMENT_STREAM]));
+    let mut rng = Rng::new(derive_seed(41, &[ENVIRON]));
     let by_hand = vec![rng.below(3) as u32, rng.below(2) as u32];
     assert_eq!(g.draw(41), by_hand);
     assert_eq!(g.draw(41), g.draw(41));

@@ -12,14 +12,12 @@ use crate::sim::network::{INPUTS, InputLanes};
 use crate::sim::rng::{Rng, derive_seed};
 use crate::sim::scene::Scene;
 use crate::sim::simulator::Simulator;
+use crate::sim::streams;
 use crate::sim::world::World;
-
-/// Tags the perturbation streams among those derived from a trial's seed.
-const PERTURBATION_STREAM: u64 = 0x0070_6572_7475_7262; // "perturb"
 
 /// The seed of change `k`'s stream in the trial of seed `trial_seed`.
 pub fn change_seed(trial_seed: u64, k: usize) -> u64 {
-    derive_seed(trial_seed, &[PERTURBATION_STREAM, k as u64])
+    derive_seed(trial_seed, &[streams::PERTURB, k as u64])
 }
 
 /// The `count` dogs of `dogs` a change strikes: the first `count` of a partial
