@@ -663,3 +663,22 @@ fn a_long_file_says_why_it_is_long() {
         unexplained.join("\n  ")
     );
 }
+
+#[test]
+fn the_architecture_page_lists_the_folders_in_the_order_of_the_layers() {
+    let page = std::fs::read_to_string(root().join("docs/architecture.md")).unwrap();
+    // Its layout's entries: lines "- `src/<folder>/`: what it holds".
+    let listed: Vec<&str> = page
+        .lines()
+        .filter_map(|l| l.strip_prefix("- `src/"))
+        .filter_map(|l| l.split_once("`:").map(|(folder, _)| folder))
+        .collect();
+    let layers: Vec<&str> = LAYERS
+        .iter()
+        .map(|(dir, _)| dir.strip_prefix("src/").unwrap())
+        .collect();
+    assert_eq!(
+        listed, layers,
+        "docs/architecture.md's layout lists src/'s folders bottom up, as tests/layering.rs's LAYERS ranks them"
+    );
+}
