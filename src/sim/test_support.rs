@@ -10,14 +10,15 @@ use super::world::{Agents, World};
 /// Whether a comparison of the AVX2 build with the baseline one can be made: false, said
 /// straight to standard error (which `cargo test` shows uncaptured), on an x86-64
 /// processor without AVX2, where both builds are the baseline (the golden pins still hold
-/// either build to the same bits).
+/// either build to the same bits). Hardware is not an optional part one can install, so
+/// `SHEEPDOG_NO_SKIP` does not make this one fail.
 pub fn has_avx2_build() -> bool {
     #[cfg(target_arch = "x86_64")]
     if !std::arch::is_x86_feature_detected!("avx2") {
         use std::io::Write;
         let _ = writeln!(
             std::io::stderr(),
-            "SKIPPED the AVX2 comparison: this processor has no AVX2, so there is no AVX2 build to compare"
+            "SKIPPED the AVX2 comparison: needs a processor with AVX2 (this one has none, so there is no AVX2 build to compare)"
         );
         return false;
     }
