@@ -6,7 +6,9 @@ mod common;
 
 use common::files::forge_final_population;
 use common::setup::{experiment, run_experiment};
-use sheepdog::analysis::robustness::champion::{ChampionRule, ChampionSettings, selection_seed};
+use sheepdog::analysis::measure::robustness::champion::{
+    ChampionRule, ChampionSettings, selection_seed,
+};
 use sheepdog::analysis::runs::MeasuredRun;
 use sheepdog::evo::{Algorithm, Genome, Individual, trial_seed};
 use sheepdog::experiment::environment_file::load_environments;

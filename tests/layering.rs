@@ -1,6 +1,7 @@
 //! The house keeps its plan: no file of `src` imports a file that imports it, by any
-//! chain (no import circle), and no source file is over 500 lines unless its opening
-//! comment says why it is long.
+//! chain (no import circle); inside a folder, no two of its files or subfolders import each
+//! other, even through others (a folder's parts rest one on another); and no source file is
+//! over 500 lines unless its opening comment says why it is long.
 //!
 //! An import is a `use` of the crate's own code (`crate::…`, `super::…`, `self::…`, a child
 //! module, or `sheepdog::…` from the binary) or such a path written inline, outside the
@@ -530,6 +531,73 @@ fn no_file_of_src_imports_a_file_that_imports_it() {
         }
     }
     assert!(found.is_empty(), "import circles in src:\n{report}");
+}
+
+/// `graph` seen from inside `folder`: a node per file or subfolder of it, and an edge from
+/// one to another where a file under the first imports a file under the second (with the
+/// importing file beside each path, for the report).
+fn children_graph(
+    graph: &BTreeMap<PathBuf, BTreeMap<PathBuf, BTreeSet<String>>>,
+    folder: &Path,
+) -> BTreeMap<PathBuf, BTreeMap<PathBuf, BTreeSet<String>>> {
+    let child = |file: &Path| -> Option<PathBuf> {
+        let first = file.strip_prefix(folder).ok()?.components().next()?;
+        Some(folder.join(first))
+    };
+    let name = |p: &Path| p.strip_prefix(root()).unwrap().display().to_string();
+    let mut children: BTreeMap<PathBuf, BTreeMap<PathBuf, BTreeSet<String>>> = BTreeMap::new();
+    for (a, edges) in graph {
+        let Some(from) = child(a) else { continue };
+        let out = children.entry(from.clone()).or_default();
+        for (b, paths) in edges {
+            if let Some(to) = child(b).filter(|to| *to != from) {
+                let by = paths.iter().map(|p| format!("{} uses {p}", name(a)));
+                out.entry(to).or_default().extend(by);
+            }
+        }
+    }
+    children
+}
+
+#[test]
+fn inside_a_folder_no_two_of_its_files_or_subfolders_import_each_other() {
+    let tree = Tree {
+        src: root().join("src"),
+    };
+    let graph = import_graph(&tree);
+    let mut folders: BTreeSet<PathBuf> = BTreeSet::new();
+    for file in graph.keys() {
+        let mut dir = file.parent();
+        while let Some(d) = dir.filter(|d| d.starts_with(&tree.src)) {
+            folders.insert(d.to_path_buf());
+            dir = d.parent();
+        }
+    }
+    let name = |p: &PathBuf| p.strip_prefix(root()).unwrap().display().to_string();
+    let mut report = String::new();
+    for folder in &folders {
+        let children = children_graph(&graph, folder);
+        for circle in circles(&children) {
+            let names: Vec<String> = circle.iter().map(name).collect();
+            report += &format!("in {}: {}\n", name(folder), names.join(" <-> "));
+            for a in &circle {
+                for (b, by) in &children[a] {
+                    if circle.contains(b) {
+                        report += &format!(
+                            "  {} -> {}: {}\n",
+                            name(a),
+                            name(b),
+                            by.iter().next().unwrap()
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        report.is_empty(),
+        "folders whose parts import each other:\n{report}"
+    );
 }
 
 /// The folders of `src` from the bottom up: a file imports only from its own folder's rank

@@ -5,7 +5,7 @@ mod common;
 
 use common::files::{metrics_without_time, read};
 use common::setup::{in_pool, resuming, run_experiment, stopping_after};
-use sheepdog::analysis::corrected::{self, Outcome, corrected_seeds};
+use sheepdog::analysis::measure::corrected::{self, Outcome, corrected_seeds};
 use sheepdog::analysis::runs::MeasuredRun;
 use sheepdog::evo::resampling::resample_seed;
 use sheepdog::evo::{Algorithm, Archive, Resampling, trial_seed};

@@ -11,7 +11,7 @@ use common::files::{in_crate, metrics_without_time, read};
 use common::setup::{experiment, resuming, run_experiment, shipped_scene, stopping_after};
 use common::spawn::{assert_refused, printed, run, run_ok, sheepdog};
 use common::started::killed_after_first_checkpoint;
-use sheepdog::analysis::corrected::correct;
+use sheepdog::analysis::measure::corrected::correct;
 use sheepdog::analysis::runs::MeasuredRun;
 use sheepdog::evo::{Algorithm, Archive, Resampling};
 use sheepdog::experiment::environment_file::load_environments;

@@ -5,10 +5,10 @@
 mod common;
 
 use common::setup::{champion, experiment, shipped_path};
-use sheepdog::analysis::robustness::champion::ChampionSettings;
-use sheepdog::analysis::robustness::measure::Measure;
-use sheepdog::analysis::robustness::recovery::space::SearchSpace;
-use sheepdog::analysis::robustness::recovery::{SearchKind, SearchSettings};
+use sheepdog::analysis::measure::robustness::champion::ChampionSettings;
+use sheepdog::analysis::measure::robustness::measure::Measure;
+use sheepdog::analysis::measure::robustness::recovery::space::SearchSpace;
+use sheepdog::analysis::measure::robustness::recovery::{SearchKind, SearchSettings};
 use sheepdog::analysis::runs::{Candidate, MeasuredRun};
 use sheepdog::evo::{Algorithm, Genome};
 use sheepdog::experiment::environment_file::load_environments;

@@ -6,9 +6,9 @@ mod common;
 use common::files::in_crate;
 use common::setup::stopping_after;
 use common::spawn::{run, run_ok, sheepdog};
-use sheepdog::analysis::results::{Metric, read_batch, read_metrics};
+use sheepdog::analysis::report::results::{Metric, read_batch, read_metrics};
+use sheepdog::analysis::report::write_report;
 use sheepdog::analysis::stats;
-use sheepdog::analysis::write_report;
 use sheepdog::experiment::run::metrics::MetricsRow;
 use sheepdog::experiment::study::batch::{
     BatchObserver, BatchOptions, PlannedRun, plan, run_batch,

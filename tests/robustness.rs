@@ -7,13 +7,13 @@ mod common;
 use common::files::forge_final_population;
 use common::setup::{experiment, in_pool, run_experiment, shipped_path};
 use common::spawn::{assert_refused, output, run_ok, sheepdog};
-use sheepdog::analysis::robustness::champion::ChampionSettings;
-use sheepdog::analysis::robustness::measure::{Measure, test_seed};
-use sheepdog::analysis::robustness::recovery::SearchSettings;
-use sheepdog::analysis::robustness::table::{
+use sheepdog::analysis::measure::robustness::champion::ChampionSettings;
+use sheepdog::analysis::measure::robustness::measure::{Measure, test_seed};
+use sheepdog::analysis::measure::robustness::recovery::SearchSettings;
+use sheepdog::analysis::measure::robustness::table::{
     BASELINES_CSV, CSV, Row, read_baseline_rows, read_rows,
 };
-use sheepdog::analysis::robustness::{Observer, Summary, measure};
+use sheepdog::analysis::measure::robustness::{Observer, Summary, measure};
 use sheepdog::analysis::runs::MeasuredRun;
 use sheepdog::evo::{Algorithm, Genome, Individual, trial_seed};
 use sheepdog::experiment::baseline_file::load_baselines;
@@ -289,7 +289,8 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
         "and nothing is lost"
     );
     // A report over the study has the section and its figure.
-    let report = sheepdog::analysis::write_report(&study, &dir.path().join("report")).unwrap();
+    let report =
+        sheepdog::analysis::report::write_report(&study, &dir.path().join("report")).unwrap();
     let md = std::fs::read_to_string(&report.markdown).unwrap();
     assert!(
         md.contains("## Robustness") && md.contains("robustness-easy.png"),
@@ -304,7 +305,7 @@ fn a_stopped_measurement_resumes_to_the_same_rows_and_other_settings_are_refused
     );
     assert!(dir.path().join("report/robustness-easy.png").exists());
     // The perturbation of largest mean fault impact, its fault and recovery side by side.
-    let rows = sheepdog::analysis::robustness::table::read_rows(&csv).unwrap();
+    let rows = sheepdog::analysis::measure::robustness::table::read_rows(&csv).unwrap();
     let impact = |name: &str| {
         let mine: Vec<f64> = rows
             .iter()

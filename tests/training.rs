@@ -8,7 +8,7 @@ use common::evolve::evolve;
 use common::files::{in_crate, metrics_without_time, read};
 use common::setup::{experiment, resuming, run_experiment, shipped_scene, stopping_after};
 use common::spawn::{assert_refused, printed, run, run_ok, sheepdog};
-use sheepdog::analysis::robustness::table::read_rows;
+use sheepdog::analysis::measure::robustness::table::read_rows;
 use sheepdog::evo::{Algorithm, Resampling};
 use sheepdog::experiment::environment_file::load_environments;
 use sheepdog::experiment::perturbation_file::load_perturbations;

@@ -316,3 +316,12 @@ impl MeasuredRun {
         best
     }
 }
+
+/// The difficulties in the study's order, then any others by name.
+pub fn difficulty_rank(name: &str) -> (usize, String) {
+    let known = ["easy", "medium", "difficult"];
+    (
+        known.iter().position(|k| *k == name).unwrap_or(known.len()),
+        name.to_string(),
+    )
+}

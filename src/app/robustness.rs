@@ -6,8 +6,8 @@
 
 use super::compare::{CompareWith, Comparison, Pinned};
 use super::showing::{Case, ShowMode, Showing};
-use crate::analysis::robustness::measure::test_seed;
-use crate::analysis::robustness::table::{CSV, Row, read_rows, read_settings};
+use crate::analysis::measure::robustness::measure::test_seed;
+use crate::analysis::measure::robustness::table::{CSV, Row, read_rows, read_settings};
 use crate::analysis::runs::MeasuredRun;
 use crate::evo::genome::Genome;
 use crate::sim::Swarm;

@@ -2,10 +2,10 @@
 
 use super::progress::{RunBar, StudyBar};
 use anyhow::{Result, bail};
-use sheepdog::analysis::corrected::{self, Outcome};
-use sheepdog::analysis::robustness::measure::Measure;
-use sheepdog::analysis::robustness::table::CSV;
-use sheepdog::analysis::robustness::{RunRows, measure_one};
+use sheepdog::analysis::measure::corrected::{self, Outcome};
+use sheepdog::analysis::measure::robustness::measure::Measure;
+use sheepdog::analysis::measure::robustness::table::CSV;
+use sheepdog::analysis::measure::robustness::{RunRows, measure_one};
 use sheepdog::analysis::runs::version_warning;
 use sheepdog::evo::Evolution;
 use sheepdog::experiment::baseline_file::load_baselines;

@@ -2,7 +2,7 @@
 //! and re-inserted into an empty grid, the corrected metrics (docs/MODEL.md §18).
 
 use anyhow::{Result, bail};
-use sheepdog::analysis::corrected::{self, CorrectedMetrics, DEFAULT_TRIALS, Outcome};
+use sheepdog::analysis::measure::corrected::{self, CorrectedMetrics, DEFAULT_TRIALS, Outcome};
 use sheepdog::analysis::runs::{find_runs, version_warning};
 use sheepdog::experiment::run::metrics::{METRICS, read_metrics};
 use std::path::{Path, PathBuf};

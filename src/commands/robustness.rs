@@ -3,13 +3,13 @@
 
 use anyhow::{Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
-use sheepdog::analysis::robustness::champion::{
+use sheepdog::analysis::measure::robustness::champion::{
     ChampionRule, ChampionSettings, DEFAULT_CANDIDATES, DEFAULT_TRIALS, champion_settings,
 };
-use sheepdog::analysis::robustness::measure::{DEFAULT_ORACLE_TRIALS, Measure};
-use sheepdog::analysis::robustness::recovery::{SearchKind, SearchSettings};
-use sheepdog::analysis::robustness::table::{BaselineRow, Row};
-use sheepdog::analysis::robustness::{Observer, measure};
+use sheepdog::analysis::measure::robustness::measure::{DEFAULT_ORACLE_TRIALS, Measure};
+use sheepdog::analysis::measure::robustness::recovery::{SearchKind, SearchSettings};
+use sheepdog::analysis::measure::robustness::table::{BaselineRow, Row};
+use sheepdog::analysis::measure::robustness::{Observer, measure};
 use sheepdog::analysis::runs::{MeasuredRun, find_runs, version_warning};
 use sheepdog::experiment::RunDir;
 use sheepdog::experiment::baseline_file::load_baselines;

@@ -2,7 +2,7 @@
 
 use super::slurm_tools::{queued, tool_output};
 use anyhow::{Context, Result, bail};
-use sheepdog::analysis::measured::Measurements;
+use sheepdog::analysis::measure::measured::Measurements;
 use sheepdog::experiment::atomic::write_atomic;
 use sheepdog::experiment::load_study;
 use sheepdog::experiment::run::dir::RunStatus;

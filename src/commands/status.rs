@@ -4,7 +4,7 @@
 
 use anyhow::Result;
 use serde::Serialize;
-use sheepdog::analysis::measured::{Measured, Measurements};
+use sheepdog::analysis::measure::measured::{Measured, Measurements};
 use sheepdog::experiment::study::plan::load_plan;
 use sheepdog::experiment::study::slurm::scripts::slurm_dir;
 use sheepdog::experiment::study::slurm::submission::{RecordedJob, recorded_jobs};

@@ -1,5 +1,5 @@
 //! The rule by which the robustness measurement chooses a run's champion (docs/MODEL.md
-//! §15), as a study file and the command line name it; `analysis::robustness::champion`
+//! §15), as a study file and the command line name it; `analysis::measure::robustness::champion`
 //! applies it.
 
 use serde::{Deserialize, Serialize};

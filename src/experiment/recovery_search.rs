@@ -1,5 +1,5 @@
 //! Which search the robustness measurement recovers with (docs/MODEL.md §15), as a study
-//! file and the command line name it; `analysis::robustness::recovery` runs it.
+//! file and the command line name it; `analysis::measure::robustness::recovery` runs it.
 
 use serde::{Deserialize, Serialize};
 use std::fmt;

@@ -2,8 +2,8 @@
 //! test trials of each difficulty, for the report's table 5.6 and max-fitness figures,
 //! and under each perturbation, for its robustness section.
 
-use super::robustness::measure::{mean_score, test_seed};
-use super::robustness::table::BaselineRow;
+use super::measure::{mean_score, test_seed};
+use super::table::BaselineRow;
 use crate::sim::Scene;
 use crate::sim::baseline::Baseline;
 use crate::sim::perturbation::{Perturbation, PerturbedScene};

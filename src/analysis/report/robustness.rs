@@ -3,13 +3,13 @@
 //! as box plots, per-perturbation means, the same pairwise tests as the rest of the
 //! report, and what the numbers say about diversity and robustness.
 
-use super::table::{BaselineRow, MeasureSettings, Row, rows_by_run};
-use crate::analysis::plots::{BoxPanel, box_figure};
-use crate::analysis::results::{Metric, ordered_difficulties, ordered_variants};
-use crate::analysis::stats;
-use crate::analysis::tables::{
+use super::plots::{BoxPanel, box_figure};
+use super::results::{Metric, ordered_difficulties, ordered_variants};
+use super::tables::{
     Pairing, TableSpec, TestRow, comparison_markdown, comparison_tables, mean_text, table_rows_of,
 };
+use crate::analysis::measure::robustness::table::{BaselineRow, MeasureSettings, Row, rows_by_run};
+use crate::analysis::stats;
 use crate::evo::{Algorithm, Variant};
 use anyhow::Result;
 use std::fmt::Write;

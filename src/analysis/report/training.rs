@@ -3,13 +3,11 @@
 //! trained in (held in) and on those none was (held out), with the tests of the rest of
 //! the report and what the numbers say.
 
-use super::report::VariantFigure;
-use super::table::{MeasureSettings, Row, rows_by_run};
-use crate::analysis::results::{Metric, ordered_difficulties, ordered_variants};
+use super::results::{Metric, ordered_difficulties, ordered_variants};
+use super::robustness::VariantFigure;
+use super::tables::{Pairing, TableSpec, TestRow, comparison_markdown, mean_text, table_rows_of};
+use crate::analysis::measure::robustness::table::{MeasureSettings, Row, rows_by_run};
 use crate::analysis::stats;
-use crate::analysis::tables::{
-    Pairing, TableSpec, TestRow, comparison_markdown, mean_text, table_rows_of,
-};
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::{Algorithm, Resampling, Variant};
 use crate::sim::environment::TrainingKind;

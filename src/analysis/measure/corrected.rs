@@ -6,12 +6,10 @@
 //! Cully) calls these the corrected metrics.
 //!
 //! Each run's go to its own `corrected.ron`, written once the run is finished, so a study
-//! measured in pieces (a Slurm task per run) needs no merge. `report` is the report's
-//! section.
+//! measured in pieces (a Slurm task per run) needs no merge. The report's section is
+//! `analysis::report::corrected`.
 
-pub mod report;
-
-use super::runs::MeasuredRun;
+use crate::analysis::runs::MeasuredRun;
 use crate::evo::evaluation::{Evaluation, evaluate_all_in};
 use crate::evo::genome::team;
 use crate::evo::{Archive, Genome, Individual};

@@ -2,14 +2,14 @@
 //! REPORT.md holding every table and linking every figure.
 
 use super::animations::{champions_section, recovery_section};
-use super::baselines::{SEED, TRIALS, Yardstick, yardsticks};
 use super::plots::{archive_figure, trend_figure};
 use super::results::{BatchResults, Metric, read_batch};
-use super::runs::Scope;
 use super::tables::{
     beyond_thesis_tables, comparison_markdown, comparison_tables, ranking_markdown, table_rows,
     thesis_comparison_markdown,
 };
+use crate::analysis::measure::robustness::baselines::{SEED, TRIALS, Yardstick, yardsticks};
+use crate::analysis::runs::Scope;
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::axis_names::AxisNames;
 use crate::evo::{Algorithm, Variant};
@@ -138,7 +138,7 @@ pub fn write_report_with(results_dir: &Path, out: &Path, baselines: &[Baseline])
         results.scope == Scope::Study,
     ));
     md.push('\n');
-    match super::corrected::report::section(&results, out)? {
+    match super::corrected::section(&results, out)? {
         Some((section, mut written)) => {
             md.push_str(&section);
             figures.append(&mut written);
@@ -249,7 +249,7 @@ fn robustness_section(
     out: &Path,
     figures: &mut Vec<PathBuf>,
 ) -> Result<String> {
-    use super::robustness::table::{
+    use crate::analysis::measure::robustness::table::{
         BASELINES_CSV, CSV, read_baseline_rows, read_rows, read_settings,
     };
     let csv = results_dir.join(CSV);
@@ -280,9 +280,9 @@ fn robustness_section(
             .map_or(Variant::from(algorithm), |e| e.variant())
     };
     let (mut md, mut written) =
-        super::robustness::report::section(&rows, &baselines, &settings, out, &variant_of)?;
+        super::robustness::section(&rows, &baselines, &settings, out, &variant_of)?;
     figures.append(&mut written);
-    if let Some(realised) = super::robustness::realised::section(&rows, &settings, &variant_of) {
+    if let Some(realised) = super::realised::section(&rows, &settings, &variant_of) {
         md.push('\n');
         md.push_str(&realised);
     }
@@ -291,7 +291,7 @@ fn robustness_section(
     md.push_str(&recovery);
     figures.append(&mut written);
     if let Some((training, mut written)) =
-        super::robustness::training::section(&rows, &settings, out, &variant_of)?
+        super::training::section(&rows, &settings, out, &variant_of)?
     {
         md.push('\n');
         md.push_str(&training);

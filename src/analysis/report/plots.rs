@@ -1,9 +1,9 @@
 //! The study's figures as PNG: metric trends over generations (thesis figures 5.1, 5.3)
 //! and flattened solution archives (figures 5.2, 5.4).
 
-use super::baselines::Yardstick;
 use super::results::{BatchResults, ExperimentResults, Metric};
-use super::stats;
+use crate::analysis::measure::robustness::baselines::Yardstick;
+use crate::analysis::stats;
 use crate::evo::axis_names::AxisNames;
 use crate::evo::{Archive, Variant};
 use anyhow::{Result, anyhow};
@@ -18,7 +18,7 @@ const FONT: &str = "sans-serif";
 fn fonts() -> Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
-        let bytes: &'static [u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+        let bytes: &'static [u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
         plotters::style::register_font(FONT, FontStyle::Normal, bytes).is_ok()
     });
     if ok {
@@ -159,7 +159,7 @@ pub fn trend_figure(
                 .map_err(&err)?;
             continue;
         }
-        let names = super::baselines::names(yardsticks);
+        let names = crate::analysis::measure::robustness::baselines::names(yardsticks);
         for y in yardsticks {
             if !curves.iter().any(|(d, _)| *d == y.difficulty) {
                 continue;

@@ -3,25 +3,23 @@
 //! study this tool re-implements hypothesised that diversity buys robustness; this
 //! measures it.
 //!
-//! `measure` scores one run, `recovery` the searches, `table` the files it writes,
-//! `report` the report's section, `realised` its section on what recovery realises of
-//! the oracle, `training` its section on evolving for robustness.
+//! `measure` scores one run, `champion` chooses what it scores, `recovery` the searches,
+//! `table` the files it writes, `baselines` the hand-designed baselines measured beside the
+//! runs. The report's sections on it are in `analysis::report`.
 
+pub mod baselines;
 pub mod champion;
 pub mod measure;
-pub mod realised;
 pub mod recovery;
-pub mod report;
 pub mod table;
-pub mod training;
 
-use super::baselines::under_perturbations;
-use super::runs::{MeasuredRun, find_runs};
+use crate::analysis::runs::{MeasuredRun, find_runs};
 use crate::experiment::perturbation_file::load_perturbations;
 use crate::sim::SIMULATION_VERSION;
 use crate::sim::perturbation::Perturbation;
 use anyhow::Context;
 use anyhow::{Result, bail};
+use baselines::under_perturbations;
 use measure::Measure;
 use std::path::{Path, PathBuf};
 use table::{
@@ -234,7 +232,7 @@ pub fn measure(
             scenes.push(&r.experiment.scene);
         }
     }
-    scenes.sort_by_key(|s| crate::analysis::results::difficulty_rank(&s.name));
+    scenes.sort_by_key(|s| crate::analysis::runs::difficulty_rank(&s.name));
     let perturbations = load_perturbations(perturbation_file, &scenes)?;
     let settings = settings(how, &perturbations);
     std::fs::create_dir_all(out)

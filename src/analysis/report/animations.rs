@@ -4,9 +4,9 @@
 //! on the same test trial.
 
 use super::results::{BatchResults, ordered_difficulties};
-use super::robustness::measure::test_seed;
-use super::robustness::table::{MeasureSettings, Row};
-use super::runs::{MeasuredRun, run_index};
+use crate::analysis::measure::robustness::measure::test_seed;
+use crate::analysis::measure::robustness::table::{MeasureSettings, Row};
+use crate::analysis::runs::{MeasuredRun, run_index};
 use crate::animation::{Animation, Recording, Style};
 use crate::evo::trial_seed;
 use crate::experiment::animation_file::write_animation;

@@ -4,12 +4,12 @@
 //! realises ((recovered − perturbed) / (oracle − perturbed)), over the (run,
 //! perturbation) pairs whose gain is worth realising.
 
-use super::table::{MeasureSettings, Row, rows_by_run};
-use crate::analysis::results::{Metric, ordered_difficulties, ordered_variants};
-use crate::analysis::stats;
-use crate::analysis::tables::{
+use super::results::{Metric, ordered_difficulties, ordered_variants};
+use super::tables::{
     Pairing, TableSpec, comparison_markdown, comparison_tables, mean_text, table_rows_of,
 };
+use crate::analysis::measure::robustness::table::{MeasureSettings, Row, rows_by_run};
+use crate::analysis::stats;
 use crate::evo::{Algorithm, Variant};
 use std::fmt::Write;
 
@@ -201,8 +201,8 @@ pub fn section(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::robustness::champion::ChampionSettings;
-    use crate::analysis::robustness::recovery::SearchKind;
+    use crate::analysis::measure::robustness::champion::ChampionSettings;
+    use crate::analysis::measure::robustness::recovery::SearchKind;
     use crate::sim::SIMULATION_VERSION;
     use crate::sim::perturbation::Perturbation;
 

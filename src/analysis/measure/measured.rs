@@ -7,7 +7,7 @@ use super::corrected;
 use super::robustness::measure::Measure;
 use super::robustness::table::MeasureSettings;
 use super::robustness::{RunKey, kept_rows, settings};
-use super::runs::run_index;
+use crate::analysis::runs::run_index;
 use crate::experiment::RunDir;
 use crate::experiment::perturbation_file::load_perturbations;
 use crate::experiment::study_file::Study;

@@ -3,8 +3,8 @@
 //! archive and corrected metrics, with what is missing said rather than guessed; and the
 //! metrics the study compares.
 
-use super::corrected::CorrectedMetrics;
-use super::runs::{Scope, layout};
+use crate::analysis::measure::corrected::CorrectedMetrics;
+use crate::analysis::runs::{Scope, difficulty_rank, layout};
 use crate::evo::{Algorithm, Archive, Resampling, SearchName, Variant};
 use crate::experiment::run::archive::ARCHIVE;
 use crate::experiment::run::dir::RunDir;
@@ -249,15 +249,6 @@ pub fn ordered_variants(variants: impl Iterator<Item = Variant>) -> Vec<Variant>
     found
 }
 
-/// The difficulties in the study's order, then any others by name.
-pub fn difficulty_rank(name: &str) -> (usize, String) {
-    let known = ["easy", "medium", "difficult"];
-    (
-        known.iter().position(|k| *k == name).unwrap_or(known.len()),
-        name.to_string(),
-    )
-}
-
 #[derive(Clone, Debug)]
 pub struct BatchResults {
     /// What the directory read was.
@@ -362,7 +353,7 @@ pub fn read_batch(dir: &Path) -> Result<BatchResults> {
             );
         }
         let corrected = if archive.is_some() {
-            super::corrected::read(&rdir)?
+            crate::analysis::measure::corrected::read(&rdir)?
         } else {
             None
         };

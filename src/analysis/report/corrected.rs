@@ -2,12 +2,12 @@
 //! figure of both per algorithm, the pairwise tables on the corrected metrics with the
 //! same tests, and a paragraph on which of the raw conclusions survive correction.
 
-use crate::analysis::plots::{BoxPanel, box_figure};
-use crate::analysis::results::{BatchResults, ExperimentResults, Metric};
-use crate::analysis::stats;
-use crate::analysis::tables::{
+use super::plots::{BoxPanel, box_figure};
+use super::results::{BatchResults, ExperimentResults, Metric};
+use super::tables::{
     TableSpec, TestRow, beyond_thesis_tables, comparison_markdown, comparison_tables, table_rows_of,
 };
+use crate::analysis::stats;
 use crate::evo::Variant;
 use anyhow::Result;
 use std::fmt::Write;

@@ -1,9 +1,9 @@
 //! The study's tables (thesis tables 5.1–5.6) as Markdown: pairwise tests at the final
 //! generation, the ranking of final means, and this implementation beside the thesis.
 
-use super::baselines::Yardstick;
 use super::results::{BatchResults, Metric};
-use super::stats::{self, MannWhitney, TTest};
+use crate::analysis::measure::robustness::baselines::Yardstick;
+use crate::analysis::stats::{self, MannWhitney, TTest};
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::{Algorithm, Resampling, Variant};
 use crate::experiment::csv_file::parse_rows;
@@ -374,7 +374,7 @@ pub fn ranking_markdown(results: &BatchResults, yardsticks: &[Yardstick]) -> Str
         }
         let _ = writeln!(md, "{line}");
     }
-    let names = super::baselines::names(yardsticks);
+    let names = crate::analysis::measure::robustness::baselines::names(yardsticks);
     for name in &names {
         let mut line = format!("| baseline {name} |");
         for m in metrics {
@@ -409,7 +409,7 @@ pub struct PublishedMean {
 
 /// The thesis' table 5.6, from `data/thesis-table-5.6.csv`.
 pub fn thesis_means() -> Vec<PublishedMean> {
-    const TEXT: &str = include_str!("../../data/thesis-table-5.6.csv");
+    const TEXT: &str = include_str!("../../../data/thesis-table-5.6.csv");
     #[derive(serde::Deserialize)]
     struct Row {
         metric: String,
