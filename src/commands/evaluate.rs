@@ -2,9 +2,8 @@
 
 use crate::commands::animation::AnimationArgs;
 use anyhow::Result;
-use rayon::prelude::*;
 use sheepdog::animation::Recording;
-use sheepdog::evo::{Evaluation, evaluate, trial_seed};
+use sheepdog::evo::{evaluate, evaluate_on, trial_seed};
 use sheepdog::experiment::baseline_file::load_baseline;
 use sheepdog::experiment::genome_file::load_genome;
 use sheepdog::experiment::perturbation_file::find_perturbation;
@@ -110,13 +109,9 @@ pub fn run(args: Args) -> Result<()> {
             String::new(),
         ),
         Some(p) => {
-            let trials = seeds
-                .par_iter()
-                .map(|&s| perturbed.run_trial(team, s))
-                .collect();
             let about = format!(", perturbed: {} ({})", p.name, p.about);
             (
-                Evaluation::from_trials(trials),
+                evaluate_on(&seeds, |s| perturbed.run_trial(team, s)),
                 perturbed.total_sheep(),
                 about,
             )

@@ -96,8 +96,15 @@ impl Evaluation {
 
 /// Evaluates one swarm on the given trial seeds, the trials in parallel.
 pub fn evaluate(sim: &Simulator, team: Team, seeds: &[u64]) -> Evaluation {
-    let trials = seeds.par_iter().map(|&s| sim.run_trial(team, s)).collect();
-    Evaluation::from_trials(trials)
+    evaluate_on(seeds, |s| sim.run_trial(team, s))
+}
+
+/// One swarm's evaluation on `seeds`, each trial run by `run_trial` (in the plain scene,
+/// a perturbed one, or the environment a run's training drew), the trials in parallel and
+/// combined in seed order by `Evaluation::from_trials`: how every command and measurement
+/// averages a swarm's score over its seeds.
+pub fn evaluate_on(seeds: &[u64], run_trial: impl Fn(u64) -> TrialOutcome + Sync) -> Evaluation {
+    Evaluation::from_trials(seeds.par_iter().map(|&s| run_trial(s)).collect())
 }
 
 /// Evaluates many swarms, swarm `i` on the seeds `seeds(i)`, each trial in the scene its

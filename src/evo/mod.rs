@@ -22,7 +22,7 @@ pub use algorithm::Algorithm;
 pub use archive::{Archive, Elite, Individual};
 pub use ask::{Ask, Score};
 pub use evaluation::{
-    Evaluation, evaluate, evaluate_all, evaluate_all_in, evaluate_all_with, trial_seed,
+    Evaluation, evaluate, evaluate_all, evaluate_all_in, evaluate_all_with, evaluate_on, trial_seed,
 };
 pub use evolution::{Evolution, evaluate_asked};
 pub use genome::Genome;

@@ -12,13 +12,12 @@ use crate::animation::Recording;
 use crate::evo::algorithm::GenomeKind;
 use crate::evo::genome::{Decoder, team};
 use crate::evo::resampling::mean_of_evaluations;
-use crate::evo::{Archive, Elite, Evaluation, Genome, Objective};
+use crate::evo::{Archive, Elite, Evaluation, Genome, Objective, evaluate_on};
 use crate::sim::environment::{Training, TrialScenes};
 use crate::sim::network::{GENES, Weights};
 use crate::sim::perturbation::{Perturbation, PerturbedScene};
 use crate::sim::{Descriptors, Scene, Simulator, TrialOutcome};
 use anyhow::{Context, Result, bail};
-use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// Which elite of an archive.
@@ -266,12 +265,7 @@ impl ReplaySource {
         let controllers = self.controllers(elite);
         let scenes = TrialScenes::new(&self.scene, &self.training);
         let team = team(&controllers);
-        Evaluation::from_trials(
-            seeds
-                .par_iter()
-                .map(|&s| scenes.run_trial(team, s, &elite.environment))
-                .collect(),
-        )
+        evaluate_on(seeds, |s| scenes.run_trial(team, s, &elite.environment))
     }
 
     /// The elite's trials again, each run by `trial` (another driver of the same model,

@@ -12,6 +12,7 @@ use super::recovery::{SearchKind, SearchSettings};
 use super::table::Row;
 use crate::analysis::runs::MeasuredRun;
 use crate::evo::genome::team;
+use crate::evo::{evaluate_all_with, evaluate_on};
 use crate::experiment::study_file::RobustnessPhase;
 use crate::sim::Scene;
 use crate::sim::Team;
@@ -114,38 +115,25 @@ fn candidate_scores(
 /// trial order.
 fn oracle_choice(m: &MeasuredRun, perturbed: &PerturbedScene, master: u64, trials: u32) -> usize {
     let seeds: Vec<u64> = (0..trials).map(|t| oracle_seed(master, t)).collect();
-    let teams: Vec<Vec<_>> = m
+    let controllers: Vec<Vec<_>> = m
         .candidates
         .iter()
         .map(|c| m.decoder().controllers(&c.genome))
         .collect();
-    let pairs: Vec<(usize, u64)> = (0..teams.len())
-        .flat_map(|c| seeds.iter().map(move |&s| (c, s)))
-        .collect();
-    let scores: Vec<f64> = pairs
-        .par_iter()
-        .map(|&(c, s)| perturbed.run_trial(team(&teams[c]), s).score)
-        .collect();
-    argmax(
-        scores
-            .chunks(seeds.len().max(1))
-            .map(|c| c.iter().sum::<f64>() / c.len().max(1) as f64),
-    )
+    let teams: Vec<Team> = controllers.iter().map(|c| team(c)).collect();
+    let evaluations =
+        evaluate_all_with(|t, s| perturbed.run_trial(t, s), &teams, |_| seeds.clone());
+    argmax(evaluations.iter().map(|e| e.fitness))
 }
 
-/// `team`'s mean score over `seeds` in `scene` as perturbed, its trials in parallel and
-/// summed in trial order.
+/// `team`'s mean score over `seeds` in `scene` as perturbed (its evaluation's fitness).
 pub fn mean_score(team: Team, scene: &PerturbedScene, seeds: &[u64]) -> f64 {
-    let scores = scores(team, scene, seeds);
-    scores.iter().sum::<f64>() / scores.len().max(1) as f64
+    evaluate_on(seeds, |s| scene.run_trial(team, s)).fitness
 }
 
 /// `team`'s score on each of `seeds` in `scene` as perturbed, its trials in parallel.
 fn scores(team: Team, scene: &PerturbedScene, seeds: &[u64]) -> Vec<f64> {
-    seeds
-        .par_iter()
-        .map(|&s| scene.run_trial(team, s).score)
-        .collect()
+    evaluate_on(seeds, |s| scene.run_trial(team, s)).scores()
 }
 
 /// How to measure.
