@@ -2,7 +2,8 @@
 //! command line's own definitions so that no flag can be missing from them.
 
 use anyhow::{Context, Result};
-use std::path::{Path, PathBuf};
+use sheepdog::experiment::atomic::write_if_changed;
+use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -22,7 +23,7 @@ pub fn run(args: Args, command: clap::Command) -> Result<()> {
     let man = args.out.join("man");
     std::fs::create_dir_all(&man).with_context(|| format!("cannot create {}", man.display()))?;
     let markdown = reference_markdown(&command);
-    write(&args.out.join("CLI.md"), markdown.as_bytes())?;
+    write_if_changed(&args.out.join("CLI.md"), markdown.as_bytes())?;
     clap_mangen::generate_to(command, &man)
         .with_context(|| format!("cannot write the man pages into {}", man.display()))?;
     outln!(
@@ -44,8 +45,4 @@ fn reference_markdown(command: &clap::Command) -> String {
         Some((title, rest)) => format!("{title}\n\n{PREAMBLE}{}", rest.trim_start()),
         None => body,
     }
-}
-
-fn write(path: &Path, bytes: &[u8]) -> Result<()> {
-    std::fs::write(path, bytes).with_context(|| format!("cannot write {}", path.display()))
 }
