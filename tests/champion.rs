@@ -25,7 +25,7 @@ use sheepdog::sim::{Descriptors, Team};
 fn the_grid_rule_weighs_the_fittest_records_over_every_environment() {
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("run-0");
-    let e = experiment(Algorithm::Shom, "easy", 6, 2, 4);
+    let e = experiment(Algorithm::SHOM, "easy", 6, 2, 4);
     run_experiment(&run, &e, None, RunOptions::default());
     let member = |k: u64, genome: Vec<f64>, fitness: f64| Individual {
         genome: Genome::Weights(genome),

@@ -19,7 +19,7 @@ use sheepdog::sim::{SIMULATION_VERSION, Simulator};
 #[test]
 fn the_same_run_on_one_and_two_threads_gives_the_same_files() {
     let tmp = tempfile::tempdir().unwrap();
-    for algorithm in [Algorithm::Mhom, Algorithm::Shet] {
+    for algorithm in [Algorithm::MHOM, Algorithm::SHET] {
         let e = experiment(algorithm, "easy", 8, 3, 5);
         let (a, b) = (
             tmp.path().join(format!("{algorithm}-1")),
@@ -40,7 +40,7 @@ fn the_same_run_on_one_and_two_threads_gives_the_same_files() {
 #[test]
 fn a_stopped_and_resumed_run_ends_as_an_uninterrupted_one() {
     let tmp = tempfile::tempdir().unwrap();
-    let e = experiment(Algorithm::Shom, "easy", 10, 5, 2);
+    let e = experiment(Algorithm::SHOM, "easy", 10, 5, 2);
     let whole = tmp.path().join("whole");
     assert_eq!(
         run_experiment(&whole, &e, None, RunOptions::default()),
@@ -77,7 +77,7 @@ fn a_run_of_another_simulation_version_is_not_resumed() {
     // edit of the file stands in for a run started before a change of results).
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("old");
-    let e = experiment(Algorithm::Mhom, "easy", 6, 4, 1);
+    let e = experiment(Algorithm::MHOM, "easy", 6, 4, 1);
     run_experiment(&dir, &e, None, stopping_after(1));
     let checkpoint = dir.join("checkpoint.ron");
     let text = read(&dir, "checkpoint.ron");
@@ -153,7 +153,7 @@ fn map_elites_improves_on_its_first_generation() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("mhom");
     let mut rows = Vec::new();
-    let e = experiment(Algorithm::Mhom, "easy", 20, 10, 1);
+    let e = experiment(Algorithm::MHOM, "easy", 20, 10, 1);
     RunDir::new(&dir)
         .run(Some(&e), None, &RunOptions::default(), |row, _| {
             rows.push(row.metrics.clone())
@@ -187,14 +187,14 @@ fn an_allocation_run_evaluates_swarms_of_the_reference_archives_controllers() {
     let source = tmp.path().join("mhom");
     run_experiment(
         &source,
-        &experiment(Algorithm::Mhom, "easy", 10, 2, 4),
+        &experiment(Algorithm::MHOM, "easy", 10, 2, 4),
         None,
         RunOptions::default(),
     );
     let reference = merge_runs(std::slice::from_ref(&source)).unwrap();
     let controllers = reference_controllers(&reference).unwrap();
     let alloc = tmp.path().join("amhet");
-    let e = experiment(Algorithm::Amhet, "easy", 6, 2, 4);
+    let e = experiment(Algorithm::AMHET, "easy", 6, 2, 4);
     run_experiment(&alloc, &e, Some(&reference), RunOptions::default());
     let population: Vec<Individual> = RunDir::new(&alloc).population().unwrap();
     let sim = Simulator::new(&e.scene);
@@ -336,7 +336,7 @@ fn a_run_read_while_another_process_runs_it_is_read_but_not_resumed() {
     // both again: metrics.csv is then one generation ahead, and agrees on the rest.
     let tmp = tempfile::tempdir().unwrap();
     let (read_at, ran_on) = (tmp.path().join("read"), tmp.path().join("ran"));
-    let e = experiment(Algorithm::Mhom, "easy", 6, 5, 2);
+    let e = experiment(Algorithm::MHOM, "easy", 6, 5, 2);
     run_experiment(&ran_on, &e, None, stopping_after(2));
     copy_dir(&ran_on, &read_at);
     let resume = RunOptions {

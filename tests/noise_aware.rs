@@ -31,7 +31,7 @@ fn final_archive(dir: &Path) -> Archive {
 #[test]
 fn archive_sampling_re_evaluates_every_elite_each_generation_and_counts_it() {
     let tmp = tempfile::tempdir().unwrap();
-    let e = experiment(Algorithm::Mhom, Resampling::Archive, 4);
+    let e = experiment(Algorithm::MHOM, Resampling::Archive, 4);
     let dir = tmp.path().join("run");
     assert_eq!(
         run_experiment(&dir, &e, None, RunOptions::default()),
@@ -105,7 +105,7 @@ fn archive_sampling_re_evaluates_every_elite_each_generation_and_counts_it() {
 #[test]
 fn adaptive_sampling_re_evaluates_only_challenged_incumbents() {
     let tmp = tempfile::tempdir().unwrap();
-    let e = experiment(Algorithm::Mhet, Resampling::Adaptive, 5);
+    let e = experiment(Algorithm::MHET, Resampling::Adaptive, 5);
     let dir = tmp.path().join("run");
     assert_eq!(
         run_experiment(&dir, &e, None, RunOptions::default()),
@@ -137,7 +137,7 @@ fn adaptive_sampling_re_evaluates_only_challenged_incumbents() {
 fn a_re_sampling_run_is_thread_count_independent_and_resumes_to_the_same_result() {
     let tmp = tempfile::tempdir().unwrap();
     for resampling in [Resampling::Archive, Resampling::Adaptive] {
-        let e = experiment(Algorithm::Mhom, resampling, 5);
+        let e = experiment(Algorithm::MHOM, resampling, 5);
         let (one, two, split) = (
             tmp.path().join(format!("{resampling}-1")),
             tmp.path().join(format!("{resampling}-2")),
@@ -164,7 +164,7 @@ fn a_re_sampling_run_is_thread_count_independent_and_resumes_to_the_same_result(
 #[test]
 fn a_budget_of_evaluations_ends_the_run_with_the_first_generation_that_reaches_it() {
     let tmp = tempfile::tempdir().unwrap();
-    let mut e = experiment(Algorithm::Mhom, Resampling::Archive, 50);
+    let mut e = experiment(Algorithm::MHOM, Resampling::Archive, 50);
     e.settings.evaluations = Some(60);
     let dir = tmp.path().join("run");
     assert_eq!(
@@ -178,7 +178,7 @@ fn a_budget_of_evaluations_ends_the_run_with_the_first_generation_that_reaches_i
     assert!(last.generation < 50);
     assert_eq!(RunDir::new(&dir).status().unwrap(), RunStatus::Finished);
     // The same budget for the thesis' MAP-Elites is 60 / 8 → 8 generations (64).
-    let mut plain = experiment(Algorithm::Mhom, Resampling::Never, 50);
+    let mut plain = experiment(Algorithm::MHOM, Resampling::Never, 50);
     plain.settings.evaluations = Some(60);
     let dir = tmp.path().join("plain");
     run_experiment(&dir, &plain, None, RunOptions::default());
@@ -189,7 +189,7 @@ fn a_budget_of_evaluations_ends_the_run_with_the_first_generation_that_reaches_i
 #[test]
 fn a_checkpoint_whose_re_evaluation_seeds_were_edited_is_refused_by_field() {
     let tmp = tempfile::tempdir().unwrap();
-    let e = experiment(Algorithm::Mhom, Resampling::Archive, 4);
+    let e = experiment(Algorithm::MHOM, Resampling::Archive, 4);
     let dir = tmp.path().join("run");
     run_experiment(&dir, &e, None, stopping_after(3));
     let checkpoint = dir.join(CHECKPOINT);
@@ -249,9 +249,9 @@ fn run_seeds(e: &Experiment, archive: &Archive) -> HashSet<u64> {
 fn corrected_metrics_re_evaluate_on_trials_the_run_never_ran() {
     let tmp = tempfile::tempdir().unwrap();
     let cases: Vec<(Experiment, PathBuf)> = [
-        (Algorithm::Mhom, Resampling::Never),
-        (Algorithm::Mhom, Resampling::Archive),
-        (Algorithm::Shom, Resampling::Never),
+        (Algorithm::MHOM, Resampling::Never),
+        (Algorithm::MHOM, Resampling::Archive),
+        (Algorithm::SHOM, Resampling::Never),
     ]
     .into_iter()
     .map(|(a, r)| {

@@ -125,7 +125,7 @@ fn qed_re_samples_and_corrects_elites_in_their_own_environments_and_measures_the
 {
     let tmp = tempfile::tempdir().unwrap();
     // Long enough that some offspring challenges an elite, which is then re-evaluated.
-    let mut e = experiment(Algorithm::Mhom, "easy", 10, 8, 7);
+    let mut e = experiment(Algorithm::MHOM, "easy", 10, 8, 7);
     e.resampling = Resampling::Adaptive;
     e.training = Training::Qed(shipped_grid());
     let (whole, split) = (tmp.path().join("whole"), tmp.path().join("split"));

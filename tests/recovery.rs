@@ -22,7 +22,7 @@ use sheepdog::sim::network::GENES;
 /// σ 0.3 sensor noise, which holds the shipped SSGA champion. The records lie: the
 /// unperturbed cell's still swarm claims 1.0, the noisy cell 0.4.
 fn qed_run() -> (MeasuredRun, Vec<u32>) {
-    let mut e = experiment(Algorithm::Mhom, "easy", 6, 2, 1);
+    let mut e = experiment(Algorithm::MHOM, "easy", 6, 2, 1);
     let grid = load_environments(Some(&shipped_path("environments")), &[&e.scene]).unwrap();
     let noisy = vec![0, 2, 0];
     let candidates = (0..grid.count() as usize)

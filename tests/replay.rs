@@ -29,7 +29,7 @@ fn replay(args: &[&str]) -> Ran {
 fn every_elite_of_a_run_replays_to_its_record() {
     let tmp = tempfile::tempdir().unwrap();
     let mhet = tmp.path().join("mhet");
-    evolve(&mhet, Algorithm::Mhet, None);
+    evolve(&mhet, Algorithm::MHET, None);
     let archive = RunDir::new(&mhet).archive().unwrap();
     let path = mhet.join("archive.ron");
     for elite in archive.elites() {
@@ -58,10 +58,10 @@ fn every_elite_of_a_run_replays_to_its_record() {
 fn allocation_elites_replay_through_their_reference_archive() {
     let tmp = tempfile::tempdir().unwrap();
     let source = tmp.path().join("shom");
-    evolve(&source, Algorithm::Shom, None);
+    evolve(&source, Algorithm::SHOM, None);
     let reference = merge_runs(std::slice::from_ref(&source)).unwrap();
     let ashet = tmp.path().join("ashet");
-    evolve(&ashet, Algorithm::Ashet, Some(&reference));
+    evolve(&ashet, Algorithm::ASHET, Some(&reference));
     let json = json(&replay(&[
         "--archive",
         ashet.join("archive.ron").to_str().unwrap(),
@@ -75,7 +75,7 @@ fn allocation_elites_replay_through_their_reference_archive() {
 fn replay_errors_name_the_problem() {
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("mhom");
-    evolve(&run, Algorithm::Mhom, None);
+    evolve(&run, Algorithm::MHOM, None);
     let path = run.join("archive.ron");
     let err = assert_refused(&replay(&[
         "--archive",

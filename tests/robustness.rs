@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 
 /// A small SSGA run on the easy scene in `dir`.
 fn evolve(dir: &Path, seed: u64) {
-    let e = experiment(Algorithm::Shom, "easy", 6, 2, seed);
+    let e = experiment(Algorithm::SHOM, "easy", 6, 2, seed);
     run_experiment(dir, &e, None, RunOptions::default());
 }
 

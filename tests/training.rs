@@ -43,12 +43,12 @@ fn training_in_level_0_alone_gives_the_fixed_runs_bits() {
         }],
     };
     let kinds: [fn(Experiment, EnvironmentGrid) -> Experiment; 2] = [trained, common];
-    for (algorithm, kind) in [Algorithm::Shom, Algorithm::Mhom]
+    for (algorithm, kind) in [Algorithm::SHOM, Algorithm::MHOM]
         .into_iter()
         .flat_map(|a| kinds.map(|k| (a, k)))
     {
         let mut fixed = experiment(algorithm, "easy", 8, 3, 4);
-        if algorithm == Algorithm::Mhom {
+        if algorithm == Algorithm::MHOM {
             fixed.resampling = Resampling::Adaptive;
         }
         let (a, b) = (tmp.path().join("fixed"), tmp.path().join("zero"));
@@ -78,7 +78,7 @@ fn training_in_level_0_alone_gives_the_fixed_runs_bits() {
 #[test]
 fn a_randomised_run_differs_from_the_fixed_one_and_resumes_to_the_same_result() {
     let tmp = tempfile::tempdir().unwrap();
-    let mut e = experiment(Algorithm::Mhom, "easy", 8, 4, 5);
+    let mut e = experiment(Algorithm::MHOM, "easy", 8, 4, 5);
     e.resampling = Resampling::Adaptive;
     let fixed = tmp.path().join("fixed");
     run_experiment(&fixed, &e, None, RunOptions::default());
@@ -119,7 +119,7 @@ fn a_randomised_run_differs_from_the_fixed_one_and_resumes_to_the_same_result() 
 #[test]
 fn a_run_recorded_as_randomised_resumes_as_drawn_per_trial() {
     let tmp = tempfile::tempdir().unwrap();
-    let e = trained(experiment(Algorithm::Mhom, "easy", 8, 4, 5), shipped_grid());
+    let e = trained(experiment(Algorithm::MHOM, "easy", 8, 4, 5), shipped_grid());
     let (whole, split) = (tmp.path().join("whole"), tmp.path().join("split"));
     run_experiment(&whole, &e, None, RunOptions::default());
     assert_eq!(
@@ -241,7 +241,7 @@ fn a_bad_training_file_is_refused_before_any_run_starts() {
 
     // A run's experiment.ron is held to the same checks when it is read back.
     let run_dir = tmp.path().join("stopped");
-    let e = trained(experiment(Algorithm::Shom, "easy", 6, 3, 1), shipped_grid());
+    let e = trained(experiment(Algorithm::SHOM, "easy", 6, 3, 1), shipped_grid());
     run_experiment(&run_dir, &e, None, stopping_after(1));
     let stored = read(&run_dir, "experiment.ron");
     let damaged = stored.replacen("sigma: 0.3", "sigma: -0.3", 1);
@@ -300,14 +300,14 @@ fn the_shipped_training_covers_its_own_levels_and_holds_the_rest_out() {
 fn robustness_marks_each_row_seen_by_the_runs_training() {
     let tmp = tempfile::tempdir().unwrap();
     let study = tmp.path().join("study");
-    let e = experiment(Algorithm::Shom, "easy", 6, 2, 2);
+    let e = experiment(Algorithm::SHOM, "easy", 6, 2, 2);
     run_experiment(
         &study.join("shom-easy/run-0"),
         &e,
         None,
         RunOptions::default(),
     );
-    let e = common(experiment(Algorithm::Shom, "easy", 6, 2, 2), shipped_grid());
+    let e = common(experiment(Algorithm::SHOM, "easy", 6, 2, 2), shipped_grid());
     let e = Experiment {
         name: "shom-rt-easy".into(),
         ..e

@@ -18,7 +18,7 @@ use std::path::Path;
 
 /// A small MAP-Elites run on the easy scene in `dir`.
 fn evolve(dir: &Path) {
-    let e = experiment(Algorithm::Mhom, "easy", 6, 2, 11);
+    let e = experiment(Algorithm::MHOM, "easy", 6, 2, 11);
     run_experiment(dir, &e, None, RunOptions::default());
 }
 

@@ -264,7 +264,7 @@ fn a_robustness_bar_replays_the_case_it_measured() {
     use sheepdog::experiment::RunOptions;
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("run-0");
-    let e = experiment(Algorithm::Mhom, "easy", 12, 3, 4);
+    let e = experiment(Algorithm::MHOM, "easy", 12, 3, 4);
     run_experiment(&dir, &e, None, RunOptions::default());
     assert_ok(&output(
         sheepdog()

@@ -40,6 +40,7 @@ __all__ = [
     "read_archive",
     "read_population",
     "benchmark_weights",
+    "algorithms",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -222,6 +223,12 @@ def benchmark_weights() -> np.ndarray:
     return _sheepdog.benchmark_weights()
 
 
+def algorithms() -> dict[str, str]:
+    """Every search `Evolution` (and ``sheepdog evolve --algorithm``) can run, by name,
+    with what it is, in the study's order."""
+    return dict(_sheepdog.algorithms())
+
+
 class _RunFiles:
     """What Evolution and Run share: a run's counts, metrics, archive, and saving it."""
 
@@ -263,8 +270,8 @@ class Evolution(_RunFiles):
             evo.tell(e.fitness, e.descriptors)
         evo.save("runs/mhom")
 
-    Give an experiment file, or `scene` (a Scene or a name) and `algorithm` (shom, shet,
-    mhom, mhet, ashet, amhet) with the study's settings; `seed`, `population`,
+    Give an experiment file, or `scene` (a Scene or a name) and `algorithm` (a name of
+    ``sheepdog.algorithms()``) with the study's settings; `seed`, `population`,
     `generations`, `evaluations` and `resampling` change them as ``sheepdog evolve``'s
     flags do; `reference` is the reference archive ASHET and AMHET allocate from;
     `training` (randomised training) or `qed` (QED, for mhom and mhet) is an environment

@@ -36,6 +36,15 @@ mod _sheepdog {
             .into_pyarray(py)
     }
 
+    /// Every search the tool can run, in the study's order: (name, what it is).
+    #[pyfunction]
+    fn algorithms() -> Vec<(&'static str, &'static str)> {
+        sheepdog::evo::Algorithm::all()
+            .into_iter()
+            .map(|a| (a.name(), a.search().about()))
+            .collect()
+    }
+
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
         m.add("GENES", sheepdog::sim::network::GENES)?;

@@ -78,9 +78,9 @@ impl PyRun {
         let (n, width) = genomes.as_array().dim();
         if self.state.is_none() {
             let algorithm = if width == GENES {
-                Algorithm::Mhom
+                Algorithm::MHOM
             } else {
-                Algorithm::Mhet
+                Algorithm::MHET
             };
             let mut settings = default_settings();
             settings.population = n as u32;
@@ -102,9 +102,9 @@ impl PyRun {
         }
         let state = self.state.as_mut().expect("started above");
         let s = &state.experiment.settings;
-        let wanted = match state.experiment.algorithm {
-            Algorithm::Mhom => GENES,
-            _ => GENES * dogs,
+        let wanted = match state.experiment.algorithm == Algorithm::MHOM {
+            true => GENES,
+            false => GENES * dogs,
         };
         if n != s.population as usize || width != wanted {
             return Err(bad(

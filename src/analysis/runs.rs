@@ -4,7 +4,8 @@
 //! candidates a measurement may choose from, and its reference controllers).
 
 use crate::animation::Recording;
-use crate::evo::algorithm::{GenomeKind, Search};
+use crate::evo::Keeps;
+use crate::evo::genome::GenomeKind;
 use crate::evo::genome::{Decoder, team};
 use crate::evo::{Archive, Genome};
 use crate::experiment::Experiment;
@@ -171,8 +172,8 @@ impl MeasuredRun {
                 .with_context(|| format!("the reference archive of {}", dir.display()))?,
             _ => Vec::new(),
         };
-        let candidates: Vec<Candidate> = match experiment.algorithm.search() {
-            Search::MapElites => rd
+        let candidates: Vec<Candidate> = match experiment.algorithm.keeps() {
+            Keeps::Archive => rd
                 .archive()?
                 .elites()
                 .iter()
@@ -185,7 +186,7 @@ impl MeasuredRun {
                     trials: e.seeds.len() as u32,
                 })
                 .collect(),
-            Search::Ssga => rd
+            Keeps::Population => rd
                 .population()?
                 .iter()
                 .enumerate()

@@ -1,7 +1,7 @@
 //! Evolution in the background: a thread runs (or watches) a run and sends a snapshot
 //! after every generation; the app polls the channel each frame and never waits for it.
 
-use crate::evo::algorithm::GenomeKind;
+use crate::evo::genome::GenomeKind;
 use crate::evo::{Archive, Elite};
 use crate::experiment::run::checkpoint::CHECKPOINT;
 use crate::experiment::run::dir::RunDir;

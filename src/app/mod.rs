@@ -77,7 +77,7 @@ pub struct WorkbenchOptions {
 fn placeholder_experiment() -> Experiment {
     Experiment {
         name: "none".into(),
-        algorithm: Algorithm::Mhom,
+        algorithm: Algorithm::MHOM,
         resampling: Default::default(),
         search: None,
         training: Default::default(),
@@ -138,7 +138,7 @@ pub fn run(options: WorkbenchOptions) -> anyhow::Result<()> {
             view.archive = Some(Arc::new(source.archive.clone()));
             let e = Experiment {
                 name: "replay".into(),
-                algorithm: Algorithm::Mhom,
+                algorithm: Algorithm::MHOM,
                 resampling: Default::default(),
                 search: None,
                 training: source.training.clone(),

@@ -2,7 +2,7 @@
 
 use super::progress::RunBar;
 use anyhow::{Result, bail};
-use sheepdog::evo::algorithm::GenomeKind;
+use sheepdog::evo::genome::GenomeKind;
 use sheepdog::evo::{Algorithm, Objective, Resampling};
 use sheepdog::experiment::environment_file::load_environments;
 use sheepdog::experiment::experiment_file::default_settings;
@@ -24,8 +24,8 @@ pub struct Args {
     /// settings (scenes/evolution.ron) [default: none].
     #[arg(long, requires = "algorithm")]
     scene: Option<PathBuf>,
-    /// Algorithm, with --scene: shom, shet, mhom, mhet, ashet or amhet [default: none].
-    #[arg(long, requires = "scene")]
+    /// Algorithm, with --scene: a registered search [default: none].
+    #[arg(long, requires = "scene", value_parser = super::algorithm_arg::parser())]
     algorithm: Option<Algorithm>,
     /// Individuals per generation [default: the experiment's, or 100].
     #[arg(long)]

@@ -8,6 +8,7 @@ macro_rules! outln {
     };
 }
 
+pub mod algorithm_arg;
 pub mod animation;
 pub mod batch;
 pub mod bench;

@@ -9,8 +9,8 @@ pub struct Args {
     /// Scene to evolve on: a scene file, or easy, medium, difficult.
     #[arg(long, default_value = "easy")]
     scene: String,
-    /// Algorithm to evolve with: shom, shet, mhom, mhet, ashet or amhet.
-    #[arg(long, default_value = "mhom")]
+    /// Algorithm to evolve with: a registered search.
+    #[arg(long, default_value = "mhom", value_parser = super::algorithm_arg::parser())]
     algorithm: Algorithm,
     /// Individuals per generation [default: 100, the study's].
     #[arg(long)]

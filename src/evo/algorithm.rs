@@ -1,87 +1,98 @@
-//! The six algorithms of the study (docs/MODEL.md §9): a genome kind and a search.
+//! An experiment's algorithm (docs/MODEL.md §9): a handle on a registered search, a plain
+//! value that files, the command line and tables name it by. The thesis' six have constants
+//! of their own; every other search is found by name in the registry.
 
+use super::resampling::Resampling;
+use super::search::map_elites::{MHET, MHOM};
+use super::search::registry;
+use super::search::ssga::{AMHET, ASHET, SHET, SHOM};
+use super::search::{Keeps, Search};
+use crate::evo::genome::GenomeKind;
 use crate::sim::environment::{QED_MAX_DIMENSIONS, Training};
-use serde::{Deserialize, Serialize};
+use serde::de::{self, Deserializer, EnumAccess, VariantAccess, Visitor};
+use serde::{Deserialize, Serialize, Serializer};
 use std::fmt;
+use std::hash::{Hash, Hasher};
 use std::str::FromStr;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Algorithm {
-    /// SSGA, one controller for every dog.
-    Shom,
-    /// SSGA, one controller per dog.
-    Shet,
-    /// MAP-Elites, one controller for every dog.
-    Mhom,
-    /// MAP-Elites, one controller per dog.
-    Mhet,
-    /// SSGA over allocations of SHOM's archived controllers to dogs.
-    Ashet,
-    /// SSGA over allocations of MHOM's archived controllers to dogs.
-    Amhet,
-}
-
-/// How the next generation is chosen.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Search {
-    /// Offspring replace the population; no elitism.
-    Ssga,
-    /// Parents come from a grid archive of elites, offspring are inserted into it.
-    MapElites,
-}
-
-/// What a genome holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum GenomeKind {
-    /// One controller's weights, used by every dog.
-    Homogeneous,
-    /// One controller's weights per dog.
-    Heterogeneous,
-    /// One index into a reference archive per dog.
-    Allocation,
-}
+/// A registered search. Two handles are equal when they name the same search.
+#[derive(Clone, Copy)]
+pub struct Algorithm(&'static dyn Search);
 
 impl Algorithm {
-    pub const ALL: [Algorithm; 6] = [
-        Algorithm::Shom,
-        Algorithm::Shet,
-        Algorithm::Mhom,
-        Algorithm::Mhet,
-        Algorithm::Ashet,
-        Algorithm::Amhet,
+    /// SSGA, one controller for every dog.
+    pub const SHOM: Algorithm = Algorithm(&SHOM);
+    /// SSGA, one controller per dog.
+    pub const SHET: Algorithm = Algorithm(&SHET);
+    /// MAP-Elites, one controller for every dog.
+    pub const MHOM: Algorithm = Algorithm(&MHOM);
+    /// MAP-Elites, one controller per dog.
+    pub const MHET: Algorithm = Algorithm(&MHET);
+    /// SSGA over allocations of SHOM's archived controllers to dogs.
+    pub const ASHET: Algorithm = Algorithm(&ASHET);
+    /// SSGA over allocations of MHOM's archived controllers to dogs.
+    pub const AMHET: Algorithm = Algorithm(&AMHET);
+
+    /// The thesis' six, in its order: the study's experiments on each difficulty.
+    pub const THESIS: [Algorithm; 6] = [
+        Algorithm::SHOM,
+        Algorithm::SHET,
+        Algorithm::MHOM,
+        Algorithm::MHET,
+        Algorithm::ASHET,
+        Algorithm::AMHET,
     ];
 
-    pub fn search(self) -> Search {
-        match self {
-            Algorithm::Mhom | Algorithm::Mhet => Search::MapElites,
-            _ => Search::Ssga,
-        }
+    /// Every registered search, in the study's order.
+    pub fn all() -> Vec<Algorithm> {
+        registry::all().into_iter().map(Algorithm).collect()
+    }
+
+    /// The names `all` has, as the command line takes them.
+    pub fn names() -> Vec<&'static str> {
+        registry::all().into_iter().map(|s| s.name()).collect()
+    }
+
+    /// Its place in the study's order.
+    pub fn rank(self) -> usize {
+        registry::all()
+            .iter()
+            .position(|s| s.name() == self.name())
+            .unwrap_or(usize::MAX)
+    }
+
+    pub fn search(self) -> &'static dyn Search {
+        self.0
+    }
+
+    pub fn name(self) -> &'static str {
+        self.0.name()
     }
 
     pub fn genome_kind(self) -> GenomeKind {
-        match self {
-            Algorithm::Shom | Algorithm::Mhom => GenomeKind::Homogeneous,
-            Algorithm::Shet | Algorithm::Mhet => GenomeKind::Heterogeneous,
-            Algorithm::Ashet | Algorithm::Amhet => GenomeKind::Allocation,
-        }
+        self.0.genome()
+    }
+
+    pub fn keeps(self) -> Keeps {
+        self.0.keeps()
     }
 
     /// For an allocation algorithm, the algorithm whose runs make its reference archive.
     pub fn reference_source(self) -> Option<Algorithm> {
-        match self {
-            Algorithm::Ashet => Some(Algorithm::Shom),
-            Algorithm::Amhet => Some(Algorithm::Mhom),
-            _ => None,
-        }
+        self.0.reference_source().map(|name| {
+            name.parse()
+                .expect("a registered search's reference is registered")
+        })
     }
 
-    /// Why it cannot be trained as `training` says, if it cannot: QED indexes a MAP-Elites
-    /// archive, by at most three environment dimensions (one per axis).
+    /// Why it cannot be trained as `training` says, if it cannot: QED indexes an archive of
+    /// elites, by at most three environment dimensions (one per axis).
     pub fn training_problem(self, training: &Training) -> Option<String> {
         let grid = training.qed_grid()?;
-        if self.search() != Search::MapElites {
+        if self.keeps() != Keeps::Archive {
             return Some(format!(
-                "QED indexes a MAP-Elites archive by environment: {self} keeps no archive (use MHOM or MHET)"
+                "QED indexes an archive of elites by environment: {self} keeps a population, not an archive ({})",
+                Self::listed(|a| a.keeps() == Keeps::Archive)
             ));
         }
         let n = grid.dimensions.len();
@@ -92,34 +103,164 @@ impl Algorithm {
         })
     }
 
-    pub fn name(self) -> &'static str {
-        match self {
-            Algorithm::Shom => "shom",
-            Algorithm::Shet => "shet",
-            Algorithm::Mhom => "mhom",
-            Algorithm::Mhet => "mhet",
-            Algorithm::Ashet => "ashet",
-            Algorithm::Amhet => "amhet",
-        }
+    /// Why it cannot re-sample as `resampling` says, if it cannot: SSGA already evaluates
+    /// its whole population afresh every generation.
+    pub fn resampling_problem(self, resampling: Resampling) -> Option<String> {
+        (!resampling.is_never() && !self.0.resamples()).then(|| {
+            format!(
+                "{self} does not re-evaluate its elites: re-sampling ({resampling}) applies to {}",
+                Self::listed(|a| a.0.resamples())
+            )
+        })
+    }
+
+    /// The names of the algorithms `keep` keeps, for messages ("mhom, mhet").
+    fn listed(keep: impl Fn(Algorithm) -> bool) -> String {
+        let names: Vec<&str> = Algorithm::all()
+            .into_iter()
+            .filter(|&a| keep(a))
+            .map(Algorithm::name)
+            .collect();
+        names.join(", ")
+    }
+}
+
+impl PartialEq for Algorithm {
+    fn eq(&self, other: &Self) -> bool {
+        self.name() == other.name()
+    }
+}
+
+impl Eq for Algorithm {}
+
+impl Hash for Algorithm {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        self.name().hash(state);
     }
 }
 
 impl fmt::Display for Algorithm {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.name().to_uppercase())
+        f.write_str(self.0.label())
+    }
+}
+
+impl fmt::Debug for Algorithm {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.0.identifier())
     }
 }
 
 impl FromStr for Algorithm {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        Algorithm::ALL
-            .into_iter()
-            .find(|a| a.name().eq_ignore_ascii_case(s))
-            .ok_or_else(|| {
-                format!(
-                    "unknown algorithm `{s}`: expected one of shom, shet, mhom, mhet, ashet, amhet"
-                )
-            })
+        registry::find(s).map(Algorithm).ok_or_else(|| {
+            format!(
+                "unknown algorithm `{s}`: expected one of {}",
+                Algorithm::names().join(", ")
+            )
+        })
+    }
+}
+
+/// Written as an enum's unit variant (`algorithm: Mhom`), as files always have.
+impl Serialize for Algorithm {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_unit_variant("Algorithm", self.rank() as u32, self.0.identifier())
+    }
+}
+
+impl<'de> Deserialize<'de> for Algorithm {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_enum("Algorithm", &[], AlgorithmVisitor)
+    }
+}
+
+struct AlgorithmVisitor;
+
+impl<'de> Visitor<'de> for AlgorithmVisitor {
+    type Value = Algorithm;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "an algorithm, one of {}", identifiers())
+    }
+
+    fn visit_enum<A: EnumAccess<'de>>(self, data: A) -> Result<Algorithm, A::Error> {
+        let (identifier, variant) = data.variant::<Identifier>()?;
+        variant.unit_variant()?;
+        named(&identifier.0)
+    }
+
+    fn visit_str<E: de::Error>(self, s: &str) -> Result<Algorithm, E> {
+        named(s)
+    }
+}
+
+/// The algorithm a file names `identifier`, or an error that lists the ones it may name.
+fn named<E: de::Error>(identifier: &str) -> Result<Algorithm, E> {
+    registry::all()
+        .into_iter()
+        .find(|s| s.identifier() == identifier)
+        .map(Algorithm)
+        .ok_or_else(|| {
+            E::custom(format!(
+                "unknown algorithm `{identifier}`: expected one of {}",
+                identifiers()
+            ))
+        })
+}
+
+fn identifiers() -> String {
+    let names: Vec<String> = registry::all()
+        .into_iter()
+        .map(|s| format!("`{}`", s.identifier()))
+        .collect();
+    names.join(", ")
+}
+
+/// A variant's name, read as an identifier.
+struct Identifier(String);
+
+impl<'de> Deserialize<'de> for Identifier {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = Identifier;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an algorithm's name")
+            }
+            fn visit_str<E: de::Error>(self, s: &str) -> Result<Identifier, E> {
+                Ok(Identifier(s.to_string()))
+            }
+        }
+        d.deserialize_identifier(V)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn files_name_algorithms_as_they_always_have() {
+        let text = ron::to_string(&vec![Algorithm::MHOM, Algorithm::AMHET]).unwrap();
+        assert_eq!(text, "[Mhom,Amhet]");
+        let back: Vec<Algorithm> = ron::from_str(&text).unwrap();
+        assert_eq!(back, vec![Algorithm::MHOM, Algorithm::AMHET]);
+        let e = ron::from_str::<Algorithm>("Mhomm").unwrap_err().to_string();
+        assert!(
+            e.contains("unknown algorithm `Mhomm`") && e.contains("`Amhet`"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_command_line_names_them_in_any_case() {
+        assert_eq!("MHet".parse::<Algorithm>().unwrap(), Algorithm::MHET);
+        assert_eq!(Algorithm::MHET.to_string(), "MHET");
+        let e = "cmaes".parse::<Algorithm>().unwrap_err();
+        assert!(e.contains("shom, shet, mhom, mhet, ashet, amhet"), "{e}");
+        assert_eq!(Algorithm::AMHET.reference_source(), Some(Algorithm::MHOM));
+        assert!(Algorithm::SHOM.rank() < Algorithm::MHOM.rank());
     }
 }

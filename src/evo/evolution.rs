@@ -1,19 +1,19 @@
-//! The evolution loop (docs/MODEL.md §9): SSGA or MAP-Elites, a generation at a time, as
-//! ask and tell: `ask` gives the swarms a generation wants evaluated and their trial seeds,
-//! `tell` takes their scores. The evaluation is outside the loop (`advance` runs it here; a
+//! The evolution loop (docs/MODEL.md §9): any search, a generation at a time, as ask and
+//! tell: `ask` gives the swarms a generation wants evaluated and their trial seeds, `tell`
+//! takes their scores. The search chooses the genomes and keeps what they gave; the loop
+//! draws the first random population, sets the seeds, re-samples and counts. The evaluation is outside the loop (`advance` runs it here; a
 //! Python caller may run its own), and the state between generations is plain data, so a
 //! checkpoint is the state itself and a resumed run continues bit for bit.
 
-use super::algorithm::Search;
 use super::archive::{Archive, Individual};
 use super::ask::{Ask, Score, Stage};
 use super::evaluation::{Evaluation, evaluate_all_in, generation_trial_seed};
 use super::genome::{Genome, team};
 use super::metrics::GenerationMetrics;
-use super::operators::{tournament, vary};
 use super::resampling::{
     chosen, common_resample_seed, evaluations_of, fold_evaluation, rebuilt, resample_seed,
 };
+use super::search::{Held, Keeps, Kept, Memory};
 use super::setup::Setup;
 use crate::sim::Team;
 use crate::sim::network::Weights;
@@ -31,6 +31,9 @@ pub struct Evolution {
     pub population: Vec<Individual>,
     /// MAP-Elites: the archive. SSGA: the population's projection.
     pub archive: Archive,
+    /// What the search keeps between generations besides these (docs/MODEL.md §9).
+    #[serde(default, skip_serializing_if = "Memory::is_empty")]
+    pub memory: Memory,
 }
 
 impl Evolution {
@@ -42,6 +45,7 @@ impl Evolution {
             rng: Rng::new(derive_seed(setup.seed, &[streams::OPERATOR])),
             population: Vec::new(),
             archive: setup.empty_archive(),
+            memory: Memory::default(),
         }
     }
 
@@ -69,9 +73,10 @@ impl Evolution {
     }
 
     /// What the next generation asks to have evaluated: generation 1 its random
-    /// population, a later one the offspring of parents picked by tournament and varied.
-    /// Asking changes nothing: the same state asks the same every time, and only the
-    /// generation's last `tell` moves the state on.
+    /// population, a later one what the search chooses (for SSGA and MAP-Elites, the
+    /// offspring of parents picked by tournament and varied). Asking changes nothing: the
+    /// same state asks the same every time, and only the generation's last `tell` moves the
+    /// state on.
     pub fn ask(&self, setup: &Setup) -> Ask {
         let s = setup.settings;
         let mut rng = self.rng.clone();
@@ -81,35 +86,27 @@ impl Evolution {
                 .map(|_| decoder.random(&mut rng))
                 .collect()
         } else {
-            let pool: Vec<(&Genome, f64)> = match setup.algorithm.search() {
-                Search::Ssga => self
-                    .population
-                    .iter()
-                    .map(|i| (&i.genome, i.fitness))
-                    .collect(),
-                Search::MapElites => self
-                    .archive
-                    .elites()
-                    .iter()
-                    .map(|e| (&e.genome, e.fitness))
-                    .collect(),
-            };
-            let fitness: Vec<f64> = pool.iter().map(|p| p.1).collect();
-            let picks = tournament(
-                &mut rng,
-                &fitness,
-                s.population as usize,
-                s.tournament_size as usize,
-            );
-            let parents: Vec<&Genome> = picks.iter().map(|&k| pool[k].0).collect();
-            vary(&mut rng, &parents, &setup.variation()).0
+            setup
+                .algorithm
+                .search()
+                .ask(self.held(), &setup.parts(), &mut rng)
         };
         self.offspring_ask(setup, genomes, rng)
     }
 
+    /// The state as a search reads it.
+    pub fn held(&self) -> Held<'_> {
+        Held {
+            generation: self.generation,
+            population: &self.population,
+            archive: &self.archive,
+            memory: &self.memory,
+        }
+    }
+
     /// An ask of the next generation for genomes chosen outside the loop (another search's,
     /// such as pyribs' emitters), on the generation's own trial seeds: told, they are kept
-    /// as `setup`'s algorithm keeps offspring, so the run records that search's archive.
+    /// as `setup`'s search keeps them, so the run records that search's archive.
     pub fn ask_for(&self, setup: &Setup, genomes: Vec<Genome>) -> Ask {
         self.offspring_ask(setup, genomes, self.rng.clone())
     }
@@ -134,8 +131,8 @@ impl Evolution {
     }
 
     /// Takes the evaluations of what `ask` asked, `scores[i]` that of `ask.genomes[i]` on
-    /// `ask.seeds[i]`. Returns what the generation asks next (MAP-Elites re-sampling the
-    /// elites the offspring's evaluations call into question), or None once the
+    /// `ask.seeds[i]`. Returns what the generation asks next (re-sampling the elites the
+    /// offspring's evaluations call into question), or None once the
     /// generation is done and the state has moved on to it.
     pub fn tell(
         &mut self,
@@ -180,14 +177,12 @@ impl Evolution {
         match ask.stage {
             Stage::Offspring { rng } => {
                 self.rng = rng;
-                if self.generation == 0 || setup.algorithm.search() == Search::Ssga {
-                    self.archive = setup.empty_archive().filled(&scored);
-                    self.finish_generation(scored, 0);
-                    return Ok(None);
-                }
-                let chosen = chosen(setup.resampling, &self.archive, &scored);
+                let chosen = match self.generation > 0 && setup.algorithm.search().resamples() {
+                    true => chosen(setup.resampling, &self.archive, &scored),
+                    false => Vec::new(),
+                };
                 if chosen.is_empty() {
-                    self.insert_offspring(scored, 0);
+                    self.keep(setup, scored, 0);
                     return Ok(None);
                 }
                 Ok(Some(self.reevaluation(setup, scored, chosen)))
@@ -205,7 +200,7 @@ impl Evolution {
                     );
                 }
                 self.archive = rebuilt(self.archive.empty_like(), elites);
-                self.insert_offspring(offspring, chosen.len() as u64);
+                self.keep(setup, offspring, chosen.len() as u64);
                 Ok(None)
             }
         }
@@ -247,32 +242,34 @@ impl Evolution {
         }
     }
 
-    /// MAP-Elites: the generation's offspring enter the archive, then finish it.
-    fn insert_offspring(&mut self, offspring: Vec<Individual>, reevaluated: u64) {
-        for ind in &offspring {
-            self.archive.insert(ind);
-        }
-        self.finish_generation(offspring, reevaluated);
-    }
-
-    /// The generation's evaluated offspring become the population; its offspring and
-    /// `reevaluated` elites count as evaluations.
-    fn finish_generation(&mut self, offspring: Vec<Individual>, reevaluated: u64) {
+    /// The search keeps the generation's evaluated offspring; they become the population,
+    /// and they and the `reevaluated` elites count as evaluations.
+    fn keep(&mut self, setup: &Setup, offspring: Vec<Individual>, reevaluated: u64) {
+        let kept = Kept {
+            generation: self.generation,
+            population: &self.population,
+            archive: &mut self.archive,
+            memory: &mut self.memory,
+        };
+        setup
+            .algorithm
+            .search()
+            .tell(kept, &setup.parts(), &offspring);
         self.generation += 1;
         self.evaluations += offspring.len() as u64 + reevaluated;
         self.population = offspring;
     }
 
     pub fn metrics(&self, setup: &Setup) -> GenerationMetrics {
-        self.metrics_of(setup.algorithm.search())
+        self.metrics_of(setup.algorithm.keeps())
     }
 
-    /// The metrics of this state under `search`'s rules (max and mean over the population
-    /// or over the archive).
-    pub fn metrics_of(&self, search: Search) -> GenerationMetrics {
-        let fitness: Vec<f64> = match search {
-            Search::Ssga => self.population.iter().map(|i| i.fitness).collect(),
-            Search::MapElites => self.archive.elites().iter().map(|e| e.fitness).collect(),
+    /// The metrics of this state of a search that keeps `keeps` (max and mean over the
+    /// population or over the archive).
+    pub fn metrics_of(&self, keeps: Keeps) -> GenerationMetrics {
+        let fitness: Vec<f64> = match keeps {
+            Keeps::Population => self.population.iter().map(|i| i.fitness).collect(),
+            Keeps::Archive => self.archive.elites().iter().map(|e| e.fitness).collect(),
         };
         GenerationMetrics::measure(
             self.generation,

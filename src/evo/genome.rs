@@ -1,11 +1,21 @@
 //! Genomes (docs/MODEL.md §9): controller weights, or an allocation of archived controllers
 //! to dogs, and the swarm each one stands for.
 
-use super::algorithm::GenomeKind;
 use crate::sim::Team;
 use crate::sim::network::{GENES, Weights};
 use crate::sim::rng::Rng;
 use serde::{Deserialize, Serialize};
+
+/// What a genome holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GenomeKind {
+    /// One controller's weights, used by every dog.
+    Homogeneous,
+    /// One controller's weights per dog.
+    Heterogeneous,
+    /// One index into a reference archive per dog.
+    Allocation,
+}
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Genome {

@@ -1,5 +1,6 @@
 //! Evolution over the simulation (docs/MODEL.md §8–10): genomes and their operators, the
-//! grid archive, parallel evaluation, the SSGA and MAP-Elites loops, per-generation metrics.
+//! grid archive, parallel evaluation, the searches (SSGA, MAP-Elites and the rest) behind one
+//! interface and the ask–tell loop that drives any of them, per-generation metrics.
 //! The archive only stores, the operators only vary, the loop only asks and tells.
 
 pub mod algorithm;
@@ -13,6 +14,7 @@ pub mod metrics;
 pub mod objective;
 pub mod operators;
 pub mod resampling;
+pub mod search;
 pub mod settings;
 pub mod setup;
 pub mod throughput;
@@ -25,10 +27,11 @@ pub use evaluation::{
     Evaluation, evaluate, evaluate_all, evaluate_all_in, evaluate_all_with, evaluate_on, trial_seed,
 };
 pub use evolution::{Evolution, evaluate_asked};
-pub use genome::Genome;
+pub use genome::{Genome, GenomeKind};
 pub use metrics::GenerationMetrics;
 pub use objective::Objective;
 pub use resampling::Resampling;
+pub use search::{Keeps, Search};
 pub use settings::Settings;
 pub use setup::Setup;
 pub use variant::{SearchName, Variant};

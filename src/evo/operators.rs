@@ -59,6 +59,21 @@ pub fn uniform_index_mutation(rng: &mut Rng, genes: &mut [u32], indpb: f64, m: u
     }
 }
 
+/// `count` offspring of parents picked from `pool` (genome, fitness) by tournaments of
+/// `size`, then varied: the SSGA and MAP-Elites step (docs/MODEL.md §9).
+pub fn tournament_offspring(
+    rng: &mut Rng,
+    pool: &[(&Genome, f64)],
+    count: usize,
+    size: usize,
+    variation: &Variation,
+) -> Vec<Genome> {
+    let fitness: Vec<f64> = pool.iter().map(|p| p.1).collect();
+    let picks = tournament(rng, &fitness, count, size);
+    let parents: Vec<&Genome> = picks.iter().map(|&k| pool[k].0).collect();
+    vary(rng, &parents, variation).0
+}
+
 /// What `vary` may do to an offspring.
 #[derive(Clone, Copy, Debug)]
 pub struct Variation {

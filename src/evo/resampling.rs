@@ -6,7 +6,6 @@
 //! seeds, so the archive itself is the evaluation history a resumed run needs. The
 //! re-evaluation step of a generation is the loop's (`evolution`), built of these rules.
 
-use super::algorithm::{Algorithm, Search};
 use super::archive::{Archive, Elite, Individual};
 use super::evaluation::Evaluation;
 use crate::sim::Descriptors;
@@ -35,16 +34,6 @@ impl Resampling {
 
     pub fn is_never(&self) -> bool {
         *self == Resampling::Never
-    }
-
-    /// Why an experiment of `algorithm` cannot re-sample so, if it cannot: SSGA already
-    /// re-evaluates its whole population every generation.
-    pub fn problem_for(self, algorithm: Algorithm) -> Option<String> {
-        (!self.is_never() && algorithm.search() != Search::MapElites).then(|| {
-            format!(
-                "{algorithm} is SSGA, which evaluates a fresh population every generation: re-sampling ({self}) applies to MAP-Elites (Mhom, Mhet)"
-            )
-        })
     }
 
     /// The short name an experiment's label carries ("MHOM-AS"); empty for the default.

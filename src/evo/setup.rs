@@ -3,12 +3,13 @@
 //! archive's controllers; what follows from them (the genome decoder, the operators'
 //! rates, the empty archive) and why they cannot run together, if they cannot.
 
-use super::algorithm::{Algorithm, GenomeKind};
+use super::algorithm::Algorithm;
 use super::archive::Archive;
-use super::genome::Decoder;
+use super::genome::{Decoder, GenomeKind};
 use super::objective::Objective;
 use super::operators::Variation;
 use super::resampling::Resampling;
+use super::search::Parts;
 use super::settings::Settings;
 use crate::sim::environment::TrialScenes;
 use crate::sim::network::Weights;
@@ -60,8 +61,18 @@ impl Setup<'_> {
         }
         self.objective
             .problem()
-            .or_else(|| self.resampling.problem_for(self.algorithm))
+            .or_else(|| self.algorithm.resampling_problem(self.resampling))
             .or_else(|| self.algorithm.training_problem(self.scenes.training()))
+    }
+
+    /// What its search needs of it.
+    pub fn parts(&self) -> Parts<'_> {
+        Parts {
+            settings: self.settings,
+            decoder: self.decoder(),
+            variation: self.variation(),
+            training: self.scenes.training(),
+        }
     }
 
     pub(super) fn variation(&self) -> Variation {

@@ -34,10 +34,7 @@ impl Variant {
     /// of those by its training (one scene, randomised, QED); the searches run elsewhere
     /// after all of them, by name.
     pub fn rank(self) -> (usize, Option<SearchName>) {
-        let a = Algorithm::ALL
-            .iter()
-            .position(|&x| x == self.algorithm)
-            .unwrap_or(Algorithm::ALL.len());
+        let a = self.algorithm.rank();
         let r = Resampling::ALL
             .iter()
             .position(|&x| x == self.resampling)
@@ -50,10 +47,7 @@ impl Variant {
         let own = kinds * (a * Resampling::ALL.len() + r) + t;
         match self.search {
             None => (own, None),
-            Some(name) => (
-                kinds * Algorithm::ALL.len() * Resampling::ALL.len(),
-                Some(name),
-            ),
+            Some(name) => (usize::MAX, Some(name)),
         }
     }
 }
@@ -149,25 +143,25 @@ mod tests {
         }
         let outside = Variant {
             search: Some(SearchName::new("CMA-ME").unwrap()),
-            ..Variant::from(Algorithm::Mhom)
+            ..Variant::from(Algorithm::MHOM)
         };
         assert_eq!(outside.to_string(), "CMA-ME");
-        assert!(outside.rank() > Variant::from(Algorithm::Amhet).rank());
+        assert!(outside.rank() > Variant::from(Algorithm::AMHET).rank());
         let trained = Variant {
             training: TrainingKind::Randomised,
-            ..Variant::new(Algorithm::Mhom, Resampling::Archive)
+            ..Variant::new(Algorithm::MHOM, Resampling::Archive)
         };
         assert_eq!(trained.to_string(), "MHOM-AS-RT");
         let qed = Variant {
             training: TrainingKind::Qed,
-            ..Variant::from(Algorithm::Mhom)
+            ..Variant::from(Algorithm::MHOM)
         };
         assert_eq!(qed.to_string(), "MHOM-QED");
-        assert!(Variant::from(Algorithm::Mhom).rank() < qed.rank());
-        assert!(qed.rank() < Variant::new(Algorithm::Mhom, Resampling::Archive).rank());
-        let plain = Variant::new(Algorithm::Mhom, Resampling::Archive);
+        assert!(Variant::from(Algorithm::MHOM).rank() < qed.rank());
+        assert!(qed.rank() < Variant::new(Algorithm::MHOM, Resampling::Archive).rank());
+        let plain = Variant::new(Algorithm::MHOM, Resampling::Archive);
         assert!(plain.rank() < trained.rank());
-        assert!(trained.rank() < Variant::new(Algorithm::Mhom, Resampling::Adaptive).rank());
+        assert!(trained.rank() < Variant::new(Algorithm::MHOM, Resampling::Adaptive).rank());
         let text = ron::to_string(&Some(SearchName::new("CMA-ME").unwrap())).unwrap();
         assert_eq!(
             ron::from_str::<Option<SearchName>>(&text)

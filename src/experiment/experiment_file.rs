@@ -247,7 +247,7 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, FileError> {
     let (file, text): (ExperimentFile, String) = read_ron(path)?;
     let mut problems = settings_problems(&file.settings, "settings.", &text);
     problems.extend(check_name(&file.name, "name", &text));
-    if let Some(message) = file.resampling.problem_for(file.algorithm) {
+    if let Some(message) = file.algorithm.resampling_problem(file.resampling) {
         problems.push(Problem::located(&text, "resampling", message));
     }
     problems.extend(
@@ -294,19 +294,19 @@ mod tests {
             .name
         };
         assert_eq!(
-            name(Algorithm::Mhom, Resampling::Never, "easy"),
+            name(Algorithm::MHOM, Resampling::Never, "easy"),
             "mhom-easy"
         );
         assert_eq!(
-            name(Algorithm::Mhet, Resampling::Archive, "difficult"),
+            name(Algorithm::MHET, Resampling::Archive, "difficult"),
             "mhet-as-difficult"
         );
         assert_eq!(
-            name(Algorithm::Mhom, Resampling::Adaptive, "medium"),
+            name(Algorithm::MHOM, Resampling::Adaptive, "medium"),
             "mhom-ad-medium"
         );
         assert_eq!(
-            name(Algorithm::Ashet, Resampling::Never, "easy"),
+            name(Algorithm::ASHET, Resampling::Never, "easy"),
             "ashet-easy"
         );
     }

@@ -68,7 +68,7 @@ impl Overrides {
             return Err(("training_trials".into(), message));
         }
         e.settings = e.settings.with_training_trials(self.training_trials);
-        if let Some(message) = e.resampling.problem_for(e.algorithm) {
+        if let Some(message) = e.algorithm.resampling_problem(e.resampling) {
             return Err(("resampling".into(), message));
         }
         if let Some(message) = e.algorithm.training_problem(&e.training) {

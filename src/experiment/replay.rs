@@ -9,7 +9,7 @@ use super::run::reference::{REFERENCE, load_reference, reference_controllers};
 use super::run::version::version_warning;
 use super::scene_file::load_scene;
 use crate::animation::Recording;
-use crate::evo::algorithm::GenomeKind;
+use crate::evo::genome::GenomeKind;
 use crate::evo::genome::{Decoder, team};
 use crate::evo::resampling::mean_of_evaluations;
 use crate::evo::{Archive, Elite, Evaluation, Genome, Objective, evaluate_on};

@@ -145,7 +145,7 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
             p.field = Some(format!("experiments[{k}].name"));
             p
         }));
-        if let Some(message) = e.resampling.problem_for(e.algorithm) {
+        if let Some(message) = e.algorithm.resampling_problem(e.resampling) {
             problems.push(Problem {
                 line: 0,
                 column: 0,

@@ -2,7 +2,7 @@
 //! directories, a run's metrics without its wall times; and a finished run's files forged
 //! to hold another final population.
 
-use sheepdog::evo::algorithm::Search;
+use sheepdog::evo::Keeps;
 use sheepdog::evo::{Archive, Individual};
 use sheepdog::experiment::atomic::write_ron_atomic;
 use sheepdog::experiment::run::archive::ARCHIVE;
@@ -104,7 +104,7 @@ pub fn forge_final_population(dir: &Path, population: Vec<Individual>) {
     let mut c = run.checkpoint().unwrap();
     c.evolution.archive = Archive::projection(e.settings.bins, &population);
     c.evolution.population = population;
-    c.history.last_mut().unwrap().metrics = c.evolution.metrics_of(Search::Ssga);
+    c.history.last_mut().unwrap().metrics = c.evolution.metrics_of(Keeps::Population);
     write_ron_atomic(&run.file(CHECKPOINT), &c).unwrap();
     write_ron_atomic(&run.file(POPULATION), &c.evolution.population).unwrap();
     write_ron_atomic(&run.file(ARCHIVE), &c.evolution.archive).unwrap();

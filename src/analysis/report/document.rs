@@ -10,8 +10,8 @@ use super::tables::{
 };
 use crate::analysis::measure::robustness::baselines::{SEED, TRIALS, Yardstick, yardsticks};
 use crate::analysis::runs::Scope;
-use crate::evo::algorithm::GenomeKind;
 use crate::evo::axis_names::AxisNames;
+use crate::evo::genome::GenomeKind;
 use crate::evo::{Algorithm, Variant};
 use crate::experiment::atomic::write_atomic;
 use crate::experiment::baseline_file::load_baselines;
@@ -219,7 +219,7 @@ fn coverage(results: &BatchResults, md: &mut String) -> Vec<String> {
     }
     let mut missing = Vec::new();
     for d in ["easy", "medium", "difficult"] {
-        for a in Algorithm::ALL {
+        for a in Algorithm::THESIS {
             if results.get(a, d).is_none() {
                 missing.push(format!("{a} on {d}"));
             }

@@ -217,7 +217,7 @@ mod tests {
             recovered,
             trials: 10,
             budget: 4,
-            algorithm: Algorithm::Mhom,
+            algorithm: Algorithm::MHOM,
             difficulty: "easy".into(),
             archive_fitness: 0.95,
             recovered_choice: "cell 1-1-1".into(),

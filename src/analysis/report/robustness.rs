@@ -326,16 +326,23 @@ impl VariantFigure<'_> {
 /// Which side a pairing's diversity is on: MAP-Elites against SSGA, heterogeneous
 /// against homogeneous, allocations of archived controllers against evolved ones.
 fn diverse_side(p: &Pairing) -> Option<Variant> {
-    use Algorithm::*;
+    use Algorithm as A;
     if !(p.a.resampling.is_never() && p.b.resampling.is_never()) {
         return None;
     }
-    match (p.a.algorithm, p.b.algorithm) {
-        (Shom, Mhom) | (Shet, Mhet) => Some(p.b),
-        (Shom, Shet) | (Mhom, Mhet) => Some(p.b),
-        (Shet, Ashet) | (Mhet, Amhet) | (Shom, Ashet) | (Mhom, Amhet) => Some(p.b),
-        _ => None,
-    }
+    let diverse_second = [
+        (A::SHOM, A::MHOM),
+        (A::SHET, A::MHET),
+        (A::SHOM, A::SHET),
+        (A::MHOM, A::MHET),
+        (A::SHET, A::ASHET),
+        (A::MHET, A::AMHET),
+        (A::SHOM, A::ASHET),
+        (A::MHOM, A::AMHET),
+    ];
+    diverse_second
+        .contains(&(p.a.algorithm, p.b.algorithm))
+        .then_some(p.b)
 }
 
 /// The paragraph: for every pairing that sets a more diverse algorithm against a less

@@ -4,7 +4,7 @@
 use super::results::{BatchResults, Metric};
 use crate::analysis::measure::robustness::baselines::Yardstick;
 use crate::analysis::stats::{self, MannWhitney, TTest};
-use crate::evo::algorithm::GenomeKind;
+use crate::evo::genome::GenomeKind;
 use crate::evo::{Algorithm, Resampling, Variant};
 use crate::experiment::csv_file::parse_rows;
 use std::fmt::Write;
@@ -27,7 +27,6 @@ pub struct TableSpec {
 
 /// The five comparison tables of the thesis, in its layout.
 pub fn comparison_tables() -> Vec<TableSpec> {
-    use Algorithm::*;
     let core = vec![Metric::ArchiveSize, Metric::MaxFitness, Metric::QdScore];
     let p = |label, a: Algorithm, b: Algorithm| Pairing {
         label,
@@ -38,31 +37,43 @@ pub fn comparison_tables() -> Vec<TableSpec> {
         TableSpec {
             number: "5.1",
             title: "Behaviour evolution: SSGA vs MAP-Elites",
-            pairings: vec![p("Homogeneous", Shom, Mhom), p("Heterogeneous", Shet, Mhet)],
+            pairings: vec![
+                p("Homogeneous", Algorithm::SHOM, Algorithm::MHOM),
+                p("Heterogeneous", Algorithm::SHET, Algorithm::MHET),
+            ],
             metrics: core.clone(),
         },
         TableSpec {
             number: "5.2",
             title: "Behaviour evolution: homogeneous vs heterogeneous",
-            pairings: vec![p("SSGA", Shom, Shet), p("MAP-Elites", Mhom, Mhet)],
+            pairings: vec![
+                p("SSGA", Algorithm::SHOM, Algorithm::SHET),
+                p("MAP-Elites", Algorithm::MHOM, Algorithm::MHET),
+            ],
             metrics: core.clone(),
         },
         TableSpec {
             number: "5.3",
             title: "Allocation evolution: SSGA vs MAP-Elites reference archives",
-            pairings: vec![p("Heterogeneous", Ashet, Amhet)],
+            pairings: vec![p("Heterogeneous", Algorithm::ASHET, Algorithm::AMHET)],
             metrics: Metric::ALL.to_vec(),
         },
         TableSpec {
             number: "5.4",
             title: "Heterogeneous behaviour evolution vs allocation evolution",
-            pairings: vec![p("SSGA", Shet, Ashet), p("MAP-Elites", Mhet, Amhet)],
+            pairings: vec![
+                p("SSGA", Algorithm::SHET, Algorithm::ASHET),
+                p("MAP-Elites", Algorithm::MHET, Algorithm::AMHET),
+            ],
             metrics: core.clone(),
         },
         TableSpec {
             number: "5.5",
             title: "Homogeneous behaviour evolution vs allocation evolution",
-            pairings: vec![p("SSGA", Shom, Ashet), p("MAP-Elites", Mhom, Amhet)],
+            pairings: vec![
+                p("SSGA", Algorithm::SHOM, Algorithm::ASHET),
+                p("MAP-Elites", Algorithm::MHOM, Algorithm::AMHET),
+            ],
             metrics: core,
         },
     ]
@@ -74,8 +85,8 @@ pub fn resampling_table(results: &BatchResults) -> Option<TableSpec> {
     let variants = results.variants();
     let mut pairings = Vec::new();
     for (algorithm, label) in [
-        (Algorithm::Mhom, "Homogeneous"),
-        (Algorithm::Mhet, "Heterogeneous"),
+        (Algorithm::MHOM, "Homogeneous"),
+        (Algorithm::MHET, "Heterogeneous"),
     ] {
         for resampling in [Resampling::Archive, Resampling::Adaptive] {
             let b = Variant::new(algorithm, resampling);

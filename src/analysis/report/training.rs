@@ -8,7 +8,7 @@ use super::robustness::VariantFigure;
 use super::tables::{Pairing, TableSpec, TestRow, comparison_markdown, mean_text, table_rows_of};
 use crate::analysis::measure::robustness::table::{MeasureSettings, Row, rows_by_run};
 use crate::analysis::stats;
-use crate::evo::algorithm::GenomeKind;
+use crate::evo::genome::GenomeKind;
 use crate::evo::{Algorithm, Resampling, Variant};
 use crate::sim::environment::TrainingKind;
 use anyhow::Result;
@@ -126,11 +126,13 @@ fn pairings(variants: &[Variant]) -> Vec<Pairing> {
                     trained(TrainingKind::OneScene),
                     v,
                 );
-                let map_elites = match (v.algorithm, v.resampling) {
-                    (Algorithm::Shom, Resampling::Never) => Some(Algorithm::Mhom),
-                    (Algorithm::Shet, Resampling::Never) => Some(Algorithm::Mhet),
-                    _ => None,
-                };
+                let map_elites = [
+                    (Algorithm::SHOM, Algorithm::MHOM),
+                    (Algorithm::SHET, Algorithm::MHET),
+                ]
+                .into_iter()
+                .find(|&(ssga, _)| v.resampling == Resampling::Never && v.algorithm == ssga)
+                .map(|(_, m)| m);
                 if let Some(m) = map_elites {
                     let label = match v.algorithm.genome_kind() {
                         GenomeKind::Homogeneous => "Diversity vs randomised, homogeneous",

@@ -4,8 +4,7 @@
 
 use crate::app::evolution::{EvolutionLink, EvolutionView, new_run_dir, start_run, watch_run};
 use crate::app::showing::{ShowMode, Showing};
-use crate::evo::algorithm::Search;
-use crate::evo::{Algorithm, Resampling};
+use crate::evo::{Algorithm, Keeps, Resampling};
 use crate::experiment::Experiment;
 use crate::experiment::environment_file::load_environments;
 use crate::experiment::experiment_file::default_settings;
@@ -74,9 +73,9 @@ impl Controls {
         if let Some((field, message)) = settings.problems().first() {
             anyhow::bail!("{field}: {message}");
         }
-        let resampling = match self.algorithm.search() {
-            Search::MapElites => self.resampling,
-            Search::Ssga => Resampling::Never,
+        let resampling = match self.algorithm.search().resamples() {
+            true => self.resampling,
+            false => Resampling::Never,
         };
         let mut e = Experiment::named(self.algorithm, resampling, self.seed, settings, scene);
         if self.training != TrainingKind::OneScene {
@@ -170,14 +169,18 @@ pub fn evolution_controls(
             egui::ComboBox::from_id_salt("algorithm")
                 .selected_text(controls.algorithm.to_string())
                 .show_ui(ui, |ui| {
-                    for a in Algorithm::ALL {
-                        ui.selectable_value(&mut controls.algorithm, a, a.to_string());
+                    for a in Algorithm::all() {
+                        ui.selectable_value(&mut controls.algorithm, a, a.to_string())
+                            .on_hover_text(a.search().about());
                     }
                 })
                 .response
-                .on_hover_text("SSGA or MAP-Elites, homogeneous or heterogeneous swarms, or allocations of a reference archive's controllers to dogs (docs/MODEL.md §9–11)");
+                .on_hover_text(format!(
+                    "{}. Every search registered (docs/MODEL.md §9–11)",
+                    controls.algorithm.search().about()
+                ));
             ui.end_row();
-            if controls.algorithm.search() == Search::MapElites {
+            if controls.algorithm.search().resamples() {
                 ui.label("Re-sampling");
                 egui::ComboBox::from_id_salt("resampling")
                     .selected_text(controls.resampling.to_string())
@@ -191,7 +194,7 @@ pub fn evolution_controls(
                 ui.end_row();
             }
             ui.label("Training");
-            let map_elites = controls.algorithm.search() == Search::MapElites;
+            let map_elites = controls.algorithm.keeps() == Keeps::Archive;
             if !map_elites && controls.training == TrainingKind::Qed {
                 controls.training = TrainingKind::OneScene;
             }
@@ -205,7 +208,7 @@ pub fn evolution_controls(
                     }
                 })
                 .response
-                .on_hover_text("One scene: every trial in the scene as it is, as the thesis. Randomised: every trial of every evaluation in an environment drawn from a grid of changes (stopped dogs, sensor noise, slower dogs: scenes/environments.ron, or the environment file below). QED (MAP-Elites only): each evaluation in one drawn environment, the archive's cells the environments (docs/MODEL.md §19)");
+                .on_hover_text("One scene: every trial in the scene as it is, as the thesis. Randomised: every trial of every evaluation in an environment drawn from a grid of changes (stopped dogs, sensor noise, slower dogs: scenes/environments.ron, or the environment file below). QED (searches that keep an archive): each evaluation in one drawn environment, the archive's cells the environments (docs/MODEL.md §19)");
             ui.end_row();
             if controls.training != TrainingKind::OneScene {
                 ui.label("environment file");

@@ -60,7 +60,7 @@ fn scores(ask: &Ask, f: f64) -> Vec<Score> {
 #[test]
 fn asking_changes_nothing_and_telling_moves_one_generation_on() {
     let (scenes, settings) = (TrialScenes::fixed(&easy_scene()), settings());
-    let setup = setup(Algorithm::Shom, Resampling::Never, &scenes, &settings);
+    let setup = setup(Algorithm::SHOM, Resampling::Never, &scenes, &settings);
     let mut evolution = Evolution::new(&setup);
     let before = evolution.clone();
     let first = evolution.ask(&setup);
@@ -85,7 +85,7 @@ fn asking_changes_nothing_and_telling_moves_one_generation_on() {
 #[test]
 fn a_tell_that_does_not_fit_its_ask_is_refused_and_changes_nothing() {
     let (scenes, settings) = (TrialScenes::fixed(&easy_scene()), settings());
-    let setup = setup(Algorithm::Mhom, Resampling::Never, &scenes, &settings);
+    let setup = setup(Algorithm::MHOM, Resampling::Never, &scenes, &settings);
     let mut evolution = Evolution::new(&setup);
     let ask = evolution.ask(&setup);
     let before = evolution.clone();
@@ -120,7 +120,7 @@ fn a_tell_that_does_not_fit_its_ask_is_refused_and_changes_nothing() {
 #[test]
 fn adaptive_resampling_asks_again_for_the_challenged_elite_before_the_offspring_go_in() {
     let (scenes, settings) = (TrialScenes::fixed(&easy_scene()), settings());
-    let setup = setup(Algorithm::Mhom, Resampling::Adaptive, &scenes, &settings);
+    let setup = setup(Algorithm::MHOM, Resampling::Adaptive, &scenes, &settings);
     let mut evolution = Evolution::new(&setup);
     let first = evolution.ask(&setup);
     assert_eq!(
@@ -205,7 +205,7 @@ fn under_common_environments_every_swarm_meets_the_generations_environments() {
         trials: 3,
         ..settings()
     };
-    let setup = setup(Algorithm::Mhom, Resampling::Archive, &scenes, &settings);
+    let setup = setup(Algorithm::MHOM, Resampling::Archive, &scenes, &settings);
     let mut evolution = Evolution::new(&setup);
     for generation in 1..=3u64 {
         let mut ask = Some(evolution.ask(&setup));
@@ -238,7 +238,7 @@ fn under_common_environments_every_swarm_meets_the_generations_environments() {
 fn per_trial_training_keeps_the_plain_trial_seeds() {
     let scenes = TrialScenes::new(&easy_scene(), &Training::RandomisedPerTrial(small_grid()));
     let settings = settings();
-    let setup = setup(Algorithm::Shom, Resampling::Never, &scenes, &settings);
+    let setup = setup(Algorithm::SHOM, Resampling::Never, &scenes, &settings);
     let first = Evolution::new(&setup).ask(&setup);
     assert_eq!(
         first.seeds()[2],

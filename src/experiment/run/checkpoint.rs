@@ -8,8 +8,7 @@ use super::budget::EvaluationBudget;
 use super::metrics::MetricsRow;
 use super::population::population_problems;
 use super::shape::{RunShape, SeedIndex};
-use crate::evo::algorithm::Search;
-use crate::evo::{Archive, Evolution};
+use crate::evo::Evolution;
 use crate::experiment::atomic::write_ron_atomic;
 use crate::experiment::checks::{Found, located, shown};
 use crate::experiment::experiment_file::Experiment;
@@ -110,20 +109,21 @@ pub fn checkpoint_problems(c: &Checkpoint, shape: &RunShape) -> Vec<Found> {
     );
     let archive_ok = archive.is_empty();
     found.extend(archive);
-    let search = shape.experiment.algorithm.search();
-    if archive_ok
-        && search == Search::Ssga
-        && evolution.archive != Archive::projection(settings.bins, &evolution.population)
-    {
-        found.push((
-            "evolution.archive".into(),
-            "an SSGA run's archive is its population's projection, and this is not".into(),
-        ));
+    let algorithm = shape.experiment.algorithm;
+    if archive_ok {
+        let state = algorithm
+            .search()
+            .state_problems(evolution.held(), settings, shape.genes());
+        found.extend(
+            state
+                .into_iter()
+                .map(|(field, message)| (format!("evolution.{field}"), message)),
+        );
     }
     found.extend(history_problems(&c.history, g, &budget));
     if found.is_empty()
         && let Some(last) = c.history.last()
-        && last.metrics != evolution.metrics_of(search)
+        && last.metrics != evolution.metrics_of(algorithm.keeps())
     {
         found.push((
             format!("history[{}].metrics", c.history.len() - 1),

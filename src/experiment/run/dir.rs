@@ -8,7 +8,7 @@ use super::metrics::{METRICS, metrics_agreement, read_metrics};
 use super::population::{POPULATION, load_run_population};
 use super::reference::{REFERENCE, archive_digest, load_reference};
 use super::shape::RunShape;
-use crate::evo::algorithm::GenomeKind;
+use crate::evo::genome::GenomeKind;
 use crate::evo::{Archive, Individual};
 use crate::experiment::experiment_file::Experiment;
 use crate::experiment::ron_file::FileError;

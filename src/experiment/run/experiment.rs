@@ -16,7 +16,7 @@ pub fn experiment_problems(e: &Experiment) -> Vec<Found> {
     if let Some(message) = name_problem(&e.name) {
         found.push(("name".into(), message));
     }
-    if let Some(message) = e.resampling.problem_for(e.algorithm) {
+    if let Some(message) = e.algorithm.resampling_problem(e.resampling) {
         found.push(("resampling".into(), message));
     }
     if let Some(message) = e.algorithm.training_problem(&e.training) {

@@ -6,8 +6,8 @@
 
 use super::shape::{RunShape, SeedIndex};
 use crate::evo::Genome;
-use crate::evo::algorithm::GenomeKind;
 use crate::evo::evaluation::generation_trial_seed;
+use crate::evo::genome::GenomeKind;
 use crate::evo::resampling::{is_common_resample_seed, resample_seed};
 use crate::experiment::checks::{Found, join, shown};
 use crate::sim::Descriptors;

@@ -3,9 +3,10 @@
 //! `SeedIndex` the trial seeds it derived, and whose each is.
 
 use crate::evo::Archive;
-use crate::evo::algorithm::GenomeKind;
 use crate::evo::evaluation::generation_trial_seed;
+use crate::evo::genome::GenomeKind;
 use crate::experiment::experiment_file::Experiment;
+use crate::sim::network::GENES;
 use std::collections::HashMap;
 
 /// What a run's genomes and results must fit: its experiment and, for allocation runs, its
@@ -24,6 +25,15 @@ impl RunShape<'_> {
 
     pub(super) fn kind(&self) -> GenomeKind {
         self.experiment.algorithm.genome_kind()
+    }
+
+    /// The length of the run's genomes.
+    pub fn genes(&self) -> usize {
+        match self.kind() {
+            GenomeKind::Homogeneous => GENES,
+            GenomeKind::Heterogeneous => GENES * self.dogs(),
+            GenomeKind::Allocation => self.dogs(),
+        }
     }
 
     pub(super) fn dogs(&self) -> usize {

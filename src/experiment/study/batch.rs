@@ -3,7 +3,7 @@
 //! A batch started again skips finished runs and resumes unfinished ones.
 
 use crate::evo::Evolution;
-use crate::evo::algorithm::GenomeKind;
+use crate::evo::genome::GenomeKind;
 use crate::experiment::experiment_file::Experiment;
 use crate::experiment::run::archive::write_archive_if_changed;
 use crate::experiment::run::dir::{RunDir, RunStatus};

@@ -3,7 +3,7 @@
 //! submission queued.
 
 use super::scripts::{ArrayList, JobOptions, Tasks, Writer, file_safe, path_arg, time_problem};
-use crate::evo::algorithm::GenomeKind;
+use crate::evo::genome::GenomeKind;
 use crate::experiment::run::dir::{RunDir, RunStatus};
 use crate::experiment::study::batch::PlannedRun;
 use crate::experiment::study_file::{Study, StudyExperiment};

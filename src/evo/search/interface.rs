@@ -1,0 +1,139 @@
+//! What a search is to the evolution loop (docs/MODEL.md §9, "Searches"): it names itself,
+//! says what its genomes hold and what its result is, chooses each generation's genomes
+//! and keeps what their evaluations gave. The loop does the rest the same for every search:
+//! the first random population, the trial seeds, evaluation, re-sampling, counting, metrics
+//! and checkpoints. A search keeps its own state between generations in `Memory`, plain
+//! data that the checkpoint holds and the search checks on read.
+
+use crate::evo::archive::{Archive, Individual};
+use crate::evo::genome::{Decoder, Genome, GenomeKind};
+use crate::evo::operators::Variation;
+use crate::evo::settings::Settings;
+use crate::sim::environment::Training;
+use crate::sim::rng::Rng;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+/// A search the loop can run. Adding one is a file that implements this and one line in
+/// `registry.rs` (or a call to `registry::register`, from outside the crate).
+pub trait Search: Send + Sync + 'static {
+    /// The name the command line, the workbench and Python take: lower case letters,
+    /// digits and `-` ("mhom", "cma-me").
+    fn name(&self) -> &'static str;
+    /// The name experiment and checkpoint files write it as: a RON identifier ("Mhom",
+    /// "CmaMe").
+    fn identifier(&self) -> &'static str;
+    /// What tables and figures call it ("MHOM", "CMA-ME").
+    fn label(&self) -> &'static str;
+    /// One line for menus, `--help` and the docs' list of searches.
+    fn about(&self) -> &'static str;
+    /// What its genomes hold.
+    fn genome(&self) -> GenomeKind;
+    /// What its result is: its population (metrics over it, the archive its projection) or
+    /// its archive (metrics over the archive, and re-sampling and QED apply).
+    fn keeps(&self) -> Keeps;
+    /// For an allocation search, the name of the search whose archives make its reference.
+    fn reference_source(&self) -> Option<&'static str> {
+        None
+    }
+    /// Whether elites of its archive may be re-evaluated (docs/MODEL.md §9, "Re-sampling").
+    fn resamples(&self) -> bool {
+        self.keeps() == Keeps::Archive
+    }
+    /// The genomes of generation `held.generation + 1` (from 2: the loop draws the first,
+    /// random population), drawing every random number from `rng`.
+    fn ask(&self, held: Held<'_>, parts: &Parts<'_>, rng: &mut Rng) -> Vec<Genome>;
+    /// Keeps a generation's evaluated genomes, in the order they were asked (the first
+    /// generation's random population too): into its archive and its memory.
+    fn tell(&self, kept: Kept<'_>, parts: &Parts<'_>, offspring: &[Individual]);
+    /// Problems with a state read back, as (field under `evolution`, message): its memory,
+    /// and its archive against its population where one follows from the other. `genes` is
+    /// the length of the run's genomes.
+    fn state_problems(
+        &self,
+        held: Held<'_>,
+        settings: &Settings,
+        genes: usize,
+    ) -> Vec<(String, String)> {
+        let _ = (settings, genes);
+        match held.memory.is_empty() {
+            true => Vec::new(),
+            false => vec![(
+                "memory".into(),
+                format!("{} keeps no memory between generations", self.label()),
+            )],
+        }
+    }
+}
+
+/// What a search's result is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Keeps {
+    /// A population, replaced each generation (SSGA).
+    Population,
+    /// A grid archive of elites, offspring inserted into it (MAP-Elites and its kin).
+    Archive,
+}
+
+/// A run's state as a search reads it.
+#[derive(Clone, Copy)]
+pub struct Held<'a> {
+    /// Generations done.
+    pub generation: u32,
+    /// The last generation's evaluated genomes.
+    pub population: &'a [Individual],
+    pub archive: &'a Archive,
+    pub memory: &'a Memory,
+}
+
+/// What a search changes when told a generation's evaluations.
+pub struct Kept<'a> {
+    /// Generations done before this one.
+    pub generation: u32,
+    /// The generation before's evaluated genomes.
+    pub population: &'a [Individual],
+    pub archive: &'a mut Archive,
+    pub memory: &'a mut Memory,
+}
+
+/// What a search needs of its run besides its state.
+pub struct Parts<'a> {
+    pub settings: &'a Settings,
+    pub decoder: Decoder<'a>,
+    pub variation: Variation,
+    pub training: &'a Training,
+}
+
+impl Parts<'_> {
+    /// The archive before anything is kept (under QED indexed by environment first).
+    pub fn empty_archive(&self) -> Archive {
+        Archive::for_training(self.settings.bins, self.training)
+    }
+}
+
+/// A search's own state between generations, as plain data: empty for searches that keep
+/// none, otherwise a RON value the search encodes and decodes (`Memory::of`, `decoded`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Memory(Option<ron::Value>);
+
+impl Memory {
+    pub fn is_empty(&self) -> bool {
+        self.0.is_none()
+    }
+
+    /// `state` as a memory. Numbers keep every bit: RON writes the shortest text that reads
+    /// back to the same value.
+    pub fn of<T: Serialize>(state: &T) -> Memory {
+        let text = ron::to_string(state).expect("a search's state is plain data");
+        Memory(Some(
+            ron::from_str(&text).expect("RON reads back what it wrote"),
+        ))
+    }
+
+    /// The state this memory holds, or why it holds none of that type.
+    pub fn decoded<T: DeserializeOwned>(&self) -> Result<T, String> {
+        let value = self.0.clone().ok_or("the memory is empty")?;
+        T::deserialize(value).map_err(|e| e.to_string())
+    }
+}
