@@ -387,11 +387,15 @@ fn every_option_in_help_says_what_it_does_and_its_default() {
                 Some(at) => (&trimmed[..at], trimmed[at..].trim()),
                 None => (trimmed, ""),
             };
-            // The help is on the same line, or on the indented lines below.
+            // The help is on the same line, or on the indented lines below (in clap's long
+            // form, paragraphs apart, up to the next argument).
             let mut help = same_line.to_string();
             for next in &lines[k + 1..] {
                 let t = next.trim_start();
-                if t.is_empty() || next.len() - t.len() <= 6 {
+                if t.is_empty() {
+                    continue;
+                }
+                if next.len() - t.len() <= 6 {
                     break;
                 }
                 help.push(' ');

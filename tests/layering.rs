@@ -25,8 +25,8 @@ const MAX_LINES: usize = 500;
 /// The words that give that reason.
 const LONG_BECAUSE: &str = "long because";
 
-/// Which crate a file belongs to: the library (`src/lib.rs`) or the binary (`src/main.rs`
-/// with its `commands` folder).
+/// Which crate a file belongs to: the library (`src/lib.rs`, the command line's `commands`
+/// folder included) or the binary (`src/main.rs`, which only calls it).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 enum Crate {
     Lib,
@@ -71,7 +71,7 @@ impl Tree {
             "lib.rs" | "main.rs" if path.is_empty() => {}
             other => path.push(other.trim_end_matches(".rs").to_string()),
         }
-        let krate = if path.first().map(String::as_str) == Some("commands") || last == "main.rs" {
+        let krate = if last == "main.rs" && path.is_empty() {
             Crate::Bin
         } else {
             Crate::Lib

@@ -199,7 +199,9 @@ fn what_cannot_be_qed_is_refused_with_its_reason() {
         out.to_str().unwrap(),
     ]));
     assert!(
-        ssga.contains("--qed: QED indexes a MAP-Elites archive"),
+        ssga.contains(
+            "--qed: QED indexes an archive of elites by environment: SHOM keeps a population"
+        ),
         "{ssga}"
     );
     let both = assert_refused(&run(&[

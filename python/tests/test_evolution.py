@@ -160,7 +160,7 @@ def test_evaluating_what_was_not_asked_is_refused():
 
 def test_qed_on_an_ssga_is_refused_with_its_reason():
     environments = Path(__file__).resolve().parents[2] / "scenes" / "environments.ron"
-    with pytest.raises(ValueError, match="qed: QED indexes a MAP-Elites archive"):
+    with pytest.raises(ValueError, match="qed: QED indexes an archive of elites by environment"):
         sheepdog.Evolution(scene="easy", algorithm="shom", qed=environments)
     with pytest.raises(ValueError, match="not both"):
         sheepdog.Evolution(scene="easy", algorithm="mhom", qed=environments, training=environments)

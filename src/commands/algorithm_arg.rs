@@ -1,7 +1,7 @@
 //! `--algorithm`: any registered search, by name, each listed in `--help` with its line.
 
+use crate::evo::Algorithm;
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
-use sheepdog::evo::Algorithm;
 
 /// Parses a registered search's name; `--help` lists every one of them.
 pub fn parser() -> impl TypedValueParser<Value = Algorithm> {

@@ -1,8 +1,8 @@
 //! The options of an animated trial that `replay` and `evaluate` share, and writing it.
 
+use crate::animation::{Animation, Recording, Style};
+use crate::experiment::animation_file::{check_animation_path, write_animation};
 use anyhow::Result;
-use sheepdog::animation::{Animation, Recording, Style};
-use sheepdog::experiment::animation_file::{check_animation_path, write_animation};
 use std::path::PathBuf;
 
 #[derive(clap::Args, Clone, Debug)]

@@ -1,22 +1,22 @@
 //! `sheepdog batch`: the whole study, run after run, resumable.
 
 use super::progress::{RunBar, StudyBar};
-use anyhow::{Result, bail};
-use sheepdog::analysis::measure::corrected::{self, Outcome};
-use sheepdog::analysis::measure::robustness::measure::Measure;
-use sheepdog::analysis::measure::robustness::table::CSV;
-use sheepdog::analysis::measure::robustness::{RunRows, measure_one};
-use sheepdog::analysis::runs::version_warning;
-use sheepdog::evo::Evolution;
-use sheepdog::experiment::baseline_file::load_baselines;
-use sheepdog::experiment::run::metrics::MetricsRow;
-use sheepdog::experiment::run::running::RunControl;
-use sheepdog::experiment::study::batch::{
+use crate::analysis::measure::corrected::{self, Outcome};
+use crate::analysis::measure::robustness::measure::Measure;
+use crate::analysis::measure::robustness::table::CSV;
+use crate::analysis::measure::robustness::{RunRows, measure_one};
+use crate::analysis::runs::version_warning;
+use crate::evo::Evolution;
+use crate::experiment::baseline_file::load_baselines;
+use crate::experiment::run::metrics::MetricsRow;
+use crate::experiment::run::running::RunControl;
+use crate::experiment::study::batch::{
     BatchObserver, BatchOutcome, PlannedRun, checked_status, effective_study, plan, run_batch,
 };
-use sheepdog::experiment::study::plan::write_plan;
-use sheepdog::experiment::{RunStatus, load_study};
-use sheepdog::sim::Scene;
+use crate::experiment::study::plan::write_plan;
+use crate::experiment::{RunStatus, load_study};
+use crate::sim::Scene;
+use anyhow::{Result, bail};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

@@ -1,16 +1,16 @@
 //! `sheepdog bench`: simulation throughput on one thread and on many.
 
+use crate::animation::{Animation, Recording, Style};
+use crate::evo::throughput::{Throughput, measure, measure_perturbed, measure_training};
+use crate::evo::trial_seed;
+use crate::experiment::baseline_file::load_baseline;
+use crate::experiment::environment_file::load_environments;
+use crate::experiment::perturbation_file::{find_perturbation, load_perturbations};
+use crate::experiment::scene_file::load_named_scene;
+use crate::sim::environment::{Training, TrialScenes};
+use crate::sim::perturbation::PerturbedScene;
+use crate::sim::{Scene, Simulator, Team};
 use anyhow::Result;
-use sheepdog::animation::{Animation, Recording, Style};
-use sheepdog::evo::throughput::{Throughput, measure, measure_perturbed, measure_training};
-use sheepdog::evo::trial_seed;
-use sheepdog::experiment::baseline_file::load_baseline;
-use sheepdog::experiment::environment_file::load_environments;
-use sheepdog::experiment::perturbation_file::{find_perturbation, load_perturbations};
-use sheepdog::experiment::scene_file::load_named_scene;
-use sheepdog::sim::environment::{Training, TrialScenes};
-use sheepdog::sim::perturbation::PerturbedScene;
-use sheepdog::sim::{Scene, Simulator, Team};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 

@@ -1,10 +1,10 @@
 //! `sheepdog corrected`: every finished run's final elites re-evaluated on fresh trials
 //! and re-inserted into an empty grid, the corrected metrics (docs/MODEL.md §18).
 
+use crate::analysis::measure::corrected::{self, CorrectedMetrics, DEFAULT_TRIALS, Outcome};
+use crate::analysis::runs::{find_runs, version_warning};
+use crate::experiment::run::metrics::{METRICS, read_metrics};
 use anyhow::{Result, bail};
-use sheepdog::analysis::measure::corrected::{self, CorrectedMetrics, DEFAULT_TRIALS, Outcome};
-use sheepdog::analysis::runs::{find_runs, version_warning};
-use sheepdog::experiment::run::metrics::{METRICS, read_metrics};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

@@ -1,19 +1,19 @@
 //! `sheepdog evaluate`: the fitness and descriptors of one swarm on a scene.
 
+use crate::animation::Recording;
 use crate::commands::animation::AnimationArgs;
+use crate::evo::{evaluate, evaluate_on, trial_seed};
+use crate::experiment::baseline_file::load_baseline;
+use crate::experiment::genome_file::load_genome;
+use crate::experiment::perturbation_file::find_perturbation;
+use crate::experiment::scene_file::load_named_scene;
+use crate::sim::baseline::Baseline;
+use crate::sim::network::{Weights, random_weights};
+use crate::sim::perturbation::PerturbedScene;
+use crate::sim::rng::{Rng, derive_seed};
+use crate::sim::streams;
+use crate::sim::{Simulator, Team};
 use anyhow::Result;
-use sheepdog::animation::Recording;
-use sheepdog::evo::{evaluate, evaluate_on, trial_seed};
-use sheepdog::experiment::baseline_file::load_baseline;
-use sheepdog::experiment::genome_file::load_genome;
-use sheepdog::experiment::perturbation_file::find_perturbation;
-use sheepdog::experiment::scene_file::load_named_scene;
-use sheepdog::sim::baseline::Baseline;
-use sheepdog::sim::network::{Weights, random_weights};
-use sheepdog::sim::perturbation::PerturbedScene;
-use sheepdog::sim::rng::{Rng, derive_seed};
-use sheepdog::sim::streams;
-use sheepdog::sim::{Simulator, Team};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]

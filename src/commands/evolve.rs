@@ -1,17 +1,17 @@
 //! `sheepdog evolve`: one run, headless, checkpointed after every generation.
 
 use super::progress::RunBar;
+use crate::evo::genome::GenomeKind;
+use crate::evo::{Algorithm, Objective, Resampling};
+use crate::experiment::environment_file::load_environments;
+use crate::experiment::experiment_file::default_settings;
+use crate::experiment::overrides::Overrides;
+use crate::experiment::run::dir::RunDir;
+use crate::experiment::run::reference::load_reference;
+use crate::experiment::scene_file::load_named_scene;
+use crate::experiment::{Experiment, RunOptions, RunOutcome, load_experiment};
+use crate::sim::environment::Training;
 use anyhow::{Result, bail};
-use sheepdog::evo::genome::GenomeKind;
-use sheepdog::evo::{Algorithm, Objective, Resampling};
-use sheepdog::experiment::environment_file::load_environments;
-use sheepdog::experiment::experiment_file::default_settings;
-use sheepdog::experiment::overrides::Overrides;
-use sheepdog::experiment::run::dir::RunDir;
-use sheepdog::experiment::run::reference::load_reference;
-use sheepdog::experiment::scene_file::load_named_scene;
-use sheepdog::experiment::{Experiment, RunOptions, RunOutcome, load_experiment};
-use sheepdog::sim::environment::Training;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -102,7 +102,7 @@ pub fn run(args: Args) -> Result<()> {
         let allocation = e.algorithm.genome_kind() == GenomeKind::Allocation;
         let resuming = args.resume
             && dir
-                .file(sheepdog::experiment::run::checkpoint::CHECKPOINT)
+                .file(crate::experiment::run::checkpoint::CHECKPOINT)
                 .exists();
         if allocation && reference.is_none() && !resuming {
             bail!(

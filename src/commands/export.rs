@@ -1,8 +1,8 @@
 //! `sheepdog export`: an archive or a population as CSV.
 
+use crate::experiment::atomic::write_atomic;
+use crate::experiment::export::Exported;
 use anyhow::{Context, Result};
-use sheepdog::experiment::atomic::write_atomic;
-use sheepdog::experiment::export::Exported;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -28,6 +28,6 @@ pub fn run(args: Args) -> Result<()> {
         Some(path) => {
             write_atomic(path, &bytes).with_context(|| format!("cannot write {}", path.display()))
         }
-        None => super::write_stdout(&bytes),
+        None => super::output::write_stdout(&bytes),
     }
 }

@@ -1,8 +1,8 @@
 //! `sheepdog manual` (hidden): the command reference and the man pages, generated from the
 //! command line's own definitions so that no flag can be missing from them.
 
+use crate::experiment::atomic::write_if_changed;
 use anyhow::{Context, Result};
-use sheepdog::experiment::atomic::write_if_changed;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]

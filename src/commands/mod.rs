@@ -1,10 +1,12 @@
-//! One module per subcommand: its arguments and what it prints.
+//! The `sheepdog` command line: one module per subcommand, its arguments and what it
+//! prints, and the parser that dispatches to them. In the library, so that a program (or a
+//! test) that registers searches of its own runs the same commands over them.
 
 /// `println!` for what a command prints as its result: through `write_stdout`, so that a
 /// reader that stops early (`| head`) ends the output instead of panicking.
 macro_rules! outln {
     ($($arg:tt)*) => {
-        $crate::commands::write_stdout(format!("{}\n", format_args!($($arg)*)).as_bytes())?
+        $crate::commands::output::write_stdout(format!("{}\n", format_args!($($arg)*)).as_bytes())?
     };
 }
 
@@ -12,11 +14,13 @@ pub mod algorithm_arg;
 pub mod animation;
 pub mod batch;
 pub mod bench;
+pub mod cli;
 pub mod corrected;
 pub mod evaluate;
 pub mod evolve;
 pub mod export;
 pub mod manual;
+pub mod output;
 pub mod progress;
 pub mod reference;
 pub mod replay;
@@ -29,13 +33,4 @@ pub mod status;
 pub mod study_overrides;
 pub mod workbench;
 
-/// Writes `bytes` to standard output. A reader that stopped early (`| head`) is not an
-/// error: what it wanted it got.
-pub fn write_stdout(bytes: &[u8]) -> anyhow::Result<()> {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    match out.write_all(bytes).and_then(|()| out.flush()) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        r => r.map_err(|e| anyhow::anyhow!("cannot write to standard output: {e}")),
-    }
-}
+pub use cli::main_with;

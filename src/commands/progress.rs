@@ -1,7 +1,7 @@
 //! Progress bars for long work, on standard error; `--quiet` turns them off.
 
+use crate::experiment::run::metrics::MetricsRow;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
-use sheepdog::experiment::run::metrics::MetricsRow;
 use std::time::{Duration, Instant};
 
 /// A bar over one run's generations, showing the best fitness, the archive and the

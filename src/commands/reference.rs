@@ -1,8 +1,8 @@
 //! `sheepdog reference`: the reference archive for allocation runs, merged from runs.
 
+use crate::experiment::run::archive::write_archive;
+use crate::experiment::run::merge::merge_runs;
 use anyhow::{Context, Result};
-use sheepdog::experiment::run::archive::write_archive;
-use sheepdog::experiment::run::merge::merge_runs;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]

@@ -1,11 +1,11 @@
 //! `sheepdog replay`: an archived elite's trials again, exactly as they were evaluated.
 
 use crate::commands::animation::AnimationArgs;
+use crate::evo::genome::team;
+use crate::experiment::perturbation_file::find_perturbation;
+use crate::experiment::replay::{Pick, ReplaySource};
+use crate::sim::perturbation::PerturbedScene;
 use anyhow::{Result, bail};
-use sheepdog::evo::genome::team;
-use sheepdog::experiment::perturbation_file::find_perturbation;
-use sheepdog::experiment::replay::{Pick, ReplaySource};
-use sheepdog::sim::perturbation::PerturbedScene;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -79,7 +79,7 @@ pub fn run(args: Args) -> Result<()> {
             "recorded_descriptors": elite.descriptors,
             "matches_record": recorded.then_some(matches),
             "recorded_simulation_version": source.simulation_version,
-            "simulation_version": sheepdog::sim::SIMULATION_VERSION,
+            "simulation_version": crate::sim::SIMULATION_VERSION,
             "driver": driver,
         });
         outln!("{out}");
@@ -145,7 +145,7 @@ pub fn run(args: Args) -> Result<()> {
 
 /// The elite's trial from `--seed` (or its first recorded seed) as an animation, checked
 /// against the evaluator's score of the same trial.
-fn animate(args: &Args, source: &ReplaySource, elite: &sheepdog::evo::Elite) -> Result<()> {
+fn animate(args: &Args, source: &ReplaySource, elite: &crate::evo::Elite) -> Result<()> {
     args.animation.check()?;
     let perturbation = match &args.perturbation {
         Some(name) => Some(find_perturbation(
@@ -176,8 +176,8 @@ fn animate(args: &Args, source: &ReplaySource, elite: &sheepdog::evo::Elite) -> 
 }
 
 #[cfg(feature = "gui")]
-fn workbench(source: &ReplaySource, elite: &sheepdog::evo::Elite, seed: Option<u64>) -> Result<()> {
-    use sheepdog::app::{Start, WorkbenchOptions};
+fn workbench(source: &ReplaySource, elite: &crate::evo::Elite, seed: Option<u64>) -> Result<()> {
+    use crate::app::{Start, WorkbenchOptions};
     let mut elite = elite.clone();
     if let Some(s) = seed {
         elite.seeds = vec![s];
@@ -186,7 +186,7 @@ fn workbench(source: &ReplaySource, elite: &sheepdog::evo::Elite, seed: Option<u
         source: Box::new(source.clone()),
         elite: Box::new(elite),
     };
-    sheepdog::app::run(WorkbenchOptions {
+    crate::app::run(WorkbenchOptions {
         start,
         compare: None,
         case: None,
@@ -196,7 +196,7 @@ fn workbench(source: &ReplaySource, elite: &sheepdog::evo::Elite, seed: Option<u
 }
 
 #[cfg(not(feature = "gui"))]
-fn workbench(_: &ReplaySource, _: &sheepdog::evo::Elite, _: Option<u64>) -> Result<()> {
+fn workbench(_: &ReplaySource, _: &crate::evo::Elite, _: Option<u64>) -> Result<()> {
     bail!("this sheepdog was built without the `gui` feature: use --headless")
 }
 
@@ -205,11 +205,11 @@ fn workbench(_: &ReplaySource, _: &sheepdog::evo::Elite, _: Option<u64>) -> Resu
 #[cfg(feature = "gui")]
 fn replay_trials(
     source: &ReplaySource,
-    elite: &sheepdog::evo::Elite,
+    elite: &crate::evo::Elite,
     seeds: &[u64],
-) -> (sheepdog::evo::Evaluation, &'static str) {
+) -> (crate::evo::Evaluation, &'static str) {
     (
-        source.replay_with(elite, seeds, sheepdog::app::headless::run_trial),
+        source.replay_with(elite, seeds, crate::app::headless::run_trial),
         "headless Bevy ECS app",
     )
 }
@@ -217,8 +217,8 @@ fn replay_trials(
 #[cfg(not(feature = "gui"))]
 fn replay_trials(
     source: &ReplaySource,
-    elite: &sheepdog::evo::Elite,
+    elite: &crate::evo::Elite,
     seeds: &[u64],
-) -> (sheepdog::evo::Evaluation, &'static str) {
+) -> (crate::evo::Evaluation, &'static str) {
     (source.replay(elite, seeds), "evaluator")
 }

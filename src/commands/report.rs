@@ -1,8 +1,8 @@
 //! `sheepdog report`: figures and tables from batch results.
 
+use crate::analysis::report::write_report_with;
+use crate::experiment::baseline_file::load_baselines;
 use anyhow::Result;
-use sheepdog::analysis::report::write_report_with;
-use sheepdog::experiment::baseline_file::load_baselines;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]

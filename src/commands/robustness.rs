@@ -1,19 +1,19 @@
 //! `sheepdog robustness`: every finished run's champion under the perturbations, and what
 //! a search of its run recovers (docs/MODEL.md §14–15).
 
-use anyhow::{Result, bail};
-use indicatif::{ProgressBar, ProgressStyle};
-use sheepdog::analysis::measure::robustness::champion::{
+use crate::analysis::measure::robustness::champion::{
     ChampionRule, ChampionSettings, DEFAULT_CANDIDATES, DEFAULT_TRIALS, champion_settings,
 };
-use sheepdog::analysis::measure::robustness::measure::{DEFAULT_ORACLE_TRIALS, Measure};
-use sheepdog::analysis::measure::robustness::recovery::{SearchKind, SearchSettings};
-use sheepdog::analysis::measure::robustness::table::{BaselineRow, Row};
-use sheepdog::analysis::measure::robustness::{Observer, measure};
-use sheepdog::analysis::runs::{MeasuredRun, find_runs, version_warning};
-use sheepdog::experiment::RunDir;
-use sheepdog::experiment::baseline_file::load_baselines;
-use sheepdog::sim::Scene;
+use crate::analysis::measure::robustness::measure::{DEFAULT_ORACLE_TRIALS, Measure};
+use crate::analysis::measure::robustness::recovery::{SearchKind, SearchSettings};
+use crate::analysis::measure::robustness::table::{BaselineRow, Row};
+use crate::analysis::measure::robustness::{Observer, measure};
+use crate::analysis::runs::{MeasuredRun, find_runs, version_warning};
+use crate::experiment::RunDir;
+use crate::experiment::baseline_file::load_baselines;
+use crate::sim::Scene;
+use anyhow::{Result, bail};
+use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

@@ -1,17 +1,17 @@
 //! `sheepdog slurm`: the study as Slurm jobs, written into OUT/slurm/ and submitted.
 
 use super::slurm_tools::{queued, tool_output};
-use anyhow::{Context, Result, bail};
-use sheepdog::analysis::measure::measured::Measurements;
-use sheepdog::experiment::atomic::write_atomic;
-use sheepdog::experiment::load_study;
-use sheepdog::experiment::run::dir::RunStatus;
-use sheepdog::experiment::study::batch::{checked_status, effective_study, plan};
-use sheepdog::experiment::study::plan::write_plan;
-use sheepdog::experiment::study::slurm::scripts::{JobOptions, slurm_dir};
-use sheepdog::experiment::study::slurm::submission::{
+use crate::analysis::measure::measured::Measurements;
+use crate::experiment::atomic::write_atomic;
+use crate::experiment::load_study;
+use crate::experiment::run::dir::RunStatus;
+use crate::experiment::study::batch::{checked_status, effective_study, plan};
+use crate::experiment::study::plan::write_plan;
+use crate::experiment::study::slurm::scripts::{JobOptions, slurm_dir};
+use crate::experiment::study::slurm::submission::{
     Dependency, Done, JOBS_FILE, Submission, recorded_jobs, submission,
 };
+use anyhow::{Context, Result, bail};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -104,7 +104,7 @@ pub fn run(args: Args) -> Result<()> {
     write_scripts(&sub, &dir)?;
     let submit = sub.submit_script(&dir);
     if args.dry_run {
-        super::write_stdout(submit.as_bytes())?;
+        super::output::write_stdout(submit.as_bytes())?;
         eprintln!(
             "dry run: scripts written to {}, nothing submitted ({} of {} runs to do)",
             dir.display(),

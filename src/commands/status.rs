@@ -2,13 +2,13 @@
 //! runs measured (corrected metrics, robustness), and the study's jobs still in Slurm's
 //! queue; as a table, or as JSON for scripts.
 
+use crate::analysis::measure::measured::{Measured, Measurements};
+use crate::experiment::study::plan::load_plan;
+use crate::experiment::study::slurm::scripts::slurm_dir;
+use crate::experiment::study::slurm::submission::{RecordedJob, recorded_jobs};
+use crate::experiment::study::status::{RunState, study_status};
 use anyhow::Result;
 use serde::Serialize;
-use sheepdog::analysis::measure::measured::{Measured, Measurements};
-use sheepdog::experiment::study::plan::load_plan;
-use sheepdog::experiment::study::slurm::scripts::slurm_dir;
-use sheepdog::experiment::study::slurm::submission::{RecordedJob, recorded_jobs};
-use sheepdog::experiment::study::status::{RunState, study_status};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]

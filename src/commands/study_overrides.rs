@@ -1,7 +1,7 @@
 //! The options that shrink or split a study without editing its file, shared by `batch`
 //! and `slurm`.
 
-use sheepdog::experiment::study::batch::BatchOptions;
+use crate::experiment::study::batch::BatchOptions;
 
 #[derive(clap::Args)]
 pub struct StudyOverrides {

@@ -1,7 +1,7 @@
 //! `sheepdog` with no subcommand: the workbench, evolving at once.
 
+use crate::evo::Algorithm;
 use anyhow::Result;
-use sheepdog::evo::Algorithm;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -39,7 +39,7 @@ pub struct Args {
     exit_after_frames: Option<u32>,
     /// Open in compare mode: beside the arena, a hand-designed baseline (`herder` or
     /// `strombom`) on the same trial [default: no second arena].
-    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(sheepdog::sim::baseline::Baseline::NAMES))]
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(crate::sim::baseline::Baseline::NAMES))]
     compare: Option<String>,
     /// With --open, on a run `sheepdog robustness` has measured: open on its case under
     /// this perturbation, the champion beside the recovered choice on the test trials
@@ -55,11 +55,11 @@ pub struct Args {
 
 #[cfg(feature = "gui")]
 pub fn run(args: Args) -> Result<()> {
-    use sheepdog::app::{Start, WorkbenchOptions};
-    use sheepdog::experiment::Experiment;
-    use sheepdog::experiment::experiment_file::default_settings;
-    use sheepdog::experiment::run::reference::load_reference;
-    use sheepdog::experiment::scene_file::load_named_scene;
+    use crate::app::{Start, WorkbenchOptions};
+    use crate::experiment::Experiment;
+    use crate::experiment::experiment_file::default_settings;
+    use crate::experiment::run::reference::load_reference;
+    use crate::experiment::scene_file::load_named_scene;
 
     let start = match args.open {
         Some(dir) => Start::Open(dir),
@@ -108,7 +108,7 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
     };
-    sheepdog::app::run(WorkbenchOptions {
+    crate::app::run(WorkbenchOptions {
         start,
         compare: args.compare,
         case: args.case,
@@ -121,19 +121,19 @@ pub fn run(args: Args) -> Result<()> {
 #[cfg(feature = "gui")]
 fn open_idle(
     args: Args,
-    scene: sheepdog::sim::Scene,
-    settings: sheepdog::evo::Settings,
+    scene: crate::sim::Scene,
+    settings: crate::evo::Settings,
     message: String,
 ) -> Result<()> {
-    use sheepdog::app::{Start, WorkbenchOptions};
-    let experiment = sheepdog::experiment::Experiment::named(
+    use crate::app::{Start, WorkbenchOptions};
+    let experiment = crate::experiment::Experiment::named(
         args.algorithm,
         Default::default(),
         args.seed,
         settings,
         scene,
     );
-    sheepdog::app::run(WorkbenchOptions {
+    crate::app::run(WorkbenchOptions {
         start: Start::Idle {
             experiment: Box::new(experiment),
             message,

@@ -7,6 +7,7 @@ use super::search::map_elites::{MHET, MHOM};
 use super::search::registry;
 use super::search::ssga::{AMHET, ASHET, SHET, SHOM};
 use super::search::{Keeps, Search};
+use super::settings::Settings;
 use crate::evo::genome::GenomeKind;
 use crate::sim::environment::{QED_MAX_DIMENSIONS, Training};
 use serde::de::{self, Deserializer, EnumAccess, VariantAccess, Visitor};
@@ -91,7 +92,7 @@ impl Algorithm {
         let grid = training.qed_grid()?;
         if self.keeps() != Keeps::Archive {
             return Some(format!(
-                "QED indexes an archive of elites by environment: {self} keeps a population, not an archive ({})",
+                "QED indexes an archive of elites by environment: {self} keeps a population, not an archive (use one of {})",
                 Self::listed(|a| a.keeps() == Keeps::Archive)
             ));
         }
@@ -101,6 +102,12 @@ impl Algorithm {
                 "QED's archive has {QED_MAX_DIMENSIONS} axes, one per environment dimension at most: this grid has {n} dimensions"
             )
         })
+    }
+
+    /// Why it cannot run with `settings`, if it cannot (CMA-ME: a population its emitters
+    /// share evenly).
+    pub fn settings_problem(self, settings: &Settings) -> Option<String> {
+        self.0.settings_problem(settings)
     }
 
     /// Why it cannot re-sample as `resampling` says, if it cannot: SSGA already evaluates
@@ -259,7 +266,10 @@ mod tests {
         assert_eq!("MHet".parse::<Algorithm>().unwrap(), Algorithm::MHET);
         assert_eq!(Algorithm::MHET.to_string(), "MHET");
         let e = "cmaes".parse::<Algorithm>().unwrap_err();
-        assert!(e.contains("shom, shet, mhom, mhet, ashet, amhet"), "{e}");
+        assert!(
+            e.contains("shom, shet, mhom, mhet, ashet, amhet, cma-me"),
+            "{e}"
+        );
         assert_eq!(Algorithm::AMHET.reference_source(), Some(Algorithm::MHOM));
         assert!(Algorithm::SHOM.rank() < Algorithm::MHOM.rank());
     }

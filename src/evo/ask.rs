@@ -4,6 +4,7 @@
 use super::archive::Individual;
 use super::evaluation::Evaluation;
 use super::genome::Genome;
+use super::search::Memory;
 use crate::sim::Descriptors;
 use crate::sim::rng::Rng;
 
@@ -23,14 +24,15 @@ pub struct Ask {
 
 #[derive(Clone, Debug, PartialEq)]
 pub(super) enum Stage {
-    /// The generation's new genomes (generation 1: the random population), and the
-    /// operators' stream after making them.
-    Offspring { rng: Rng },
-    /// MAP-Elites re-sampling: the archive's elites `chosen`, once the generation's
-    /// offspring were evaluated as `offspring`.
+    /// The generation's new genomes (generation 1: the first population), the operators'
+    /// stream after making them, and what the search noted for its tell.
+    Offspring { rng: Rng, note: Memory },
+    /// Re-sampling: the archive's elites `chosen`, once the generation's offspring were
+    /// evaluated as `offspring`.
     Reevaluation {
         offspring: Vec<Individual>,
         chosen: Vec<usize>,
+        note: Memory,
     },
 }
 

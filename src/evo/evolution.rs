@@ -13,7 +13,7 @@ use super::metrics::GenerationMetrics;
 use super::resampling::{
     chosen, common_resample_seed, evaluations_of, fold_evaluation, rebuilt, resample_seed,
 };
-use super::search::{Held, Keeps, Kept, Memory};
+use super::search::{Asked, Held, Keeps, Kept, Memory};
 use super::setup::Setup;
 use crate::sim::Team;
 use crate::sim::network::Weights;
@@ -78,20 +78,13 @@ impl Evolution {
     /// same state asks the same every time, and only the generation's last `tell` moves the
     /// state on.
     pub fn ask(&self, setup: &Setup) -> Ask {
-        let s = setup.settings;
         let mut rng = self.rng.clone();
-        let genomes: Vec<Genome> = if self.generation == 0 {
-            let decoder = setup.decoder();
-            (0..s.population)
-                .map(|_| decoder.random(&mut rng))
-                .collect()
-        } else {
-            setup
-                .algorithm
-                .search()
-                .ask(self.held(), &setup.parts(), &mut rng)
+        let search = setup.algorithm.search();
+        let asked = match self.generation {
+            0 => search.first(&setup.parts(), &mut rng),
+            _ => search.ask(self.held(), &setup.parts(), &mut rng),
         };
-        self.offspring_ask(setup, genomes, rng)
+        self.offspring_ask(setup, asked, rng)
     }
 
     /// The state as a search reads it.
@@ -108,12 +101,13 @@ impl Evolution {
     /// such as pyribs' emitters), on the generation's own trial seeds: told, they are kept
     /// as `setup`'s search keeps them, so the run records that search's archive.
     pub fn ask_for(&self, setup: &Setup, genomes: Vec<Genome>) -> Ask {
-        self.offspring_ask(setup, genomes, self.rng.clone())
+        self.offspring_ask(setup, Asked::genomes(genomes), self.rng.clone())
     }
 
-    /// The next generation's `genomes` on its trial seeds, `rng` the operators' stream
+    /// The next generation's genomes on its trial seeds, `rng` the operators' stream
     /// after making them.
-    fn offspring_ask(&self, setup: &Setup, genomes: Vec<Genome>, rng: Rng) -> Ask {
+    fn offspring_ask(&self, setup: &Setup, asked: Asked, rng: Rng) -> Ask {
+        let Asked { genomes, note } = asked;
         let generation = self.generation + 1;
         let seeds = generation_seeds(setup, generation, genomes.len());
         let training = setup.scenes.training();
@@ -126,7 +120,7 @@ impl Evolution {
             genomes,
             seeds,
             environments,
-            stage: Stage::Offspring { rng },
+            stage: Stage::Offspring { rng, note },
         }
     }
 
@@ -175,19 +169,23 @@ impl Evolution {
             })
             .collect();
         match ask.stage {
-            Stage::Offspring { rng } => {
+            Stage::Offspring { rng, note } => {
                 self.rng = rng;
                 let chosen = match self.generation > 0 && setup.algorithm.search().resamples() {
                     true => chosen(setup.resampling, &self.archive, &scored),
                     false => Vec::new(),
                 };
                 if chosen.is_empty() {
-                    self.keep(setup, scored, 0);
+                    self.keep(setup, scored, 0, &note);
                     return Ok(None);
                 }
-                Ok(Some(self.reevaluation(setup, scored, chosen)))
+                Ok(Some(self.reevaluation(setup, scored, chosen, note)))
             }
-            Stage::Reevaluation { offspring, chosen } => {
+            Stage::Reevaluation {
+                offspring,
+                chosen,
+                note,
+            } => {
                 let trials = setup.settings.trials as usize;
                 let mut elites = self.archive.elites().to_vec();
                 for (&k, e) in chosen.iter().zip(&scored) {
@@ -200,14 +198,20 @@ impl Evolution {
                     );
                 }
                 self.archive = rebuilt(self.archive.empty_like(), elites);
-                self.keep(setup, offspring, chosen.len() as u64);
+                self.keep(setup, offspring, chosen.len() as u64, &note);
                 Ok(None)
             }
         }
     }
 
     /// The re-evaluation of the elites `chosen`, once each, on their next round of seeds.
-    fn reevaluation(&self, setup: &Setup, offspring: Vec<Individual>, chosen: Vec<usize>) -> Ask {
+    fn reevaluation(
+        &self,
+        setup: &Setup,
+        offspring: Vec<Individual>,
+        chosen: Vec<usize>,
+        note: Memory,
+    ) -> Ask {
         let trials = setup.settings.trials as usize;
         let generation = self.generation as u64 + 1;
         let common = setup.scenes.training().common_grid();
@@ -238,18 +242,24 @@ impl Evolution {
             genomes,
             seeds,
             environments,
-            stage: Stage::Reevaluation { offspring, chosen },
+            stage: Stage::Reevaluation {
+                offspring,
+                chosen,
+                note,
+            },
         }
     }
 
     /// The search keeps the generation's evaluated offspring; they become the population,
     /// and they and the `reevaluated` elites count as evaluations.
-    fn keep(&mut self, setup: &Setup, offspring: Vec<Individual>, reevaluated: u64) {
+    fn keep(&mut self, setup: &Setup, offspring: Vec<Individual>, reevaluated: u64, note: &Memory) {
         let kept = Kept {
             generation: self.generation,
             population: &self.population,
             archive: &mut self.archive,
             memory: &mut self.memory,
+            note,
+            rng: &mut self.rng,
         };
         setup
             .algorithm

@@ -62,6 +62,7 @@ impl Setup<'_> {
         self.objective
             .problem()
             .or_else(|| self.algorithm.resampling_problem(self.resampling))
+            .or_else(|| self.algorithm.settings_problem(self.settings))
             .or_else(|| self.algorithm.training_problem(self.scenes.training()))
     }
 

@@ -51,7 +51,7 @@ pub enum TrainingFile {
     /// draws from this file's grid (what `Randomised` was before common environments).
     RandomisedPerTrial(PathBuf),
     /// QED: every evaluation in one environment drawn from this file's grid, and the
-    /// MAP-Elites archive indexed by it (MHOM and MHET only).
+    /// archive indexed by it (searches that keep an archive: MHOM, MHET, CMA-ME).
     Qed(PathBuf),
 }
 
@@ -249,6 +249,9 @@ pub fn load_experiment(path: &Path) -> Result<Experiment, FileError> {
     problems.extend(check_name(&file.name, "name", &text));
     if let Some(message) = file.algorithm.resampling_problem(file.resampling) {
         problems.push(Problem::located(&text, "resampling", message));
+    }
+    if let Some(message) = file.algorithm.settings_problem(&file.settings) {
+        problems.push(Problem::located(&text, "settings.population", message));
     }
     problems.extend(
         training_choice_problems(&file.training, file.training_trials, &file.objective)

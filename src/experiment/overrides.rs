@@ -71,6 +71,9 @@ impl Overrides {
         if let Some(message) = e.algorithm.resampling_problem(e.resampling) {
             return Err(("resampling".into(), message));
         }
+        if let Some(message) = e.algorithm.settings_problem(&e.settings) {
+            return Err(("population".into(), message));
+        }
         if let Some(message) = e.algorithm.training_problem(&e.training) {
             let field = match e.training.qed_grid() {
                 Some(_) => "qed",

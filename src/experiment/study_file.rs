@@ -153,6 +153,14 @@ pub fn load_study(path: &Path) -> Result<Study, FileError> {
                 message,
             });
         }
+        if let Some(message) = e.algorithm.settings_problem(&file.settings) {
+            problems.push(Problem {
+                line: 0,
+                column: 0,
+                field: Some(format!("experiments[{k}].algorithm")),
+                message,
+            });
+        }
         for (field, message) in
             training_choice_problems(&e.training, e.training_trials, &e.objective)
         {

@@ -23,6 +23,9 @@ pub struct Runs {
     /// An allocation run (ASHET) on that reference archive, stopped one generation early.
     pub ashet_stopped: PathBuf,
     pub reference: PathBuf,
+    /// CMA-ME (10 individuals: two per emitter), stopped one generation early: its
+    /// checkpoint holds the emitters' memory.
+    pub cma_me_stopped: PathBuf,
 }
 
 /// A run of `algorithm` as every run here is: 6 individuals, 3 generations, seed 5.
@@ -65,6 +68,16 @@ pub fn runs() -> &'static Runs {
                 .reference(&reference)
                 .stop_after(2),
         );
+        must(
+            evolve()
+                .scene("scenes/easy.ron")
+                .algorithm("cma-me")
+                .population(10)
+                .generations(3)
+                .seed(5)
+                .out(at("cma-me-stopped"))
+                .stop_after(2),
+        );
         eprintln!(
             "fuzz seed: {} (set SHEEPDOG_FUZZ_SEED to draw other mutations)",
             fuzz_seed()
@@ -75,6 +88,7 @@ pub fn runs() -> &'static Runs {
             shom: at("shom"),
             ashet_stopped: at("ashet-stopped"),
             reference,
+            cma_me_stopped: at("cma-me-stopped"),
             _tmp: tmp,
         }
     })

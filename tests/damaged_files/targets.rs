@@ -79,6 +79,7 @@ pub fn targets(kind: Kind, case: usize) -> Target {
     ]);
     let even = case.is_multiple_of(2);
     let (run, file, args) = match kind {
+        Kind::Checkpoint if case % 3 == 2 => (&r.cma_me_stopped, "checkpoint.ron", resume),
         Kind::Checkpoint if even => (&r.mhet_stopped, "checkpoint.ron", resume),
         Kind::Checkpoint => (&r.ashet_stopped, "checkpoint.ron", resume),
         Kind::Metrics if even => (&r.mhet_stopped, "metrics.csv", resume),

@@ -77,6 +77,9 @@ impl Controls {
             true => self.resampling,
             false => Resampling::Never,
         };
+        if let Some(message) = self.algorithm.settings_problem(&settings) {
+            anyhow::bail!("{message}");
+        }
         let mut e = Experiment::named(self.algorithm, resampling, self.seed, settings, scene);
         if self.training != TrainingKind::OneScene {
             let file = self.environments.trim();

@@ -104,17 +104,25 @@ impl CmaEs {
         let (lo, hi) = self
             .eigenvalues
             .iter()
-            .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+            .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
         hi / lo
     }
 
-    /// A batch of `batch` solutions: for each, n draws of σ·normal() in order, then
-    /// x = m + B·(√λ ⊙ u). The covariance is decomposed first if its gap has passed.
-    pub fn ask(&mut self, batch: usize, rng: &mut Rng) -> Vec<Vec<f64>> {
-        let n = self.dimension();
-        if self.told as f64 > self.decomposed_at as f64 + Self::decomposition_gap(n, batch) {
+    /// Decomposes the covariance if more than the gap for batches of `batch` has passed
+    /// since the last decomposition: done before a batch is asked and before it is told.
+    pub fn prepare(&mut self, batch: usize) {
+        let gap = Self::decomposition_gap(self.dimension(), batch);
+        if self.told as f64 > self.decomposed_at as f64 + gap {
             self.decompose();
         }
+    }
+
+    /// A batch of `batch` solutions: for each, n draws of σ·normal() in order, then
+    /// x = m + B·(√λ ⊙ u), through the last decomposition.
+    pub fn ask(&self, batch: usize, rng: &mut Rng) -> Vec<Vec<f64>> {
+        let n = self.dimension();
         let scale: Vec<f64> = self.eigenvalues.iter().map(|v| v.sqrt()).collect();
         (0..batch)
             .map(|_| {
@@ -134,8 +142,7 @@ impl CmaEs {
     /// Redoes the eigendecomposition of the covariance (made symmetric first).
     pub fn decompose(&mut self) {
         let n = self.dimension();
-        let symmetric =
-            DMatrix::from_fn(n, n, |r, c| self.cov[r * n + c].max(self.cov[c * n + r]));
+        let symmetric = DMatrix::from_fn(n, n, |r, c| self.cov[r * n + c].max(self.cov[c * n + r]));
         let eigen = symmetric.symmetric_eigen();
         self.eigenvalues = eigen.eigenvalues.iter().map(|v| v.abs()).collect();
         self.basis = (0..n * n)
@@ -159,7 +166,8 @@ impl CmaEs {
     }
 
     /// Takes a batch of `batch` evaluated solutions, `parents` the best of them in rank
-    /// order (none: only the count moves on), and moves mean, paths, covariance and step.
+    /// order (none: only the count moves on), and moves mean, paths, covariance and step;
+    /// prepared as the batch was asked.
     pub fn tell(&mut self, batch: usize, parents: &[Vec<f64>]) {
         self.told += batch as u64;
         if parents.is_empty() {
@@ -181,7 +189,11 @@ impl CmaEs {
         let ps2: f64 = self.ps.iter().map(|p| p * p).sum();
         let generations = self.told as f64 / batch as f64;
         let left = ps2 / nf / (1.0 - (1.0 - r.cs).powf(2.0 * generations));
-        let hsig = if left < 2.0 + 4.0 / (nf + 1.0) { 1.0 } else { 0.0 };
+        let hsig = if left < 2.0 + 4.0 / (nf + 1.0) {
+            1.0
+        } else {
+            0.0
+        };
         let pc_gain = hsig * (r.cc * (2.0 - r.cc) * r.mueff).sqrt();
         for (p, yi) in self.pc.iter_mut().zip(&y) {
             *p = (1.0 - r.cc) * *p + pc_gain * yi;
@@ -201,9 +213,8 @@ impl CmaEs {
                     .map(|(d, w)| w * d[row] * d[col])
                     .sum();
                 let k = row * n + col;
-                self.cov[k] = keep * self.cov[k]
-                    + r.c1 * self.pc[row] * self.pc[col]
-                    + r.cmu * rank_mu / s2;
+                self.cov[k] =
+                    keep * self.cov[k] + r.c1 * self.pc[row] * self.pc[col] + r.cmu * rank_mu / s2;
             }
         }
         let cn = r.cs / r.damps;
@@ -213,10 +224,14 @@ impl CmaEs {
     /// Whether it has run its course (pycma's tolerances): its covariance too badly
     /// conditioned, its spread too small, or its ranked batch's best and worst too alike.
     pub fn stopped(&self, best_and_worst: Option<([f64; 2], [f64; 2])>) -> bool {
-        let spread = self.sigma * self.eigenvalues.iter().fold(0.0_f64, |m, &v| m.max(v)).sqrt();
-        let flat = best_and_worst.is_some_and(|(a, b)| {
-            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt() < 1e-12
-        });
+        let spread = self.sigma
+            * self
+                .eigenvalues
+                .iter()
+                .fold(0.0_f64, |m, &v| m.max(v))
+                .sqrt();
+        let flat = best_and_worst
+            .is_some_and(|(a, b)| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt() < 1e-12);
         self.condition() > 1e14 || spread < 1e-11 || flat
     }
 
@@ -238,9 +253,16 @@ impl CmaEs {
             return Some("holds a number that is not finite".into());
         }
         if !(self.sigma.is_finite() && self.sigma > 0.0) {
-            return Some(format!("a step size of {} is not a positive number", self.sigma));
+            return Some(format!(
+                "a step size of {} is not a positive number",
+                self.sigma
+            ));
         }
-        if self.eigenvalues.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
+        if self
+            .eigenvalues
+            .iter()
+            .any(|v| !(v.is_finite() && *v >= 0.0))
+        {
             return Some("an eigenvalue is not a number of at least 0".into());
         }
         if self.decomposed_at > self.told {
@@ -302,7 +324,9 @@ mod tests {
         assert!(close(es.cov[0], keep + r.c1 * pc0 * pc0 + r.cmu / 0.25));
         assert!(close(es.cov[3], keep));
         assert_eq!((es.cov[1], es.cov[2]), (0.0, 0.0));
-        let step = (r.cs / r.damps * (ps0 * ps0 / 2.0 - 1.0) / 2.0).min(1.0).exp();
+        let step = (r.cs / r.damps * (ps0 * ps0 / 2.0 - 1.0) / 2.0)
+            .min(1.0)
+            .exp();
         assert!(close(es.sigma, 0.5 * step));
         assert_eq!(es.told, 4);
         // No parents: only the count moves.
@@ -347,19 +371,27 @@ mod tests {
         let mut es = CmaEs::new(&vec![-0.5; n], 0.3);
         let mut rng = Rng::new(11);
         for _ in 0..400 {
+            es.prepare(12);
             let mut xs = es.ask(12, &mut rng);
             xs.sort_by(|a, b| f(a).total_cmp(&f(b)));
             es.tell(12, &xs[..6]);
         }
         assert!(f(&es.mean) < 1e-10, "f(mean) = {}", f(&es.mean));
-        assert!(es.condition() > 2.0, "the covariance learned the bowl's shape");
+        assert!(
+            es.condition() > 2.0,
+            "the covariance learned the bowl's shape"
+        );
     }
 
     #[test]
     fn a_damaged_strategy_is_told() {
         let es = CmaEs::new(&[0.0; 3], 0.2);
         assert_eq!(es.problem(3), None);
-        assert!(es.problem(4).unwrap().contains("mean holds 3 numbers where 4"));
+        assert!(
+            es.problem(4)
+                .unwrap()
+                .contains("mean holds 3 numbers where 4")
+        );
         let bad = CmaEs {
             sigma: -1.0,
             ..es.clone()

@@ -40,11 +40,24 @@ pub trait Search: Send + Sync + 'static {
     fn resamples(&self) -> bool {
         self.keeps() == Keeps::Archive
     }
-    /// The genomes of generation `held.generation + 1` (from 2: the loop draws the first,
-    /// random population), drawing every random number from `rng`.
-    fn ask(&self, held: Held<'_>, parts: &Parts<'_>, rng: &mut Rng) -> Vec<Genome>;
+    /// Why it cannot run with these settings, if it cannot.
+    fn settings_problem(&self, settings: &Settings) -> Option<String> {
+        let _ = settings;
+        None
+    }
+    /// Generation 1's genomes: by default `population` random ones, each gene uniform in
+    /// its range.
+    fn first(&self, parts: &Parts<'_>, rng: &mut Rng) -> Asked {
+        let genomes = (0..parts.settings.population)
+            .map(|_| parts.decoder.random(rng))
+            .collect();
+        Asked::genomes(genomes)
+    }
+    /// The genomes of generation `held.generation + 1` (from 2), drawing every random
+    /// number from `rng`.
+    fn ask(&self, held: Held<'_>, parts: &Parts<'_>, rng: &mut Rng) -> Asked;
     /// Keeps a generation's evaluated genomes, in the order they were asked (the first
-    /// generation's random population too): into its archive and its memory.
+    /// generation's too): into its archive and its memory.
     fn tell(&self, kept: Kept<'_>, parts: &Parts<'_>, offspring: &[Individual]);
     /// Problems with a state read back, as (field under `evolution`, message): its memory,
     /// and its archive against its population where one follows from the other. `genes` is
@@ -94,6 +107,29 @@ pub struct Kept<'a> {
     pub population: &'a [Individual],
     pub archive: &'a mut Archive,
     pub memory: &'a mut Memory,
+    /// What the search noted when it asked for these genomes (`Asked::note`).
+    pub note: &'a Memory,
+    /// The run's generator after the ask, for any draw the search makes when told.
+    pub rng: &'a mut Rng,
+}
+
+/// What a search asks to have evaluated, and what it notes for when it is told.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Asked {
+    pub genomes: Vec<Genome>,
+    /// What the search's `tell` needs of the asking that its memory does not hold (CMA-ME:
+    /// the solutions before they were clipped into genomes); empty by default.
+    pub note: Memory,
+}
+
+impl Asked {
+    /// Genomes with nothing noted.
+    pub fn genomes(genomes: Vec<Genome>) -> Asked {
+        Asked {
+            genomes,
+            note: Memory::default(),
+        }
+    }
 }
 
 /// What a search needs of its run besides its state.
@@ -112,10 +148,11 @@ impl Parts<'_> {
 }
 
 /// A search's own state between generations, as plain data: empty for searches that keep
-/// none, otherwise a RON value the search encodes and decodes (`Memory::of`, `decoded`).
+/// none, otherwise the search's state written as RON text, which the search encodes and
+/// decodes (`Memory::of`, `decoded`) and the checkpoint holds as a string.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(transparent)]
-pub struct Memory(Option<ron::Value>);
+pub struct Memory(Option<String>);
 
 impl Memory {
     pub fn is_empty(&self) -> bool {
@@ -125,15 +162,14 @@ impl Memory {
     /// `state` as a memory. Numbers keep every bit: RON writes the shortest text that reads
     /// back to the same value.
     pub fn of<T: Serialize>(state: &T) -> Memory {
-        let text = ron::to_string(state).expect("a search's state is plain data");
         Memory(Some(
-            ron::from_str(&text).expect("RON reads back what it wrote"),
+            ron::to_string(state).expect("a search's state is plain data"),
         ))
     }
 
     /// The state this memory holds, or why it holds none of that type.
     pub fn decoded<T: DeserializeOwned>(&self) -> Result<T, String> {
-        let value = self.0.clone().ok_or("the memory is empty")?;
-        T::deserialize(value).map_err(|e| e.to_string())
+        let text = self.0.as_deref().ok_or("the memory is empty")?;
+        ron::from_str(text).map_err(|e| e.to_string())
     }
 }

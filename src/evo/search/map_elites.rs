@@ -3,7 +3,7 @@
 //! where it beats its cell's elite. MHOM and MHET are this search over one controller and
 //! one controller per dog; with re-sampling (the loop's), its noise-aware variants.
 
-use super::interface::{Held, Keeps, Kept, Parts, Search};
+use super::interface::{Asked, Held, Keeps, Kept, Parts, Search};
 use crate::evo::archive::Individual;
 use crate::evo::genome::{Genome, GenomeKind};
 use crate::evo::operators::tournament_offspring;
@@ -53,7 +53,7 @@ impl Search for MapElites {
         Keeps::Archive
     }
 
-    fn ask(&self, held: Held<'_>, parts: &Parts<'_>, rng: &mut Rng) -> Vec<Genome> {
+    fn ask(&self, held: Held<'_>, parts: &Parts<'_>, rng: &mut Rng) -> Asked {
         let pool: Vec<(&Genome, f64)> = held
             .archive
             .elites()
@@ -61,13 +61,13 @@ impl Search for MapElites {
             .map(|e| (&e.genome, e.fitness))
             .collect();
         let s = parts.settings;
-        tournament_offspring(
+        Asked::genomes(tournament_offspring(
             rng,
             &pool,
             s.population as usize,
             s.tournament_size as usize,
             &parts.variation,
-        )
+        ))
     }
 
     fn tell(&self, kept: Kept<'_>, _parts: &Parts<'_>, offspring: &[Individual]) {

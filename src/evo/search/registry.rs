@@ -3,13 +3,14 @@
 //! command line, experiment files, the workbench's menus, the report and Python take their
 //! lists from here, so adding a search is its file and one line below.
 
+use super::cma_me::CMA_ME;
 use super::interface::Search;
 use super::map_elites::{MHET, MHOM};
 use super::ssga::{AMHET, ASHET, SHET, SHOM};
 use std::sync::RwLock;
 
 /// The searches built in, in the order tables list them.
-static BUILT_IN: &[&dyn Search] = &[&SHOM, &SHET, &MHOM, &MHET, &ASHET, &AMHET];
+static BUILT_IN: &[&dyn Search] = &[&SHOM, &SHET, &MHOM, &MHET, &ASHET, &AMHET, &CMA_ME];
 
 /// Searches registered at run time, after the built-in ones.
 static ADDED: RwLock<Vec<&'static dyn Search>> = RwLock::new(Vec::new());
@@ -104,6 +105,7 @@ mod tests {
         assert_eq!(find("MHOM").unwrap().name(), "mhom");
         assert_eq!(find("Amhet").unwrap().label(), "AMHET");
         assert!(find("cma").is_none());
+        assert_eq!(find("cma-me").unwrap().identifier(), "CmaMe");
     }
 
     #[test]

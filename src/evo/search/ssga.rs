@@ -4,7 +4,7 @@
 //! one controller, one controller per dog, and allocations of SHOM's or MHOM's archived
 //! controllers.
 
-use super::interface::{Held, Keeps, Kept, Parts, Search};
+use super::interface::{Asked, Held, Keeps, Kept, Parts, Search};
 use crate::evo::archive::{Archive, Individual};
 use crate::evo::genome::{Genome, GenomeKind};
 use crate::evo::operators::tournament_offspring;
@@ -79,20 +79,20 @@ impl Search for Ssga {
         self.reference
     }
 
-    fn ask(&self, held: Held<'_>, parts: &Parts<'_>, rng: &mut Rng) -> Vec<Genome> {
+    fn ask(&self, held: Held<'_>, parts: &Parts<'_>, rng: &mut Rng) -> Asked {
         let pool: Vec<(&Genome, f64)> = held
             .population
             .iter()
             .map(|i| (&i.genome, i.fitness))
             .collect();
         let s = parts.settings;
-        tournament_offspring(
+        Asked::genomes(tournament_offspring(
             rng,
             &pool,
             s.population as usize,
             s.tournament_size as usize,
             &parts.variation,
-        )
+        ))
     }
 
     fn tell(&self, kept: Kept<'_>, parts: &Parts<'_>, offspring: &[Individual]) {

@@ -22,6 +22,9 @@ pub fn experiment_problems(e: &Experiment) -> Vec<Found> {
     if let Some(message) = e.algorithm.training_problem(&e.training) {
         found.push(("training".into(), message));
     }
+    if let Some(message) = e.algorithm.settings_problem(&e.settings) {
+        found.push(("settings.population".into(), message));
+    }
     for (field, message) in e.settings.problems() {
         found.push((join("settings", &field), message));
     }
