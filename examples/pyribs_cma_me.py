@@ -56,7 +56,7 @@ def main():
         for k in range(args.emitters)
     ]
     scheduler = Scheduler(archive, emitters)
-    run = sheepdog.Run(scene, search="CMA-ME", seed=args.seed, trials=trials)
+    run = sheepdog.Run(scene, search="pyribs-CMA-ME", seed=args.seed, trials=trials)
 
     per_iteration = args.emitters * args.batch
     iterations = max(1, args.trials_budget // (trials * per_iteration))

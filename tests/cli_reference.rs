@@ -1,5 +1,6 @@
-//! The command reference (docs/CLI.md) and the man pages (docs/man/) are what the code
-//! generates: a flag added, renamed or reworded without regenerating them fails here.
+//! The command reference (docs/CLI.md), the list of searches (docs/searches.md) and the
+//! man pages (docs/man/) are what the code generates: a flag or a search added, renamed or
+//! reworded without regenerating them fails here.
 
 mod common;
 
@@ -9,13 +10,15 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 const REGENERATE: &str =
-    "regenerate them with `cargo run --no-default-features -- manual --out docs`";
+    "regenerate them with `cargo run -- manual --out docs`";
 
 /// `dir/CLI.md` and every file of `dir/man/`, by their paths relative to `dir`.
 fn files(dir: &Path) -> BTreeMap<String, String> {
     let mut found = BTreeMap::new();
-    let reference = std::fs::read_to_string(dir.join("CLI.md")).unwrap_or_default();
-    found.insert("CLI.md".to_owned(), reference);
+    for page in ["CLI.md", "searches.md"] {
+        let text = std::fs::read_to_string(dir.join(page)).unwrap_or_default();
+        found.insert(page.to_owned(), text);
+    }
     for entry in std::fs::read_dir(dir.join("man")).into_iter().flatten() {
         let path = entry.unwrap().path();
         let name = format!("man/{}", path.file_name().unwrap().to_string_lossy());

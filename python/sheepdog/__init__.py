@@ -380,7 +380,7 @@ class Run(_RunFiles):
     where it is compared with the tool's MAP-Elites; `name` is the experiment's [default:
     the search's, lowercased, and the scene's: "cma-me-easy"].
 
-        run = sheepdog.Run(scene, search="CMA-ME", seed=1)
+        run = sheepdog.Run(scene, search="pyribs-CMA-ME", seed=1)
         for _ in range(iterations):
             solutions = scheduler.ask()
             e = run.evaluate(solutions)

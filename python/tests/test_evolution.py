@@ -20,10 +20,18 @@ def without_time(text: str):
 
 @pytest.mark.parametrize(
     "algorithm, resampling",
-    [("shom", None), ("mhom", None), ("mhom", "adaptive"), ("mhet", "archive")],
+    [
+        ("shom", None),
+        ("mhom", None),
+        ("mhom", "adaptive"),
+        ("mhet", "archive"),
+        ("cma-me", None),
+    ],
 )
 def test_ask_and_tell_make_the_run_evolve_makes(tmp_path, cli, algorithm, resampling):
-    flags = dict(population=6, generations=4, seed=5)
+    # CMA-ME's five emitters share the population evenly.
+    population = 10 if algorithm == "cma-me" else 6
+    flags = dict(population=population, generations=4, seed=5)
     theirs = tmp_path / "evolve"
     args = ["evolve", "--scene", "easy", "--algorithm", algorithm, "--quiet", "--out", theirs]
     args += [a for k, v in flags.items() for a in (f"--{k}", v)]
@@ -164,3 +172,9 @@ def test_qed_on_an_ssga_is_refused_with_its_reason():
         sheepdog.Evolution(scene="easy", algorithm="shom", qed=environments)
     with pytest.raises(ValueError, match="not both"):
         sheepdog.Evolution(scene="easy", algorithm="mhom", qed=environments, training=environments)
+
+
+def test_every_search_is_listed_with_what_it_is():
+    searches = sheepdog.algorithms()
+    assert list(searches)[:7] == ["shom", "shet", "mhom", "mhet", "ashet", "amhet", "cma-me"]
+    assert "CMA-ES" in searches["cma-me"]

@@ -4,8 +4,9 @@
 
 use super::plots::{BoxPanel, box_figure};
 use super::results::{BatchResults, ExperimentResults, Metric};
+use super::beyond_thesis::beyond_thesis_tables;
 use super::tables::{
-    TableSpec, TestRow, beyond_thesis_tables, comparison_markdown, comparison_tables, table_rows_of,
+    TableSpec, TestRow, comparison_markdown, comparison_tables, table_rows_of,
 };
 use crate::analysis::stats;
 use crate::evo::Variant;

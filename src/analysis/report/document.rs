@@ -4,8 +4,9 @@
 use super::animations::{champions_section, recovery_section};
 use super::plots::{archive_figure, trend_figure};
 use super::results::{BatchResults, Metric, read_batch};
+use super::beyond_thesis::beyond_thesis_tables;
 use super::tables::{
-    beyond_thesis_tables, comparison_markdown, comparison_tables, ranking_markdown, table_rows,
+    comparison_markdown, comparison_tables, ranking_markdown, table_rows,
     thesis_comparison_markdown,
 };
 use crate::analysis::measure::robustness::baselines::{SEED, TRIALS, Yardstick, yardsticks};

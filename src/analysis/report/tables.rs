@@ -4,8 +4,7 @@
 use super::results::{BatchResults, Metric};
 use crate::analysis::measure::robustness::baselines::Yardstick;
 use crate::analysis::stats::{self, MannWhitney, TTest};
-use crate::evo::genome::GenomeKind;
-use crate::evo::{Algorithm, Resampling, Variant};
+use crate::evo::{Algorithm, Variant};
 use crate::experiment::csv_file::parse_rows;
 use std::fmt::Write;
 
@@ -77,68 +76,6 @@ pub fn comparison_tables() -> Vec<TableSpec> {
             metrics: core,
         },
     ]
-}
-
-/// The table beyond the thesis that compares MAP-Elites with its noise-aware variants
-/// (docs/MODEL.md §9), with the pairings that `results` has runs for; None without any.
-pub fn resampling_table(results: &BatchResults) -> Option<TableSpec> {
-    let variants = results.variants();
-    let mut pairings = Vec::new();
-    for (algorithm, label) in [
-        (Algorithm::MHOM, "Homogeneous"),
-        (Algorithm::MHET, "Heterogeneous"),
-    ] {
-        for resampling in [Resampling::Archive, Resampling::Adaptive] {
-            let b = Variant::new(algorithm, resampling);
-            if variants.contains(&b) {
-                pairings.push(Pairing {
-                    label,
-                    a: algorithm.into(),
-                    b,
-                });
-            }
-        }
-    }
-    (!pairings.is_empty()).then(|| TableSpec {
-        number: "5.7",
-        title: "MAP-Elites vs noise-aware MAP-Elites (beyond the thesis)",
-        pairings,
-        metrics: vec![Metric::ArchiveSize, Metric::MaxFitness, Metric::QdScore],
-    })
-}
-
-/// The table beyond the thesis that compares each search run elsewhere (docs/MODEL.md
-/// §17) with the tool's algorithm whose archive it was recorded as ("MHOM vs CMA-ME");
-/// None without any.
-pub fn outside_table(results: &BatchResults) -> Option<TableSpec> {
-    let pairings: Vec<Pairing> = results
-        .variants()
-        .into_iter()
-        .filter(|v| v.search.is_some())
-        .map(|b| Pairing {
-            label: match b.algorithm.genome_kind() {
-                GenomeKind::Homogeneous => "Homogeneous",
-                _ => "Heterogeneous",
-            },
-            a: b.algorithm.into(),
-            b,
-        })
-        .collect();
-    (!pairings.is_empty()).then(|| TableSpec {
-        number: "5.8",
-        title: "The tool's MAP-Elites vs searches run elsewhere (beyond the thesis)",
-        pairings,
-        metrics: vec![Metric::ArchiveSize, Metric::MaxFitness, Metric::QdScore],
-    })
-}
-
-/// The tables beyond the thesis' that `results` has runs for: noise-aware MAP-Elites
-/// (5.7) and searches run elsewhere (5.8).
-pub fn beyond_thesis_tables(results: &BatchResults) -> Vec<TableSpec> {
-    resampling_table(results)
-        .into_iter()
-        .chain(outside_table(results))
-        .collect()
 }
 
 /// One test of a table: a metric, a pairing, a difficulty.

@@ -110,7 +110,7 @@ impl CmaMe {
             .collect();
         Asked {
             genomes,
-            note: Memory::of(&solutions),
+            note: Memory::of(solutions),
         }
     }
 }
@@ -206,7 +206,7 @@ impl Search for CmaMe {
                 e.restarts += 1;
             }
         }
-        *kept.memory = Memory::of(&Emitters { emitters });
+        *kept.memory = Memory::of(Emitters { emitters });
     }
 
     fn state_problems(

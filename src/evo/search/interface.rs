@@ -12,7 +12,10 @@ use crate::evo::settings::Settings;
 use crate::sim::environment::Training;
 use crate::sim::rng::Rng;
 use serde::de::DeserializeOwned;
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use std::any::Any;
+use std::fmt;
+use std::sync::Arc;
 
 /// A search the loop can run. Adding one is a file that implements this and one line in
 /// `registry.rs` (or a call to `registry::register`, from outside the crate).
@@ -149,27 +152,62 @@ impl Parts<'_> {
 
 /// A search's own state between generations, as plain data: empty for searches that keep
 /// none, otherwise the search's state written as RON text, which the search encodes and
-/// decodes (`Memory::of`, `decoded`) and the checkpoint holds as a string.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(transparent)]
-pub struct Memory(Option<String>);
+/// decodes (`Memory::of`, `decoded`) and the checkpoint holds as a string. The state it
+/// was made of is kept beside the text, so that a run decodes it only when it was read
+/// back; both are the same value, since RON reads back every bit it writes.
+#[derive(Clone, Default)]
+pub struct Memory {
+    text: Option<String>,
+    state: Option<Arc<dyn Any + Send + Sync>>,
+}
 
 impl Memory {
     pub fn is_empty(&self) -> bool {
-        self.0.is_none()
+        self.text.is_none()
     }
 
     /// `state` as a memory. Numbers keep every bit: RON writes the shortest text that reads
     /// back to the same value.
-    pub fn of<T: Serialize>(state: &T) -> Memory {
-        Memory(Some(
-            ron::to_string(state).expect("a search's state is plain data"),
-        ))
+    pub fn of<T: Serialize + Send + Sync + 'static>(state: T) -> Memory {
+        Memory {
+            text: Some(ron::to_string(&state).expect("a search's state is plain data")),
+            state: Some(Arc::new(state)),
+        }
     }
 
     /// The state this memory holds, or why it holds none of that type.
-    pub fn decoded<T: DeserializeOwned>(&self) -> Result<T, String> {
-        let text = self.0.as_deref().ok_or("the memory is empty")?;
+    pub fn decoded<T: DeserializeOwned + Clone + 'static>(&self) -> Result<T, String> {
+        if let Some(state) = self.state.as_ref().and_then(|s| s.downcast_ref::<T>()) {
+            return Ok(state.clone());
+        }
+        let text = self.text.as_deref().ok_or("the memory is empty")?;
         ron::from_str(text).map_err(|e| e.to_string())
+    }
+}
+
+impl PartialEq for Memory {
+    fn eq(&self, other: &Self) -> bool {
+        self.text == other.text
+    }
+}
+
+impl fmt::Debug for Memory {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Memory({:?})", self.text)
+    }
+}
+
+impl Serialize for Memory {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.text.serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Memory {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        Ok(Memory {
+            text: Option::<String>::deserialize(d)?,
+            state: None,
+        })
     }
 }
