@@ -9,8 +9,7 @@ use common::spawn::{assert_ok, output, sheepdog};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-const REGENERATE: &str =
-    "regenerate them with `cargo run -- manual --out docs`";
+const REGENERATE: &str = "regenerate them with `cargo run -- manual --out docs`";
 
 /// `dir/CLI.md` and every file of `dir/man/`, by their paths relative to `dir`.
 fn files(dir: &Path) -> BTreeMap<String, String> {

@@ -26,7 +26,10 @@ pub fn run(args: Args, command: clap::Command) -> Result<()> {
     std::fs::create_dir_all(&man).with_context(|| format!("cannot create {}", man.display()))?;
     let markdown = reference_markdown(&command);
     write_if_changed(&args.out.join("CLI.md"), markdown.as_bytes())?;
-    write_if_changed(&args.out.join("searches.md"), searches_markdown().as_bytes())?;
+    write_if_changed(
+        &args.out.join("searches.md"),
+        searches_markdown().as_bytes(),
+    )?;
     clap_mangen::generate_to(command, &man)
         .with_context(|| format!("cannot write the man pages into {}", man.display()))?;
     outln!(

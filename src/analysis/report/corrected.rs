@@ -2,12 +2,10 @@
 //! figure of both per algorithm, the pairwise tables on the corrected metrics with the
 //! same tests, and a paragraph on which of the raw conclusions survive correction.
 
+use super::beyond_thesis::beyond_thesis_tables;
 use super::plots::{BoxPanel, box_figure};
 use super::results::{BatchResults, ExperimentResults, Metric};
-use super::beyond_thesis::beyond_thesis_tables;
-use super::tables::{
-    TableSpec, TestRow, comparison_markdown, comparison_tables, table_rows_of,
-};
+use super::tables::{TableSpec, TestRow, comparison_markdown, comparison_tables, table_rows_of};
 use crate::analysis::stats;
 use crate::evo::Variant;
 use anyhow::Result;

@@ -2,9 +2,9 @@
 //! REPORT.md holding every table and linking every figure.
 
 use super::animations::{champions_section, recovery_section};
+use super::beyond_thesis::beyond_thesis_tables;
 use super::plots::{archive_figure, trend_figure};
 use super::results::{BatchResults, Metric, read_batch};
-use super::beyond_thesis::beyond_thesis_tables;
 use super::tables::{
     comparison_markdown, comparison_tables, ranking_markdown, table_rows,
     thesis_comparison_markdown,
@@ -218,8 +218,17 @@ fn coverage(results: &BatchResults, md: &mut String) -> Vec<String> {
             dir.display()
         ));
     }
+    // The thesis' 18 experiments are what a study sets out to run, unless it compares
+    // searches beyond the thesis' six (study-search), which run beside MHOM alone.
+    let thesis_study = results
+        .variants()
+        .iter()
+        .all(|v| Algorithm::THESIS.contains(&v.algorithm));
     let mut missing = Vec::new();
-    for d in ["easy", "medium", "difficult"] {
+    for d in ["easy", "medium", "difficult"]
+        .into_iter()
+        .filter(|_| thesis_study)
+    {
         for a in Algorithm::THESIS {
             if results.get(a, d).is_none() {
                 missing.push(format!("{a} on {d}"));
