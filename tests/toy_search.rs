@@ -93,31 +93,14 @@ fn a_search_registered_outside_the_crate_runs_through_every_command() {
     assert!(Algorithm::all().contains(&algorithm));
     let tmp = tempfile::tempdir().unwrap();
     let runs = tmp.path().join("runs");
-    let evolve = |dir: &Path, seed: &str, generations: &str| {
-        ok(&[
+    // Four generations of 6 from `seed`, into `dir`, with `extra` flags.
+    let evolve = |algorithm: &str, dir: &Path, seed: &str, extra: &[&str]| {
+        let mut args = vec![
             "evolve",
             "--scene",
             "easy",
             "--algorithm",
-            "hill-climb",
-            "--population",
-            "6",
-            "--generations",
-            generations,
-            "--seed",
-            seed,
-            "--out",
-            text(dir),
-        ])
-    };
-    for (k, seed) in ["1", "2"].iter().enumerate() {
-        evolve(&runs.join(format!("hill-climb-easy/run-{k}")), seed, "4");
-        ok(&[
-            "evolve",
-            "--scene",
-            "easy",
-            "--algorithm",
-            "mhom",
+            algorithm,
             "--population",
             "6",
             "--generations",
@@ -125,8 +108,19 @@ fn a_search_registered_outside_the_crate_runs_through_every_command() {
             "--seed",
             seed,
             "--out",
-            text(&runs.join(format!("mhom-easy/run-{k}"))),
-        ]);
+            text(dir),
+        ];
+        args.extend_from_slice(extra);
+        ok(&args)
+    };
+    for (k, seed) in ["1", "2"].iter().enumerate() {
+        evolve(
+            "hill-climb",
+            &runs.join(format!("hill-climb-easy/run-{k}")),
+            seed,
+            &[],
+        );
+        evolve("mhom", &runs.join(format!("mhom-easy/run-{k}")), seed, &[]);
     }
     let run0 = runs.join("hill-climb-easy/run-0");
     let experiment = std::fs::read_to_string(run0.join("experiment.ron")).unwrap();
@@ -134,24 +128,7 @@ fn a_search_registered_outside_the_crate_runs_through_every_command() {
 
     // Stopped after two generations, then resumed: the same bits as four at once.
     let resumed = tmp.path().join("resumed");
-    let stopped = [
-        "evolve",
-        "--scene",
-        "easy",
-        "--algorithm",
-        "hill-climb",
-        "--population",
-        "6",
-        "--generations",
-        "4",
-        "--seed",
-        "1",
-        "--stop-after",
-        "2",
-        "--out",
-        text(&resumed),
-    ];
-    ok(&stopped);
+    evolve("hill-climb", &resumed, "1", &["--stop-after", "2"]);
     ok(&["evolve", "--resume", "--out", text(&resumed)]);
     let file = |dir: &Path, name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
     assert_eq!(file(&resumed, "archive.ron"), file(&run0, "archive.ron"));

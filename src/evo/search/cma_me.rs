@@ -162,15 +162,19 @@ impl Search for CmaMe {
             .expect("a run's memory was checked when it was read");
         // What was asked, before it was clipped; genomes told from elsewhere stand for
         // themselves.
-        let solutions: Vec<Vec<f64>> = kept.note.decoded().unwrap_or_else(|_| {
-            offspring
+        let solutions: Vec<Vec<f64>> = match kept.note.is_empty() {
+            true => offspring
                 .iter()
                 .map(|i| match &i.genome {
                     Genome::Weights(w) => w.clone(),
                     Genome::Allocation(_) => unreachable!("CMA-ME evolves weights"),
                 })
-                .collect()
-        });
+                .collect(),
+            false => kept
+                .note
+                .decoded()
+                .expect("CMA-ME's ask notes its solutions"),
+        };
         let statuses: Vec<Status> = offspring
             .iter()
             .map(|i| Status::of(kept.archive, i))
