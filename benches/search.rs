@@ -1,13 +1,16 @@
 //! What a search costs per generation besides the evaluations (`cargo bench --bench
 //! search`): CMA-ME's ask and tell at the study's size (5 emitters × 20 over 110 weights,
-//! every emitter's strategy decomposed), its memory written as a checkpoint holds it, and
-//! MAP-Elites' ask and tell beside it, each on the same made-up scores.
+//! every emitter's strategy decomposed), Deep-Grid's with its cells nearly full (200
+//! generations of made-up scores spread over all 729 cells: about 27 individuals each),
+//! each memory written as a checkpoint holds it, and MAP-Elites' ask and tell beside them,
+//! each on the same made-up scores.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use sheepdog::evo::archive::{Archive, Individual};
 use sheepdog::evo::genome::{Decoder, GenomeKind};
 use sheepdog::evo::operators::Variation;
 use sheepdog::evo::search::cma_me::CMA_ME;
+use sheepdog::evo::search::deep_grid::DEEP_GRID;
 use sheepdog::evo::search::map_elites::MHOM;
 use sheepdog::evo::search::{Held, Kept, Memory, Parts, Search};
 use sheepdog::experiment::experiment_file::default_settings;
@@ -87,16 +90,21 @@ fn generation(c: &mut Criterion) {
         },
         training: &training,
     };
-    for (name, search) in [("cma-me", &CMA_ME as &dyn Search), ("mhom", &MHOM)] {
-        // Past the first eigendecompositions, so that each emitter has its own.
-        let (archive, memory, rng) = state(search, &parts, 30);
+    // CMA-ME past its first eigendecompositions, so that each emitter has its own.
+    let searches = [
+        ("cma-me", &CMA_ME as &dyn Search, 30),
+        ("deep-grid", &DEEP_GRID, 200),
+        ("mhom", &MHOM, 30),
+    ];
+    for (name, search, generations) in searches {
+        let (archive, memory, rng) = state(search, &parts, generations);
         c.bench_function(&format!("generation/{name}"), |b| {
             b.iter(|| {
                 let mut rng = rng.clone();
                 let mut archive = archive.clone();
                 let mut memory = memory.clone();
                 let held = Held {
-                    generation: 30,
+                    generation: generations,
                     population: &[],
                     archive: &archive,
                     memory: &memory,
@@ -104,7 +112,7 @@ fn generation(c: &mut Criterion) {
                 let asked = search.ask(held, &parts, &mut rng);
                 let offspring = scored(&asked.genomes, &mut rng);
                 let kept = Kept {
-                    generation: 30,
+                    generation: generations,
                     population: &[],
                     archive: &mut archive,
                     memory: &mut memory,

@@ -26,6 +26,7 @@ def without_time(text: str):
         ("mhom", "adaptive"),
         ("mhet", "archive"),
         ("cma-me", None),
+        ("deep-grid", None),
     ],
 )
 def test_ask_and_tell_make_the_run_evolve_makes(tmp_path, cli, algorithm, resampling):
@@ -176,5 +177,8 @@ def test_qed_on_an_ssga_is_refused_with_its_reason():
 
 def test_every_search_is_listed_with_what_it_is():
     searches = sheepdog.algorithms()
-    assert list(searches)[:7] == ["shom", "shet", "mhom", "mhet", "ashet", "amhet", "cma-me"]
+    assert list(searches)[:8] == [
+        "shom", "shet", "mhom", "mhet", "ashet", "amhet", "cma-me", "deep-grid"
+    ]
     assert "CMA-ES" in searches["cma-me"]
+    assert "32 individuals" in searches["deep-grid"]

@@ -267,7 +267,7 @@ mod tests {
         assert_eq!(Algorithm::MHET.to_string(), "MHET");
         let e = "cmaes".parse::<Algorithm>().unwrap_err();
         assert!(
-            e.contains("shom, shet, mhom, mhet, ashet, amhet, cma-me"),
+            e.contains("shom, shet, mhom, mhet, ashet, amhet, cma-me, deep-grid"),
             "{e}"
         );
         assert_eq!(Algorithm::AMHET.reference_source(), Some(Algorithm::MHOM));

@@ -26,6 +26,7 @@ pub struct Runs {
     /// CMA-ME (10 individuals: two per emitter), stopped one generation early: its
     /// checkpoint holds the emitters' memory.
     pub cma_me_stopped: PathBuf,
+    pub deep_grid_stopped: PathBuf,
 }
 
 /// A run of `algorithm` as every run here is: 6 individuals, 3 generations, seed 5.
@@ -78,6 +79,16 @@ pub fn runs() -> &'static Runs {
                 .out(at("cma-me-stopped"))
                 .stop_after(2),
         );
+        must(
+            evolve()
+                .scene("scenes/easy.ron")
+                .algorithm("deep-grid")
+                .population(10)
+                .generations(3)
+                .seed(5)
+                .out(at("deep-grid-stopped"))
+                .stop_after(2),
+        );
         eprintln!(
             "fuzz seed: {} (set SHEEPDOG_FUZZ_SEED to draw other mutations)",
             fuzz_seed()
@@ -89,6 +100,7 @@ pub fn runs() -> &'static Runs {
             ashet_stopped: at("ashet-stopped"),
             reference,
             cma_me_stopped: at("cma-me-stopped"),
+            deep_grid_stopped: at("deep-grid-stopped"),
             _tmp: tmp,
         }
     })

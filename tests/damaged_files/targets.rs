@@ -79,7 +79,9 @@ pub fn targets(kind: Kind, case: usize) -> Target {
     ]);
     let even = case.is_multiple_of(2);
     let (run, file, args) = match kind {
-        Kind::Checkpoint if case % 3 == 2 => (&r.cma_me_stopped, "checkpoint.ron", resume),
+        // A quarter each: MHET, ASHET, and the memories of CMA-ME and Deep-Grid.
+        Kind::Checkpoint if case % 4 == 2 => (&r.cma_me_stopped, "checkpoint.ron", resume),
+        Kind::Checkpoint if case % 4 == 3 => (&r.deep_grid_stopped, "checkpoint.ron", resume),
         Kind::Checkpoint if even => (&r.mhet_stopped, "checkpoint.ron", resume),
         Kind::Checkpoint => (&r.ashet_stopped, "checkpoint.ron", resume),
         Kind::Metrics if even => (&r.mhet_stopped, "metrics.csv", resume),

@@ -3,6 +3,7 @@
 
 pub mod cma_es;
 pub mod cma_me;
+pub mod deep_grid;
 pub mod interface;
 pub mod map_elites;
 pub mod registry;

@@ -4,13 +4,16 @@
 //! lists from here, so adding a search is its file and one line below.
 
 use super::cma_me::CMA_ME;
+use super::deep_grid::DEEP_GRID;
 use super::interface::Search;
 use super::map_elites::{MHET, MHOM};
 use super::ssga::{AMHET, ASHET, SHET, SHOM};
 use std::sync::RwLock;
 
 /// The searches built in, in the order tables list them.
-static BUILT_IN: &[&dyn Search] = &[&SHOM, &SHET, &MHOM, &MHET, &ASHET, &AMHET, &CMA_ME];
+static BUILT_IN: &[&dyn Search] = &[
+    &SHOM, &SHET, &MHOM, &MHET, &ASHET, &AMHET, &CMA_ME, &DEEP_GRID,
+];
 
 /// Searches registered at run time, after the built-in ones.
 static ADDED: RwLock<Vec<&'static dyn Search>> = RwLock::new(Vec::new());
