@@ -123,8 +123,12 @@ fn generation(c: &mut Criterion) {
                 black_box(memory)
             })
         });
+        // As a checkpoint writes it: its strings whole, not escaped.
+        let config = ron::ser::PrettyConfig::default()
+            .compact_arrays(true)
+            .escape_strings(false);
         c.bench_function(&format!("memory written/{name}"), |b| {
-            b.iter(|| black_box(ron::to_string(&memory).unwrap()))
+            b.iter(|| black_box(ron::ser::to_string_pretty(&memory, config.clone()).unwrap()))
         });
     }
 }

@@ -8,14 +8,22 @@ use std::path::Path;
 
 /// Writes `value` as pretty RON (number lists on one line), atomically.
 pub fn write_ron_atomic<T: Serialize>(path: &Path, value: &T) -> anyhow::Result<()> {
-    let text = ron_text(path, value)?;
+    let text = ron_text(path, value, true)?;
+    write_atomic(path, text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// As `write_ron_atomic`, but each string written whole rather than escaped character by
+/// character (as a raw string, `r#"…"#`, where it holds a quote or a backslash): for a file
+/// holding long strings (a checkpoint, whose search memory may run to megabytes).
+pub fn write_ron_atomic_unescaped<T: Serialize>(path: &Path, value: &T) -> anyhow::Result<()> {
+    let text = ron_text(path, value, false)?;
     write_atomic(path, text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// As `write_ron_atomic`, but a file that already holds exactly this text is not touched:
 /// for files that several jobs of a cluster study would write alike. True when written.
 pub fn write_ron_if_changed<T: Serialize>(path: &Path, value: &T) -> anyhow::Result<bool> {
-    write_if_changed(path, ron_text(path, value)?.as_bytes())
+    write_if_changed(path, ron_text(path, value, true)?.as_bytes())
 }
 
 /// Writes `contents` atomically unless the file already holds exactly them.
@@ -27,8 +35,10 @@ pub fn write_if_changed(path: &Path, contents: &[u8]) -> anyhow::Result<bool> {
     Ok(true)
 }
 
-fn ron_text<T: Serialize>(path: &Path, value: &T) -> anyhow::Result<String> {
-    let config = ron::ser::PrettyConfig::default().compact_arrays(true);
+fn ron_text<T: Serialize>(path: &Path, value: &T, escape: bool) -> anyhow::Result<String> {
+    let config = ron::ser::PrettyConfig::default()
+        .compact_arrays(true)
+        .escape_strings(escape);
     ron::ser::to_string_pretty(value, config)
         .with_context(|| format!("cannot encode {}", path.display()))
 }

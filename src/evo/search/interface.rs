@@ -167,10 +167,21 @@ impl Memory {
     }
 
     /// `state` as a memory. Numbers keep every bit: RON writes the shortest text that reads
-    /// back to the same value.
+    /// back to the same value. The text is RON's compact form, but with its strings
+    /// written whole (raw where they hold a quote), since escaping them character by
+    /// character is slow on megabytes of them (Deep-Grid's packed genes).
     pub fn of<T: Serialize + Send + Sync + 'static>(state: T) -> Memory {
+        let compact = ron::ser::PrettyConfig::new()
+            .new_line("")
+            .indentor("")
+            .separator("")
+            .compact_arrays(true)
+            .compact_structs(true)
+            .compact_maps(true)
+            .escape_strings(false);
+        let text = ron::ser::to_string_pretty(&state, compact);
         Memory {
-            text: Some(ron::to_string(&state).expect("a search's state is plain data")),
+            text: Some(text.expect("a search's state is plain data")),
             state: Some(Arc::new(state)),
         }
     }
@@ -209,5 +220,43 @@ impl<'de> Deserialize<'de> for Memory {
             text: Option::<String>::deserialize(d)?,
             state: None,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    struct State {
+        cell: [u32; 3],
+        values: Vec<f64>,
+        text: String,
+        maybe: Option<u8>,
+    }
+
+    #[test]
+    fn a_memory_is_compact_ron_with_its_strings_written_whole() {
+        let plain = State {
+            cell: [1, 2, 3],
+            values: vec![0.1, 1.0 / 3.0],
+            text: "AAAA+/==".into(),
+            maybe: Some(4),
+        };
+        let memory = Memory::of(plain.clone());
+        // Without a quote to escape, the text is RON's compact form exactly.
+        assert_eq!(
+            memory.text.as_deref(),
+            Some(ron::to_string(&plain).unwrap().as_str())
+        );
+        let quoted = State {
+            text: "a \"quoted\" word".into(),
+            ..plain
+        };
+        let text = Memory::of(quoted.clone()).text.unwrap();
+        assert!(text.contains("r#\"a \"quoted\" word\"#"), "{text}");
+        let read: Memory =
+            ron::from_str(&ron::to_string(&Memory::of(quoted.clone())).unwrap()).unwrap();
+        assert_eq!(read.decoded::<State>().unwrap(), quoted);
     }
 }

@@ -9,7 +9,7 @@ use super::metrics::MetricsRow;
 use super::population::population_problems;
 use super::shape::{RunShape, SeedIndex};
 use crate::evo::Evolution;
-use crate::experiment::atomic::write_ron_atomic;
+use crate::experiment::atomic::write_ron_atomic_unescaped;
 use crate::experiment::checks::{Found, located, shown};
 use crate::experiment::experiment_file::Experiment;
 use crate::experiment::ron_file::{FileError, read_ron};
@@ -64,7 +64,7 @@ pub fn write_checkpoint(path: &Path, checkpoint: &Checkpoint, shape: &RunShape) 
             listed.join("; ")
         );
     }
-    write_ron_atomic(path, checkpoint)
+    write_ron_atomic_unescaped(path, checkpoint)
 }
 
 /// Problems with a checkpoint of a run: its state against the settings, and its history
