@@ -161,6 +161,17 @@ fn a_search_registered_outside_the_crate_runs_through_every_command() {
     ok(&["report", text(&runs), "--out", text(&report)]);
     let md = std::fs::read_to_string(report.join("REPORT.md")).unwrap();
     assert!(md.contains("HILL"), "{md}");
+    // A study of a search beside MHOM set out to run none of the thesis' other
+    // experiments: its comparison with the thesis lists MHOM's rows, and no empty ones.
+    let thesis = md
+        .split("### This implementation against the thesis")
+        .nth(1)
+        .and_then(|t| t.split("\n#").next())
+        .expect("the comparison with the thesis");
+    assert!(
+        thesis.contains("| easy | MHOM |") && !thesis.contains("| — | 0 | — |"),
+        "{thesis}"
+    );
 }
 
 #[cfg(feature = "gui")]

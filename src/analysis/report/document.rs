@@ -136,7 +136,7 @@ pub fn write_report_with(results_dir: &Path, out: &Path, baselines: &[Baseline])
     md.push('\n');
     md.push_str(&thesis_comparison_markdown(
         &results,
-        results.scope == Scope::Study,
+        results.scope == Scope::Study && of_the_thesis(&results),
     ));
     md.push('\n');
     match super::corrected::section(&results, out)? {
@@ -218,16 +218,10 @@ fn coverage(results: &BatchResults, md: &mut String) -> Vec<String> {
             dir.display()
         ));
     }
-    // The thesis' 18 experiments are what a study sets out to run, unless it compares
-    // searches beyond the thesis' six (study-search), which run beside MHOM alone.
-    let thesis_study = results
-        .variants()
-        .iter()
-        .all(|v| Algorithm::THESIS.contains(&v.algorithm));
     let mut missing = Vec::new();
     for d in ["easy", "medium", "difficult"]
         .into_iter()
-        .filter(|_| thesis_study)
+        .filter(|_| of_the_thesis(results))
     {
         for a in Algorithm::THESIS {
             if results.get(a, d).is_none() {
@@ -308,4 +302,14 @@ fn robustness_section(
         figures.append(&mut written);
     }
     Ok(md)
+}
+
+/// Whether a study's searches are all the thesis' six, so that it sets out to run the
+/// thesis' 18 experiments: a study of searches beyond them (study-search) runs them beside
+/// MHOM alone, and misses nothing by leaving the rest out.
+fn of_the_thesis(results: &BatchResults) -> bool {
+    results
+        .variants()
+        .iter()
+        .all(|v| Algorithm::THESIS.contains(&v.algorithm))
 }
