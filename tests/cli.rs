@@ -295,6 +295,47 @@ fn bench_measures_a_perturbation_by_name_and_refuses_an_unknown_one() {
 }
 
 #[test]
+fn bench_scaling_times_the_scene_at_four_sizes_of_the_same_density() {
+    // A small scene, so that its ×8 (128 dogs, 64 sheep) runs in a moment.
+    let tmp = tempfile::tempdir().unwrap();
+    let easy = std::fs::read_to_string(in_crate("scenes/easy.ron")).unwrap();
+    let small = easy
+        .replacen("count: 20,", "count: 2,", 1)
+        .replacen("count: 10,", "count: 1,", 1)
+        .replacen("steps_per_trial: 800", "steps_per_trial: 50", 1);
+    let scene = tmp.path().join("small.ron");
+    std::fs::write(&scene, small).unwrap();
+    let args = ["bench", "--scene", scene.to_str().unwrap(), "--scaling"];
+    let mut with_json = args.to_vec();
+    with_json.extend(["--seconds", "0.05", "--json"]);
+    let out = json(&run(&with_json, None));
+    assert_eq!(out["threads"], 1);
+    let rows = out["scales"].as_array().unwrap();
+    let sizes: Vec<(u64, u64, u64)> = rows
+        .iter()
+        .map(|r| {
+            let n = |key: &str| r[key].as_u64().unwrap();
+            (n("k"), n("dogs"), n("sheep"))
+        })
+        .collect();
+    assert_eq!(sizes, vec![(1, 2, 1), (2, 8, 4), (4, 32, 16), (8, 128, 64)]);
+    assert_eq!(rows[0]["of_first"], 1.0);
+    for r in rows {
+        let rate = r["agent_steps_per_second"].as_f64().unwrap();
+        let first = rows[0]["agent_steps_per_second"].as_f64().unwrap();
+        assert!(rate > 0.0);
+        assert!((r["of_first"].as_f64().unwrap() - rate / first).abs() < 1e-12);
+    }
+    let mut threads = args.to_vec();
+    threads.extend(["--threads", "2"]);
+    let err = assert_refused(&run(&threads, None));
+    assert!(
+        err.contains("--scaling") && err.contains("--threads"),
+        "{err}"
+    );
+}
+
+#[test]
 fn bench_times_every_perturbation_against_the_unperturbed_scene() {
     let out = json(&run(
         &[

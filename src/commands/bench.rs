@@ -42,6 +42,12 @@ pub struct Args {
     #[arg(long, value_name = "FILE",
           conflicts_with_all = ["animation", "perturbation", "threads", "every_perturbation"])]
     training: Option<PathBuf>,
+    /// Time the scene made 1, 2, 4 and 8 times as large at the same density (sides and
+    /// distances ×k, dogs and sheep ×k²; every radar and radius as it is) on one thread,
+    /// and print agent-steps per second at each, and each as a fraction of the first's:
+    /// how a step's cost per agent grows with the swarm.
+    #[arg(long, conflicts_with_all = ["animation", "perturbation", "threads", "every_perturbation", "training"])]
+    scaling: bool,
     /// With --every-perturbation or --training: how many times to time each and the
     /// unperturbed scene, alternating.
     #[arg(long, default_value_t = 3, requires = "ratios",
@@ -87,6 +93,9 @@ pub fn run(args: Args) -> Result<()> {
     );
     if args.every_perturbation {
         return bench_every_perturbation(&args, &scene);
+    }
+    if args.scaling {
+        return bench_scaling(&args, &scene);
     }
     if let Some(path) = &args.training {
         return bench_training(&args, &scene, path);
@@ -147,6 +156,77 @@ pub fn run(args: Args) -> Result<()> {
                 r.seconds
             );
         }
+    }
+    Ok(())
+}
+
+/// The scales `--scaling` times the scene at.
+const SCALES: [u32; 4] = [1, 2, 4, 8];
+
+/// Agent-steps per second on one thread at each of `SCALES`, each also as a fraction of
+/// the first scale's.
+fn bench_scaling(args: &Args, scene: &Scene) -> Result<()> {
+    let budget = Duration::from_secs_f64(args.seconds);
+    let mut rows = Vec::new();
+    if !args.json {
+        outln!(
+            "scene {} at the same density, one thread, {} s each: agent-steps per second as the swarm grows",
+            scene.name,
+            args.seconds
+        );
+        outln!(
+            "  {:>2} {:>6} {:>6} {:>10} {:>16} {:>9}",
+            "k",
+            "dogs",
+            "sheep",
+            "trials/s",
+            "M agent-steps/s",
+            "of k = 1"
+        );
+    }
+    let mut first = None;
+    for k in SCALES {
+        let scaled = scene.scaled(k);
+        if let Some(p) = scaled.problems().first() {
+            anyhow::bail!(
+                "scene {} made {k} times as large cannot be simulated: `{}`: {}",
+                scene.name,
+                p.field,
+                p.message
+            );
+        }
+        let run = measure(&Simulator::new(&scaled), 1, budget).map_err(anyhow::Error::msg)?;
+        let rate = run.agent_steps_per_second;
+        let relative = rate / *first.get_or_insert(rate);
+        if args.json {
+            rows.push(serde_json::json!({
+                "k": k,
+                "dogs": scaled.dogs.count,
+                "sheep": scaled.sheep.count,
+                "trials": run.trials,
+                "seconds": run.seconds,
+                "trials_per_second": run.trials_per_second,
+                "agent_steps_per_second": rate,
+                "of_first": relative,
+            }));
+        } else {
+            outln!(
+                "  {k:>2} {:>6} {:>6} {:>10.2} {:>16.2} {relative:>9.2}",
+                scaled.dogs.count,
+                scaled.sheep.count,
+                run.trials_per_second,
+                rate / 1e6
+            );
+        }
+    }
+    if args.json {
+        let out = serde_json::json!({
+            "scene": scene.name,
+            "threads": 1,
+            "seconds": args.seconds,
+            "scales": rows,
+        });
+        outln!("{out}");
     }
     Ok(())
 }

@@ -112,6 +112,30 @@ pub struct FieldProblem {
 }
 
 impl Scene {
+    /// This scene `k` times as large at the same density: the arena's sides, the pen's
+    /// centre and radius, the start positions' distance from the pen and the distances
+    /// that normalise the dogs' pen input and the descriptors `k` times as long, and `k²`
+    /// times as many dogs and sheep. Every radar, radius and speed stays, so each agent's
+    /// neighbourhood holds as many agents as before (`sheepdog bench --scaling`).
+    pub fn scaled(&self, k: u32) -> Scene {
+        let f = k as f64;
+        let mut s = self.clone();
+        s.name = format!("{} ×{k}", self.name);
+        s.arena.width *= f;
+        s.arena.height *= f;
+        s.pen.x *= f;
+        s.pen.y *= f;
+        s.pen.radius *= f;
+        s.placement.min_pen_distance *= f;
+        s.dogs.pen_distance_scale *= f;
+        s.descriptors.dog_dog_max *= f;
+        s.descriptors.dog_sheep_max *= f;
+        s.descriptors.dog_pen_max *= f;
+        s.dogs.count *= k * k;
+        s.sheep.count *= k * k;
+        s
+    }
+
     /// Every impossible value in the scene; empty when the scene can be simulated.
     pub fn problems(&self) -> Vec<FieldProblem> {
         let mut p = Problems::default();
@@ -277,5 +301,36 @@ impl Problems {
                 format!("{}° must be in (0°, 360°]", r.ray_spacing_deg),
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::sim::test_support::easy_scene;
+
+    #[test]
+    fn a_scaled_scene_keeps_its_density_and_every_reach() {
+        let easy = easy_scene();
+        let mut same = easy.scaled(1);
+        same.name = easy.name.clone();
+        assert_eq!(same, easy);
+        let big = easy.scaled(4);
+        let area = |s: &super::Scene| s.arena.width * s.arena.height;
+        let agents = |s: &super::Scene| (s.dogs.count + s.sheep.count) as f64;
+        assert_eq!(agents(&big) / area(&big), agents(&easy) / area(&easy));
+        assert_eq!((big.dogs.count, big.sheep.count), (320, 160));
+        assert_eq!(
+            (big.pen.x, big.pen.y, big.pen.radius),
+            (1200.0, 1200.0, 400.0)
+        );
+        assert_eq!(big.placement.min_pen_distance, 400.0);
+        assert_eq!(
+            big.descriptors.dog_pen_max,
+            4.0 * easy.descriptors.dog_pen_max
+        );
+        assert_eq!(big.dogs.radar, easy.dogs.radar);
+        assert_eq!(big.sheep.flocking, easy.sheep.flocking);
+        assert_eq!(big.placement.margin, easy.placement.margin);
+        assert!(big.problems().is_empty());
     }
 }
