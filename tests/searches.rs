@@ -134,7 +134,7 @@ fn damaged_cells_are_refused_by_name() {
         checkpoint[..start].to_string() + &checkpoint[start + 32..]
     });
     assert!(
-        err.contains("evolution.memory.cells[0]") && err.contains("genes for"),
+        err.contains("evolution.memory.cells[0]") && err.contains("genes where its"),
         "{err}"
     );
 }

@@ -103,6 +103,31 @@ fn vulkan_driver() -> bool {
 /// The workbench evolving a small run on the easy scene, with `extra` arguments, under
 /// Xvfb: its screenshot after 200 frames, and what the screenshot's JSON says it shows;
 /// `None`, having said why, where there is no virtual display to run it in.
+/// The angles (degrees, every 22.5°) at which the pen's circle, `pen` = [x, y, radius] in
+/// the model, is not drawn in green within 2 px of where `screen` puts it. An agent or a
+/// trail drawn over the circle may hide a probe or two, depending on the step captured;
+/// a misplaced pen misses nearly all of them.
+fn pen_missed_at(
+    img: &Image,
+    pen: &serde_json::Value,
+    screen: impl Fn(&serde_json::Value) -> (f64, f64),
+) -> Vec<f64> {
+    let green = |c: [u8; 3]| c[1] as i32 > c[0] as i32 + 40 && c[1] as i32 > c[2] as i32 + 40;
+    let r = pen[2].as_f64().unwrap();
+    (0..16)
+        .map(|k| k as f64 * std::f64::consts::TAU / 16.0)
+        .filter(|a| {
+            let p = serde_json::json!([
+                pen[0].as_f64().unwrap() + r * a.cos(),
+                pen[1].as_f64().unwrap() + r * a.sin()
+            ]);
+            let (x, y) = screen(&p);
+            !img.near(x, y, 2, green)
+        })
+        .map(f64::to_degrees)
+        .collect()
+}
+
 fn screenshot(test: &str, extra: &[&str]) -> Option<(Image, serde_json::Value)> {
     if let Some(why) = missing_display() {
         skipped(
@@ -175,22 +200,11 @@ fn the_workbench_draws_the_arena_where_the_simulation_says_and_its_panels() {
         )
     };
 
-    let pen = &layout["pen"];
-    let green = |c: [u8; 3]| c[1] as i32 > c[0] as i32 + 40 && c[1] as i32 > c[2] as i32 + 40;
-    for k in 0..16 {
-        let a = k as f64 * std::f64::consts::TAU / 16.0;
-        let r = pen[2].as_f64().unwrap();
-        let p = serde_json::json!([
-            pen[0].as_f64().unwrap() + r * a.cos(),
-            pen[1].as_f64().unwrap() + r * a.sin()
-        ]);
-        let (x, y) = screen(&p);
-        assert!(
-            img.near(x, y, 2, green),
-            "the pen's edge at {:.0}° ({x:.0}, {y:.0}) is drawn",
-            a.to_degrees()
-        );
-    }
+    let missed = pen_missed_at(&img, &layout["pen"], screen);
+    assert!(
+        missed.len() <= 3,
+        "the pen's edge is not drawn at {missed:.1?} degrees"
+    );
     let orange = |c: [u8; 3]| c[0] > 170 && (70..=200).contains(&c[1]) && c[2] < 110;
     let dogs = layout["dogs"].as_array().unwrap();
     assert_eq!(dogs.len(), 20);
@@ -270,23 +284,12 @@ fn compare_mode_draws_both_arenas_where_their_trials_say() {
         centres[0] < 0.0 && centres[1] > 0.0,
         "side by side: {centres:?}"
     );
-    let pen = &layout["pen"];
-    let green = |c: [u8; 3]| c[1] as i32 > c[0] as i32 + 40 && c[1] as i32 > c[2] as i32 + 40;
     for centre in centres {
-        for k in 0..8 {
-            let a = k as f64 * std::f64::consts::TAU / 8.0;
-            let r = pen[2].as_f64().unwrap();
-            let p = serde_json::json!([
-                pen[0].as_f64().unwrap() + r * a.cos(),
-                pen[1].as_f64().unwrap() + r * a.sin()
-            ]);
-            let (x, y) = screen(centre, &p);
-            assert!(
-                img.near(x, y, 2, green),
-                "the pen of the arena at {centre} is drawn at {:.0}°",
-                a.to_degrees()
-            );
-        }
+        let missed = pen_missed_at(&img, &layout["pen"], |p| screen(centre, p));
+        assert!(
+            missed.len() <= 3,
+            "the pen of the arena at {centre} is not drawn at {missed:.1?} degrees"
+        );
     }
     let orange = |c: [u8; 3]| c[0] > 170 && (70..=200).contains(&c[1]) && c[2] < 110;
     for (centre, dogs) in [

@@ -151,9 +151,14 @@ impl Cells {
             return Some(format!("{n} individuals, where a cell holds 1 to {DEPTH}"));
         }
         if c.genes.len() != n * length {
+            let held = match n {
+                1 => "its 1 individual needs".to_string(),
+                _ => format!("its {n} individuals need"),
+            };
             return Some(format!(
-                "{} genes for {n} individuals of {length}",
-                c.genes.len()
+                "{} genes where {held} {}",
+                c.genes.len(),
+                n * length
             ));
         }
         if let Some(f) = c.fitness.iter().find(|f| !(0.0..=1.0).contains(*f)) {
