@@ -1,10 +1,12 @@
 //! Throughput of the simulation: one full trial of each scene, driven by the benchmark
-//! controller (`cargo bench`). `sheepdog bench` measures the same over many threads.
+//! controller, the parts of a step, and the neighbour update as the swarm grows
+//! (`cargo bench`). `sheepdog bench` measures trials over many threads.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use sheepdog::evo::throughput::benchmark_weights;
 use sheepdog::experiment::load_scene;
 use sheepdog::sim::kernels::lanes::{F4, LANES};
+use sheepdog::sim::kernels::neighbours::Neighbours;
 use sheepdog::sim::kernels::single_lanes::SINGLE_LANES;
 use sheepdog::sim::network::Network;
 use sheepdog::sim::network::{InputLanes, NetworkLanes};
@@ -119,6 +121,49 @@ fn step_parts(c: &mut Criterion) {
     group.finish();
 }
 
+/// Who is near whom, by every pair and by cells, in the easy scene made k times as large
+/// at the same density (`Scene::scaled`), over states of two trials: per agent, so that a
+/// flat line across k is a cost that grows with the neighbourhood, not the swarm.
+fn neighbours(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron");
+    let easy = load_scene(&path).expect("the shipped scenes are valid");
+    let weights = benchmark_weights();
+    let controllers = Controllers::new(Team::Homogeneous(&weights));
+    let mut buffers = StepBuffers::default();
+    let mut group = c.benchmark_group("neighbours");
+    for k in [1, 2, 4, 8] {
+        let sim = Simulator::new(&easy.scaled(k));
+        let mut states: Vec<World> = Vec::new();
+        for trial in 0..2 {
+            let mut world = sim.new_world(derive_seed(2, &[trial]));
+            for step in 0..sim.scene.steps_per_trial {
+                sim.step(&mut world, &controllers, &mut buffers);
+                if step % 40 == 0 {
+                    states.push(world.clone());
+                }
+            }
+        }
+        let agents: usize = states.iter().map(|w| w.dogs.len() + w.sheep.len()).sum();
+        group.throughput(criterion::Throughput::Elements(agents as u64));
+        let mut near = Neighbours::default();
+        group.bench_function(format!("pairs/x{k}"), |b| {
+            b.iter(|| {
+                for w in &states {
+                    near.update_by_pairs(&w.dogs.position, &w.sheep.position, &sim.reach);
+                }
+            })
+        });
+        group.bench_function(format!("cells/x{k}"), |b| {
+            b.iter(|| {
+                for w in &states {
+                    near.update_by_cells(&w.dogs.position, &w.sheep.position, &sim.reach);
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
 fn network(c: &mut Criterion) {
     let net = Network::new(&benchmark_weights());
     let inputs = [1.0, 0.3, -0.2, 0.0, 0.0, 0.7, 0.1, 0.4, -0.5];
@@ -137,5 +182,5 @@ fn network(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, trials, step_parts, network);
+criterion_group!(benches, trials, step_parts, neighbours, network);
 criterion_main!(benches);

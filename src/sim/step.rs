@@ -114,6 +114,29 @@ mod tests {
     }
 
     #[test]
+    fn a_swarm_of_hundreds_finds_its_neighbours_by_cells_as_every_pair_would() {
+        // The easy scene four times as large, 480 agents: its neighbours come from the
+        // cells. Each step's are those every pair gives, to the bit, against the walls
+        // and in flocks as a trial makes them.
+        use crate::sim::kernels::neighbours::{BY_CELLS_FROM, Neighbours};
+        let sim = Simulator::new(&easy_scene().scaled(4));
+        let agents = (sim.scene.dogs.count + sim.scene.sheep.count) as usize;
+        assert!(agents >= BY_CELLS_FROM);
+        let mut rng = crate::sim::rng::Rng::new(3);
+        let weights = crate::sim::network::random_weights(&mut rng);
+        let controllers = Controllers::new(Team::Homogeneous(&weights));
+        let mut world = sim.new_world(11);
+        let mut buffers = StepBuffers::default();
+        for step in 0..300 {
+            sim.step(&mut world, &controllers, &mut buffers);
+            let mut pairs = Neighbours::default();
+            pairs.update_by_pairs(&world.dogs.position, &world.sheep.position, &sim.reach);
+            let cells = &world.neighbours;
+            assert_eq!(format!("{cells:?}"), format!("{pairs:?}"), "step {step}");
+        }
+    }
+
+    #[test]
     fn the_step_gives_the_same_bits_with_and_without_avx2() {
         // `step` takes the AVX2 build where the processor has it; `step_body` here is the
         // baseline build. Two teams, 400 steps each, every state compared.

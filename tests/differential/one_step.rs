@@ -1,6 +1,7 @@
 //! One step from many hand-picked and random states by both codes: every reading, input,
 //! decision, move and sample compared within its tolerance.
 
+use crate::common::setup::shipped_scene;
 use crate::states::{State, random_state, scenes, special_states};
 use crate::tolerance::{
     ANGLE, OFFSET, Worst, baseline_tolerance, bearing_tolerance, distance_tolerance,
@@ -9,6 +10,7 @@ use crate::tolerance::{
 use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::sim::action::Unaltered;
 use sheepdog::sim::geometry::Vec2;
+use sheepdog::sim::kernels::neighbours::BY_CELLS_FROM;
 use sheepdog::sim::network::{INPUTS, Weights, random_weights};
 use sheepdog::sim::radar::Sighting;
 use sheepdog::sim::reference::{self, RayHits};
@@ -351,4 +353,28 @@ fn one_step_agrees_with_the_reference_from_many_states() {
     for (what, w) in &worst.0 {
         println!("  {what:<18} {w:.3e}");
     }
+}
+
+#[test]
+fn one_step_agrees_with_the_reference_in_a_crowd_of_hundreds() {
+    // The easy scene four times as large at the same density: its 320 dogs and up to 160
+    // sheep find their neighbours by cells (`kernels::neighbours`), the reference by
+    // every pair.
+    let scene = shipped_scene("easy").scaled(4);
+    assert!(scene.dogs.count as usize >= BY_CELLS_FROM);
+    let sim = Simulator::new(&scene);
+    let mut rng = Rng::new(2025);
+    let team: Vec<Weights> = (0..scene.dogs.count)
+        .map(|_| random_weights(&mut rng))
+        .collect();
+    let mut worst = Worst::default();
+    let (mut ties, mut agents) = (0, 0);
+    for k in 0..12 {
+        let st = random_state(&sim, &mut rng, k);
+        for t in [Team::Heterogeneous(&team), Team::Homogeneous(&team[0])] {
+            ties += compare_step(&sim, t, &st, &mut worst);
+            agents += st.slow.dogs.len() + st.slow.sheep.len();
+        }
+    }
+    assert!(ties * 1000 < agents, "{ties} of {agents} agents saw ties");
 }

@@ -25,6 +25,7 @@
 //! | `dispatch` | the step compiled for AVX2 where the processor has it | the baseline build |
 
 pub mod branchless;
+pub mod cells;
 pub mod dispatch;
 pub mod gaussian;
 pub mod lanes;

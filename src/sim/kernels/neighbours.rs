@@ -1,12 +1,18 @@
-//! Who is near whom: every pair of agents measured once per step, after the moves, and
+//! Who is near whom: every agent's neighbours measured once per step, after the moves, and
 //! kept for the sensors of the next step and for the descriptors of this one.
 //!
 //! Every sensor of the model only reacts to agents within a short reach, so each agent
 //! keeps the list of those within the largest reach any of its sensors has, in index order.
-//! The reference model (`sim::reference`) measures every pair instead; the differential
-//! tests run scenes whose radars and radii differ from the shipped ones, so a reach that
-//! fell short of what a sensor can see would show there.
+//! A small world measures every pair; a larger one bins the agents into cells
+//! about as wide as the reach (`cells`) and measures each agent against the cells around
+//! it, so that an agent costs what its neighbourhood holds. Both give the same lists to
+//! the bit: each pair measured once, from its earlier agent (the offset q − p, negated for
+//! the later agent, and the squared distance), in index order. The reference model
+//! (`sim::reference`) measures every pair; the differential tests run scenes whose radars
+//! and radii differ from the shipped ones, and a crowd of hundreds, so a reach that fell
+//! short of what a sensor can see would show there.
 
+use super::cells::{Cells, Layout};
 use super::vec2::Vec2;
 
 /// Another agent near this one.
@@ -41,14 +47,57 @@ pub struct Neighbours {
     pub nearest_dog: Vec<f64>,
     /// For each dog, the squared distance to the nearest sheep (∞ when none is left).
     pub nearest_sheep: Vec<f64>,
+    /// The cells of the last update: scratch, not state.
+    scratch: Scratch,
+}
+
+/// Up to this many dogs or sheep, the far search measures them all.
+const SCAN_FAR_UP_TO: usize = 64;
+
+/// How many agents a cell of the far search holds, were they spread evenly.
+const FAR_PER_CELL: f64 = 1.0;
+
+/// From this many agents on, the cells cost less than measuring every pair.
+pub const BY_CELLS_FROM: usize = 256;
+
+/// What an update needs: the squared reaches.
+struct Squared {
+    dog: f64,
+    sheep_to_dog: f64,
+    /// The larger of the two above: a dog–sheep pair kept for either list.
+    either: f64,
+    sheep_to_sheep: f64,
+}
+
+impl Squared {
+    fn of(reach: &Reach) -> Squared {
+        let dog = reach.dog * reach.dog;
+        let sheep_to_dog = reach.sheep_to_dog * reach.sheep_to_dog;
+        Squared {
+            dog,
+            sheep_to_dog,
+            either: dog.max(sheep_to_dog),
+            sheep_to_sheep: reach.sheep_to_sheep * reach.sheep_to_sheep,
+        }
+    }
 }
 
 impl Neighbours {
-    /// Measures every pair once. The pair loops are the hot path of the step, so they are
-    /// written as slice iterators (no bounds checks) with a NaN-free `min`; most pairs are
-    /// far apart, so the branch that files the near ones is well predicted.
+    /// Measures who is near whom: by pairs in a small world, by cells in a larger one.
     #[inline(always)]
     pub fn update(&mut self, dogs: &[Vec2], sheep: &[Vec2], reach: &Reach) {
+        if dogs.len() + sheep.len() >= BY_CELLS_FROM {
+            self.update_by_cells(dogs, sheep, reach);
+        } else {
+            self.update_by_pairs(dogs, sheep, reach);
+        }
+    }
+
+    /// Measures every pair once, from its earlier agent. The pair loops are written as
+    /// slice iterators (no bounds checks) with a NaN-free `min`; most pairs are far apart,
+    /// so the branch that files the near ones is well predicted.
+    #[inline(always)]
+    pub fn update_by_pairs(&mut self, dogs: &[Vec2], sheep: &[Vec2], reach: &Reach) {
         let dog2 = reach.dog * reach.dog;
         let sheep_dog2 = reach.sheep_to_dog * reach.sheep_to_dog;
         let either2 = dog2.max(sheep_dog2);
@@ -60,6 +109,7 @@ impl Neighbours {
             sheep_near_sheep,
             nearest_dog,
             nearest_sheep,
+            ..
         } = self;
         reset(dogs_near_dog, dogs.len());
         reset(sheep_near_dog, dogs.len());
@@ -116,6 +166,145 @@ impl Neighbours {
         // Lists of later agents received their earlier neighbours first, so every list is
         // already in index order.
     }
+
+    /// Measures each agent against the agents of the cells around it, each pair once from
+    /// its earlier agent, as `update_by_pairs` does: an agent's list holds its earlier
+    /// neighbours, filed by them in their order, then its later ones, put in order. The
+    /// dogs' cells are as wide as a dog's reach; the sheep's as a sheep's reach of other
+    /// sheep, or half a dog's reach if wider (fewer cells of either kind than a few per
+    /// agent widen them). The nearest dog and sheep of a dog are the nearest in the cells
+    /// around it when nothing beyond them can be nearer, else searched for farther. Never
+    /// inlined: a world large enough for cells does not notice the call, and the step of
+    /// a small one stays as compact as it was.
+    #[inline(never)]
+    pub fn update_by_cells(&mut self, dogs: &[Vec2], sheep: &[Vec2], reach: &Reach) {
+        let r2 = Squared::of(reach);
+        let either = reach.dog.max(reach.sheep_to_dog);
+        let Neighbours {
+            dogs_near_dog,
+            sheep_near_dog,
+            dogs_near_sheep,
+            sheep_near_sheep,
+            nearest_dog,
+            nearest_sheep,
+            scratch,
+        } = self;
+        let Scratch {
+            dog_cells,
+            sheep_cells,
+            far,
+        } = scratch;
+        let dog_layout = Layout::covering(dogs, reach.dog);
+        let sheep_layout = Layout::covering(sheep, reach.sheep_to_sheep.max(either / 2.0));
+        let dog_radius = sheep_layout.radius_for(either);
+        dog_cells.bin(dog_layout, dogs);
+        sheep_cells.bin(sheep_layout, sheep);
+        reset(dogs_near_dog, dogs.len());
+        reset(sheep_near_dog, dogs.len());
+        reset(dogs_near_sheep, sheep.len());
+        reset(sheep_near_sheep, sheep.len());
+        nearest_dog.clear();
+        nearest_dog.resize(dogs.len(), f64::INFINITY);
+        nearest_sheep.clear();
+
+        for (i, &p) in dogs.iter().enumerate() {
+            let cell = dog_layout.cell_of(p);
+            // The dogs before this one have filed themselves already, in order, and
+            // measured themselves against it for its nearest: cells around each other
+            // are around each other both ways.
+            let earlier = dogs_near_dog[i].len();
+            dog_cells.around(cell, 1, |k, q| {
+                let k = k as usize;
+                if k > i {
+                    let offset = q - p;
+                    let d2 = offset.length_squared();
+                    nearest_dog[i] = min(nearest_dog[i], d2);
+                    nearest_dog[k] = min(nearest_dog[k], d2);
+                    if d2 <= r2.dog {
+                        dogs_near_dog[i].push(neighbour(k, offset, d2));
+                        dogs_near_dog[k].push(neighbour(i, offset * -1.0, d2));
+                    }
+                }
+            });
+            by_index(&mut dogs_near_dog[i][earlier..]);
+            // The nearest of the cells around is the nearest of all when nothing beyond
+            // them can be nearer; NaN marks a dog to search farther for below.
+            if nearest_dog[i] > dog_layout.cleared(p, cell, 1).powi(2) {
+                nearest_dog[i] = f64::NAN;
+            }
+            let cell = sheep_layout.cell_of(p);
+            let mut near = f64::INFINITY;
+            sheep_cells.around(cell, dog_radius, |j, q| {
+                let offset = q - p;
+                let d2 = offset.length_squared();
+                near = min(near, d2);
+                if d2 <= r2.either {
+                    if d2 <= r2.dog {
+                        sheep_near_dog[i].push(neighbour(j as usize, offset, d2));
+                    }
+                    if d2 <= r2.sheep_to_dog {
+                        dogs_near_sheep[j as usize].push(neighbour(i, offset * -1.0, d2));
+                    }
+                }
+            });
+            by_index(&mut sheep_near_dog[i]);
+            let cleared = sheep_layout.cleared(p, cell, dog_radius).powi(2);
+            nearest_sheep.push(if near <= cleared { near } else { f64::NAN });
+        }
+        // The dogs left with NaN search farther: through every dog or sheep when there are
+        // few, else through cells sized for how many there are (made only when needed).
+        let mut far_dogs = false;
+        for (i, (&p, nearest)) in dogs.iter().zip(nearest_dog.iter_mut()).enumerate() {
+            if nearest.is_nan() {
+                let others = |k: u32, q: Vec2| {
+                    if k as usize == i {
+                        f64::INFINITY
+                    } else {
+                        (q - p).length_squared()
+                    }
+                };
+                *nearest = if dogs.len() <= SCAN_FAR_UP_TO {
+                    nearest_of_all(dogs, others)
+                } else {
+                    if !far_dogs {
+                        far_dogs = true;
+                        far.bin(Layout::sparse(dogs, reach.dog, FAR_PER_CELL), dogs);
+                    }
+                    far.nearest(p, others)
+                };
+            }
+        }
+        let mut far_sheep = false;
+        for (&p, nearest) in dogs.iter().zip(nearest_sheep.iter_mut()) {
+            if nearest.is_nan() {
+                let any = |_, q: Vec2| (q - p).length_squared();
+                *nearest = if sheep.len() <= SCAN_FAR_UP_TO {
+                    nearest_of_all(sheep, any)
+                } else {
+                    if !far_sheep {
+                        far_sheep = true;
+                        far.bin(Layout::sparse(sheep, either, FAR_PER_CELL), sheep);
+                    }
+                    far.nearest(p, any)
+                };
+            }
+        }
+        for (j, &p) in sheep.iter().enumerate() {
+            let earlier = sheep_near_sheep[j].len();
+            sheep_cells.around(sheep_layout.cell_of(p), 1, |k, q| {
+                let k = k as usize;
+                if k > j {
+                    let offset = q - p;
+                    let d2 = offset.length_squared();
+                    if d2 <= r2.sheep_to_sheep {
+                        sheep_near_sheep[j].push(neighbour(k, offset, d2));
+                        sheep_near_sheep[k].push(neighbour(j, offset * -1.0, d2));
+                    }
+                }
+            });
+            by_index(&mut sheep_near_sheep[j][earlier..]);
+        }
+    }
 }
 
 /// The smaller of two distances (neither is NaN), in one instruction where `f64::min`
@@ -135,6 +324,56 @@ fn neighbour(index: usize, offset: Vec2, distance_squared: f64) -> Neighbour {
 fn reset(lists: &mut Vec<Vec<Neighbour>>, n: usize) {
     lists.resize_with(n, Vec::new);
     lists.iter_mut().for_each(Vec::clear);
+}
+
+/// Puts an agent's few later neighbours in index order (their indices are distinct),
+/// inline: most agents have none or one.
+#[inline(always)]
+fn by_index(list: &mut [Neighbour]) {
+    for i in 1..list.len() {
+        let mut j = i;
+        while j > 0 && list[j - 1].index > list[j].index {
+            list.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+}
+
+/// The smallest of `distance_squared(k, points[k])` over all k (∞ for none).
+fn nearest_of_all(points: &[Vec2], distance_squared: impl Fn(u32, Vec2) -> f64) -> f64 {
+    let mut best = f64::INFINITY;
+    for (k, &q) in points.iter().enumerate() {
+        best = min(best, distance_squared(k as u32, q));
+    }
+    best
+}
+
+/// The cells of the last update, kept only to reuse their memory: neighbours with the same lists are equal, and print alike, whatever their
+/// scratch holds, and a copy starts with none.
+#[derive(Default)]
+struct Scratch {
+    dog_cells: Cells,
+    sheep_cells: Cells,
+    /// The dogs or the sheep in wider cells, for searching farther than any reach.
+    far: Cells,
+}
+
+impl Clone for Scratch {
+    fn clone(&self) -> Self {
+        Scratch::default()
+    }
+}
+
+impl PartialEq for Scratch {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for Scratch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Scratch")
+    }
 }
 
 #[cfg(test)]
@@ -160,8 +399,8 @@ mod tests {
             sheep_to_sheep: 10.0,
         };
         let mut n = Neighbours::default();
-        n.update(&dogs, &sheep, &reach);
-        let idx = |l: &Vec<Neighbour>| l.iter().map(|n| n.index).collect::<Vec<_>>();
+        n.update_by_pairs(&dogs, &sheep, &reach);
+        let idx = |l: &[Neighbour]| l.iter().map(|n| n.index).collect::<Vec<_>>();
         assert_eq!(idx(&n.dogs_near_dog[0]), vec![1, 3]);
         assert_eq!(idx(&n.dogs_near_dog[3]), vec![0, 1]);
         assert!(n.dogs_near_dog[2].is_empty());
@@ -175,6 +414,62 @@ mod tests {
         assert_eq!(n.dogs_near_dog[1][0].offset, Vec2::new(-10.0, 0.0));
         assert_eq!(n.nearest_dog[2], 190.0 * 190.0);
         assert_eq!(n.nearest_sheep[2], 200.0 * 200.0 + 40.0 * 40.0);
+    }
+
+    #[test]
+    fn cells_give_the_lists_of_every_pair_to_the_bit() {
+        let mut rng = crate::sim::rng::Rng::new(41);
+        for round in 0..400 {
+            // Up to 150 of each, so that the far search uses its cells as well as its scan.
+            let (n_dogs, n_sheep) = (rng.below(150) as usize, rng.below(150) as usize);
+            let side = rng.uniform(50.0, 1500.0);
+            // A quarter of the agents on lattice lines or against a wall, as clamped
+            // agents are: equal coordinates give offsets of +0 one way and −0 the other.
+            let place = |rng: &mut crate::sim::rng::Rng| {
+                let mut at = || match rng.below(8) {
+                    0 => 2.5,
+                    1 => (rng.below(6) as f64) * 10.0,
+                    _ => rng.uniform(0.0, side),
+                };
+                Vec2::new(at(), at())
+            };
+            let dogs: Vec<Vec2> = (0..n_dogs).map(|_| place(&mut rng)).collect();
+            let sheep: Vec<Vec2> = (0..n_sheep).map(|_| place(&mut rng)).collect();
+            let reach = Reach {
+                dog: rng.uniform(1.0, 200.0),
+                sheep_to_dog: rng.uniform(1.0, 200.0),
+                sheep_to_sheep: rng.uniform(1.0, 200.0),
+            };
+            let (mut pairs, mut cells) = (Neighbours::default(), Neighbours::default());
+            pairs.update_by_pairs(&dogs, &sheep, &reach);
+            // Twice, so that a second update on used scratch is checked too.
+            cells.update_by_cells(&sheep, &dogs, &reach);
+            cells.update_by_cells(&dogs, &sheep, &reach);
+            // Debug prints every f64 exactly, −0 apart from 0.
+            assert_eq!(format!("{cells:?}"), format!("{pairs:?}"), "round {round}");
+        }
+    }
+
+    /// The rule every list keeps, bit for bit: a pair is measured from its earlier agent
+    /// (a dog before a sheep), its offset negated for the later one, and its squared
+    /// distance as measured. `later(k)`: whether neighbour k comes after this agent.
+    fn measured_from_the_earlier(
+        list: &[Neighbour],
+        p: Vec2,
+        others: &[Vec2],
+        later: impl Fn(usize) -> bool,
+    ) {
+        for m in list {
+            let q = others[m.index as usize];
+            let (offset, d2) = if later(m.index as usize) {
+                ((q - p), (q - p).length_squared())
+            } else {
+                ((p - q) * -1.0, (p - q).length_squared())
+            };
+            let bits = |v: Vec2| (v.x.to_bits(), v.y.to_bits());
+            assert_eq!(bits(m.offset), bits(offset), "{m:?}");
+            assert_eq!(m.distance_squared.to_bits(), d2.to_bits(), "{m:?}");
+        }
     }
 
     #[test]
@@ -193,7 +488,7 @@ mod tests {
                 sheep_to_sheep: rng.uniform(10.0, 200.0),
             };
             let mut n = Neighbours::default();
-            n.update(&dogs, &sheep, &reach);
+            n.update_by_pairs(&dogs, &sheep, &reach);
             // The plain twin: every pair, in index order.
             let within = |from: Vec2, to: &[Vec2], skip: Option<usize>, r: f64| -> Vec<u32> {
                 (0..to.len())
@@ -201,7 +496,7 @@ mod tests {
                     .map(|k| k as u32)
                     .collect()
             };
-            let idx = |l: &Vec<Neighbour>| l.iter().map(|n| n.index).collect::<Vec<_>>();
+            let idx = |l: &[Neighbour]| l.iter().map(|n| n.index).collect::<Vec<_>>();
             for (i, &p) in dogs.iter().enumerate() {
                 assert_eq!(
                     idx(&n.dogs_near_dog[i]),
@@ -221,15 +516,16 @@ mod tests {
                 };
                 assert_eq!(n.nearest_dog[i], nearest(&dogs, Some(i)), "{round}");
                 assert_eq!(n.nearest_sheep[i], nearest(&sheep, None), "{round}");
-                for m in &n.dogs_near_dog[i] {
-                    assert_eq!(m.offset, dogs[m.index as usize] - p);
-                }
+                measured_from_the_earlier(&n.dogs_near_dog[i], p, &dogs, |k| k > i);
+                measured_from_the_earlier(&n.sheep_near_dog[i], p, &sheep, |_| true);
             }
             for (j, &p) in sheep.iter().enumerate() {
                 let to_dogs = within(p, &dogs, None, reach.sheep_to_dog);
                 assert_eq!(idx(&n.dogs_near_sheep[j]), to_dogs, "{round}");
                 let to_sheep = within(p, &sheep, Some(j), reach.sheep_to_sheep);
                 assert_eq!(idx(&n.sheep_near_sheep[j]), to_sheep, "{round}");
+                measured_from_the_earlier(&n.dogs_near_sheep[j], p, &dogs, |_| false);
+                measured_from_the_earlier(&n.sheep_near_sheep[j], p, &sheep, |k| k > j);
             }
         }
     }

@@ -1,0 +1,393 @@
+//! A uniform grid of square cells over a set of points, so that the points within a reach
+//! of any place are found among the few cells around it, however many points there are.
+//!
+//! A point within a reach of a place is at most `radius_for(reach)` cells from the place's
+//! cell along x and along y (one, for cells at least the reach wide). Within a cell the
+//! points keep their index order (the grid is a counting sort by cell), and the cells are
+//! stored row by row, so the cells of a row around a place are one run of the store.
+
+use super::vec2::Vec2;
+
+/// Where the cells are: the same for every set of points binned in one step, so that a
+/// place's cell in one set is its cell in the other.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Layout {
+    origin: Vec2,
+    /// The side of a cell.
+    side: f64,
+    inverse_side: f64,
+    columns: usize,
+    rows: usize,
+    /// The last column and row, as numbers.
+    last: Vec2,
+}
+
+/// A cell's column and row.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Cell {
+    pub column: usize,
+    pub row: usize,
+}
+
+/// A cell is this much wider than the reach asked for, so that rounding in finding a cell
+/// can never put two points within the reach two cells apart.
+const MARGIN: f64 = 1.0 + 1e-6;
+
+impl Layout {
+    /// Cells at least `reach` wide covering every point (their bounding box), no more of
+    /// them than a few per point: a reach tiny against the spread of the points widens the
+    /// cells instead.
+    pub fn covering(points: &[Vec2], reach: f64) -> Layout {
+        let (low, high) = bounding_box(points);
+        Self::over(low, high, points.len(), reach)
+    }
+
+    /// Cells at least `reach` wide over the points of `set`, wide enough that they would
+    /// hold about `per_cell` points each if the points were spread evenly over their
+    /// bounding box: for searching far (`Cells::nearest`) through few points.
+    pub fn sparse(set: &[Vec2], reach: f64, per_cell: f64) -> Layout {
+        let (low, high) = bounding_box(set);
+        let span = high - low;
+        let even = (span.x.max(0.0) * span.y.max(0.0) * per_cell / set.len().max(1) as f64).sqrt();
+        Self::over(low, high, set.len(), reach.max(even))
+    }
+
+    fn over(low: Vec2, high: Vec2, points: usize, reach: f64) -> Layout {
+        if points == 0 {
+            return Layout {
+                origin: Vec2::ZERO,
+                side: 1.0,
+                inverse_side: 1.0,
+                columns: 1,
+                rows: 1,
+                last: Vec2::ZERO,
+            };
+        }
+        let most = 4 * points + 64;
+        let mut side = reach.max(f64::MIN_POSITIVE) * MARGIN;
+        let span = high - low;
+        let count = |extent: f64, side: f64| (extent / side) as usize + 1;
+        while count(span.x, side).saturating_mul(count(span.y, side)) > most {
+            side *= 2.0;
+        }
+        let (columns, rows) = (count(span.x, side), count(span.y, side));
+        Layout {
+            origin: low,
+            side,
+            inverse_side: 1.0 / side,
+            columns,
+            rows,
+            last: Vec2::new((columns - 1) as f64, (rows - 1) as f64),
+        }
+    }
+
+    /// How many cells from a place's cell, along x and along y, a point within `reach` of
+    /// it can be: |Δcell| ≤ ⌈|Δx| / side⌉, with room for rounding.
+    pub fn radius_for(&self, reach: f64) -> usize {
+        ((reach * self.inverse_side + 1e-9).ceil() as usize).max(1)
+    }
+
+    pub fn side(&self) -> f64 {
+        self.side
+    }
+
+    pub fn cell_count(&self) -> usize {
+        self.columns * self.rows
+    }
+
+    /// The cell holding `p` (a place outside the box is taken to the nearest cell; a
+    /// point is then found only farther than its cell suggests, never nearer).
+    #[inline(always)]
+    pub fn cell_of(&self, p: Vec2) -> Cell {
+        // `max` takes NaN to 0, so that any place has a cell.
+        let column = ((p.x - self.origin.x) * self.inverse_side)
+            .max(0.0)
+            .min(self.last.x);
+        let row = ((p.y - self.origin.y) * self.inverse_side)
+            .max(0.0)
+            .min(self.last.y);
+        Cell {
+            column: whole(column),
+            row: whole(row),
+        }
+    }
+
+    /// How near a point beyond the `ring` cells around `cell` can be to `from`, which is
+    /// in `cell`: more than `ring` sides plus how far `from` is inside its cell, along x or
+    /// y (a little less, on the safe side of rounding).
+    #[inline(always)]
+    pub fn cleared(&self, from: Vec2, cell: Cell, ring: usize) -> f64 {
+        let across = Vec2::new(
+            (from.x - self.origin.x) * self.inverse_side - cell.column as u32 as f64,
+            (from.y - self.origin.y) * self.inverse_side - cell.row as u32 as f64,
+        );
+        // Outside the box (a place taken to the nearest cell) counts as on the edge.
+        let inside = across
+            .x
+            .min(1.0 - across.x)
+            .min(across.y)
+            .min(1.0 - across.y)
+            .max(0.0);
+        ((ring as f64 + inside) * (1.0 - 1e-6) - 1e-9).max(0.0) * self.side
+    }
+
+    fn index(&self, cell: Cell) -> usize {
+        cell.row * self.columns + cell.column
+    }
+}
+
+/// The whole part of a number in [0, a cell count), in the one instruction `as usize`
+/// would need several to guard.
+#[inline(always)]
+fn whole(x: f64) -> usize {
+    debug_assert!((0.0..u32::MAX as f64).contains(&x));
+    // SAFETY: `cell_of` takes x into [0, columns − 1] or [0, rows − 1] first, NaN to 0,
+    // and a grid has at most 4 n + 64 cells, far fewer than u32 holds.
+    (unsafe { x.to_int_unchecked::<u32>() }) as usize
+}
+
+/// The corners of the box around every point.
+fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
+    let (mut low, mut high) = (Vec2::new(f64::MAX, f64::MAX), Vec2::new(f64::MIN, f64::MIN));
+    for p in points {
+        low = Vec2::new(low.x.min(p.x), low.y.min(p.y));
+        high = Vec2::new(high.x.max(p.x), high.y.max(p.y));
+    }
+    (low, high)
+}
+
+/// Points binned by cell.
+#[derive(Clone, Debug, Default)]
+pub struct Cells {
+    layout: Layout,
+    /// Cell c holds `members[start[c]..start[c + 1]]`.
+    start: Vec<u32>,
+    /// Point indices, cell by cell, ascending within a cell.
+    members: Vec<u32>,
+    /// The points, in `members`' order.
+    positions: Vec<Vec2>,
+    /// Each point's cell, while binning.
+    cell: Vec<u32>,
+}
+
+impl Cells {
+    /// Bins `points` into the cells of `layout`, reusing this grid's memory.
+    pub fn bin(&mut self, layout: Layout, points: &[Vec2]) {
+        self.layout = layout;
+        let cells = layout.cell_count();
+        self.start.clear();
+        self.start.resize(cells + 1, 0);
+        self.cell.clear();
+        for &p in points {
+            let c = layout.index(layout.cell_of(p));
+            self.cell.push(c as u32);
+            self.start[c] += 1;
+        }
+        // Each cell's end, then each point placed from the end of its cell down, the last
+        // point first: the cells end where they start, in index order.
+        let mut end = 0;
+        for s in &mut self.start[..cells] {
+            end += *s;
+            *s = end;
+        }
+        self.start[cells] = end;
+        self.members.clear();
+        self.members.resize(points.len(), 0);
+        self.positions.clear();
+        self.positions.resize(points.len(), Vec2::ZERO);
+        for (i, (&c, &p)) in self.cell.iter().zip(points).enumerate().rev() {
+            let slot = &mut self.start[c as usize];
+            *slot -= 1;
+            self.members[*slot as usize] = i as u32;
+            self.positions[*slot as usize] = p;
+        }
+    }
+
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// Every point in the cells at most `radius` cells from `cell` along x and y (fewer at
+    /// the edges of the grid), with its index and position, cell row by cell row.
+    #[inline(always)]
+    pub fn around(&self, cell: Cell, radius: usize, mut each: impl FnMut(u32, Vec2)) {
+        let l = &self.layout;
+        let first = cell.column.saturating_sub(radius);
+        let last = (cell.column + radius).min(l.columns - 1);
+        for row in cell.row.saturating_sub(radius)..=(cell.row + radius).min(l.rows - 1) {
+            let from = self.start[row * l.columns + first] as usize;
+            let to = self.start[row * l.columns + last + 1] as usize;
+            for (&m, &p) in self.members[from..to].iter().zip(&self.positions[from..to]) {
+                each(m, p);
+            }
+        }
+    }
+
+    /// The smallest of `distance_squared(i, q)` over every point i of the grid at q (∞ for
+    /// none), searching out from the cell of `from` ring by ring and stopping once no
+    /// farther ring can hold a nearer point. `distance_squared` may return ∞ to pass a
+    /// point over.
+    pub fn nearest(&self, from: Vec2, mut distance_squared: impl FnMut(u32, Vec2) -> f64) -> f64 {
+        let l = &self.layout;
+        let cell = l.cell_of(from);
+        let mut best = f64::INFINITY;
+        for ring in 0..l.columns.max(l.rows) {
+            self.ring(cell, ring, |m, p| {
+                let d2 = distance_squared(m, p);
+                if d2 < best {
+                    best = d2;
+                }
+            });
+            if best <= l.cleared(from, cell, ring).powi(2) {
+                break;
+            }
+        }
+        best
+    }
+
+    /// Every point in the cells exactly `ring` cells from `cell` along x or y (the larger).
+    fn ring(&self, cell: Cell, ring: usize, mut each: impl FnMut(u32, Vec2)) {
+        let l = &self.layout;
+        let (c, r) = (cell.column as isize, cell.row as isize);
+        let k = ring as isize;
+        let (columns, rows) = (l.columns as isize, l.rows as isize);
+        let first = (c - k).max(0);
+        let last = (c + k).min(columns - 1);
+        let mut run = |row: isize, from: isize, to: isize| {
+            if row < 0 || row >= rows || from > to {
+                return;
+            }
+            let from = self.start[(row * columns + from) as usize] as usize;
+            let to = self.start[(row * columns + to + 1) as usize] as usize;
+            for (&m, &p) in self.members[from..to].iter().zip(&self.positions[from..to]) {
+                each(m, p);
+            }
+        };
+        if k == 0 {
+            run(r, c, c);
+            return;
+        }
+        // The top and bottom rows whole, then the two side cells of the rows between.
+        run(r - k, first, last);
+        run(r + k, first, last);
+        for row in (r - k + 1)..(r + k) {
+            if c - k >= 0 {
+                run(row, c - k, c - k);
+            }
+            if c + k < columns {
+                run(row, c + k, c + k);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::rng::Rng;
+
+    #[test]
+    fn a_cell_is_found_by_its_corner_and_the_box_edge_belongs_to_the_last_cell() {
+        let points = [Vec2::new(0.0, 0.0), Vec2::new(250.0, 100.0)];
+        let l = Layout::covering(&points, 100.0);
+        // 250 / (100 · (1 + 1e-6)) = 2.4999…: three columns; 100 / (100 · (1 + 1e-6)) is
+        // just below 1: one row, whose cell is a little wider than the reach.
+        assert_eq!((l.columns, l.rows), (3, 1));
+        assert_eq!(l.cell_of(Vec2::new(99.0, 0.0)), Cell { column: 0, row: 0 });
+        assert_eq!(l.cell_of(Vec2::new(101.0, 0.0)), Cell { column: 1, row: 0 });
+        assert_eq!(l.cell_of(points[1]), Cell { column: 2, row: 0 });
+        assert_eq!(
+            l.cell_of(Vec2::new(-50.0, 900.0)),
+            Cell { column: 0, row: 0 }
+        );
+        assert_eq!(l.radius_for(100.0), 1);
+        assert_eq!(l.radius_for(150.0), 2);
+        assert_eq!(l.radius_for(200.0), 2, "a cell is a little wider than 100");
+        assert_eq!(l.radius_for(250.0), 3);
+    }
+
+    #[test]
+    fn a_tiny_reach_over_a_wide_spread_widens_the_cells() {
+        let points = [Vec2::new(0.0, 0.0), Vec2::new(1e6, 1e6)];
+        let l = Layout::covering(&points, 1.0);
+        assert!(l.cell_count() <= 4 * 2 + 64, "{}", l.cell_count());
+        assert!(l.side() >= 1.0);
+    }
+
+    #[test]
+    fn sparse_cells_hold_about_as_many_points_as_asked_and_are_never_narrower_than_the_reach() {
+        let points: Vec<Vec2> = (0..400)
+            .map(|i| Vec2::new((i % 20) as f64 * 50.0, (i / 20) as f64 * 50.0))
+            .collect();
+        // 950 × 950 px for 400 points: 4 a cell is cells of 95 px, 10 × 10 of them.
+        let l = Layout::sparse(&points, 10.0, 4.0);
+        assert_eq!((l.columns, l.rows), (10, 10));
+        assert_eq!(Layout::sparse(&points, 300.0, 4.0).side(), 300.0 * MARGIN);
+    }
+
+    #[test]
+    fn around_gives_every_point_within_the_reach_and_cells_keep_index_order() {
+        let mut rng = Rng::new(5);
+        for round in 0..100 {
+            let n = rng.below(60) as usize;
+            let reach = rng.uniform(5.0, 120.0);
+            let points: Vec<Vec2> = (0..n)
+                .map(|_| Vec2::new(rng.uniform(0.0, 400.0), rng.uniform(0.0, 300.0)))
+                .collect();
+            // Cells as wide as the reach, or narrower: a wider stencil.
+            let layout = Layout::covering(&points, reach / (1 + rng.below(3)) as f64);
+            let radius = layout.radius_for(reach);
+            let mut cells = Cells::default();
+            cells.bin(layout, &points);
+            for c in 0..layout.cell_count() {
+                let run = &cells.members[cells.start[c] as usize..cells.start[c + 1] as usize];
+                assert!(run.windows(2).all(|w| w[0] < w[1]), "{round}");
+            }
+            for (i, &p) in points.iter().enumerate() {
+                let mut found = Vec::new();
+                cells.around(layout.cell_of(p), radius, |m, q| {
+                    assert_eq!(q, points[m as usize]);
+                    found.push(m);
+                });
+                for (k, &q) in points.iter().enumerate() {
+                    if (q - p).length_squared() <= reach * reach {
+                        assert!(found.contains(&(k as u32)), "{round}: {k} near {i}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn nearest_is_the_smallest_distance_over_all_points() {
+        let mut rng = Rng::new(9);
+        for round in 0..200 {
+            let n = rng.below(40) as usize;
+            let points: Vec<Vec2> = (0..n)
+                .map(|_| Vec2::new(rng.uniform(0.0, 1000.0), rng.uniform(0.0, 200.0)))
+                .collect();
+            let reach = rng.uniform(5.0, 300.0);
+            let layout = if round % 2 == 0 {
+                Layout::covering(&points, reach)
+            } else {
+                Layout::sparse(&points, reach, 4.0)
+            };
+            let mut cells = Cells::default();
+            cells.bin(layout, &points);
+            let from = Vec2::new(rng.uniform(-10.0, 1010.0), rng.uniform(-10.0, 210.0));
+            let skip = rng.below(n.max(1) as u64) as u32;
+            let got = cells.nearest(from, |m, q| {
+                if m == skip {
+                    f64::INFINITY
+                } else {
+                    (q - from).length_squared()
+                }
+            });
+            let want = (0..n as u32)
+                .filter(|&m| m != skip)
+                .map(|m| (points[m as usize] - from).length_squared())
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(got, want, "{round}");
+        }
+    }
+}
