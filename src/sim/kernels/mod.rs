@@ -19,7 +19,8 @@
 //! | `gaussian` | ln, and pairs of normal draws by Box–Muller | the library's ln, sin and cos (`Rng::normal_pair`) |
 //! | `ray_choice` | which rays can meet an object first | testing every ray |
 //! | `nearest_hit` | the nearest hit so far, and the tie rule | the plain rule |
-//! | `neighbours` | who is near whom, within what any sensor can react to | every pair (the reference) |
+//! | `cells` | a uniform grid of cells: the points near a place, the nearest point | every point |
+//! | `neighbours` | who is near whom, within what any sensor can react to: by every pair, or by cells from 256 agents | every pair (the pair path, and the reference) |
 //! | `moves` | four agents' moves at once | `Pose::turned_and_moved` |
 //! | `samples` | the descriptors' sums in lanes | plain sums |
 //! | `dispatch` | the step compiled for AVX2 where the processor has it | the baseline build |

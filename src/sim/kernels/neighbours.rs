@@ -10,7 +10,8 @@
 //! the later agent, and the squared distance), in index order. The reference model
 //! (`sim::reference`) measures every pair; the differential tests run scenes whose radars
 //! and radii differ from the shipped ones, and a crowd of hundreds, so a reach that fell
-//! short of what a sensor can see would show there.
+//! short of what a sensor can see would show there. The file is long because it holds
+//! both paths and the tests that hold them to each other and to a scan of every pair.
 
 use super::cells::{Cells, Layout};
 use super::vec2::Vec2;
