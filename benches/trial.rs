@@ -47,16 +47,7 @@ fn step_parts(c: &mut Criterion) {
     let weights = benchmark_weights();
     let controllers = Controllers::new(Team::Homogeneous(&weights));
     let mut buffers = StepBuffers::default();
-    let mut states: Vec<World> = Vec::new();
-    for trial in 0..4 {
-        let mut world = sim.new_world(derive_seed(2, &[trial]));
-        for step in 0..sim.scene.steps_per_trial {
-            sim.step(&mut world, &controllers, &mut buffers);
-            if step % 16 == 0 {
-                states.push(world.clone());
-            }
-        }
-    }
+    let states = states_of(&sim, &controllers, 4, 16);
     let mut group = c.benchmark_group("step_parts");
     group.throughput(criterion::Throughput::Elements(states.len() as u64));
     group.bench_function("dog_readings", |b| {
@@ -129,20 +120,10 @@ fn neighbours(c: &mut Criterion) {
     let easy = load_scene(&path).expect("the shipped scenes are valid");
     let weights = benchmark_weights();
     let controllers = Controllers::new(Team::Homogeneous(&weights));
-    let mut buffers = StepBuffers::default();
     let mut group = c.benchmark_group("neighbours");
     for k in [1, 2, 4, 8] {
         let sim = Simulator::new(&easy.scaled(k));
-        let mut states: Vec<World> = Vec::new();
-        for trial in 0..2 {
-            let mut world = sim.new_world(derive_seed(2, &[trial]));
-            for step in 0..sim.scene.steps_per_trial {
-                sim.step(&mut world, &controllers, &mut buffers);
-                if step % 40 == 0 {
-                    states.push(world.clone());
-                }
-            }
-        }
+        let states = states_of(&sim, &controllers, 2, 40);
         let agents: usize = states.iter().map(|w| w.dogs.len() + w.sheep.len()).sum();
         group.throughput(criterion::Throughput::Elements(agents as u64));
         let mut near = Neighbours::default();
@@ -162,6 +143,22 @@ fn neighbours(c: &mut Criterion) {
         });
     }
     group.finish();
+}
+
+/// The states of the first `trials` trials of `controllers`, every `every` steps.
+fn states_of(sim: &Simulator, controllers: &Controllers, trials: u64, every: u32) -> Vec<World> {
+    let mut buffers = StepBuffers::default();
+    let mut states = Vec::new();
+    for trial in 0..trials {
+        let mut world = sim.new_world(derive_seed(2, &[trial]));
+        for step in 0..sim.scene.steps_per_trial {
+            sim.step(&mut world, controllers, &mut buffers);
+            if step % every == 0 {
+                states.push(world.clone());
+            }
+        }
+    }
+    states
 }
 
 fn network(c: &mut Criterion) {

@@ -203,10 +203,6 @@ impl Cells {
         }
     }
 
-    pub fn layout(&self) -> &Layout {
-        &self.layout
-    }
-
     /// Every point in the cells at most `radius` cells from `cell` along x and y (fewer at
     /// the edges of the grid), with its index and position, cell row by cell row.
     #[inline(always)]
@@ -215,11 +211,18 @@ impl Cells {
         let first = cell.column.saturating_sub(radius);
         let last = (cell.column + radius).min(l.columns - 1);
         for row in cell.row.saturating_sub(radius)..=(cell.row + radius).min(l.rows - 1) {
-            let from = self.start[row * l.columns + first] as usize;
-            let to = self.start[row * l.columns + last + 1] as usize;
-            for (&m, &p) in self.members[from..to].iter().zip(&self.positions[from..to]) {
-                each(m, p);
-            }
+            self.run(row, first, last, &mut each);
+        }
+    }
+
+    /// Every point in the cells `first..=last` of `row`: one run of the store.
+    #[inline(always)]
+    fn run(&self, row: usize, first: usize, last: usize, each: &mut impl FnMut(u32, Vec2)) {
+        let columns = self.layout.columns;
+        let from = self.start[row * columns + first] as usize;
+        let to = self.start[row * columns + last + 1] as usize;
+        for (&m, &p) in self.members[from..to].iter().zip(&self.positions[from..to]) {
+            each(m, p);
         }
     }
 
@@ -254,13 +257,8 @@ impl Cells {
         let first = (c - k).max(0);
         let last = (c + k).min(columns - 1);
         let mut run = |row: isize, from: isize, to: isize| {
-            if row < 0 || row >= rows || from > to {
-                return;
-            }
-            let from = self.start[(row * columns + from) as usize] as usize;
-            let to = self.start[(row * columns + to + 1) as usize] as usize;
-            for (&m, &p) in self.members[from..to].iter().zip(&self.positions[from..to]) {
-                each(m, p);
+            if row >= 0 && row < rows && from <= to {
+                self.run(row as usize, from as usize, to as usize, &mut each);
             }
         };
         if k == 0 {

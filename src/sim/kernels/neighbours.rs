@@ -94,15 +94,26 @@ impl Neighbours {
         }
     }
 
+    /// Empty lists for `dogs` dogs and `sheep` sheep, and every nearest distance ∞.
+    #[inline(always)]
+    fn begin(&mut self, dogs: usize, sheep: usize) {
+        reset(&mut self.dogs_near_dog, dogs);
+        reset(&mut self.sheep_near_dog, dogs);
+        reset(&mut self.dogs_near_sheep, sheep);
+        reset(&mut self.sheep_near_sheep, sheep);
+        for nearest in [&mut self.nearest_dog, &mut self.nearest_sheep] {
+            nearest.clear();
+            nearest.resize(dogs, f64::INFINITY);
+        }
+    }
+
     /// Measures every pair once, from its earlier agent. The pair loops are written as
     /// slice iterators (no bounds checks) with a NaN-free `min`; most pairs are far apart,
     /// so the branch that files the near ones is well predicted.
     #[inline(always)]
     pub fn update_by_pairs(&mut self, dogs: &[Vec2], sheep: &[Vec2], reach: &Reach) {
-        let dog2 = reach.dog * reach.dog;
-        let sheep_dog2 = reach.sheep_to_dog * reach.sheep_to_dog;
-        let either2 = dog2.max(sheep_dog2);
-        let sheep2 = reach.sheep_to_sheep * reach.sheep_to_sheep;
+        let r2 = Squared::of(reach);
+        self.begin(dogs.len(), sheep.len());
         let Neighbours {
             dogs_near_dog,
             sheep_near_dog,
@@ -112,14 +123,6 @@ impl Neighbours {
             nearest_sheep,
             ..
         } = self;
-        reset(dogs_near_dog, dogs.len());
-        reset(sheep_near_dog, dogs.len());
-        reset(dogs_near_sheep, sheep.len());
-        reset(sheep_near_sheep, sheep.len());
-        nearest_dog.clear();
-        nearest_dog.resize(dogs.len(), f64::INFINITY);
-        nearest_sheep.clear();
-        nearest_sheep.resize(dogs.len(), f64::INFINITY);
 
         for (i, &p) in dogs.iter().enumerate() {
             // The dogs after this one: each pair once, for both ends.
@@ -131,9 +134,8 @@ impl Neighbours {
                 let d2 = offset.length_squared();
                 nearest = min(nearest, d2);
                 *theirs = min(*theirs, d2);
-                if d2 <= dog2 {
-                    dogs_near_dog[i].push(neighbour(k, offset, d2));
-                    dogs_near_dog[k].push(neighbour(i, offset * -1.0, d2));
+                if d2 <= r2.dog {
+                    file_both(dogs_near_dog, i, k, offset, d2);
                 }
             }
             *mine = nearest;
@@ -142,25 +144,18 @@ impl Neighbours {
                 let offset = q - p;
                 let d2 = offset.length_squared();
                 nearest = min(nearest, d2);
-                if d2 <= either2 {
-                    if d2 <= dog2 {
-                        sheep_near_dog[i].push(neighbour(j, offset, d2));
-                    }
-                    if d2 <= sheep_dog2 {
-                        dogs_near_sheep[j].push(neighbour(i, offset * -1.0, d2));
-                    }
+                if d2 <= r2.either {
+                    file_dog_sheep(sheep_near_dog, dogs_near_sheep, i, j, offset, d2, &r2);
                 }
             }
             nearest_sheep[i] = nearest;
         }
         for (j, &p) in sheep.iter().enumerate() {
             for (n, &q) in sheep[j + 1..].iter().enumerate() {
-                let k = j + 1 + n;
                 let offset = q - p;
                 let d2 = offset.length_squared();
-                if d2 <= sheep2 {
-                    sheep_near_sheep[j].push(neighbour(k, offset, d2));
-                    sheep_near_sheep[k].push(neighbour(j, offset * -1.0, d2));
+                if d2 <= r2.sheep_to_sheep {
+                    file_both(sheep_near_sheep, j, j + 1 + n, offset, d2);
                 }
             }
         }
@@ -181,6 +176,7 @@ impl Neighbours {
     pub fn update_by_cells(&mut self, dogs: &[Vec2], sheep: &[Vec2], reach: &Reach) {
         let r2 = Squared::of(reach);
         let either = reach.dog.max(reach.sheep_to_dog);
+        self.begin(dogs.len(), sheep.len());
         let Neighbours {
             dogs_near_dog,
             sheep_near_dog,
@@ -200,13 +196,6 @@ impl Neighbours {
         let dog_radius = sheep_layout.radius_for(either);
         dog_cells.bin(dog_layout, dogs);
         sheep_cells.bin(sheep_layout, sheep);
-        reset(dogs_near_dog, dogs.len());
-        reset(sheep_near_dog, dogs.len());
-        reset(dogs_near_sheep, sheep.len());
-        reset(sheep_near_sheep, sheep.len());
-        nearest_dog.clear();
-        nearest_dog.resize(dogs.len(), f64::INFINITY);
-        nearest_sheep.clear();
 
         for (i, &p) in dogs.iter().enumerate() {
             let cell = dog_layout.cell_of(p);
@@ -222,8 +211,7 @@ impl Neighbours {
                     nearest_dog[i] = min(nearest_dog[i], d2);
                     nearest_dog[k] = min(nearest_dog[k], d2);
                     if d2 <= r2.dog {
-                        dogs_near_dog[i].push(neighbour(k, offset, d2));
-                        dogs_near_dog[k].push(neighbour(i, offset * -1.0, d2));
+                        file_both(dogs_near_dog, i, k, offset, d2);
                     }
                 }
             });
@@ -240,17 +228,13 @@ impl Neighbours {
                 let d2 = offset.length_squared();
                 near = min(near, d2);
                 if d2 <= r2.either {
-                    if d2 <= r2.dog {
-                        sheep_near_dog[i].push(neighbour(j as usize, offset, d2));
-                    }
-                    if d2 <= r2.sheep_to_dog {
-                        dogs_near_sheep[j as usize].push(neighbour(i, offset * -1.0, d2));
-                    }
+                    let j = j as usize;
+                    file_dog_sheep(sheep_near_dog, dogs_near_sheep, i, j, offset, d2, &r2);
                 }
             });
             by_index(&mut sheep_near_dog[i]);
             let cleared = sheep_layout.cleared(p, cell, dog_radius).powi(2);
-            nearest_sheep.push(if near <= cleared { near } else { f64::NAN });
+            nearest_sheep[i] = if near <= cleared { near } else { f64::NAN };
         }
         // The dogs left with NaN search farther: through every dog or sheep when there are
         // few, else through cells sized for how many there are (made only when needed).
@@ -298,8 +282,7 @@ impl Neighbours {
                     let offset = q - p;
                     let d2 = offset.length_squared();
                     if d2 <= r2.sheep_to_sheep {
-                        sheep_near_sheep[j].push(neighbour(k, offset, d2));
-                        sheep_near_sheep[k].push(neighbour(j, offset * -1.0, d2));
+                        file_both(sheep_near_sheep, j, k, offset, d2);
                     }
                 }
             });
@@ -319,6 +302,35 @@ fn neighbour(index: usize, offset: Vec2, distance_squared: f64) -> Neighbour {
         index: index as u32,
         offset,
         distance_squared,
+    }
+}
+
+/// Files a near pair of two agents of one kind, measured from the earlier, `a`: each
+/// as the other's neighbour.
+#[inline(always)]
+fn file_both(lists: &mut [Vec<Neighbour>], a: usize, b: usize, offset: Vec2, d2: f64) {
+    lists[a].push(neighbour(b, offset, d2));
+    lists[b].push(neighbour(a, offset * -1.0, d2));
+}
+
+/// Files dog `i` and sheep `j`, measured from the dog and within either reach: the
+/// sheep as the dog's neighbour within a dog's reach, the dog as the sheep's within a
+/// sheep's reach of dogs.
+#[inline(always)]
+fn file_dog_sheep(
+    sheep_near_dog: &mut [Vec<Neighbour>],
+    dogs_near_sheep: &mut [Vec<Neighbour>],
+    i: usize,
+    j: usize,
+    offset: Vec2,
+    d2: f64,
+    r2: &Squared,
+) {
+    if d2 <= r2.dog {
+        sheep_near_dog[i].push(neighbour(j, offset, d2));
+    }
+    if d2 <= r2.sheep_to_dog {
+        dogs_near_sheep[j].push(neighbour(i, offset * -1.0, d2));
     }
 }
 
