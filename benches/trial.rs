@@ -112,9 +112,11 @@ fn step_parts(c: &mut Criterion) {
     group.finish();
 }
 
-/// Who is near whom, by every pair and by cells, in the easy scene made k times as large
-/// at the same density (`Scene::scaled`), over states of two trials: per agent, so that a
-/// flat line across k is a cost that grows with the neighbourhood, not the swarm.
+/// Who is near whom, by every pair and by candidates, in the easy scene made k times as
+/// large at the same density (`Scene::scaled`), over the first 200 steps of a trial in
+/// turn, as a trial updates them (so that the candidates are kept and made again as they
+/// are there): per agent, so that a flat line across k is a cost that grows with the
+/// neighbourhood, not the swarm.
 fn neighbours(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/easy.ron");
     let easy = load_scene(&path).expect("the shipped scenes are valid");
@@ -123,21 +125,27 @@ fn neighbours(c: &mut Criterion) {
     let mut group = c.benchmark_group("neighbours");
     for k in [1, 2, 4, 8] {
         let sim = Simulator::new(&easy.scaled(k));
-        let states = states_of(&sim, &controllers, 2, 40);
-        let agents: usize = states.iter().map(|w| w.dogs.len() + w.sheep.len()).sum();
+        let mut buffers = StepBuffers::default();
+        let mut world = sim.new_world(derive_seed(2, &[0]));
+        let mut steps = Vec::new();
+        for _ in 0..200 {
+            sim.step(&mut world, &controllers, &mut buffers);
+            steps.push((world.dogs.position.clone(), world.sheep.position.clone()));
+        }
+        let agents: usize = steps.iter().map(|(d, s)| d.len() + s.len()).sum();
         group.throughput(criterion::Throughput::Elements(agents as u64));
         let mut near = Neighbours::default();
         group.bench_function(format!("pairs/x{k}"), |b| {
             b.iter(|| {
-                for w in &states {
-                    near.update_by_pairs(&w.dogs.position, &w.sheep.position, &sim.reach);
+                for (dogs, sheep) in &steps {
+                    near.update_by_pairs(dogs, sheep, &sim.reach);
                 }
             })
         });
-        group.bench_function(format!("cells/x{k}"), |b| {
+        group.bench_function(format!("candidates/x{k}"), |b| {
             b.iter(|| {
-                for w in &states {
-                    near.update_by_cells(&w.dogs.position, &w.sheep.position, &sim.reach);
+                for (dogs, sheep) in &steps {
+                    near.update_by_candidates(dogs, sheep, &sim.reach);
                 }
             })
         });

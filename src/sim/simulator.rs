@@ -80,6 +80,10 @@ impl Simulator {
     }
 }
 
+/// How many steps at full speed the candidate neighbours last before they are made again
+/// (`Reach::skin`): longer makes them fewer, shorter makes each list longer.
+const CANDIDATES_LAST: f64 = 8.0;
+
 /// What each sensor of the scene can react to, as centre distances: a radar sees a disc
 /// whose edge is within its range (range + body radius); a sheep reacts to a dog only
 /// within the smaller of its radar's range and its dog-avoidance radius, to another sheep
@@ -94,5 +98,6 @@ fn reach_of(scene: &Scene) -> Reach {
         sheep_to_dog: sheep_range.min(sheep.dog_avoidance.radius) + r,
         sheep_to_sheep: (sheep_range.min(sheep.sheep_avoidance.radius) + r)
             .max(sheep.flocking.radius),
+        skin: 2.0 * CANDIDATES_LAST * scene.dogs.max_speed.max(sheep.speed),
     }
 }

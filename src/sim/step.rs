@@ -114,11 +114,13 @@ mod tests {
     }
 
     #[test]
-    fn a_swarm_of_hundreds_finds_its_neighbours_by_cells_as_every_pair_would() {
-        // The easy scene four times as large, 480 agents: its neighbours come from the
-        // cells. Each step's are those every pair gives, to the bit, against the walls
-        // and in flocks as a trial makes them.
-        use crate::sim::kernels::neighbours::{BY_CELLS_FROM, Neighbours};
+    fn a_swarm_of_hundreds_finds_its_neighbours_by_candidates_as_every_pair_would() {
+        // The easy scene four times as large, 480 agents: its neighbours come from
+        // candidates made through cells and kept for steps. Each step's are those every
+        // pair gives, to the bit, against the walls and in flocks as a trial makes them,
+        // and after sheep are taken away and a dog is moved across the arena between
+        // steps, as captures and perturbations do.
+        use crate::sim::kernels::{candidates::BY_CELLS_FROM, neighbours::Neighbours};
         let sim = Simulator::new(&easy_scene().scaled(4));
         let agents = (sim.scene.dogs.count + sim.scene.sheep.count) as usize;
         assert!(agents >= BY_CELLS_FROM);
@@ -129,10 +131,20 @@ mod tests {
         let mut buffers = StepBuffers::default();
         for step in 0..300 {
             sim.step(&mut world, &controllers, &mut buffers);
+            if step == 100 {
+                let before = world.sheep.len();
+                world.remove_sheep(|p| p.x < 1200.0);
+                assert!(world.sheep.len() < before);
+                sim.update_neighbours(&mut world);
+            }
+            if step == 200 {
+                world.dogs.position[7] = Vec2::new(2300.0, 100.0);
+                sim.update_neighbours(&mut world);
+            }
             let mut pairs = Neighbours::default();
             pairs.update_by_pairs(&world.dogs.position, &world.sheep.position, &sim.reach);
-            let cells = &world.neighbours;
-            assert_eq!(format!("{cells:?}"), format!("{pairs:?}"), "step {step}");
+            let kept = &world.neighbours;
+            assert_eq!(format!("{kept:?}"), format!("{pairs:?}"), "step {step}");
         }
     }
 

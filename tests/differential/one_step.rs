@@ -10,7 +10,7 @@ use crate::tolerance::{
 use sheepdog::experiment::baseline_file::load_baselines;
 use sheepdog::sim::action::Unaltered;
 use sheepdog::sim::geometry::Vec2;
-use sheepdog::sim::kernels::neighbours::BY_CELLS_FROM;
+use sheepdog::sim::kernels::candidates::BY_CELLS_FROM;
 use sheepdog::sim::network::{INPUTS, Weights, random_weights};
 use sheepdog::sim::radar::Sighting;
 use sheepdog::sim::reference::{self, RayHits};
@@ -358,8 +358,8 @@ fn one_step_agrees_with_the_reference_from_many_states() {
 #[test]
 fn one_step_agrees_with_the_reference_in_a_crowd_of_hundreds() {
     // The easy scene four times as large at the same density: its 320 dogs and up to 160
-    // sheep find their neighbours by cells (`kernels::neighbours`), the reference by
-    // every pair.
+    // sheep find their neighbours among candidates made through cells
+    // (`kernels::candidates`), the reference by every pair.
     let scene = shipped_scene("easy").scaled(4);
     assert!(scene.dogs.count as usize >= BY_CELLS_FROM);
     let sim = Simulator::new(&scene);

@@ -112,23 +112,40 @@ impl Layout {
         }
     }
 
-    /// How near a point beyond the `ring` cells around `cell` can be to `from`, which is
-    /// in `cell`: more than `ring` sides plus how far `from` is inside its cell, along x or
-    /// y (a little less, on the safe side of rounding).
+    /// How near, squared, a point in a cell more than `ring` cells from `cell` along x or
+    /// y can be to `from` (a little less, on the safe side of rounding; ∞ when no cell is
+    /// that far). Those cells are the columns left and right of the ring's and the rows
+    /// below and above its, each a box; so a place far outside the grid is bounded by its
+    /// distance to the grid, not by how many rings were searched.
     #[inline(always)]
-    pub fn cleared(&self, from: Vec2, cell: Cell, ring: usize) -> f64 {
-        let across = Vec2::new(
-            (from.x - self.origin.x) * self.inverse_side - cell.column as u32 as f64,
-            (from.y - self.origin.y) * self.inverse_side - cell.row as u32 as f64,
-        );
-        // Outside the box (a place taken to the nearest cell) counts as on the edge.
-        let inside = across
-            .x
-            .min(1.0 - across.x)
-            .min(across.y)
-            .min(1.0 - across.y)
-            .max(0.0);
-        ((ring as f64 + inside) * (1.0 - 1e-6) - 1e-9).max(0.0) * self.side
+    pub fn beyond_squared(&self, from: Vec2, cell: Cell, ring: usize) -> f64 {
+        let (o, side) = (self.origin, self.side);
+        let pad = 1e-6 * side;
+        // The edges of column or row `k` (k may be the count: the grid's far edge).
+        let x = |k: usize| o.x + k as f64 * side;
+        let y = |k: usize| o.y + k as f64 * side;
+        let (width, height) = (x(self.columns), y(self.rows));
+        // From `from` to the box [x0, x1] × [y0, y1] widened by `pad`, squared.
+        let to_box = |x0: f64, x1: f64, y0: f64, y1: f64| {
+            let dx = (x0 - pad - from.x).max(from.x - x1 - pad).max(0.0);
+            let dy = (y0 - pad - from.y).max(from.y - y1 - pad).max(0.0);
+            dx * dx + dy * dy
+        };
+        let (c, r) = (cell.column, cell.row);
+        let mut nearest = f64::INFINITY;
+        if c > ring {
+            nearest = nearest.min(to_box(o.x, x(c - ring), o.y, height));
+        }
+        if c + ring + 1 < self.columns {
+            nearest = nearest.min(to_box(x(c + ring + 1), width, o.y, height));
+        }
+        if r > ring {
+            nearest = nearest.min(to_box(o.x, width, o.y, y(r - ring)));
+        }
+        if r + ring + 1 < self.rows {
+            nearest = nearest.min(to_box(o.x, width, y(r + ring + 1), height));
+        }
+        nearest * (1.0 - 1e-9)
     }
 
     fn index(&self, cell: Cell) -> usize {
@@ -215,6 +232,15 @@ impl Cells {
         }
     }
 
+    /// Every point that may be within `reach` of `from`, and others: the points of the
+    /// cells around the cell of `from` (the nearest cell, from outside the grid, which is
+    /// no farther from any point along x or y) as far as the reach can go.
+    pub fn within(&self, from: Vec2, reach: f64, each: impl FnMut(u32, Vec2)) {
+        let l = &self.layout;
+        let radius = l.radius_for(reach).min(l.columns.max(l.rows));
+        self.around(l.cell_of(from), radius, each);
+    }
+
     /// Every point in the cells `first..=last` of `row`: one run of the store.
     #[inline(always)]
     fn run(&self, row: usize, first: usize, last: usize, each: &mut impl FnMut(u32, Vec2)) {
@@ -227,8 +253,8 @@ impl Cells {
     }
 
     /// The smallest of `distance_squared(i, q)` over every point i of the grid at q (∞ for
-    /// none), searching out from the cell of `from` ring by ring and stopping once no
-    /// farther ring can hold a nearer point. `distance_squared` may return ∞ to pass a
+    /// none), searching out from the cell of `from` (the nearest cell, from outside the
+    /// grid) ring by ring and stopping once no farther ring can hold a nearer point. `distance_squared` may return ∞ to pass a
     /// point over.
     pub fn nearest(&self, from: Vec2, mut distance_squared: impl FnMut(u32, Vec2) -> f64) -> f64 {
         let l = &self.layout;
@@ -241,7 +267,7 @@ impl Cells {
                     best = d2;
                 }
             });
-            if best <= l.cleared(from, cell, ring).powi(2) {
+            if best <= l.beyond_squared(from, cell, ring) {
                 break;
             }
         }
@@ -347,13 +373,70 @@ mod tests {
                     assert_eq!(q, points[m as usize]);
                     found.push(m);
                 });
+                // From anywhere, inside the grid or outside it, for any reach.
+                let from = p + Vec2::new(rng.uniform(-500.0, 500.0), rng.uniform(-500.0, 500.0));
+                let far = rng.uniform(0.0, 600.0);
+                let mut found_far = Vec::new();
+                cells.within(from, far, |m, _| found_far.push(m));
                 for (k, &q) in points.iter().enumerate() {
                     if (q - p).length_squared() <= reach * reach {
                         assert!(found.contains(&(k as u32)), "{round}: {k} near {i}");
                     }
+                    if (q - from).length_squared() <= far * far {
+                        assert!(
+                            found_far.contains(&(k as u32)),
+                            "{round}: {k} near {from:?}"
+                        );
+                    }
                 }
             }
         }
+    }
+
+    #[test]
+    fn beyond_a_ring_is_the_distance_to_the_cells_outside_it() {
+        // 5 × 3 cells of 100 px from (0, 0); from (250, 150) in cell (2, 1).
+        let points = [Vec2::new(0.0, 0.0), Vec2::new(499.0, 299.0)];
+        let l = Layout::covering(&points, 100.0 / MARGIN);
+        assert_eq!((l.columns, l.rows), (5, 3));
+        let near = |from: Vec2, ring: usize| l.beyond_squared(from, l.cell_of(from), ring).sqrt();
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-3;
+        // Inside: 50 px to the cells left and right, and to the rows below and above.
+        assert!(close(near(Vec2::new(250.0, 150.0), 0), 50.0));
+        // Ring 1 leaves columns 0 and 4: 150 px either way; no row is left.
+        assert!(close(near(Vec2::new(250.0, 150.0), 1), 150.0));
+        // Ring 2 covers the grid.
+        assert_eq!(near(Vec2::new(250.0, 150.0), 2), f64::INFINITY);
+        // From 1,000 px left of the grid, level with row 1: its cell is (0, 1). The cells
+        // past ring 0 start 1,100 px to the right; the rows below and above it reach the
+        // grid's left edge, 1,000 px away, 50 px down or up.
+        let diagonal = (1000.0_f64.powi(2) + 50.0_f64.powi(2)).sqrt();
+        assert!(close(near(Vec2::new(-1000.0, 150.0), 0), diagonal));
+        assert!(close(near(Vec2::new(-1000.0, 150.0), 1), 1200.0));
+    }
+
+    #[test]
+    fn a_search_from_far_outside_the_grid_stops_near_the_grid() {
+        // 400 points in a 200 px square, cells of about one point each; from 5,000 px away
+        // the search needs the edge cells facing it, not every ring.
+        let mut rng = Rng::new(3);
+        let points: Vec<Vec2> = (0..400)
+            .map(|_| Vec2::new(rng.uniform(0.0, 200.0), rng.uniform(0.0, 200.0)))
+            .collect();
+        let mut cells = Cells::default();
+        cells.bin(Layout::sparse(&points, 1.0, 1.0), &points);
+        let from = Vec2::new(-5000.0, 100.0);
+        let mut measured = 0;
+        let got = cells.nearest(from, |_, q| {
+            measured += 1;
+            (q - from).length_squared()
+        });
+        let want = points
+            .iter()
+            .map(|&q| (q - from).length_squared())
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(got, want);
+        assert!(measured < 100, "{measured} of 400 measured");
     }
 
     #[test]
@@ -372,7 +455,12 @@ mod tests {
             };
             let mut cells = Cells::default();
             cells.bin(layout, &points);
-            let from = Vec2::new(rng.uniform(-10.0, 1010.0), rng.uniform(-10.0, 210.0));
+            // Inside the grid, at its edges, and far outside it.
+            let spread = if round % 3 == 0 { 5000.0 } else { 10.0 };
+            let from = Vec2::new(
+                rng.uniform(-spread, 1000.0 + spread),
+                rng.uniform(-spread, 200.0 + spread),
+            );
             let skip = rng.below(n.max(1) as u64) as u32;
             let got = cells.nearest(from, |m, q| {
                 if m == skip {

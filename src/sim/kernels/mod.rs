@@ -20,12 +20,14 @@
 //! | `ray_choice` | which rays can meet an object first | testing every ray |
 //! | `nearest_hit` | the nearest hit so far, and the tie rule | the plain rule |
 //! | `cells` | a uniform grid of cells: the points near a place, the nearest point | every point |
-//! | `neighbours` | who is near whom, within what any sensor can react to: by every pair, or by cells from 256 agents | every pair (the pair path, and the reference) |
+//! | `candidates` | who may be near whom, kept between steps while no agent has moved half a skin (Verlet lists): made by every pair, or by cells from 256 agents | every pair |
+//! | `neighbours` | who is near whom, within what any sensor can react to: by every pair, or by candidates from 64 agents | every pair (the pair path, and the reference) |
 //! | `moves` | four agents' moves at once | `Pose::turned_and_moved` |
 //! | `samples` | the descriptors' sums in lanes | plain sums |
 //! | `dispatch` | the step compiled for AVX2 where the processor has it | the baseline build |
 
 pub mod branchless;
+pub mod candidates;
 pub mod cells;
 pub mod dispatch;
 pub mod gaussian;

@@ -3,9 +3,9 @@
 //!
 //! Every sensor of the model only reacts to agents within a short reach, so each agent
 //! keeps the list of those within the largest reach any of its sensors has, in index order.
-//! A small world measures every pair; a larger one bins the agents into cells
-//! about as wide as the reach (`cells`) and measures each agent against the cells around
-//! it, so that an agent costs what its neighbourhood holds. Both give the same lists to
+//! A small world measures every pair; a larger one measures each agent against its
+//! candidates (`candidates`), the few agents that may be within reach, kept between steps,
+//! so that an agent costs what its neighbourhood holds. Both give the same lists to
 //! the bit: each pair measured once, from its earlier agent (the offset q − p, negated for
 //! the later agent, and the squared distance), in index order. The reference model
 //! (`sim::reference`) measures every pair; the differential tests run scenes whose radars
@@ -13,7 +13,7 @@
 //! short of what a sensor can see would show there. The file is long because it holds
 //! both paths and the tests that hold them to each other and to a scan of every pair.
 
-use super::cells::{Cells, Layout};
+use super::candidates::{Candidates, Ranges};
 use super::vec2::Vec2;
 
 /// Another agent near this one.
@@ -36,6 +36,9 @@ pub struct Reach {
     pub sheep_to_dog: f64,
     /// A sheep's reaction to other sheep (avoidance or flocking).
     pub sheep_to_sheep: f64,
+    /// How much farther the candidates look (`candidates`), so that they serve several
+    /// steps: a matter of speed, not of the model.
+    pub skin: f64,
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -52,14 +55,8 @@ pub struct Neighbours {
     scratch: Scratch,
 }
 
-/// Up to this many dogs or sheep, the far search measures them all.
-const SCAN_FAR_UP_TO: usize = 64;
-
-/// How many agents a cell of the far search holds, were they spread evenly.
-const FAR_PER_CELL: f64 = 1.0;
-
-/// From this many agents on, the cells cost less than measuring every pair.
-pub const BY_CELLS_FROM: usize = 256;
+/// From this many agents on, a step measures each agent against its candidates.
+pub const BY_CANDIDATES_FROM: usize = 64;
 
 /// What an update needs: the squared reaches.
 struct Squared {
@@ -84,11 +81,11 @@ impl Squared {
 }
 
 impl Neighbours {
-    /// Measures who is near whom: by pairs in a small world, by cells in a larger one.
+    /// Measures who is near whom: by pairs in a small world, by candidates in a larger one.
     #[inline(always)]
     pub fn update(&mut self, dogs: &[Vec2], sheep: &[Vec2], reach: &Reach) {
-        if dogs.len() + sheep.len() >= BY_CELLS_FROM {
-            self.update_by_cells(dogs, sheep, reach);
+        if dogs.len() + sheep.len() >= BY_CANDIDATES_FROM {
+            self.update_by_candidates(dogs, sheep, reach);
         } else {
             self.update_by_pairs(dogs, sheep, reach);
         }
@@ -163,19 +160,13 @@ impl Neighbours {
         // already in index order.
     }
 
-    /// Measures each agent against the agents of the cells around it, each pair once from
-    /// its earlier agent, as `update_by_pairs` does: an agent's list holds its earlier
-    /// neighbours, filed by them in their order, then its later ones, put in order. The
-    /// dogs' cells are as wide as a dog's reach; the sheep's as a sheep's reach of other
-    /// sheep, or half a dog's reach if wider (fewer cells of either kind than a few per
-    /// agent widen them). The nearest dog and sheep of a dog are the nearest in the cells
-    /// around it when nothing beyond them can be nearer, else searched for farther. Never
-    /// inlined: a world large enough for cells does not notice the call, and the step of
-    /// a small one stays as compact as it was.
+    /// Measures each agent against its candidates (`candidates`), each pair once from its
+    /// earlier agent, as `update_by_pairs` does: rows ascending, so every list is filled in
+    /// index order. The nearest dog and sheep of a dog are the nearest of its candidates,
+    /// or of the agents its candidates say its nearest is among.
     #[inline(never)]
-    pub fn update_by_cells(&mut self, dogs: &[Vec2], sheep: &[Vec2], reach: &Reach) {
+    pub fn update_by_candidates(&mut self, dogs: &[Vec2], sheep: &[Vec2], reach: &Reach) {
         let r2 = Squared::of(reach);
-        let either = reach.dog.max(reach.sheep_to_dog);
         self.begin(dogs.len(), sheep.len());
         let Neighbours {
             dogs_near_dog,
@@ -186,109 +177,68 @@ impl Neighbours {
             nearest_sheep,
             scratch,
         } = self;
-        let Scratch {
-            dog_cells,
-            sheep_cells,
-            far,
-        } = scratch;
-        let dog_layout = Layout::covering(dogs, reach.dog);
-        let sheep_layout = Layout::covering(sheep, reach.sheep_to_sheep.max(either / 2.0));
-        let dog_radius = sheep_layout.radius_for(either);
-        dog_cells.bin(dog_layout, dogs);
-        sheep_cells.bin(sheep_layout, sheep);
-
+        let c = &mut scratch.candidates;
+        let ranges = Ranges {
+            dog_dog: reach.dog,
+            dog_sheep: reach.dog.max(reach.sheep_to_dog),
+            sheep_sheep: reach.sheep_to_sheep,
+        };
+        c.refresh(dogs, sheep, ranges, reach.skin);
         for (i, &p) in dogs.iter().enumerate() {
-            let cell = dog_layout.cell_of(p);
-            // The dogs before this one have filed themselves already, in order, and
-            // measured themselves against it for its nearest: cells around each other
-            // are around each other both ways.
-            let earlier = dogs_near_dog[i].len();
-            dog_cells.around(cell, 1, |k, q| {
+            // The dogs before this one have filed themselves already, and measured
+            // themselves against it for its nearest.
+            for &k in c.later_dogs.row(i) {
                 let k = k as usize;
-                if k > i {
-                    let offset = q - p;
-                    let d2 = offset.length_squared();
-                    nearest_dog[i] = min(nearest_dog[i], d2);
-                    nearest_dog[k] = min(nearest_dog[k], d2);
-                    if d2 <= r2.dog {
-                        file_both(dogs_near_dog, i, k, offset, d2);
-                    }
+                let offset = dogs[k] - p;
+                let d2 = offset.length_squared();
+                nearest_dog[i] = min(nearest_dog[i], d2);
+                nearest_dog[k] = min(nearest_dog[k], d2);
+                if d2 <= r2.dog {
+                    file_both(dogs_near_dog, i, k, offset, d2);
                 }
-            });
-            by_index(&mut dogs_near_dog[i][earlier..]);
-            // The nearest of the cells around is the nearest of all when nothing beyond
-            // them can be nearer; NaN marks a dog to search farther for below.
-            if nearest_dog[i] > dog_layout.cleared(p, cell, 1).powi(2) {
-                nearest_dog[i] = f64::NAN;
             }
-            let cell = sheep_layout.cell_of(p);
             let mut near = f64::INFINITY;
-            sheep_cells.around(cell, dog_radius, |j, q| {
-                let offset = q - p;
+            for &j in c.sheep_of_dog.row(i) {
+                let j = j as usize;
+                let offset = sheep[j] - p;
                 let d2 = offset.length_squared();
                 near = min(near, d2);
                 if d2 <= r2.either {
-                    let j = j as usize;
                     file_dog_sheep(sheep_near_dog, dogs_near_sheep, i, j, offset, d2, &r2);
                 }
-            });
-            by_index(&mut sheep_near_dog[i]);
-            let cleared = sheep_layout.cleared(p, cell, dog_radius).powi(2);
-            nearest_sheep[i] = if near <= cleared { near } else { f64::NAN };
-        }
-        // The dogs left with NaN search farther: through every dog or sheep when there are
-        // few, else through cells sized for how many there are (made only when needed).
-        let mut far_dogs = false;
-        for (i, (&p, nearest)) in dogs.iter().zip(nearest_dog.iter_mut()).enumerate() {
-            if nearest.is_nan() {
-                let others = |k: u32, q: Vec2| {
-                    if k as usize == i {
-                        f64::INFINITY
-                    } else {
-                        (q - p).length_squared()
-                    }
-                };
-                *nearest = if dogs.len() <= SCAN_FAR_UP_TO {
-                    nearest_of_all(dogs, others)
-                } else {
-                    if !far_dogs {
-                        far_dogs = true;
-                        far.bin(Layout::sparse(dogs, reach.dog, FAR_PER_CELL), dogs);
-                    }
-                    far.nearest(p, others)
-                };
             }
+            if c.nearest_sheep.apart[i] {
+                near = nearest_among(c.nearest_sheep.among.row(i), sheep, p);
+            }
+            nearest_sheep[i] = near;
         }
-        let mut far_sheep = false;
-        for (&p, nearest) in dogs.iter().zip(nearest_sheep.iter_mut()) {
-            if nearest.is_nan() {
-                let any = |_, q: Vec2| (q - p).length_squared();
-                *nearest = if sheep.len() <= SCAN_FAR_UP_TO {
-                    nearest_of_all(sheep, any)
-                } else {
-                    if !far_sheep {
-                        far_sheep = true;
-                        far.bin(Layout::sparse(sheep, either, FAR_PER_CELL), sheep);
-                    }
-                    far.nearest(p, any)
-                };
+        for (i, &p) in dogs.iter().enumerate() {
+            if c.nearest_dog.apart[i] {
+                nearest_dog[i] = nearest_among(c.nearest_dog.among.row(i), dogs, p);
             }
         }
         for (j, &p) in sheep.iter().enumerate() {
-            let earlier = sheep_near_sheep[j].len();
-            sheep_cells.around(sheep_layout.cell_of(p), 1, |k, q| {
+            for &k in c.later_sheep.row(j) {
                 let k = k as usize;
-                if k > j {
-                    let offset = q - p;
-                    let d2 = offset.length_squared();
-                    if d2 <= r2.sheep_to_sheep {
-                        file_both(sheep_near_sheep, j, k, offset, d2);
-                    }
+                let offset = sheep[k] - p;
+                let d2 = offset.length_squared();
+                if d2 <= r2.sheep_to_sheep {
+                    file_both(sheep_near_sheep, j, k, offset, d2);
                 }
-            });
-            by_index(&mut sheep_near_sheep[j][earlier..]);
+            }
         }
     }
+}
+
+/// The squared distance from `p` to the nearest of `points[k]` for k in `among` (∞ for
+/// none).
+#[inline(always)]
+fn nearest_among(among: &[u32], points: &[Vec2], p: Vec2) -> f64 {
+    let mut best = f64::INFINITY;
+    for &k in among {
+        best = min(best, (points[k as usize] - p).length_squared());
+    }
+    best
 }
 
 /// The smaller of two distances (neither is NaN), in one instruction where `f64::min`
@@ -339,36 +289,12 @@ fn reset(lists: &mut Vec<Vec<Neighbour>>, n: usize) {
     lists.iter_mut().for_each(Vec::clear);
 }
 
-/// Puts an agent's few later neighbours in index order (their indices are distinct),
-/// inline: most agents have none or one.
-#[inline(always)]
-fn by_index(list: &mut [Neighbour]) {
-    for i in 1..list.len() {
-        let mut j = i;
-        while j > 0 && list[j - 1].index > list[j].index {
-            list.swap(j - 1, j);
-            j -= 1;
-        }
-    }
-}
-
-/// The smallest of `distance_squared(k, points[k])` over all k (∞ for none).
-fn nearest_of_all(points: &[Vec2], distance_squared: impl Fn(u32, Vec2) -> f64) -> f64 {
-    let mut best = f64::INFINITY;
-    for (k, &q) in points.iter().enumerate() {
-        best = min(best, distance_squared(k as u32, q));
-    }
-    best
-}
-
-/// The cells of the last update, kept only to reuse their memory: neighbours with the same lists are equal, and print alike, whatever their
-/// scratch holds, and a copy starts with none.
+/// The candidates of the last update, kept only to save work: neighbours with the same
+/// lists are equal, and print alike, whatever their scratch holds, and a copy starts with
+/// none.
 #[derive(Default)]
 struct Scratch {
-    dog_cells: Cells,
-    sheep_cells: Cells,
-    /// The dogs or the sheep in wider cells, for searching farther than any reach.
-    far: Cells,
+    candidates: Candidates,
 }
 
 impl Clone for Scratch {
@@ -410,6 +336,7 @@ mod tests {
             dog: 50.0,
             sheep_to_dog: 45.0,
             sheep_to_sheep: 10.0,
+            skin: 0.0,
         };
         let mut n = Neighbours::default();
         n.update_by_pairs(&dogs, &sheep, &reach);
@@ -430,10 +357,11 @@ mod tests {
     }
 
     #[test]
-    fn cells_give_the_lists_of_every_pair_to_the_bit() {
+    fn candidates_give_the_lists_of_every_pair_to_the_bit_as_agents_move() {
         let mut rng = crate::sim::rng::Rng::new(41);
-        for round in 0..400 {
-            // Up to 150 of each, so that the far search uses its cells as well as its scan.
+        for round in 0..300 {
+            // Up to 150 of each, so that the far search uses its cells as well as its scan,
+            // and the candidates are made by pairs and by cells.
             let (n_dogs, n_sheep) = (rng.below(150) as usize, rng.below(150) as usize);
             let side = rng.uniform(50.0, 1500.0);
             // A quarter of the agents on lattice lines or against a wall, as clamped
@@ -446,20 +374,39 @@ mod tests {
                 };
                 Vec2::new(at(), at())
             };
-            let dogs: Vec<Vec2> = (0..n_dogs).map(|_| place(&mut rng)).collect();
-            let sheep: Vec<Vec2> = (0..n_sheep).map(|_| place(&mut rng)).collect();
+            let mut dogs: Vec<Vec2> = (0..n_dogs).map(|_| place(&mut rng)).collect();
+            let mut sheep: Vec<Vec2> = (0..n_sheep).map(|_| place(&mut rng)).collect();
             let reach = Reach {
                 dog: rng.uniform(1.0, 200.0),
                 sheep_to_dog: rng.uniform(1.0, 200.0),
                 sheep_to_sheep: rng.uniform(1.0, 200.0),
+                skin: rng.uniform(0.0, 40.0),
             };
-            let (mut pairs, mut cells) = (Neighbours::default(), Neighbours::default());
-            pairs.update_by_pairs(&dogs, &sheep, &reach);
-            // Twice, so that a second update on used scratch is checked too.
-            cells.update_by_cells(&sheep, &dogs, &reach);
-            cells.update_by_cells(&dogs, &sheep, &reach);
-            // Debug prints every f64 exactly, −0 apart from 0.
-            assert_eq!(format!("{cells:?}"), format!("{pairs:?}"), "round {round}");
+            let mut kept = Neighbours::default();
+            // Used scratch first: the lists of another world.
+            kept.update_by_candidates(&sheep, &dogs, &reach);
+            // Steps: every agent a little way, now and then one far or a sheep gone.
+            for step in 0..6 {
+                let mut pairs = Neighbours::default();
+                pairs.update_by_pairs(&dogs, &sheep, &reach);
+                kept.update_by_candidates(&dogs, &sheep, &reach);
+                // Debug prints every f64 exactly, −0 apart from 0.
+                assert_eq!(format!("{kept:?}"), format!("{pairs:?}"), "{round} {step}");
+                let mut nudge = |p: &mut Vec2| {
+                    let a = rng.uniform(-1.0, 1.0) * reach.skin * 0.3;
+                    let b = rng.uniform(-1.0, 1.0) * reach.skin * 0.3;
+                    *p += Vec2::new(a, b);
+                };
+                dogs.iter_mut().for_each(&mut nudge);
+                sheep.iter_mut().for_each(&mut nudge);
+                match rng.below(4) {
+                    0 if !dogs.is_empty() => dogs[0] = place(&mut rng),
+                    1 if !sheep.is_empty() => {
+                        sheep.remove(rng.below(sheep.len() as u64) as usize);
+                    }
+                    _ => {}
+                }
+            }
         }
     }
 
@@ -499,6 +446,7 @@ mod tests {
                 dog: rng.uniform(10.0, 200.0),
                 sheep_to_dog: rng.uniform(10.0, 200.0),
                 sheep_to_sheep: rng.uniform(10.0, 200.0),
+                skin: 0.0,
             };
             let mut n = Neighbours::default();
             n.update_by_pairs(&dogs, &sheep, &reach);
