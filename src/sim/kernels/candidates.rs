@@ -208,28 +208,9 @@ impl Candidates {
 
     fn make_by_pairs(&mut self, dogs: &[Vec2], sheep: &[Vec2], wide: &Wide) {
         self.begin();
-        for (i, &p) in dogs.iter().enumerate() {
-            for (k, &q) in dogs.iter().enumerate().skip(i + 1) {
-                if within(p, q, wide.dog_dog) {
-                    self.later_dogs.push(k as u32);
-                }
-            }
-            self.later_dogs.end_row();
-            for (j, &q) in sheep.iter().enumerate() {
-                if within(p, q, wide.dog_sheep) {
-                    self.sheep_of_dog.push(j as u32);
-                }
-            }
-            self.sheep_of_dog.end_row();
-        }
-        for (j, &p) in sheep.iter().enumerate() {
-            for (k, &q) in sheep.iter().enumerate().skip(j + 1) {
-                if within(p, q, wide.sheep_sheep) {
-                    self.later_sheep.push(k as u32);
-                }
-            }
-            self.later_sheep.end_row();
-        }
+        rows_by_pairs(&mut self.later_dogs, dogs, dogs, wide.dog_dog, true);
+        rows_by_pairs(&mut self.sheep_of_dog, dogs, sheep, wide.dog_sheep, false);
+        rows_by_pairs(&mut self.later_sheep, sheep, sheep, wide.sheep_sheep, true);
     }
 
     /// The dogs' cells are as wide as their range; the sheep's as the sheep's range, or
@@ -247,32 +228,69 @@ impl Candidates {
         let dog_radius = sheep_layout.radius_for(ds);
         self.dog_cells.bin(dog_layout, dogs);
         self.sheep_cells.bin(sheep_layout, sheep);
-        for (i, &p) in dogs.iter().enumerate() {
-            let rows = &mut self.later_dogs;
-            self.dog_cells.around(dog_layout.cell_of(p), 1, |k, q| {
-                if k as usize > i && within(p, q, wide.dog_dog) {
-                    rows.push(k);
-                }
-            });
-            rows.end_row();
-            let rows = &mut self.sheep_of_dog;
-            self.sheep_cells
-                .around(sheep_layout.cell_of(p), dog_radius, |j, q| {
-                    if within(p, q, wide.dog_sheep) {
-                        rows.push(j);
-                    }
-                });
-            rows.end_row();
+        let (dogs_in, sheep_in) = (&self.dog_cells, &self.sheep_cells);
+        rows_by_cells(
+            &mut self.later_dogs,
+            dogs,
+            dogs_in,
+            dog_layout,
+            1,
+            wide.dog_dog,
+            true,
+        );
+        rows_by_cells(
+            &mut self.sheep_of_dog,
+            dogs,
+            sheep_in,
+            sheep_layout,
+            dog_radius,
+            wide.dog_sheep,
+            false,
+        );
+        rows_by_cells(
+            &mut self.later_sheep,
+            sheep,
+            sheep_in,
+            sheep_layout,
+            1,
+            wide.sheep_sheep,
+            true,
+        );
+    }
+}
+
+/// Fills `rows` a row per point of `from`: the indices of the points of `to` within `r2`
+/// (squared) of it, only those after it when `later` (`to` is then `from`).
+fn rows_by_pairs(rows: &mut Rows, from: &[Vec2], to: &[Vec2], r2: f64, later: bool) {
+    for (i, &p) in from.iter().enumerate() {
+        let first = if later { i + 1 } else { 0 };
+        for (k, &q) in to.iter().enumerate().skip(first) {
+            if within(p, q, r2) {
+                rows.push(k as u32);
+            }
         }
-        for (j, &p) in sheep.iter().enumerate() {
-            let rows = &mut self.later_sheep;
-            self.sheep_cells.around(sheep_layout.cell_of(p), 1, |k, q| {
-                if k as usize > j && within(p, q, wide.sheep_sheep) {
-                    rows.push(k);
-                }
-            });
-            rows.end_row();
-        }
+        rows.end_row();
+    }
+}
+
+/// The rows `rows_by_pairs` makes, with the points of `to` found in `cells` (binned with
+/// their layout), `radius` cells around the cell of each point of `from`.
+fn rows_by_cells(
+    rows: &mut Rows,
+    from: &[Vec2],
+    cells: &Cells,
+    layout: Layout,
+    radius: usize,
+    r2: f64,
+    later: bool,
+) {
+    for (i, &p) in from.iter().enumerate() {
+        cells.around(layout.cell_of(p), radius, |k, q| {
+            if (!later || k as usize > i) && within(p, q, r2) {
+                rows.push(k);
+            }
+        });
+        rows.end_row();
     }
 }
 

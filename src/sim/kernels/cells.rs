@@ -254,8 +254,8 @@ impl Cells {
 
     /// The smallest of `distance_squared(i, q)` over every point i of the grid at q (∞ for
     /// none), searching out from the cell of `from` (the nearest cell, from outside the
-    /// grid) ring by ring and stopping once no farther ring can hold a nearer point. `distance_squared` may return ∞ to pass a
-    /// point over.
+    /// grid) ring by ring and stopping once no farther ring can hold a nearer point.
+    /// `distance_squared` may return ∞ to pass a point over.
     pub fn nearest(&self, from: Vec2, mut distance_squared: impl FnMut(u32, Vec2) -> f64) -> f64 {
         let l = &self.layout;
         let cell = l.cell_of(from);
