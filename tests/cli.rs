@@ -307,9 +307,12 @@ fn bench_scaling_times_the_scene_at_four_sizes_of_the_same_density() {
     std::fs::write(&scene, small).unwrap();
     let args = ["bench", "--scene", scene.to_str().unwrap(), "--scaling"];
     let mut with_json = args.to_vec();
-    with_json.extend(["--seconds", "0.05", "--json"]);
+    with_json.extend(["--seconds", "0.05", "--rounds", "3", "--json"]);
     let out = json(&run(&with_json, None));
-    assert_eq!(out["threads"], 1);
+    assert_eq!(
+        (out["threads"].as_u64(), out["rounds"].as_u64()),
+        (Some(1), Some(3))
+    );
     let rows = out["scales"].as_array().unwrap();
     let sizes: Vec<(u64, u64, u64)> = rows
         .iter()
@@ -320,11 +323,27 @@ fn bench_scaling_times_the_scene_at_four_sizes_of_the_same_density() {
         .collect();
     assert_eq!(sizes, vec![(1, 2, 1), (2, 8, 4), (4, 32, 16), (8, 128, 64)]);
     assert_eq!(rows[0]["of_first"], 1.0);
+    // Each round's fraction is of that round's k = 1; the figures are the medians of the
+    // three rounds.
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[1]
+    };
+    let rounds = |r: &serde_json::Value, key: &str| -> Vec<f64> {
+        let rounds = r["rounds"].as_array().unwrap();
+        rounds.iter().map(|x| x[key].as_f64().unwrap()).collect()
+    };
+    let firsts = rounds(&rows[0], "agent_steps_per_second");
     for r in rows {
-        let rate = r["agent_steps_per_second"].as_f64().unwrap();
-        let first = rows[0]["agent_steps_per_second"].as_f64().unwrap();
-        assert!(rate > 0.0);
-        assert!((r["of_first"].as_f64().unwrap() - rate / first).abs() < 1e-12);
+        let rates = rounds(r, "agent_steps_per_second");
+        assert_eq!(rates.len(), 3);
+        assert!(rates.iter().all(|&x| x > 0.0));
+        let fractions = rounds(r, "of_first");
+        for ((f, rate), first) in fractions.iter().zip(&rates).zip(&firsts) {
+            assert!((f - rate / first).abs() < 1e-12);
+        }
+        assert_eq!(r["agent_steps_per_second"].as_f64(), Some(median(rates)));
+        assert_eq!(r["of_first"].as_f64(), Some(median(fractions)));
     }
     let mut threads = args.to_vec();
     threads.extend(["--threads", "2"]);

@@ -15,7 +15,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 #[derive(clap::Args)]
-#[command(group(clap::ArgGroup::new("ratios").args(["every_perturbation", "training"])))]
+#[command(group(clap::ArgGroup::new("ratios").args(["every_perturbation", "training", "scaling"])))]
 pub struct Args {
     /// Scene: a file, or easy, medium, difficult.
     #[arg(long, default_value = "easy")]
@@ -44,12 +44,14 @@ pub struct Args {
     training: Option<PathBuf>,
     /// Time the scene made 1, 2, 4 and 8 times as large at the same density (sides and
     /// distances ×k, dogs and sheep ×k²; every radar and radius as it is) on one thread,
-    /// and print agent-steps per second at each, and each as a fraction of the first's:
-    /// how a step's cost per agent grows with the swarm.
+    /// the four in turn --rounds times, and print agent-steps per second at each, and each
+    /// as a fraction of the first's in the same round (medians over the rounds): how a
+    /// step's cost per agent grows with the swarm.
     #[arg(long, conflicts_with_all = ["animation", "perturbation", "threads", "every_perturbation", "training"])]
     scaling: bool,
     /// With --every-perturbation or --training: how many times to time each and the
-    /// unperturbed scene, alternating.
+    /// unperturbed scene, alternating; with --scaling, how many times to time the four
+    /// sizes in turn.
     #[arg(long, default_value_t = 3, requires = "ratios",
           value_parser = clap::value_parser!(u32).range(1..=100))]
     rounds: u32,
@@ -164,27 +166,12 @@ pub fn run(args: Args) -> Result<()> {
 const SCALES: [u32; 4] = [1, 2, 4, 8];
 
 /// Agent-steps per second on one thread at each of `SCALES`, each also as a fraction of
-/// the first scale's.
+/// the first scale's. Each round times every scale in turn, so that a machine whose speed
+/// drifts moves every scale of a round alike: the fractions are taken round by round, and
+/// each figure printed is the median over the rounds.
 fn bench_scaling(args: &Args, scene: &Scene) -> Result<()> {
     let budget = Duration::from_secs_f64(args.seconds);
-    let mut rows = Vec::new();
-    if !args.json {
-        outln!(
-            "scene {} at the same density, one thread, {} s each: agent-steps per second as the swarm grows",
-            scene.name,
-            args.seconds
-        );
-        outln!(
-            "  {:>2} {:>6} {:>6} {:>10} {:>16} {:>9}",
-            "k",
-            "dogs",
-            "sheep",
-            "trials/s",
-            "M agent-steps/s",
-            "of k = 1"
-        );
-    }
-    let mut first = None;
+    let mut sims = Vec::new();
     for k in SCALES {
         let scaled = scene.scaled(k);
         if let Some(p) = scaled.problems().first() {
@@ -195,27 +182,71 @@ fn bench_scaling(args: &Args, scene: &Scene) -> Result<()> {
                 p.message
             );
         }
-        let run = measure(&Simulator::new(&scaled), 1, budget).map_err(anyhow::Error::msg)?;
-        let rate = run.agent_steps_per_second;
-        let relative = rate / *first.get_or_insert(rate);
+        sims.push(Simulator::new(&scaled));
+    }
+    // runs[s][r]: scale s in round r.
+    let mut runs: Vec<Vec<Throughput>> = SCALES.iter().map(|_| Vec::new()).collect();
+    for _ in 0..args.rounds {
+        for (sim, runs) in sims.iter().zip(&mut runs) {
+            runs.push(measure(sim, 1, budget).map_err(anyhow::Error::msg)?);
+        }
+    }
+    let rate = |t: &Throughput| t.agent_steps_per_second;
+    let mut rows = Vec::new();
+    if !args.json {
+        outln!(
+            "scene {} at the same density, one thread, {} round{} of {} s each: agent-steps per second as the swarm grows",
+            scene.name,
+            args.rounds,
+            if args.rounds == 1 { "" } else { "s" },
+            args.seconds
+        );
+        outln!(
+            "  {:>2} {:>6} {:>6} {:>10} {:>16} {:>9}  (min–max)",
+            "k",
+            "dogs",
+            "sheep",
+            "trials/s",
+            "M agent-steps/s",
+            "of k = 1"
+        );
+    }
+    for ((k, sim), scale) in SCALES.iter().zip(&sims).zip(&runs) {
+        let rates: Vec<f64> = scale.iter().map(rate).collect();
+        let of_first: Vec<f64> = scale
+            .iter()
+            .zip(&runs[0])
+            .map(|(run, first)| rate(run) / rate(first))
+            .collect();
+        let trials_per_second = spread(
+            &scale
+                .iter()
+                .map(|t| t.trials_per_second)
+                .collect::<Vec<_>>(),
+        )
+        .1;
+        let (low, relative, high) = spread(&of_first);
+        let median_rate = spread(&rates).1;
+        let (dogs, sheep) = (sim.scene.dogs.count, sim.scene.sheep.count);
         if args.json {
             rows.push(serde_json::json!({
                 "k": k,
-                "dogs": scaled.dogs.count,
-                "sheep": scaled.sheep.count,
-                "trials": run.trials,
-                "seconds": run.seconds,
-                "trials_per_second": run.trials_per_second,
-                "agent_steps_per_second": rate,
+                "dogs": dogs,
+                "sheep": sheep,
+                "trials": scale.iter().map(|t| t.trials).sum::<u64>(),
+                "seconds": scale.iter().map(|t| t.seconds).sum::<f64>(),
+                "trials_per_second": trials_per_second,
+                "agent_steps_per_second": median_rate,
                 "of_first": relative,
+                "rounds": scale.iter().zip(&of_first).map(|(t, f)| serde_json::json!({
+                    "agent_steps_per_second": rate(t),
+                    "of_first": f,
+                })).collect::<Vec<_>>(),
             }));
         } else {
             outln!(
-                "  {k:>2} {:>6} {:>6} {:>10.2} {:>16.2} {relative:>9.2}",
-                scaled.dogs.count,
-                scaled.sheep.count,
-                run.trials_per_second,
-                rate / 1e6
+                "  {k:>2} {dogs:>6} {sheep:>6} {trials_per_second:>10.2} {:>16.2} {relative:>9.2}  ({low:.2}–{high:.2})",
+                median_rate / 1e6
             );
         }
     }
@@ -223,6 +254,7 @@ fn bench_scaling(args: &Args, scene: &Scene) -> Result<()> {
         let out = serde_json::json!({
             "scene": scene.name,
             "threads": 1,
+            "rounds": args.rounds,
             "seconds": args.seconds,
             "scales": rows,
         });
